@@ -5,7 +5,7 @@
 // Allan-variance terms, with the identification method and wavelet LOD.
 //
 // Everything is SI inside. The YAML file stores SI values with unit suffixes
-// (STYLE.md), one mapping per axis:
+// (conventions.h, UNITS), one mapping per axis:
 //
 //   format: bridgenav_noise_model
 //   version: 1

@@ -1,5 +1,5 @@
 // Status / StatusOr for bad data and bad configuration (error tier (b) of
-// STYLE.md). Programmer errors use glog CHECK instead.
+// docs/architecture.md, "Error handling"). Programmer errors use glog CHECK instead.
 #ifndef BRIDGENAV_CORE_STATUS_H_
 #define BRIDGENAV_CORE_STATUS_H_
 
@@ -83,5 +83,18 @@ class StatusOr {
     ::bridgenav::Status _st = (expr);        \
     if (!_st.ok()) return _st;               \
   } while (0)
+
+// Evaluates a StatusOr expression; on error returns its status from the
+// enclosing function, else moves the value into `lhs` (a declaration such as
+// `auto x` / `const Foo x`, or an existing variable):
+//   BRIDGENAV_ASSIGN_OR_RETURN(auto imu, io::ReadImuCsv(path));
+#define BRIDGENAV_ASSIGN_OR_RETURN(lhs, expr) \
+  BRIDGENAV_ASSIGN_OR_RETURN_IMPL_(BRIDGENAV_STATUS_CONCAT_(status_or_, __LINE__), lhs, expr)
+#define BRIDGENAV_STATUS_CONCAT_INNER_(a, b) a##b
+#define BRIDGENAV_STATUS_CONCAT_(a, b) BRIDGENAV_STATUS_CONCAT_INNER_(a, b)
+#define BRIDGENAV_ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
+  auto tmp = (expr);                                      \
+  if (!tmp.ok()) return tmp.status();                     \
+  lhs = std::move(tmp).value()
 
 #endif  // BRIDGENAV_CORE_STATUS_H_

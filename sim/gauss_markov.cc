@@ -4,16 +4,18 @@
 
 #include <glog/logging.h>
 
+#include "core/noise_discretization.h"
+
 namespace bridgenav::sim {
 
 GaussMarkovStep DiscretiseGaussMarkov(double sigma, double tc_s, double dt_s) {
   CHECK_GE(sigma, 0.0) << "1GMP sigma must be >= 0";
   CHECK_GT(tc_s, 0.0) << "1GMP correlation time must be > 0";
   CHECK_GE(dt_s, 0.0) << "1GMP step must be >= 0";
+  const GaussMarkovDiscrete d = DiscretizeGaussMarkov(sigma, 1.0 / tc_s, dt_s);
   GaussMarkovStep s;
-  s.phi = std::exp(-dt_s / tc_s);
-  // 1 - phi^2 = -expm1(-2 dt / Tc), accurate for dt << Tc.
-  s.w_std = sigma * std::sqrt(-std::expm1(-2.0 * dt_s / tc_s));
+  s.phi = d.phi;
+  s.w_std = std::sqrt(d.qd);
   return s;
 }
 

@@ -6,7 +6,8 @@
 //   b_{k+1} = phi b_k + w_k,  phi = exp(-dt / Tc),
 //   var(w_k) = sigma^2 (1 - phi^2),
 // started from the stationary distribution b_0 ~ N(0, sigma^2). This is the
-// one place where the simulator discretises a coloured noise.
+// one place where the simulator draws a coloured noise; the discretisation
+// itself is core/noise_discretization.h.
 #ifndef BRIDGENAV_SIM_GAUSS_MARKOV_H_
 #define BRIDGENAV_SIM_GAUSS_MARKOV_H_
 
