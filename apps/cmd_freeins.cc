@@ -59,11 +59,17 @@ int RunFreeIns() {
   });
   if (first == ref->end()) return Fail(Status::Error("the reference ends before the IMU starts"));
   const double t0 = first->state.t;
-  const NavState* init = &first->state;
   LOG(INFO) << "free-inertial from " << FormatGpst(t0) << " over "
             << imu->samples.size() << " IMU samples";
-  const Trajectory nav = RunFreeInertial(*init, imu->samples);
+  ImuPropagatorStats prop;
+  auto run = RunFreeInertial(first->state, imu->samples, &prop);
+  if (!run.ok()) return Fail(run.status().WithContext(FLAGS_imu));
+  const Trajectory& nav = *run;
   if (nav.empty()) return Fail(Status::Error("the IMU ends before the reference starts"));
+  if (prop.gaps_bridged > 0) {
+    std::printf("IMU gaps bridged at the last rate: %lld (%.3f s in all)\n",
+                static_cast<long long>(prop.gaps_bridged), prop.bridged_s);
+  }
 
   std::printf("free-inertial navigation from the true initial state at %s\n",
               FormatGpst(t0).c_str());

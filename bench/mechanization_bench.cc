@@ -19,12 +19,12 @@ void BM_StrapdownStep(benchmark::State& state) {
     imu[k].dtheta = Eigen::Vector3d(1e-4 * std::sin(0.01 * k), 2e-4, -1e-4) * 0.005;
     imu[k].dvel = Eigen::Vector3d(0.3, 0.1 * std::cos(0.02 * k), 9.81) * 0.005;
   }
-  InsState<double> s;
+  NavState<double> s;
   s.lla = Eigen::Vector3d(DegToRad(45.5), DegToRad(-73.5), 30.0);
   s.v_n = Eigen::Vector3d(20.0, 5.0, 0.0);
   int k = 0;
   for (auto _ : state) {
-    InsState<double> next;
+    NavState<double> next;
     StrapdownStep(s, imu[(k + kN - 1) % kN], imu[k], &next);
     s = next;
     benchmark::DoNotOptimize(s);

@@ -32,17 +32,10 @@
 #include <Eigen/LU>
 
 #include "core/earth.h"
+#include "core/nav_state.h"
 #include "core/rotation.h"
 
 namespace bridgenav {
-
-// INS navigation state at one epoch (see conventions.h).
-template <typename T>
-struct InsState {
-  Vec3<T> lla = Vec3<T>::Zero();  // geodetic lat [rad], lon [rad], h [m]
-  Vec3<T> v_n = Vec3<T>::Zero();  // v_eb_n, ENU [m/s]
-  Eigen::Quaternion<T> q_nb = Eigen::Quaternion<T>::Identity();
-};
 
 // IMU increments over one interval of length dt (body frame).
 template <typename T>
@@ -61,7 +54,7 @@ struct MidpointEarth {
 };
 
 template <typename T>
-MidpointEarth<T> ComputeMidpointEarth(const InsState<T>& prev, double dt) {
+MidpointEarth<T> ComputeMidpointEarth(const NavState<T>& prev, double dt) {
   T r_m, r_n;
   RadiiOfCurvature(prev.lla.x(), &r_m, &r_n);
   const T half_dt(0.5 * dt);
@@ -114,10 +107,12 @@ void ScaledPrevious(const ImuIncrement<T>& prev, const ImuIncrement<T>& cur,
 }
 
 // One mechanization step from prev (at t_{k-1}) with the increments of
-// (t_{k-1}, t_k]; imu_prev holds the increments of the interval before.
+// (t_{k-1}, t_k]; imu_prev holds the increments of the interval before. The
+// increments are used as given (already bias-corrected, see NavStep); next
+// gets t = prev.t + dt and prev's biases.
 template <typename T>
-void StrapdownStep(const InsState<T>& prev, const ImuIncrement<T>& imu_prev,
-                   const ImuIncrement<T>& imu, InsState<T>* next) {
+void StrapdownStep(const NavState<T>& prev, const ImuIncrement<T>& imu_prev,
+                   const ImuIncrement<T>& imu, NavState<T>* next) {
   const double dt = imu.dt;
   const MidpointEarth<T> e = ComputeMidpointEarth(prev, dt);
   Vec3<T> dtheta_prev, dvel_prev;
@@ -141,14 +136,55 @@ void StrapdownStep(const InsState<T>& prev, const ImuIncrement<T>& imu_prev,
   const Vec3<T> minus_zeta = -e.zeta;
   next->q_nb = (QuaternionExp(minus_zeta) * prev.q_nb * QuaternionExp(phi));
   next->q_nb.normalize();
+  next->t = prev.t + dt;
+  next->bg = prev.bg;
+  next->ba = prev.ba;
+}
+
+// Bias-corrected increments: dtheta - bg dt, dvel - ba dt (the IMU
+// measurement model of conventions.h).
+template <typename T>
+ImuIncrement<T> CorrectIncrement(const ImuIncrement<T>& raw, const Vec3<T>& bg,
+                                 const Vec3<T>& ba) {
+  ImuIncrement<T> c;
+  c.dt = raw.dt;
+  c.dtheta = raw.dtheta - bg * T(raw.dt);
+  c.dvel = raw.dvel - ba * T(raw.dt);
+  return c;
+}
+
+// 1GMP mean decay factors exp(-beta dt) per axis of the gyro and accel bias
+// (eq. 22 of the paper); beta = 0 keeps the bias constant (random walk).
+struct BiasDecay {
+  Eigen::Vector3d gyro_beta_per_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_beta_per_s = Eigen::Vector3d::Zero();
+};
+
+// The full navigation step, the function whose linearization is the error-
+// state model (core/error_state_model.h): corrects the raw increments with
+// prev's biases, mechanizes, and propagates the bias means
+// b(k) = exp(-beta dt) b(k-1). imu_prev_corrected is the previous interval's
+// corrected increment (coning/sculling history). Returns the corrected
+// increment of this interval through *corrected (may be nullptr).
+template <typename T>
+void NavStep(const NavState<T>& prev, const ImuIncrement<T>& imu_prev_corrected,
+             const ImuIncrement<T>& raw, const BiasDecay& decay, NavState<T>* next,
+             ImuIncrement<T>* corrected = nullptr) {
+  const ImuIncrement<T> c = CorrectIncrement(raw, prev.bg, prev.ba);
+  StrapdownStep(prev, imu_prev_corrected, c, next);
+  for (int i = 0; i < 3; ++i) {
+    next->bg[i] = prev.bg[i] * T(std::exp(-decay.gyro_beta_per_s[i] * raw.dt));
+    next->ba[i] = prev.ba[i] * T(std::exp(-decay.accel_beta_per_s[i] * raw.dt));
+  }
+  if (corrected != nullptr) *corrected = c;
 }
 
 // Exact inverse of StrapdownStep: the increments that take prev to next.
 // next.lla must equal PropagatePosition(prev.lla, prev.v_n, next.v_n, dt)
 // (the position is not an independent input of the step). Double only.
 inline ImuIncrement<double> InverseStrapdownStep(
-    const InsState<double>& prev, const ImuIncrement<double>& imu_prev,
-    const InsState<double>& next, double dt) {
+    const NavState<double>& prev, const ImuIncrement<double>& imu_prev,
+    const NavState<double>& next, double dt) {
   const MidpointEarth<double> e = ComputeMidpointEarth(prev, dt);
   ImuIncrement<double> imu;
   imu.dt = dt;

@@ -7,6 +7,34 @@
 
 namespace bridgenav {
 
+Eigen::Matrix3d SO3RightJacobian(const Eigen::Vector3d& phi) {
+  const double t2 = phi.squaredNorm();
+  const Eigen::Matrix3d K = Skew(phi);
+  double a, b;  // (1 - cos t) / t^2, (t - sin t) / t^3
+  if (t2 < 1e-8) {
+    a = 0.5 - t2 / 24.0;
+    b = 1.0 / 6.0 - t2 / 120.0;
+  } else {
+    const double t = std::sqrt(t2);
+    a = (1.0 - std::cos(t)) / t2;
+    b = (t - std::sin(t)) / (t2 * t);
+  }
+  return Eigen::Matrix3d::Identity() - a * K + b * K * K;
+}
+
+Eigen::Matrix3d SO3RightJacobianInverse(const Eigen::Vector3d& phi) {
+  const double t2 = phi.squaredNorm();
+  const Eigen::Matrix3d K = Skew(phi);
+  double c;  // 1 / t^2 - (1 + cos t) / (2 t sin t)
+  if (t2 < 1e-8) {
+    c = 1.0 / 12.0 + t2 / 720.0;
+  } else {
+    const double t = std::sqrt(t2);
+    c = 1.0 / t2 - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
+  }
+  return Eigen::Matrix3d::Identity() + 0.5 * K + c * K * K;
+}
+
 Eigen::Matrix3d RotX(double a) {
   return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix();
 }

@@ -71,6 +71,15 @@ Mat3<T> RotationExp(const Vec3<T>& rv) {
   return QuaternionExp(rv).toRotationMatrix();
 }
 
+// Right Jacobian of SO(3) and its inverse (Chirikjian 2011, eqs. 10.86 and
+// 10.90; Forster et al. 2017, eqs. 8-9):
+//   Exp(phi + d) ~= Exp(phi) Exp(Jr(phi) d),
+//   Log(Exp(phi) Exp(d)) ~= phi + JrInv(phi) d.
+// The left Jacobian is Jl(phi) = Jr(-phi). Series branches below 1e-4 rad
+// keep full double precision.
+Eigen::Matrix3d SO3RightJacobian(const Eigen::Vector3d& phi);
+Eigen::Matrix3d SO3RightJacobianInverse(const Eigen::Vector3d& phi);
+
 // Active rotations about the coordinate axes.
 Eigen::Matrix3d RotX(double a);
 Eigen::Matrix3d RotY(double a);

@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/nav_state.h"
+
 namespace bridgenav {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -62,18 +64,10 @@ struct GnssData {
   std::vector<GnssSample> samples;
 };
 
-// Navigation state of the body (IMU) at one epoch.
-struct NavState {
-  double t = 0.0;
-  Eigen::Vector3d lla = Eigen::Vector3d::Zero();  // [rad, rad, m]
-  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();  // v_eb_n, ENU [m/s]
-  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
-};
-
 // A trajectory epoch, e.g. reference (SPAN, RTK, simulator truth) or a
 // solution. Standard deviations are NaN when unknown.
 struct TrajectoryPoint {
-  NavState state;
+  NavState<double> state;  // biases zero unless the source estimates them
   Eigen::Vector3d pos_std = Eigen::Vector3d::Constant(kNaN);  // ENU [m]
   Eigen::Vector3d vel_std = Eigen::Vector3d::Constant(kNaN);  // ENU [m/s]
   Eigen::Vector3d att_std = Eigen::Vector3d::Constant(kNaN);  // roll, pitch, heading [rad]

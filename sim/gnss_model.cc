@@ -193,7 +193,7 @@ GnssSimulation SimulateGnss(const SimulatedTruth& truth, const GnssErrorProfile&
     }
     sim.pos_error_enu[k] = e_pos;
 
-    const NavState x = truth.Interpolate(t);
+    const NavState<double> x = truth.Interpolate(t);
     const Eigen::Vector3d w_nb_b = truth.InterpolateRate(t);
     const Eigen::Vector3d l_n = x.q_nb * profile.lever_arm_b_m;
     GnssSample out;

@@ -56,7 +56,7 @@ std::vector<ImuSample> SimulateStaticImuLog(const ImuErrorProfile& imu_profile,
 std::string ScenarioToYaml(const Scenario& scenario, const SimulationResult& result,
                            uint64_t seed) {
   std::ostringstream os;
-  const NavState& x0 = result.truth.states.front();
+  const NavState<double>& x0 = result.truth.states.front();
   const Eigen::Vector3d att0 = QnbToAttitude(x0.q_nb);
   os << "# bridgenav simulated scenario (docs/simulator.md)\n"
      << "name: " << scenario.name << "\n"

@@ -13,7 +13,7 @@ namespace bridgenav::sim {
 namespace {
 
 // Index k and fraction a with t = t_k + a (t_{k+1} - t_k), k in [0, N-1].
-void Locate(const std::vector<NavState>& states, double rate_hz, double t, size_t* k,
+void Locate(const std::vector<NavState<double>>& states, double rate_hz, double t, size_t* k,
             double* a) {
   CHECK_GE(states.size(), 2u);
   const double x = (t - states.front().t) * rate_hz;
@@ -39,7 +39,7 @@ SimulatedTruth GenerateTruth(const MotionProfile& profile, const TruthOptions& o
   auto state_at = [&](size_t k) {
     const double t_rel = static_cast<double>(k) * dt;
     const Kinematics kin = profile.Evaluate(t_rel);
-    NavState s;
+    NavState<double> s;
     s.t = options.t0_gps_s + t_rel;
     s.q_nb = AttitudeToQnb(kin.roll_rad, kin.pitch_rad, kin.heading_rad);
     s.v_n = s.q_nb * Eigen::Vector3d(0.0, kin.speed_mps, 0.0);  // non-holonomic
@@ -51,11 +51,11 @@ SimulatedTruth GenerateTruth(const MotionProfile& profile, const TruthOptions& o
   ImuIncrement<double> prev_inc;  // zero previous increment at the first step
   prev_inc.dt = 0.0;
   for (size_t k = 1; k <= n; ++k) {
-    const NavState& prev = truth.states[k - 1];
-    NavState cur = state_at(k);
+    const NavState<double>& prev = truth.states[k - 1];
+    NavState<double> cur = state_at(k);
     cur.lla = PropagatePosition<double>(prev.lla, prev.v_n, cur.v_n, dt);
     truth.states[k] = cur;
-    const ImuIncrement<double> inc = InverseStrapdownStep(ToInsState(prev), prev_inc, ToInsState(cur), dt);
+    const ImuIncrement<double> inc = InverseStrapdownStep(prev, prev_inc, cur, dt);
     ImuSample& imu = truth.ideal_imu[k - 1];
     imu.t = cur.t;
     imu.dt = dt;
@@ -75,20 +75,13 @@ SimulatedTruth GenerateTruth(const MotionProfile& profile, const TruthOptions& o
   return truth;
 }
 
-NavState SimulatedTruth::Interpolate(double t_gps_s) const {
+NavState<double> SimulatedTruth::Interpolate(double t_gps_s) const {
   size_t k;
   double a;
   Locate(states, imu_rate_hz, t_gps_s, &k, &a);
-  const NavState& s0 = states[k];
-  const NavState& s1 = states[k + 1];
-  if (a == 0.0) return s0;
-  if (a == 1.0) return s1;
-  NavState s;
-  s.t = t_gps_s;
-  s.lla = s0.lla + a * (s1.lla - s0.lla);
-  s.v_n = s0.v_n + a * (s1.v_n - s0.v_n);
-  s.q_nb = s0.q_nb.slerp(a, s1.q_nb);
-  return s;
+  if (a == 0.0) return states[k];
+  if (a == 1.0) return states[k + 1];
+  return InterpolateNavState(states[k], states[k + 1], t_gps_s);
 }
 
 Eigen::Vector3d SimulatedTruth::InterpolateRate(double t_gps_s) const {

@@ -29,7 +29,7 @@ struct TruthOptions {
 struct SimulatedTruth {
   double imu_rate_hz = 0.0;
   // states[k] at t0 + k / rate, k = 0..N.
-  std::vector<NavState> states;
+  std::vector<NavState<double>> states;
   // ideal_imu[k] covers (states[k].t, states[k + 1].t]; size N.
   std::vector<ImuSample> ideal_imu;
   // Body angular rate with respect to the navigation frame at states[k]
@@ -39,7 +39,7 @@ struct SimulatedTruth {
 
   // Truth at an arbitrary time inside the span: exact at sample times,
   // linear in position/velocity and slerp in attitude in between.
-  NavState Interpolate(double t_gps_s) const;
+  NavState<double> Interpolate(double t_gps_s) const;
   Eigen::Vector3d InterpolateRate(double t_gps_s) const;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -173,47 +174,137 @@ Status ReadTimeAndPosition(HeaderedCsv* csv, const double* prev_t, double* t,
 
 // ---- IMU ----------------------------------------------------------------------
 
-StatusOr<ImuData> ReadImuCsv(const std::string& path) {
-  std::vector<std::string> known = {kImuIncTime, "dt_s"};
-  for (const auto& c : kImuIncColumns) known.push_back(c);
-  for (const auto& c : kImuRateColumns) known.push_back(c);
-  HeaderedCsv csv;
-  BRIDGENAV_RETURN_IF_ERROR(csv.Open(path, known, {kImuIncTime}));
-  bool has_inc = true, has_rate = true;
-  for (const auto& c : kImuIncColumns) has_inc = has_inc && csv.Has(c);
-  for (const auto& c : kImuRateColumns) has_rate = has_rate && csv.Has(c);
-  if (has_inc == has_rate) {
-    return DataError(
-        path, 0, "",
-        "header must hold exactly one IMU form: increments (dt_s,dtheta_x_rad,"
-        "...,dvel_z_mps) or rates (gyro_x_radps,...,acc_z_mps2)");
+namespace {
+
+// Rows of a project IMU CSV, read one at a time (batch and streaming
+// readers share it).
+class ImuCsvRows {
+ public:
+  Status Open(const std::string& path) {
+    path_ = path;
+    std::vector<std::string> known = {kImuIncTime, "dt_s"};
+    for (const auto& c : kImuIncColumns) known.push_back(c);
+    for (const auto& c : kImuRateColumns) known.push_back(c);
+    BRIDGENAV_RETURN_IF_ERROR(csv_.Open(path, known, {kImuIncTime}));
+    bool has_inc = true, has_rate = true;
+    for (const auto& c : kImuIncColumns) has_inc = has_inc && csv_.Has(c);
+    for (const auto& c : kImuRateColumns) has_rate = has_rate && csv_.Has(c);
+    if (has_inc == has_rate) {
+      return DataError(
+          path, 0, "",
+          "header must hold exactly one IMU form: increments (dt_s,dtheta_x_rad,"
+          "...,dvel_z_mps) or rates (gyro_x_radps,...,acc_z_mps2)");
+    }
+    if (has_inc && !csv_.Has("dt_s")) {
+      return DataError(path, 0, "dt_s", "increment form needs a dt_s column");
+    }
+    kind_ = has_inc ? ImuRowKind::kIncrement : ImuRowKind::kRate;
+    cols_ = has_inc ? kImuIncColumns : kImuRateColumns;
+    return Status::Ok();
   }
-  if (has_inc && !csv.Has("dt_s")) {
-    return DataError(path, 0, "dt_s", "increment form needs a dt_s column");
+
+  // Next row into *r: true; false at the end (then check *st).
+  bool Next(RawImuRow* r, Status* st) {
+    if (!csv_.Next(st)) return false;
+    r->line = csv_.line();
+    r->dt = kNaN;
+    *st = Parse(r);
+    if (!st->ok()) return false;
+    ++rows_read_;
+    return true;
   }
-  const std::string* cols = has_inc ? kImuIncColumns : kImuRateColumns;
-  std::vector<RawImuRow> rows;
-  ImuSequenceStats stats;
-  Status st;
-  while (csv.Next(&st)) {
-    RawImuRow r;
-    r.line = csv.line();
-    BRIDGENAV_RETURN_IF_ERROR(csv.Double(kImuIncTime, &r.t));
+
+  ImuRowKind kind() const { return kind_; }
+  int64_t rows_read() const { return rows_read_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  Status Parse(RawImuRow* r) {
+    BRIDGENAV_RETURN_IF_ERROR(csv_.Double(kImuIncTime, &r->t));
     for (int i = 0; i < 3; ++i) {
-      BRIDGENAV_RETURN_IF_ERROR(csv.Double(cols[i], &r.gyro[i]));
-      BRIDGENAV_RETURN_IF_ERROR(csv.Double(cols[3 + i], &r.acc[i]));
+      BRIDGENAV_RETURN_IF_ERROR(csv_.Double(cols_[i], &r->gyro[i]));
+      BRIDGENAV_RETURN_IF_ERROR(csv_.Double(cols_[3 + i], &r->acc[i]));
     }
     // Increment rows need their interval; rate rows may carry it (optional).
-    if (has_inc || (csv.Has("dt_s") && !csv.Field("dt_s").empty())) {
+    if (kind_ == ImuRowKind::kIncrement || (csv_.Has("dt_s") && !csv_.Field("dt_s").empty())) {
       BRIDGENAV_RETURN_IF_ERROR(
-          ParsePositive(csv.Field("dt_s"), path, csv.line(), "dt_s", &r.dt));
+          ParsePositive(csv_.Field("dt_s"), path_, csv_.line(), "dt_s", &r->dt));
     }
-    rows.push_back(r);
-    ++stats.rows_read;
+    return Status::Ok();
   }
+
+  HeaderedCsv csv_;
+  std::string path_;
+  ImuRowKind kind_ = ImuRowKind::kIncrement;
+  const std::string* cols_ = nullptr;
+  int64_t rows_read_ = 0;
+};
+
+// Streaming reader: the nominal dt comes from a look-ahead window of
+// kLookahead rows, then rows are read and sequenced one at a time.
+class ImuCsvStream final : public ImuSource {
+ public:
+  static constexpr size_t kLookahead = 201;
+
+  Status Open(const std::string& path) {
+    BRIDGENAV_RETURN_IF_ERROR(rows_.Open(path));
+    Status st;
+    RawImuRow r;
+    while (lookahead_.size() < kLookahead && rows_.Next(&r, &st)) lookahead_.push_back(r);
+    BRIDGENAV_RETURN_IF_ERROR(st);
+    const double nominal = NominalImuInterval(lookahead_);
+    if (!(nominal > 0.0)) {
+      return DataError(path, 0, "",
+                       "fewer than two IMU samples with increasing time: no sampling interval");
+    }
+    sequencer_ = std::make_unique<ImuSequencer>(rows_.kind(), path, nominal, &stats_);
+    return Status::Ok();
+  }
+
+  StatusOr<bool> Next(ImuSample* sample) override {
+    RawImuRow r;
+    while (true) {
+      if (next_ < lookahead_.size()) {
+        r = lookahead_[next_++];
+      } else {
+        Status st;
+        if (!rows_.Next(&r, &st)) {
+          if (!st.ok()) return st;
+          return false;
+        }
+      }
+      BRIDGENAV_ASSIGN_OR_RETURN(const bool produced, sequencer_->Add(r, sample));
+      if (produced) return true;
+    }
+  }
+
+ private:
+  ImuCsvRows rows_;
+  std::vector<RawImuRow> lookahead_;
+  size_t next_ = 0;
+  ImuSequenceStats stats_;
+  std::unique_ptr<ImuSequencer> sequencer_;
+};
+
+}  // namespace
+
+StatusOr<ImuData> ReadImuCsv(const std::string& path) {
+  ImuCsvRows reader;
+  BRIDGENAV_RETURN_IF_ERROR(reader.Open(path));
+  std::vector<RawImuRow> rows;
+  RawImuRow r;
+  Status st;
+  while (reader.Next(&r, &st)) rows.push_back(r);
   BRIDGENAV_RETURN_IF_ERROR(st);
-  return BuildImuSequence(rows, has_inc ? ImuRowKind::kIncrement : ImuRowKind::kRate,
-                          path, stats);
+  ImuSequenceStats stats;
+  stats.rows_read = reader.rows_read();
+  return BuildImuSequence(rows, reader.kind(), path, stats);
+}
+
+StatusOr<std::unique_ptr<ImuSource>> OpenImuCsvStream(const std::string& path) {
+  auto stream = std::make_unique<ImuCsvStream>();
+  BRIDGENAV_RETURN_IF_ERROR(stream->Open(path));
+  return std::unique_ptr<ImuSource>(std::move(stream));
 }
 
 Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& samples) {
@@ -329,7 +420,7 @@ StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path) {
   Status st;
   while (csv.Next(&st)) {
     TrajectoryPoint p;
-    NavState& s = p.state;
+    NavState<double>& s = p.state;
     BRIDGENAV_RETURN_IF_ERROR(ReadTimeAndPosition(
         &csv, traj.empty() ? nullptr : &traj.back().state.t, &s.t, &s.lla));
     BRIDGENAV_RETURN_IF_ERROR(csv.OptionalTriple(kGnssVel, &s.v_n, &p.has_velocity));
@@ -366,7 +457,7 @@ Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory)
   }
   o << ",source\n";
   for (const TrajectoryPoint& p : trajectory) {
-    const NavState& s = p.state;
+    const NavState<double>& s = p.state;
     if (p.source.find_first_of(",\n\r") != std::string::npos) {
       return Status::Error(path + ": source name '" + p.source +
                            "' contains a comma or newline");

@@ -3,13 +3,19 @@
 //   - time equal to the previous kept sample -> duplicate, dropped, counted
 //     (also when its values differ);
 //   - time before the previous kept sample -> out of order, dropped, counted;
-//   - dt > 1.5 x nominal (median) dt -> a gap (drop-out), kept with its real
-//     dt and counted;
+//   - a time-stamp difference above 1.5 x the nominal (median) dt, or above
+//     the row's own dt_s by more than ImuIntervalTolerance (core/imu_source.h)
+//     -> a gap (drop-out), counted. The sample keeps its own interval (its
+//     dt_s, else the nominal dt) and the propagator bridges the missing time
+//     holding the last rate (core/imu_propagator.h);
+//   - a row's own dt_s longer than the time since the previous row by more
+//     than the tolerance -> an error naming the line and field dt_s;
 //   - sensor values equal to the previous row while time advances -> a real
 //     sample, kept and counted in repeated_values.
-// Rows given as rates get increments rate * dt with dt = t_k - t_{k-1}
-// (first sample: the nominal dt). Rows given as increments without their own
-// dt get the same dt.
+// Rows given as rates get increments rate * dt with dt the row's own dt_s
+// when it has one, else t_k - t_{k-1} (the nominal dt for the first sample
+// and after a gap). Rows given as increments without their own dt get the
+// same dt.
 #ifndef BRIDGENAV_CORE_IO_IMU_SEQUENCE_H_
 #define BRIDGENAV_CORE_IO_IMU_SEQUENCE_H_
 
@@ -41,6 +47,31 @@ constexpr double kImuGapFactor = 1.5;
 // mg read as g) or a corrupt row, reported with its line.
 constexpr double kMaxGyroRate = 100.0;        // [rad/s]
 constexpr double kMaxSpecificForce = 2000.0;  // [m/s^2]
+
+// The policy applied row by row (file order), for batch and streaming
+// readers alike. nominal_dt > 0 is the median sampling interval (batch: of
+// the whole record; stream: of a look-ahead window).
+class ImuSequencer {
+ public:
+  ImuSequencer(ImuRowKind kind, std::string path, double nominal_dt,
+               ImuSequenceStats* stats);
+  // Returns true and fills *sample when the row yields a sample, false when
+  // the policy drops it, or a data error naming the row's line.
+  StatusOr<bool> Add(const RawImuRow& row, ImuSample* sample);
+
+ private:
+  ImuRowKind kind_;
+  std::string path_;
+  double nominal_dt_;
+  ImuSequenceStats* stats_;
+  bool has_prev_ = false;
+  RawImuRow prev_;
+};
+
+// Median of the differences of the strictly increasing time stamps of `rows`
+// (duplicates and out-of-order rows skipped), the nominal dt; 0 with fewer
+// than two such rows.
+double NominalImuInterval(const std::vector<RawImuRow>& rows);
 
 // Applies the policy to `rows` (file order). `stats` may carry counters the
 // reader already filled (rows_read, partial_lines_skipped); the rest is

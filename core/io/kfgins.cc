@@ -174,7 +174,7 @@ StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path) {
     BRIDGENAV_RETURN_IF_ERROR(rows.ExpectColumns(
         {11}, "KF-GINS truth.nav (week sow lat lon h vn ve vd roll pitch yaw)"));
     TrajectoryPoint p;
-    NavState& s = p.state;
+    NavState<double>& s = p.state;
     double week, sow, lat_deg, lon_deg;
     BRIDGENAV_RETURN_IF_ERROR(rows.Double(0, "week", &week));
     if (week < 0 || week != std::floor(week)) {
@@ -225,7 +225,7 @@ Status WriteKfGinsTruth(const std::string& path, const Trajectory& trajectory) {
   BRIDGENAV_RETURN_IF_ERROR(w.Open(path));
   std::ostream& o = w.stream();
   for (const TrajectoryPoint& p : trajectory) {
-    const NavState& s = p.state;
+    const NavState<double>& s = p.state;
     const GpsWeekTime wt = WeekFromGpsSeconds(s.t);
     const Eigen::Vector3d v_ned = EnuFromNed().transpose() * s.v_n;
     // KF-GINS writes yaw in (-180, 180] (atan2 of its DCM-to-Euler).

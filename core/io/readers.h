@@ -7,11 +7,13 @@
 #define BRIDGENAV_CORE_IO_READERS_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/imu_source.h"
 #include "core/status.h"
 #include "core/types.h"
 
@@ -22,6 +24,10 @@ namespace bridgenav::io {
 // (t_gps_s, gyro_*_radps, acc_*_mps2), recognised from the header.
 StatusOr<ImuData> ReadImuCsv(const std::string& path);
 Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& samples);
+// The same file as a pull-style source (core/imu_source.h): rows are read and
+// sequenced one at a time, the nominal dt from the first 201 rows, so memory
+// does not grow with the record.
+StatusOr<std::unique_ptr<ImuSource>> OpenImuCsvStream(const std::string& path);
 
 StatusOr<GnssData> ReadGnssCsv(const std::string& path);
 Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samples);

@@ -86,10 +86,13 @@ TEST(IoCsvImuTest, RateFormAndSequencePolicy) {
   EXPECT_NEAR(out->samples[0].dtheta.x(), 0.1 * 0.01, 1e-14);
   EXPECT_NEAR(out->samples[1].dtheta.x(), 0.2 * 0.01,
               1e-14);  // kept the first of the duplicates
-  // The gap sample keeps its real dt.
-  EXPECT_NEAR(out->samples[4].dt, 0.03, 1e-12);
-  EXPECT_NEAR(out->samples[4].dvel.x(), 1.0 * 0.03, 1e-12);
-  EXPECT_NEAR(out->samples[4].dvel.z(), 9.8 * 0.03, 1e-12);
+  // The gap sample covers its nominal interval (the propagator bridges the
+  // missing 0.02 s holding the previous rate, core/imu_propagator.h); its
+  // time stamp stays.
+  EXPECT_NEAR(out->samples[4].t, 100.07, 1e-12);
+  EXPECT_NEAR(out->samples[4].dt, 0.01, 1e-12);
+  EXPECT_NEAR(out->samples[4].dvel.x(), 1.0 * 0.01, 1e-12);
+  EXPECT_NEAR(out->samples[4].dvel.z(), 9.8 * 0.01, 1e-12);
 }
 
 // Rate rows with their own dt_s: the interval comes from the column, not from

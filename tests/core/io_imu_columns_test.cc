@@ -97,7 +97,9 @@ TEST(IoImuColumnsTest, NamedColumnsTimeColumnAndBlanks) {
   // Differences 10 10 10 20 ms: median 10 ms; 20 ms > 1.5 x 10 ms is a gap.
   EXPECT_NEAR(imu->stats.nominal_dt, 0.010, 1e-15);
   EXPECT_NEAR(imu->samples[4].t, 0.060, 1e-15);
-  EXPECT_NEAR(imu->samples[4].dt, 0.020, 1e-15);  // real dt over the gap
+  // Across the gap the sample covers its nominal interval; the propagator
+  // bridges the missing 10 ms (core/imu_propagator.h).
+  EXPECT_NEAR(imu->samples[4].dt, 0.010, 1e-15);
   EXPECT_EQ(imu->stats.gaps, 1);
   EXPECT_NEAR(imu->samples[0].dtheta.x(), 0.1 * 0.010, 1e-15);
 }

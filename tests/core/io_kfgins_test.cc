@@ -122,7 +122,7 @@ TEST(IoKfGinsTest, TruthAttitudeConvention) {
   const auto out = ReadKfGinsTruth(path);
   ASSERT_TRUE(out.ok()) << out.status().message();
   ASSERT_EQ(out->size(), 2u);
-  const NavState& s = (*out)[0].state;
+  const NavState<double>& s = (*out)[0].state;
   EXPECT_DOUBLE_EQ(s.t, GpsSecondsFromWeek(2374, 356400.0));
   EXPECT_DOUBLE_EQ(s.v_n.x(), 2.0);  // east
   EXPECT_DOUBLE_EQ(s.v_n.y(), 1.0);  // north

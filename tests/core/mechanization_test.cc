@@ -15,10 +15,10 @@ namespace {
 
 constexpr double kDt = 0.005;  // 200 Hz
 
-InsState<double> MakeState(double lat_deg, double lon_deg, double h,
+NavState<double> MakeState(double lat_deg, double lon_deg, double h,
                            const Eigen::Vector3d& v_n, double roll, double pitch,
                            double heading) {
-  InsState<double> s;
+  NavState<double> s;
   s.lla = Eigen::Vector3d(DegToRad(lat_deg), DegToRad(lon_deg), h);
   s.v_n = v_n;
   s.q_nb = AttitudeToQnb(roll, pitch, heading);
@@ -32,7 +32,7 @@ double HorizontalError(const Eigen::Vector3d& lla_ref, const Eigen::Vector3d& ll
 // A stationary IMU at 45 deg latitude senses the Earth rate and the reaction
 // to gravity: w_ib_b = C_bn w_ie_n, f_ib_b = C_bn [0 0 gamma].
 TEST(MechanizationTest, StationaryAt45DegSensesEarthRateAndGravity) {
-  const InsState<double> s = MakeState(45.0, -73.0, 100.0, Eigen::Vector3d::Zero(),
+  const NavState<double> s = MakeState(45.0, -73.0, 100.0, Eigen::Vector3d::Zero(),
                                        DegToRad(2.0), DegToRad(-1.0), DegToRad(30.0));
   ImuIncrement<double> zero;
   zero.dt = kDt;
@@ -49,10 +49,10 @@ TEST(MechanizationTest, StationaryAt45DegSensesEarthRateAndGravity) {
   EXPECT_NEAR(gamma, 9.8062, 1e-3);  // textbook value at 45 deg, 100 m
 
   // Forward: 10 minutes of these measurements keep the IMU in place.
-  InsState<double> cur = s;
+  NavState<double> cur = s;
   ImuIncrement<double> prev = imu;
   for (int k = 0; k < 120000; ++k) {
-    InsState<double> next;
+    NavState<double> next;
     StrapdownStep(cur, prev, imu, &next);
     cur = next;
     prev = imu;
@@ -68,7 +68,7 @@ TEST(MechanizationTest, StationaryAt45DegSensesEarthRateAndGravity) {
 // analytic position lon(t) = lon0 + v t / ((N + h) cos lat).
 TEST(MechanizationTest, ConstantVelocityStraightDrive) {
   const double lat = DegToRad(45.0), h = 50.0, speed = 25.0;
-  const InsState<double> s0 =
+  const NavState<double> s0 =
       MakeState(45.0, -73.0, h, Eigen::Vector3d(speed, 0, 0), 0, 0, DegToRad(90.0));
   double r_m, r_n;
   RadiiOfCurvature(lat, &r_m, &r_n);
@@ -82,11 +82,11 @@ TEST(MechanizationTest, ConstantVelocityStraightDrive) {
   imu.dtheta = C_bn * (w_ie_n + w_en_n) * kDt;
   imu.dvel = C_bn * f_n * kDt;  // f_b constant: its integral is exact
 
-  InsState<double> cur = s0;
+  NavState<double> cur = s0;
   ImuIncrement<double> prev = imu;
   const int steps = 120000;  // 10 minutes
   for (int k = 0; k < steps; ++k) {
-    InsState<double> next;
+    NavState<double> next;
     StrapdownStep(cur, prev, imu, &next);
     cur = next;
     prev = imu;
@@ -103,7 +103,7 @@ TEST(MechanizationTest, ConstantVelocityStraightDrive) {
 TEST(MechanizationTest, InverseIsExactForArbitraryMotion) {
   std::mt19937_64 gen(12345);
   std::normal_distribution<double> n(0.0, 1.0);
-  InsState<double> prev =
+  NavState<double> prev =
       MakeState(45.5, -73.5, 30.0, Eigen::Vector3d(10, 15, 0.5), 0.05, -0.02, 1.0);
   ImuIncrement<double> imu_prev;
   imu_prev.dt = 0.01;
@@ -114,7 +114,7 @@ TEST(MechanizationTest, InverseIsExactForArbitraryMotion) {
     imu.dt = 0.005 + 0.005 * std::abs(n(gen));  // irregular sampling
     imu.dtheta = Eigen::Vector3d(n(gen), n(gen), n(gen)) * 0.01;
     imu.dvel = Eigen::Vector3d(n(gen), n(gen), n(gen) + 9.8) * imu.dt;
-    InsState<double> next;
+    NavState<double> next;
     StrapdownStep(prev, imu_prev, imu, &next);
     const ImuIncrement<double> back = InverseStrapdownStep(prev, imu_prev, next, imu.dt);
     EXPECT_LT((back.dtheta - imu.dtheta).norm(), 1e-14);
@@ -128,13 +128,13 @@ TEST(MechanizationTest, IrregularDtSplitsConsistently) {
   // A constant-rate interval integrated as one step of 2 dt or as two steps of
   // dt must agree closely (drop-out handling): the scaled previous increment
   // keeps the coning/sculling terms consistent.
-  const InsState<double> s0 =
+  const NavState<double> s0 =
       MakeState(45.0, -73.0, 0.0, Eigen::Vector3d(0, 20, 0), 0, 0, 0);
   ImuIncrement<double> imu;
   imu.dt = kDt;
   imu.dtheta = Eigen::Vector3d(0.0, 0.0, -0.1) * kDt;
   imu.dvel = Eigen::Vector3d(2.0, 0.0, 9.8) * kDt;
-  InsState<double> a, b, c;
+  NavState<double> a, b, c;
   StrapdownStep(s0, imu, imu, &a);
   StrapdownStep(a, imu, imu, &b);
   ImuIncrement<double> big = imu;
@@ -150,14 +150,14 @@ TEST(MechanizationTest, IrregularDtSplitsConsistently) {
 // differences (velocity -> position and attitude derivatives).
 TEST(MechanizationTest, JetDerivativesMatchFiniteDifferences) {
   using J = ceres::Jet<double, 3>;
-  const InsState<double> s =
+  const NavState<double> s =
       MakeState(45.5, -73.5, 30.0, Eigen::Vector3d(10, 15, 0.5), 0.05, -0.02, 1.0);
   ImuIncrement<double> imu;
   imu.dt = kDt;
   imu.dtheta = Eigen::Vector3d(0.001, -0.002, 0.003);
   imu.dvel = Eigen::Vector3d(0.01, 0.02, 0.049);
 
-  InsState<J> sj;
+  NavState<J> sj;
   sj.lla = s.lla.cast<J>();
   sj.q_nb = s.q_nb.cast<J>();
   for (int i = 0; i < 3; ++i) sj.v_n[i] = J(s.v_n[i], i);
@@ -165,7 +165,7 @@ TEST(MechanizationTest, JetDerivativesMatchFiniteDifferences) {
   ij.dt = kDt;
   ij.dtheta = imu.dtheta.cast<J>();
   ij.dvel = imu.dvel.cast<J>();
-  InsState<J> nj;
+  NavState<J> nj;
   StrapdownStep(sj, ij, ij, &nj);
 
   // The step is linear in v up to terms ~ v dt / R (transport rate), so a
@@ -173,7 +173,7 @@ TEST(MechanizationTest, JetDerivativesMatchFiniteDifferences) {
   // (~1e-10 rad) stays far above round-off.
   const double eps = 0.5;
   for (int i = 0; i < 3; ++i) {
-    InsState<double> sp = s, sm = s, np, nm;
+    NavState<double> sp = s, sm = s, np, nm;
     sp.v_n[i] += eps;
     sm.v_n[i] -= eps;
     StrapdownStep(sp, imu, imu, &np);

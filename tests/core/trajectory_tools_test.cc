@@ -43,11 +43,11 @@ TEST(TrajectoryToolsTest, OutsideSpanIsAnError) {
 }
 
 TEST(TrajectoryToolsTest, FreeInertialStationaryStaysPut) {
-  NavState init;
+  NavState<double> init;
   init.t = 10.0;
   init.lla = Eigen::Vector3d(DegToRad(45.0), DegToRad(-73.0), 0.0);
   init.q_nb = AttitudeToQnb(0.01, -0.02, 1.0);
-  const InsState<double> s = ToInsState(init);
+  const NavState<double>& s = init;
   ImuIncrement<double> zero;
   const ImuIncrement<double> inc = InverseStrapdownStep(s, zero, s, 0.01);
   std::vector<ImuSample> imu;
@@ -59,7 +59,7 @@ TEST(TrajectoryToolsTest, FreeInertialStationaryStaysPut) {
     x.dvel = inc.dvel;
     imu.push_back(x);
   }
-  const Trajectory out = RunFreeInertial(init, imu);
+  const Trajectory out = RunFreeInertial(init, imu).value();
   ASSERT_EQ(out.size(), imu.size() - 1);  // the first sample ends before init.t
   EXPECT_NEAR(out.front().state.t, 10.005, 1e-12);
   // Half-increment at the start: the stationary solution is exact, so the

@@ -47,7 +47,7 @@ TEST(GnssModel, ZeroErrorGivesTheAntennaTruthWithLeverArm) {
   const GnssSimulation g = SimulateGnss(truth, p, t, std::vector<int>(t.size(), 9), 1);
   ASSERT_EQ(g.data.samples.size(), t.size());
   const GnssSample& mid = g.data.samples[10];  // inside the turn
-  const NavState x = truth.Interpolate(mid.t);
+  const NavState<double> x = truth.Interpolate(mid.t);
   const Eigen::Vector3d l_n = x.q_nb * p.lever_arm_b_m;
   // Position: antenna = IMU + C_nb l (mm-level check of the ENU offset).
   EXPECT_LT((EnuDifference(x.lla, mid.lla) - l_n).norm(), 1e-6);

@@ -23,7 +23,7 @@ namespace {
 // first `duration_s` (GeographicLib-based EnuDifference).
 double MaxFreeInertialHorizontalError(const SimulatedTruth& truth, double duration_s,
                                       double* max_vel_error, double* max_att_error) {
-  InsState<double> x = ToInsState(truth.states.front());
+  NavState<double> x = truth.states.front();
   ImuIncrement<double> prev;
   prev.dt = 0.0;
   double max_h = 0.0;
@@ -36,11 +36,11 @@ double MaxFreeInertialHorizontalError(const SimulatedTruth& truth, double durati
     cur.dtheta = truth.ideal_imu[k].dtheta;
     cur.dvel = truth.ideal_imu[k].dvel;
     cur.dt = truth.ideal_imu[k].dt;
-    InsState<double> next;
+    NavState<double> next;
     StrapdownStep(x, prev, cur, &next);
     x = next;
     prev = cur;
-    const NavState& t = truth.states[k + 1];
+    const NavState<double>& t = truth.states[k + 1];
     max_h = std::max(max_h, EnuDifference(t.lla, x.lla).head<2>().norm());
     *max_vel_error = std::max(*max_vel_error, (x.v_n - t.v_n).norm());
     *max_att_error = std::max(*max_att_error, (t.q_nb.conjugate() * x.q_nb).vec().norm() * 2.0);
@@ -93,7 +93,7 @@ TEST(Truth, NonHolonomicAndProfileKinematics) {
   const Scenario s = FreewayScenario();
   const SimulatedTruth truth = Truth(s, 120.0);
   for (size_t k = 0; k < truth.states.size(); k += 997) {
-    const NavState& x = truth.states[k];
+    const NavState<double>& x = truth.states[k];
     const Eigen::Vector3d v_b = x.q_nb.conjugate() * x.v_n;
     // k / rate, not x.t - t0: GPS time stamps near 1.2e9 s resolve only 0.24 us.
     const Kinematics kin = s.profile.Evaluate(static_cast<double>(k) / truth.imu_rate_hz);

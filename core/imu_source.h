@@ -1,0 +1,54 @@
+// Pull-style IMU input: a source yields samples one at a time, so that a
+// filter can run through a drive without holding it in memory. Readers that
+// stream (io::OpenImuCsvStream) and in-memory records (VectorImuSource) both
+// implement it; core/imu_propagator.h consumes it.
+//
+// TIME CONSISTENCY
+// Sample k covers (t_k - dt_k, t_k]. Consecutive samples must satisfy
+//   |t_k - t_{k-1} - dt_k| <= ImuIntervalTolerance(dt_k)
+// (10 us + 0.1 % of dt: above the ~0.5 us round-off of printed or absolute
+// GPS time stamps, below any real sampling irregularity). Where
+// t_k - t_{k-1} - dt_k exceeds it, the data have a gap: the propagator
+// bridges the missing interval (t_{k-1}, t_k - dt_k] holding the last
+// measured rate, and counts it. A negative mismatch beyond it (dt_k longer
+// than the time since the previous sample) is inconsistent data: readers
+// report it with file and line, the propagator as an error.
+#ifndef BRIDGENAV_CORE_IMU_SOURCE_H_
+#define BRIDGENAV_CORE_IMU_SOURCE_H_
+
+#include <cstddef>
+#include <vector>
+
+#include "core/status.h"
+#include "core/types.h"
+
+namespace bridgenav {
+
+inline double ImuIntervalTolerance(double dt_s) { return 1e-5 + 1e-3 * dt_s; }
+
+class ImuSource {
+ public:
+  virtual ~ImuSource() = default;
+  // Writes the next sample (strictly increasing t) and returns true; returns
+  // false at the end of the data; an error for unreadable input.
+  virtual StatusOr<bool> Next(ImuSample* sample) = 0;
+};
+
+// Samples held in memory (not owned; must outlive the source).
+class VectorImuSource final : public ImuSource {
+ public:
+  explicit VectorImuSource(const std::vector<ImuSample>& samples) : samples_(&samples) {}
+  StatusOr<bool> Next(ImuSample* sample) override {
+    if (next_ >= samples_->size()) return false;
+    *sample = (*samples_)[next_++];
+    return true;
+  }
+
+ private:
+  const std::vector<ImuSample>* samples_;
+  size_t next_ = 0;
+};
+
+}  // namespace bridgenav
+
+#endif  // BRIDGENAV_CORE_IMU_SOURCE_H_
