@@ -1,0 +1,102 @@
+// The linearized error-state model of the navigation step (core/mechanization.h
+// NavStep), shared by the EKF and the SOEKF, and its discretisation.
+//
+// Error state dx = [dr | dv | psi | dbg | dba] of core/nav_state.h (ENU,
+// curvilinear dr in metres, psi with C_hat = (I - [psi x]) C, errors =
+// estimate - truth). Continuous model d(dx)/dt = F dx + G w with
+// w = [w_g | w_a | w_bg | w_ba] (gyro and accelerometer white noise, 1GMP
+// driving noises). Notation: lat phi, height h, v = v_eb_n = (vE, vN, vU),
+// M = R_M + h, N = R_N + h, w_ie = we (0, cos phi, sin phi),
+// w_en = (-vN / M, vE / N, vE tan(phi) / N), w_in = w_ie + w_en,
+// f_n = C_nb f_ib_b (bias-corrected), g_n = (0, 0, -gamma(phi, h)).
+// Position errors relate to geodetic ones by dphi = dN / M, dlam = dE /
+// (N cos phi), dh = dU.
+//
+// DERIVATION (Shin 2005, ch. 3; Groves 2013, sec. 14.2; KF-GINS in NED):
+//  Position. dE = dlam N cos(phi), dN = dphi M, dU = dh, differentiated with
+//  lam' = vE / (N cos phi), phi' = vN / M, h' = vU (radii held constant):
+//    dE' = dvE + dE (vU / N - vN tan(phi) / M) + dN vE tan(phi) / M - dU vE / N
+//    dN' = dvN + dN vU / M - dU vN / M
+//    dU' = dvU
+//  Velocity. v' = C_nb f_b - (2 w_ie + w_en) x v + g_n with C_hat =
+//  (I - [psi x]) C and f_hat = f - dba (the bias error is removed wrongly):
+//    dv' = [f_n x] psi - C_nb dba - (2 w_ie + w_en) x dv
+//          + v x (2 dw_ie + dw_en) + dg,
+//  dw_ie = d(w_ie)/dphi dN / M; dw_en = d(w_en)/dv dv + d(w_en)/dphi dN / M
+//  + d(w_en)/dh dU; dg = (0, 0, -d(gamma)/dh dU) (the latitude derivative of
+//  gravity, ~8e-9 1/s^2 per metre, is neglected).
+//  Attitude. C' = C [w_ib x] - [w_in x] C; substituting C_hat gives
+//    psi' = -w_in x psi + dw_in - C_nb dw_ib,   dw_ib = -dbg + w_g,
+//  so F_psi,bg = +C_nb and G_psi,wg = -C_nb.
+//  Biases. 1GMP (eq. 22 of the paper): db' = -beta db + w_b.
+//
+// BLOCKS (3 x 3; rows = derivative of, columns = with respect to)
+//   F_rr  = [[vU/N - vN tan/M, vE tan/M, -vE/N], [0, vU/M, -vN/M], [0, 0, 0]]
+//   F_rv  = I
+//   F_vr  = [v x] (2 D_ie + D_en_r) + D_g
+//   F_vv  = [v x] D_en_v - [(2 w_ie + w_en) x]
+//   F_vpsi = [f_n x],  F_vba = -C_nb
+//   F_psir = D_ie + D_en_r,  F_psiv = D_en_v,  F_psipsi = -[w_in x],
+//   F_psibg = C_nb
+//   F_bgbg = -diag(beta_g),  F_baba = -diag(beta_a)
+//   D_ie   = columns (0, we(0, -sin, cos) / M, 0)
+//   D_en_v = [[0, -1/M, 0], [1/N, 0, 0], [tan/N, 0, 0]]
+//   D_en_r = columns (0, (0, 0, vE / (N cos^2)) / M, (vN/M^2, -vE/N^2, -vE tan/N^2))
+//   D_g    = column U: (0, 0, -d(gamma)/dh)
+//   G: G_v,wa = C_nb, G_psi,wg = -C_nb, G_bg,wbg = I, G_ba,wba = I.
+// tests/core/error_state_model_test.cc checks every block against automatic
+// differentiation (ceres::Jet) of NavStep through the boxplus of nav_state.h.
+//
+// DISCRETISATION over an interval dt (the only place it is done):
+//   Phi = I + F dt + (F dt)^2 / 2,
+//   Qd  = (Phi G Qc G^T Phi^T + G Qc G^T) dt / 2   (trapezoidal rule),
+// with Qc = diag(N_g^2, N_a^2, q_bg, q_ba): N the white-noise densities
+// (ARW in rad/s/sqrt(Hz), VRW in m/s^2/sqrt(Hz)) and q_b = 2 beta sigma^2 for
+// a 1GMP bias (its stationary variance is sigma^2; core/noise_discretization.h
+// gives the exact scalar form) or the random-walk PSD when beta = 0.
+#ifndef BRIDGENAV_CORE_ERROR_STATE_MODEL_H_
+#define BRIDGENAV_CORE_ERROR_STATE_MODEL_H_
+
+#include <Eigen/Core>
+
+#include "core/mechanization.h"
+#include "core/nav_state.h"
+#include "core/noise_model.h"
+
+namespace bridgenav {
+
+// Noise-input indices of G and Qc.
+constexpr int kNoiseGyro = 0;
+constexpr int kNoiseAccel = 3;
+constexpr int kNoiseGyroBias = 6;
+constexpr int kNoiseAccelBias = 9;
+constexpr int kNoiseDim = 12;
+
+using NoiseInputMatrix = Eigen::Matrix<double, kErrorStateDim, kNoiseDim>;
+using NoisePsd = Eigen::Matrix<double, kNoiseDim, 1>;  // diagonal of Qc
+
+struct ErrorStateModel {
+  ErrorStateMatrix F;
+  NoiseInputMatrix G;
+};
+
+// F and G at state x with the bias-corrected specific force f_ib_b [m/s^2]
+// of the interval (the body rate does not enter the first-order model).
+ErrorStateModel LinearizeErrorState(const NavState<double>& x, const Eigen::Vector3d& f_ib_b,
+                                    const BiasDecay& decay);
+
+// Diagonal of Qc from a noise model (white noise and 1GMP of each axis;
+// q_b = 2 beta sigma^2). An axis without a 1GMP (sigma = 0) gets q_b =
+// random_walk^2 when the model has a random walk, else 0.
+NoisePsd ContinuousNoisePsd(const ImuNoiseModel& model);
+
+// The 1GMP betas of the model as a BiasDecay.
+BiasDecay BiasDecayFromModel(const ImuNoiseModel& model);
+
+// Phi and Qd over dt (see the header comment).
+void DiscretizeErrorState(const ErrorStateModel& model, const NoisePsd& qc, double dt,
+                          ErrorStateMatrix* Phi, ErrorStateMatrix* Qd);
+
+}  // namespace bridgenav
+
+#endif  // BRIDGENAV_CORE_ERROR_STATE_MODEL_H_
