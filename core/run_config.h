@@ -1,0 +1,226 @@
+// The settings of `bridgenav run`: one options struct for the online filters
+// (SPEC section 4), the outage smoother (section 5) and the output
+// (section 6), read from a nested YAML file (--run_config) and from flat
+// command-line flags. docs/configuration.md has the tables and an example;
+// data/config/run_example.yaml lists every key with its default.
+//
+// Members carry the same names as the YAML keys, with their units (edge
+// units such as deg, mg, deg/s: they are converted to SI once, by
+// MakeSensorSetup). ALL DEFAULTS LIVE HERE, in the member initialisers.
+// Relative paths are relative to the current working directory.
+//
+//   imu:                       IMU record
+//     file: ""                 path (required by `run`)
+//     format: csv              csv (project CSV) | kfgins | drive0708 (docs/formats.md)
+//     rate_hz: 0               nominal IMU rate [Hz]; 0 = from the time stamps
+//     gps_week: -1             kfgins only: GPS week of its seconds-of-week (>= 0)
+//     tag_file: ""             drive0708 only: the RTKLIB .tag time-tag file
+//   gnss:                      GNSS solution (.pos RTKLIB, .nmea NMEA, else CSV)
+//     file: ""                 path (required by `run`)
+//     position_std_source: fixed  fallback when the file gives no std: fixed
+//                              (position_std_m) | hdop (NMEA HDOP x uere_m)
+//     position_std_m: 5        horizontal 1-sigma of the fixed fallback [m]
+//     uere_m: 3                user equivalent range error for hdop [m]
+//     vertical_std_ratio: 1.5  vertical sigma = ratio x horizontal sigma
+//     velocity_std_mps: 0.2    velocity 1-sigma fallback, per axis [m/s]
+//   sensor:                    SensorSetup (core/sensor_setup.h)
+//     lever_arm_m: [0, 0, 0]   l_ba_b, IMU -> antenna, body right/forward/up [m]
+//     mounting_rpy_deg: [0, 0, 0]  C_bs from roll/pitch/yaw [deg]
+//     imu_time_offset_s: 0     t_gps = t_imu + offset [s]
+//     p0_pos_sigma_enu_m: [5, 5, 10]       P0 position E/N/U [m]
+//     p0_vel_sigma_enu_mps: [0.5, 0.5, 0.5]  P0 velocity E/N/U [m/s]
+//     p0_roll_pitch_sigma_deg: 2           P0 roll and pitch [deg]
+//     p0_heading_sigma_deg: 10             P0 heading [deg]
+//     p0_gyro_bias_sigma_dps: [0.5, 0.5, 0.5]  P0 gyro bias x/y/z [deg/s]
+//                              (covers a micro-iBB-like turn-on bias)
+//     p0_accel_bias_sigma_mg: [30, 30, 30]   P0 accel bias x/y/z [mg]
+//   noise:
+//     model_file: ""           noise-model YAML of `bridgenav identify` (required by `run`)
+//     process_noise_scale: 1   multiplies the process-noise PSDs (> 0)
+//   filter:
+//     solution: fs             fs (FIS-SOEKF) | soekf (no bias states) |
+//                              soekf-gm (1GMP biases, no FIS) | ekf (1GMP) |
+//                              ekf-rw (KF-GINS-style random-walk biases)
+//     gating_probability: 0.999  chi-square innovation gate, (0, 1]; 1 = no gate
+//     covariance_interval_s: 0   covariance propagation interval [s]; 0 = every IMU sample
+//     divergence_nis_threshold: 100  NIS above which an epoch counts as divergent (> 0)
+//     divergence_count: 10     consecutive divergent epochs that reset the filter (>= 1)
+//   fis:                       FIS adaptation (used by solution fs)
+//     window_epochs: 20        D, innovation window (>= 2)
+//     rule_file: data/fis/fis_soekf.fll  fuzzylite FLL rule base
+//     mu_min: 0.1, mu_max: 10  bounds of the measurement-noise scale mu (0 < min <= 1 <= max)
+//     eta_min: 0.1, eta_max: 10  bounds of the process-noise scale eta (same rule)
+//   init:
+//     mode: auto               auto | static | moving | reference
+//     static_duration_s: 10    coarse-alignment window at standstill [s] (> 0)
+//     min_speed_mps: 3         GNSS speed above which its course gives heading [m/s] (> 0)
+//     reference_file: ""       reference trajectory (required by mode reference)
+//   smoother:                  Ceres sliding-window smoother over each GNSS outage
+//     enabled: true
+//     t_pre_s: 30, t_post_s: 30   window before the outage / after GNSS returns [s] (>= 0)
+//     node_spacing_s: 1        node spacing inside the gap [s] (> 0)
+//     linear_solver: sparse_normal_cholesky   | dense_schur
+//     max_iterations: 50       (>= 1)
+//     max_solver_time_s: 10    (> 0)
+//     num_threads: 1           (>= 1)
+//     robust_loss: huber       none | huber | cauchy, on the GNSS factors
+//     loss_scale: 1            loss scale on the whitened residual [sigma] (> 0)
+//   output:
+//     file: ""                 trajectory CSV (required by `run`)
+//     rate_hz: 0               output rate [Hz]; 0 = IMU rate (>= 0)
+//     debug_out: ""            directory for debug files; "" = none
+//     write_std: true          write the 1-sigma columns
+//
+// Library code: no printing, no exit; every error is a Status.
+#ifndef BRIDGENAV_CORE_RUN_CONFIG_H_
+#define BRIDGENAV_CORE_RUN_CONFIG_H_
+
+#include <array>
+#include <map>
+#include <string>
+
+#include "core/sensor_setup.h"
+#include "core/status.h"
+
+namespace bridgenav {
+
+enum class ImuFormat { kCsv, kKfGins, kDrive0708 };
+enum class GnssStdSource { kFixed, kHdop };
+enum class Solution { kFs, kSoekf, kSoekfGm, kEkf, kEkfRw };
+enum class InitMode { kAuto, kStatic, kMoving, kReference };
+enum class LinearSolver { kSparseNormalCholesky, kDenseSchur };
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+// The YAML / flag spelling of each enum value ("soekf-gm", ...).
+const char* ToString(ImuFormat v);
+const char* ToString(GnssStdSource v);
+const char* ToString(Solution v);
+const char* ToString(InitMode v);
+const char* ToString(LinearSolver v);
+const char* ToString(RobustLoss v);
+
+struct RunConfig {
+  struct Imu {
+    std::string file;
+    ImuFormat format = ImuFormat::kCsv;
+    double rate_hz = 0.0;
+    int gps_week = -1;
+    std::string tag_file;
+  };
+  struct Gnss {
+    std::string file;
+    GnssStdSource position_std_source = GnssStdSource::kFixed;
+    double position_std_m = 5.0;
+    double uere_m = 3.0;
+    double vertical_std_ratio = 1.5;
+    double velocity_std_mps = 0.2;
+  };
+  struct Sensor {
+    std::array<double, 3> lever_arm_m = {0.0, 0.0, 0.0};
+    std::array<double, 3> mounting_rpy_deg = {0.0, 0.0, 0.0};
+    double imu_time_offset_s = 0.0;
+    std::array<double, 3> p0_pos_sigma_enu_m = {5.0, 5.0, 10.0};
+    std::array<double, 3> p0_vel_sigma_enu_mps = {0.5, 0.5, 0.5};
+    double p0_roll_pitch_sigma_deg = 2.0;
+    double p0_heading_sigma_deg = 10.0;
+    std::array<double, 3> p0_gyro_bias_sigma_dps = {0.5, 0.5, 0.5};
+    std::array<double, 3> p0_accel_bias_sigma_mg = {30.0, 30.0, 30.0};
+  };
+  struct Noise {
+    std::string model_file;
+    double process_noise_scale = 1.0;
+  };
+  struct Filter {
+    Solution solution = Solution::kFs;
+    double gating_probability = 0.999;
+    double covariance_interval_s = 0.0;
+    double divergence_nis_threshold = 100.0;
+    int divergence_count = 10;
+  };
+  struct Fis {
+    int window_epochs = 20;
+    std::string rule_file = "data/fis/fis_soekf.fll";
+    double mu_min = 0.1;
+    double mu_max = 10.0;
+    double eta_min = 0.1;
+    double eta_max = 10.0;
+  };
+  struct Init {
+    InitMode mode = InitMode::kAuto;
+    double static_duration_s = 10.0;
+    double min_speed_mps = 3.0;
+    std::string reference_file;
+  };
+  struct Smoother {
+    bool enabled = true;
+    double t_pre_s = 30.0;
+    double t_post_s = 30.0;
+    double node_spacing_s = 1.0;
+    LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
+    int max_iterations = 50;
+    double max_solver_time_s = 10.0;
+    int num_threads = 1;
+    RobustLoss robust_loss = RobustLoss::kHuber;
+    double loss_scale = 1.0;
+  };
+  struct Output {
+    std::string file;
+    double rate_hz = 0.0;
+    std::string debug_out;
+    bool write_std = true;
+  };
+
+  Imu imu;
+  Gnss gnss;
+  Sensor sensor;
+  Noise noise;
+  Filter filter;
+  Fis fis;
+  Init init;
+  Smoother smoother;
+  Output output;
+
+  // Ranges and cross-field rules of the table above (not file existence:
+  // see CheckRunInputs). Errors read "field 'section.key': what".
+  Status Validate() const;
+};
+
+bool operator==(const RunConfig& a, const RunConfig& b);
+inline bool operator!=(const RunConfig& a, const RunConfig& b) { return !(a == b); }
+
+// Reads a nested run-configuration file. Strict: unknown keys at any level,
+// wrong types and out-of-range values are errors "file:line: field
+// 'section.key': what". Every section and key is optional (defaults above).
+StatusOr<RunConfig> ReadRunConfig(const std::string& path);
+
+// The effective configuration as YAML, every section and key; doubles in the
+// shortest form that reads back to the same value, so
+// ReadRunConfig(RunConfigToYaml(c)) == c bit for bit.
+std::string RunConfigToYaml(const RunConfig& config);
+
+// Applies flat command-line settings (name -> text value) onto the schema:
+//   imu -> imu.file, imu_format -> imu.format, gnss -> gnss.file,
+//   noise_model -> noise.model_file, solution -> filter.solution,
+//   init -> init.mode, reference -> init.reference_file,
+//   lever_arm_m "x,y,z" -> sensor.lever_arm_m,
+//   mounting_rpy_deg "r,p,y" -> sensor.mounting_rpy_deg, out -> output.file,
+//   output_rate_hz -> output.rate_hz, debug_out -> output.debug_out.
+// Unknown names and unparsable values are errors naming the flag. Does not
+// call Validate.
+Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
+                         RunConfig* config);
+
+// The flat names ApplyFlatSettings accepts, in the order above.
+const std::array<const char*, 12>& FlatSettingNames();
+
+// What `run` needs before it starts: imu.file, gnss.file, noise.model_file
+// and output.file set, and every input file named (imu, tag, gnss, noise
+// model, reference) readable. Does not read their contents.
+Status CheckRunInputs(const RunConfig& config);
+
+// SI SensorSetup of the sensor section (deg -> rad, mg -> m/s^2, ...).
+SensorSetup MakeSensorSetup(const RunConfig::Sensor& sensor);
+
+}  // namespace bridgenav
+
+#endif  // BRIDGENAV_CORE_RUN_CONFIG_H_
