@@ -2,30 +2,33 @@
 // on one drive, configured by a nested YAML (--run_config, core/run_config.h,
 // docs/configuration.md) and flat flags that win over it. Thin: the
 // configuration logic lives in core/run_config.
+#include <gflags/gflags.h>
+
 #include <iostream>
 #include <map>
 #include <string>
-
-#include <gflags/gflags.h>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
 #include "core/run_config.h"
 
-DEFINE_string(run_config, "",
-              "Nested run-configuration YAML (docs/configuration.md); the flags below win "
-              "over it");
+DEFINE_string(
+    run_config, "",
+    "Nested run-configuration YAML (docs/configuration.md); the flags below win "
+    "over it");
 DEFINE_bool(print_config, false,
             "Print the effective configuration as YAML to stdout and exit 0");
 DEFINE_string(imu_format, "", "IMU format: csv | kfgins | drive0708 [imu.format]");
 DEFINE_string(noise_model, "",
               "IMU noise-model YAML written by `bridgenav identify` [noise.model_file]");
-DEFINE_string(solution, "",
-              "Estimator: fs (FIS-SOEKF) | soekf | soekf-gm | ekf | ekf-rw [filter.solution]");
+DEFINE_string(
+    solution, "",
+    "Estimator: fs (FIS-SOEKF) | soekf | soekf-gm | ekf | ekf-rw [filter.solution]");
 DEFINE_string(init, "", "Initialisation: auto | static | moving | reference [init.mode]");
-DEFINE_string(lever_arm_m, "",
-              "GNSS antenna lever arm x,y,z from the IMU in the body frame right,forward,up "
-              "[m] [sensor.lever_arm_m]");
+DEFINE_string(
+    lever_arm_m, "",
+    "GNSS antenna lever arm x,y,z from the IMU in the body frame right,forward,up "
+    "[m] [sensor.lever_arm_m]");
 DEFINE_string(mounting_rpy_deg, "",
               "IMU mounting roll,pitch,yaw of the sensor in the body frame [deg] "
               "[sensor.mounting_rpy_deg]");
@@ -69,8 +72,9 @@ int RunRun() {
   const Status inputs = CheckRunInputs(*config);
   if (!inputs.ok()) return Fail(inputs);
   // The pipeline call (filters/, estimation/) goes here with the next issue.
-  std::cerr << "bridgenav run: the estimators (EKF/SOEKF/FIS) arrive with the online-filters "
-               "issue; use --print_config to check a configuration\n";
+  std::cerr
+      << "bridgenav run: the estimators (EKF/SOEKF/FIS) arrive with the online-filters "
+         "issue; use --print_config to check a configuration\n";
   return 2;
 }
 
@@ -78,8 +82,11 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "run",
     "navigate one drive: online filter (EKF/SOEKF/FIS) with the outage smoother",
     "bridgenav run [--run_config run.yaml] --imu imu.csv --gnss gnss.pos --noise_model "
-    "noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] [--print_config]",
-    "cmd_run.cc", &RunRun, {"imu", "gnss", "reference", "out"}});
+    "noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] "
+    "[--print_config]",
+    "cmd_run.cc",
+    &RunRun,
+    {"imu", "gnss", "reference", "out"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -1,5 +1,7 @@
 #include "core/run_config.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,8 +14,6 @@
 #include <type_traits>
 #include <variant>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/io/yaml_util.h"
 #include "core/units.h"
@@ -286,7 +286,9 @@ class Collector {
       fields_.emplace_back(section_ + "." + key, field);
     }
   }
-  const std::vector<std::pair<std::string, FieldValue>>& fields() const { return fields_; }
+  const std::vector<std::pair<std::string, FieldValue>>& fields() const {
+    return fields_;
+  }
 
  private:
   std::string section_;
@@ -305,7 +307,8 @@ class Checker {
     if (status_.ok() && !ok) status_ = report_(section, key, what);
   }
   void Positive(double v, const char* section, const char* key) {
-    Require(v > 0.0 && std::isfinite(v), section, key, "must be > 0, got " + FormatDouble(v));
+    Require(v > 0.0 && std::isfinite(v), section, key,
+            "must be > 0, got " + FormatDouble(v));
   }
   void NonNegative(double v, const char* section, const char* key) {
     Require(v >= 0.0 && std::isfinite(v), section, key,
@@ -419,8 +422,9 @@ StatusOr<RunConfig> ReadRunConfig(const std::string& path) {
   BRIDGENAV_RETURN_IF_ERROR(reader.status());
   BRIDGENAV_RETURN_IF_ERROR(root.CheckNoUnknownKeys());
   BRIDGENAV_RETURN_IF_ERROR(CheckRules(
-      config, [&reader](const std::string& section, const std::string& key,
-                        const std::string& what) { return reader.Error(section, key, what); }));
+      config,
+      [&reader](const std::string& section, const std::string& key,
+                const std::string& what) { return reader.Error(section, key, what); }));
   return config;
 }
 
@@ -436,8 +440,10 @@ std::string RunConfigToYaml(const RunConfig& config) {
 
 const std::array<const char*, 12>& FlatSettingNames() {
   static const std::array<const char*, 12> kNames = {
-      "imu",  "imu_format", "gnss",        "noise_model",      "solution", "init",
-      "reference", "lever_arm_m", "mounting_rpy_deg", "out", "output_rate_hz", "debug_out"};
+      "imu",         "imu_format",     "gnss",
+      "noise_model", "solution",       "init",
+      "reference",   "lever_arm_m",    "mounting_rpy_deg",
+      "out",         "output_rate_hz", "debug_out"};
   return kNames;
 }
 
@@ -445,9 +451,12 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
                          RunConfig* config) {
   RunConfig& c = *config;
   const std::map<std::string, std::string*> strings = {
-      {"imu", &c.imu.file},          {"gnss", &c.gnss.file},
-      {"noise_model", &c.noise.model_file}, {"reference", &c.init.reference_file},
-      {"out", &c.output.file},       {"debug_out", &c.output.debug_out}};
+      {"imu", &c.imu.file},
+      {"gnss", &c.gnss.file},
+      {"noise_model", &c.noise.model_file},
+      {"reference", &c.init.reference_file},
+      {"out", &c.output.file},
+      {"debug_out", &c.output.debug_out}};
   for (const auto& [name, value] : flat) {
     std::optional<std::string> error;
     if (const auto it = strings.find(name); it != strings.end()) {
@@ -463,7 +472,8 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
       if (!triple) {
         error = "expected three comma-separated numbers, got '" + value + "'";
       } else {
-        (name == "lever_arm_m" ? c.sensor.lever_arm_m : c.sensor.mounting_rpy_deg) = *triple;
+        (name == "lever_arm_m" ? c.sensor.lever_arm_m : c.sensor.mounting_rpy_deg) =
+            *triple;
       }
     } else if (name == "output_rate_hz") {
       const auto v = ParseDouble(value);
@@ -502,7 +512,8 @@ Status CheckRunInputs(const RunConfig& c) {
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.gnss.file, "gnss.file"));
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.noise.model_file, "noise.model_file"));
   if (!c.init.reference_file.empty()) {
-    BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.init.reference_file, "init.reference_file"));
+    BRIDGENAV_RETURN_IF_ERROR(
+        CheckReadable(c.init.reference_file, "init.reference_file"));
   }
   return Status::Ok();
 }
@@ -514,8 +525,9 @@ SensorSetup MakeSensorSetup(const RunConfig::Sensor& s) {
   auto same = [](double v) { return v; };
   SensorSetup out;
   out.l_ba_b = vec(s.lever_arm_m, same);
-  out.C_bs = MountingFromRpy(DegToRad(s.mounting_rpy_deg[0]), DegToRad(s.mounting_rpy_deg[1]),
-                             DegToRad(s.mounting_rpy_deg[2]));
+  out.C_bs =
+      MountingFromRpy(DegToRad(s.mounting_rpy_deg[0]), DegToRad(s.mounting_rpy_deg[1]),
+                      DegToRad(s.mounting_rpy_deg[2]));
   out.imu_time_offset_s = s.imu_time_offset_s;
   out.p0_pos_sigma = vec(s.p0_pos_sigma_enu_m, same);
   out.p0_vel_sigma = vec(s.p0_vel_sigma_enu_mps, same);

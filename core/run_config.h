@@ -35,29 +35,30 @@
 //                              (covers a micro-iBB-like turn-on bias)
 //     p0_accel_bias_sigma_mg: [30, 30, 30]   P0 accel bias x/y/z [mg]
 //   noise:
-//     model_file: ""           noise-model YAML of `bridgenav identify` (required by `run`)
+//     model_file: ""           `bridgenav identify` noise-model YAML (required by `run`)
 //     process_noise_scale: 1   multiplies the process-noise PSDs (> 0)
 //   filter:
 //     solution: fs             fs (FIS-SOEKF) | soekf (no bias states) |
 //                              soekf-gm (1GMP biases, no FIS) | ekf (1GMP) |
 //                              ekf-rw (KF-GINS-style random-walk biases)
 //     gating_probability: 0.999  chi-square innovation gate, (0, 1]; 1 = no gate
-//     covariance_interval_s: 0   covariance propagation interval [s]; 0 = every IMU sample
+//     covariance_interval_s: 0   covariance propagation step [s]; 0 = every IMU sample
 //     divergence_nis_threshold: 100  NIS above which an epoch counts as divergent (> 0)
 //     divergence_count: 10     consecutive divergent epochs that reset the filter (>= 1)
 //   fis:                       FIS adaptation (used by solution fs)
 //     window_epochs: 20        D, innovation window (>= 2)
 //     rule_file: data/fis/fis_soekf.fll  fuzzylite FLL rule base
-//     mu_min: 0.1, mu_max: 10  bounds of the measurement-noise scale mu (0 < min <= 1 <= max)
+//     mu_min: 0.1, mu_max: 10  bounds of the measurement-noise scale mu
+//                              (0 < min <= 1 <= max)
 //     eta_min: 0.1, eta_max: 10  bounds of the process-noise scale eta (same rule)
 //   init:
 //     mode: auto               auto | static | moving | reference
 //     static_duration_s: 10    coarse-alignment window at standstill [s] (> 0)
-//     min_speed_mps: 3         GNSS speed above which its course gives heading [m/s] (> 0)
+//     min_speed_mps: 3         GNSS speed for heading from its course [m/s] (> 0)
 //     reference_file: ""       reference trajectory (required by mode reference)
 //   smoother:                  Ceres sliding-window smoother over each GNSS outage
 //     enabled: true
-//     t_pre_s: 30, t_post_s: 30   window before the outage / after GNSS returns [s] (>= 0)
+//     t_pre_s: 30, t_post_s: 30   window before the outage / after GNSS back [s] (>= 0)
 //     node_spacing_s: 1        node spacing inside the gap [s] (> 0)
 //     linear_solver: sparse_normal_cholesky   | dense_schur
 //     max_iterations: 50       (>= 1)

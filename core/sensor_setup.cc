@@ -1,9 +1,8 @@
 #include "core/sensor_setup.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <string>
-
-#include <Eigen/LU>
 
 #include "core/rotation.h"
 

@@ -1,12 +1,12 @@
 // End-to-end tests of `bridgenav run`'s configuration handling: the printed
 // configuration reads back, flags win over --run_config, which wins over the
 // defaults, and configuration errors name file:line:key.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/run_config.h"
 #include "tests/apps/cli_runner.h"
@@ -14,8 +14,8 @@
 namespace bridgenav {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::CliResult;
+using ::testing::HasSubstr;
 using testing::RunCli;
 
 class RunCliTest : public testing::TempDirTest {
@@ -38,10 +38,11 @@ class RunCliTest : public testing::TempDirTest {
 };
 
 TEST_F(RunCliTest, PrintedConfigReadsBackAndEqualsTheConfig) {
-  const std::string cfg = Write("run.yaml",
-                                "filter:\n  solution: soekf-gm\n  gating_probability: 0.99\n"
-                                "smoother:\n  t_pre_s: 12.5\n  linear_solver: dense_schur\n"
-                                "sensor:\n  imu_time_offset_s: 0.1\n");
+  const std::string cfg =
+      Write("run.yaml",
+            "filter:\n  solution: soekf-gm\n  gating_probability: 0.99\n"
+            "smoother:\n  t_pre_s: 12.5\n  linear_solver: dense_schur\n"
+            "sensor:\n  imu_time_offset_s: 0.1\n");
   const CliResult r = PrintConfig("run --run_config " + cfg);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const StatusOr<RunConfig> printed = ReadBack(r);
@@ -62,10 +63,11 @@ TEST_F(RunCliTest, DefaultsArePrintedWithoutAnyFile) {
 }
 
 TEST_F(RunCliTest, LeverArmFlagShowsInThePrintedConfigAndWinsOverTheFile) {
-  const std::string cfg = Write("run.yaml", "sensor:\n  lever_arm_m: [1, 2, 3]\n"
-                                            "filter:\n  solution: ekf\n");
-  const CliResult r =
-      PrintConfig("run --run_config " + cfg + " --lever_arm_m 0.1,0.2,1.5 --solution ekf-rw");
+  const std::string cfg = Write("run.yaml",
+                                "sensor:\n  lever_arm_m: [1, 2, 3]\n"
+                                "filter:\n  solution: ekf\n");
+  const CliResult r = PrintConfig("run --run_config " + cfg +
+                                  " --lever_arm_m 0.1,0.2,1.5 --solution ekf-rw");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("lever_arm_m: [0.1, 0.2, 1.5]"));
   const StatusOr<RunConfig> printed = ReadBack(r);
@@ -75,17 +77,19 @@ TEST_F(RunCliTest, LeverArmFlagShowsInThePrintedConfigAndWinsOverTheFile) {
 }
 
 TEST_F(RunCliTest, FlatConfigFileWinsOverRunConfigAndLosesToTheCommandLine) {
-  const std::string nested = Write("run.yaml", "output:\n  rate_hz: 1\n"
-                                               "init:\n  mode: static\n");
-  const std::string flat = Write("flat.yaml", "output_rate_hz: 5\ninit: moving\n"
-                                              "lever_arm_m: [0, 0.5, 1]\n");
+  const std::string nested = Write("run.yaml",
+                                   "output:\n  rate_hz: 1\n"
+                                   "init:\n  mode: static\n");
+  const std::string flat = Write("flat.yaml",
+                                 "output_rate_hz: 5\ninit: moving\n"
+                                 "lever_arm_m: [0, 0.5, 1]\n");
   const CliResult r = PrintConfig("run --run_config " + nested + " --config " + flat +
                                   " --init reference --reference ref.csv");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const StatusOr<RunConfig> printed = ReadBack(r);
   ASSERT_TRUE(printed.ok()) << printed.status().message();
-  EXPECT_EQ(printed->output.rate_hz, 5.0);               // flat file over --run_config
-  EXPECT_EQ(printed->init.mode, InitMode::kReference);   // command line over flat file
+  EXPECT_EQ(printed->output.rate_hz, 5.0);              // flat file over --run_config
+  EXPECT_EQ(printed->init.mode, InitMode::kReference);  // command line over flat file
   EXPECT_EQ(printed->init.reference_file, "ref.csv");
   EXPECT_EQ(printed->sensor.lever_arm_m, (std::array<double, 3>{0.0, 0.5, 1.0}));
 }
@@ -95,7 +99,8 @@ TEST_F(RunCliTest, UnknownKeyInRunConfigExitsNonZeroWithFileLine) {
       Write("bad.yaml", "smoother:\n  t_pre_s: 30\n  node_spacing: 1\n");
   const CliResult r = RunCli("run --print_config --run_config " + cfg);
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.output, HasSubstr(cfg + ":3: field 'smoother.node_spacing': unknown key"));
+  EXPECT_THAT(r.output,
+              HasSubstr(cfg + ":3: field 'smoother.node_spacing': unknown key"));
 }
 
 TEST_F(RunCliTest, BadFlagValuesExitNonZeroNamingTheFlag) {
@@ -111,8 +116,8 @@ TEST_F(RunCliTest, BadFlagValuesExitNonZeroNamingTheFlag) {
 }
 
 TEST_F(RunCliTest, ExampleConfigIsAccepted) {
-  const CliResult r = PrintConfig(std::string("run --run_config ") + BRIDGENAV_SOURCE_DIR +
-                                  "/data/config/run_example.yaml");
+  const CliResult r = PrintConfig(std::string("run --run_config ") +
+                                  BRIDGENAV_SOURCE_DIR + "/data/config/run_example.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const StatusOr<RunConfig> printed = ReadBack(r);
   ASSERT_TRUE(printed.ok()) << printed.status().message();
@@ -123,15 +128,17 @@ TEST_F(RunCliTest, RunChecksInputsThenReportsTheMissingEstimators) {
   CliResult r = RunCli("run --gnss g.csv --noise_model nm.yaml --out " + Path("t.csv"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("field 'imu.file': required (--imu)"));
-  r = RunCli("run --imu " + Path("nope.csv") + " --gnss g.csv --noise_model nm.yaml --out t.csv");
+  r = RunCli("run --imu " + Path("nope.csv") +
+             " --gnss g.csv --noise_model nm.yaml --out t.csv");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("cannot open '" + Path("nope.csv") + "'"));
   r = RunCli("run --imu " + Write("imu.csv", "x\n") + " --gnss " + Write("g.csv", "x\n") +
              " --noise_model " + Write("nm.yaml", "x\n") + " --out " + Path("t.csv"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.output,
-            "bridgenav run: the estimators (EKF/SOEKF/FIS) arrive with the online-filters "
-            "issue; use --print_config to check a configuration\n");
+  EXPECT_EQ(
+      r.output,
+      "bridgenav run: the estimators (EKF/SOEKF/FIS) arrive with the online-filters "
+      "issue; use --print_config to check a configuration\n");
 }
 
 }  // namespace

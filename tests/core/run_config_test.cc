@@ -1,10 +1,10 @@
 #include "core/run_config.h"
 
-#include <cmath>
-#include <string>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
 
 #include "core/conventions.h"
 #include "core/units.h"
@@ -35,8 +35,9 @@ RunConfig AllFieldsChanged() {
   c.filter = {Solution::kEkfRw, 0.99, 0.005, 27.877, 3};
   c.fis = {30, "my rules.fll", 0.05, 20.0, 0.2, 5.0};
   c.init = {InitMode::kReference, 2.5, 4.5, "ref.asc"};
-  c.smoother = {false, 12.5, 7.25, 0.2, LinearSolver::kDenseSchur, 7, 0.5, 2,
-                RobustLoss::kCauchy, 2.5};
+  c.smoother = {
+      false, 12.5, 7.25, 0.2, LinearSolver::kDenseSchur, 7, 0.5, 2, RobustLoss::kCauchy,
+      2.5};
   c.output = {"out/traj.csv", 10.0, "debug", false};
   return c;
 }
@@ -111,8 +112,9 @@ TEST(RunConfigTest, UnknownNestedKeyNamesFileLineAndQualifiedKey) {
 }
 
 TEST(RunConfigTest, UnknownSectionIsAnError) {
-  const std::string path = WriteText(TestDir(), "s.yaml", "imu:\n  rate_hz: 100\nsmoothr:\n"
-                                                          "  t_pre_s: 1\n");
+  const std::string path = WriteText(TestDir(), "s.yaml",
+                                     "imu:\n  rate_hz: 100\nsmoothr:\n"
+                                     "  t_pre_s: 1\n");
   const StatusOr<RunConfig> c = ReadRunConfig(path);
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.status().message(), HasSubstr(path + ":3:"));
@@ -129,7 +131,8 @@ TEST(RunConfigTest, NegativeTPreIsAnErrorNamingTheKeyAndLine) {
 }
 
 TEST(RunConfigTest, BadSolutionNameIsAnErrorNamingTheKey) {
-  const std::string path = WriteText(TestDir(), "sol.yaml", "filter:\n  solution: fis-ekf\n");
+  const std::string path =
+      WriteText(TestDir(), "sol.yaml", "filter:\n  solution: fis-ekf\n");
   const StatusOr<RunConfig> c = ReadRunConfig(path);
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.status().message(), HasSubstr(path + ":2: field 'filter.solution'"));
@@ -190,12 +193,18 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
                                      "  lever_arm_m: [1, 2, 3]\noutput:\n  rate_hz: 1\n");
   StatusOr<RunConfig> c = ReadRunConfig(path);
   ASSERT_TRUE(c.ok()) << c.status().message();
-  const std::map<std::string, std::string> flat = {
-      {"imu", "imu.txt"},          {"imu_format", "kfgins"},     {"gnss", "gnss.nmea"},
-      {"noise_model", "nm.yaml"},  {"solution", "soekf-gm"},     {"init", "moving"},
-      {"reference", "truth.nav"},  {"lever_arm_m", "0.1,0.2,1.5"},
-      {"mounting_rpy_deg", "0, 180 ,-90"}, {"out", "t.csv"},     {"output_rate_hz", "10"},
-      {"debug_out", "dbg"}};
+  const std::map<std::string, std::string> flat = {{"imu", "imu.txt"},
+                                                   {"imu_format", "kfgins"},
+                                                   {"gnss", "gnss.nmea"},
+                                                   {"noise_model", "nm.yaml"},
+                                                   {"solution", "soekf-gm"},
+                                                   {"init", "moving"},
+                                                   {"reference", "truth.nav"},
+                                                   {"lever_arm_m", "0.1,0.2,1.5"},
+                                                   {"mounting_rpy_deg", "0, 180 ,-90"},
+                                                   {"out", "t.csv"},
+                                                   {"output_rate_hz", "10"},
+                                                   {"debug_out", "dbg"}};
   ASSERT_EQ(flat.size(), FlatSettingNames().size());
   ASSERT_TRUE(ApplyFlatSettings(flat, &*c).ok());
   EXPECT_EQ(c->imu.file, "imu.txt");
@@ -231,12 +240,14 @@ TEST(RunConfigTest, BadFlatSettingsNameTheFlag) {
 TEST(RunConfigTest, CheckRunInputsNamesMissingAndUnreadableFiles) {
   const std::string dir = TestDir();
   RunConfig c;
-  EXPECT_THAT(CheckRunInputs(c).message(), HasSubstr("field 'imu.file': required (--imu)"));
+  EXPECT_THAT(CheckRunInputs(c).message(),
+              HasSubstr("field 'imu.file': required (--imu)"));
   c.imu.file = WriteText(dir, "imu.csv", "x\n");
   c.gnss.file = WriteText(dir, "gnss.csv", "x\n");
   c.noise.model_file = dir + "/missing.yaml";
   c.output.file = dir + "/traj.csv";
-  EXPECT_THAT(CheckRunInputs(c).message(), HasSubstr("field 'noise.model_file': cannot open"));
+  EXPECT_THAT(CheckRunInputs(c).message(),
+              HasSubstr("field 'noise.model_file': cannot open"));
   c.noise.model_file = WriteText(dir, "nm.yaml", "x\n");
   EXPECT_TRUE(CheckRunInputs(c).ok()) << CheckRunInputs(c).message();
   c.imu.format = ImuFormat::kKfGins;
@@ -268,8 +279,8 @@ TEST(SensorSetupTest, DefaultsCoverMicroIbbTurnOnBias) {
   EXPECT_TRUE(s.Validate().ok());
   EXPECT_GE(s.p0_gyro_bias_sigma.minCoeff(), DegToRad(0.5) * (1 - 1e-15));
   EXPECT_GE(s.p0_accel_bias_sigma.minCoeff(), MilliGToMps2(30.0) * (1 - 1e-15));
-  EXPECT_TRUE(MakeSensorSetup(RunConfig::Sensor{}).p0_gyro_bias_sigma.isApprox(
-      s.p0_gyro_bias_sigma, 1e-15));
+  EXPECT_TRUE(MakeSensorSetup(RunConfig::Sensor{})
+                  .p0_gyro_bias_sigma.isApprox(s.p0_gyro_bias_sigma, 1e-15));
 }
 
 TEST(SensorSetupTest, MakeSensorSetupConvertsToSi) {
@@ -290,8 +301,10 @@ TEST(SensorSetupTest, MakeSensorSetupConvertsToSi) {
   EXPECT_DOUBLE_EQ(s.p0_gyro_bias_sigma[0], kPi);
   EXPECT_DOUBLE_EQ(s.p0_accel_bias_sigma[0], kStandardGravity);
   // Yaw 90 deg (clockwise): the sensor's forward axis y points to the body's right x.
-  EXPECT_TRUE((s.C_bs * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitX(), 1e-15));
-  EXPECT_TRUE((s.C_bs * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitZ(), 1e-15));
+  EXPECT_TRUE(
+      (s.C_bs * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitX(), 1e-15));
+  EXPECT_TRUE(
+      (s.C_bs * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitZ(), 1e-15));
 }
 
 TEST(SensorSetupTest, ValidateRejectsBadSetups) {
