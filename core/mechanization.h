@@ -7,15 +7,24 @@
 // Shin 2005, ch. 2; KF-GINS insmech.cpp uses the same structure):
 //   attitude:  q_nb(k) = Exp(-zeta) * q_nb(k-1) * Exp(phi)
 //              phi  = dtheta_k + 1/12 dtheta_{k-1} x dtheta_k   (coning)
-//              zeta = (w_ie_n + w_en_n) * dt                    (frame rotation)
+//              zeta = (w_ie_n + w_en_n) * dt                    (frame rotation;
+//              for the attitude at the mean of the two states, see
+//              AttitudeFrameRotation)
 //   velocity:  v(k) = v(k-1) + (I - 1/2 [zeta x]) C_nb(k-1) dv_sf
-//                    + (g_n - (2 w_ie_n + w_en_n) x v(k-1)) dt
+//                    + (g_n - (2 w_ie_n + w_en_n) x v_mid) dt,
+//              v_mid = (v(k-1) + v(k)) / 2 (trapezoidal Coriolis: linear in
+//              v(k), solved in closed form; with v(k-1) alone the Coriolis
+//              term is only first order in dt, which the independent ECEF
+//              reference in tests/core/mechanization_reference_test.cc
+//              showed as 1.4 cm over a 10-minute drive at 200 Hz)
 //              dv_sf = dvel_k + 1/2 dtheta_k x dvel_k
 //                    + 1/12 (dtheta_{k-1} x dvel_k + dvel_{k-1} x dtheta_k)
 //                                         (rotation and sculling correction)
 //   position:  trapezoidal in velocity with radii at the mid-point.
-// Earth and transport rates and gravity are evaluated at the mid-point
-// position predicted from the previous state, so the step is explicit in
+// Earth and transport rates and gravity of the velocity update are evaluated
+// at the mid-point position predicted from the previous state; the velocity
+// (trapezoidal Coriolis) is linear in v(k) and solved in closed form; the
+// attitude uses the mean of the two updated states. So the step is explicit in
 // (state_{k-1}, increments) and can be inverted exactly (InverseStrapdownStep,
 // used by the simulator to build an ideal IMU that reproduces the truth).
 //
@@ -67,6 +76,23 @@ MidpointEarth<T> ComputeMidpointEarth(const NavState<T>& prev, double dt) {
   e.g_n = Vec3<T>(T(0), T(0), -NormalGravity(lat_mid, h_mid));
   e.zeta = (e.w_ie_n + e.w_en_n) * T(dt);
   return e;
+}
+
+// Navigation-frame rotation over the step for the attitude update, with the
+// Earth and transport rates at the true mid-point of the step (mean of the
+// two positions and velocities, both known once velocity and position are
+// updated): zeta_att = (w_ie_n + w_en_n)(mid) dt. With the previous
+// velocity instead, the transport rate lags by a dt / (2 R) and tilts the
+// attitude at first order in dt (1e-8 rad, 1.3 cm after 10 minutes at
+// 200 Hz against the independent ECEF reference).
+template <typename T>
+Vec3<T> AttitudeFrameRotation(const NavState<T>& prev, const NavState<T>& next, double dt) {
+  const T lat_mid = T(0.5) * (prev.lla.x() + next.lla.x());
+  const T h_mid = T(0.5) * (prev.lla.z() + next.lla.z());
+  const Vec3<T> v_mid = T(0.5) * (prev.v_n + next.v_n);
+  T r_m, r_n;
+  RadiiOfCurvature(lat_mid, &r_m, &r_n);
+  return (EarthRateEnu(lat_mid) + TransportRateEnu(lat_mid, h_mid, v_mid, r_m, r_n)) * T(dt);
 }
 
 // Position update: trapezoidal velocity, radii at the mid-point. The
@@ -124,16 +150,19 @@ void StrapdownStep(const NavState<T>& prev, const ImuIncrement<T>& imu_prev,
                                          dvel_prev.cross(imu.dtheta));
   const Vec3<T> dv_f = prev.q_nb * dv_sf;
   const Vec3<T> dv_f_n = dv_f - T(0.5) * e.zeta.cross(dv_f);
-  const Vec3<T> dv_gcor =
-      (e.g_n - (T(2) * e.w_ie_n + e.w_en_n).cross(prev.v_n)) * T(dt);
-  next->v_n = prev.v_n + dv_f_n + dv_gcor;
+  // (I + [a x]) v(k) = rhs with a = 1/2 (2 w_ie + w_en) dt; the inverse of
+  // I + [a x] is (I - [a x] + a a^T) / (1 + |a|^2).
+  const Vec3<T> coriolis = T(2) * e.w_ie_n + e.w_en_n;
+  const Vec3<T> a = coriolis * T(0.5 * dt);
+  const Vec3<T> rhs = prev.v_n + dv_f_n + e.g_n * T(dt) - a.cross(prev.v_n);
+  next->v_n = (rhs - a.cross(rhs) + a * a.dot(rhs)) / (T(1) + a.squaredNorm());
 
   // Position.
   next->lla = PropagatePosition(prev.lla, prev.v_n, next->v_n, dt);
 
   // Attitude: body rotation with coning, then navigation-frame rotation.
   const Vec3<T> phi = imu.dtheta + T(1.0 / 12.0) * dtheta_prev.cross(imu.dtheta);
-  const Vec3<T> minus_zeta = -e.zeta;
+  const Vec3<T> minus_zeta = -AttitudeFrameRotation(prev, *next, dt);
   next->q_nb = (QuaternionExp(minus_zeta) * prev.q_nb * QuaternionExp(phi));
   next->q_nb.normalize();
   next->t = prev.t + dt;
@@ -193,7 +222,7 @@ inline ImuIncrement<double> InverseStrapdownStep(
   ScaledPrevious(imu_prev, imu, &dtheta_prev, &dvel_prev);
 
   // Attitude: Exp(phi) = (Exp(-zeta) q_prev)^-1 q_next, then undo coning.
-  const Eigen::Vector3d minus_zeta = -e.zeta;
+  const Eigen::Vector3d minus_zeta = -AttitudeFrameRotation(prev, next, dt);
   const Eigen::Quaterniond q_bb =
       (QuaternionExp(minus_zeta) * prev.q_nb).conjugate() * next.q_nb;
   const Eigen::Vector3d phi = QuaternionLog(q_bb);
@@ -204,7 +233,7 @@ inline ImuIncrement<double> InverseStrapdownStep(
   // Velocity: remove gravity/Coriolis, undo the frame rotation, then the
   // rotation and sculling terms (linear in dvel_k).
   const Eigen::Vector3d dv_gcor =
-      (e.g_n - (2.0 * e.w_ie_n + e.w_en_n).cross(prev.v_n)) * dt;
+      (e.g_n - (2.0 * e.w_ie_n + e.w_en_n).cross(0.5 * (prev.v_n + next.v_n))) * dt;
   const Eigen::Vector3d dv_f_n = next.v_n - prev.v_n - dv_gcor;
   const Eigen::Matrix3d A_frame =
       Eigen::Matrix3d::Identity() - 0.5 * Skew(e.zeta);

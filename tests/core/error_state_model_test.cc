@@ -167,8 +167,10 @@ TEST(ErrorStateModelTest, GMatchesAutodiffOfTheNoiseInputs) {
   // rotation correction 1/2 dtheta x dvel): O(|f| dt) = 1e-2, not in G.
   const Eigen::Matrix3d dv_dwg = G_ad.block<3, 3>(kVel, 0);
   EXPECT_LT(dv_dwg.norm(), 2e-2);
+  // Accelerometer noise reaches the attitude only through the transport rate
+  // of the updated velocity: |F_psi,v| |C_nb| dt / 2 = 1.6e-7 x 5e-4 ~ 1e-10.
   const Eigen::Matrix3d dpsi_dwa = G_ad.block<3, 3>(kAtt, 3);
-  EXPECT_LT(dpsi_dwa.norm(), 1e-12);
+  EXPECT_LT(dpsi_dwa.norm(), 3e-10);
   // No white noise reaches the biases.
   EXPECT_LT(G_ad.bottomRows<6>().norm(), 1e-15);
   EXPECT_TRUE((m.G.block<3, 3>(kBg, kNoiseGyroBias).isIdentity(0.0)));
