@@ -6,12 +6,14 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
+
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::testing {
 
@@ -33,20 +35,22 @@ inline CliResult RunCli(const std::string& args) {
   return r;
 }
 
-// A fresh directory under the system temp dir, removed after the test.
+// A fresh directory under the system temp dir per test (a TempDir named
+// after the test), removed after the test.
 class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("bridgenav_" + std::string(info->test_suite_name()) + "_" +
-            std::to_string(::getpid()) + "_" + info->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    temp_dir_ = std::make_unique<TempDir>(
+        "bridgenav_" + std::string(info->test_suite_name()) + "_" + info->name());
+    dir_ = temp_dir_->path();
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  void TearDown() override { temp_dir_.reset(); }
+  std::string Path(const std::string& name) const { return temp_dir_->File(name); }
   std::filesystem::path dir_;
+
+ private:
+  std::unique_ptr<TempDir> temp_dir_;
 };
 
 }  // namespace bridgenav::testing

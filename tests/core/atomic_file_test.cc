@@ -4,21 +4,14 @@
 #include <fstream>
 #include <string>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
+
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("bridgenav_atomic_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d.string();
-}
 
 int CountEntries(const std::string& dir) {
   int n = 0;
@@ -30,7 +23,8 @@ int CountEntries(const std::string& dir) {
 }
 
 TEST(AtomicFileTest, WriterLeavesNothingWithoutCommit) {
-  const std::string dir = FreshDir("writer");
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_atomic");
+  const std::string dir = temp_dir.File("writer");  // not created yet
   ASSERT_TRUE(MakeDirectories(dir).ok());
   {
     AtomicFileWriter w;
@@ -44,11 +38,11 @@ TEST(AtomicFileTest, WriterLeavesNothingWithoutCommit) {
   std::getline(in, line);
   EXPECT_EQ(line, "whole");
   EXPECT_EQ(CountEntries(dir), 1);
-  fs::remove_all(dir);
 }
 
 TEST(AtomicFileTest, StagedDirectoryCommitsAllOrNothing) {
-  const std::string dir = FreshDir("staged");
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_atomic");
+  const std::string dir = temp_dir.File("staged");  // not created yet
   {
     StagedDirectory staged;
     ASSERT_TRUE(staged.Open(dir).ok());
@@ -67,7 +61,6 @@ TEST(AtomicFileTest, StagedDirectoryCommitsAllOrNothing) {
   EXPECT_TRUE(fs::exists(dir + "/one.csv"));
   EXPECT_TRUE(fs::exists(dir + "/two.csv"));
   EXPECT_EQ(CountEntries(dir), 2);  // staging directory removed
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -9,12 +9,13 @@
 #include "core/rotation.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TestDir;
 using testing::WriteText;
 
 std::vector<ImuSample> MakeImu(int n, double t0, double dt) {
@@ -31,7 +32,8 @@ std::vector<ImuSample> MakeImu(int n, double t0, double dt) {
 }
 
 TEST(IoCsvImuTest, IncrementRoundTripIsExact) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const auto in = MakeImu(50, 1.4e9 + 0.123, 0.005);
   ASSERT_TRUE(WriteImuCsv(dir + "/imu.csv", in).ok());
   const auto out = ReadImuCsv(dir + "/imu.csv");
@@ -54,7 +56,8 @@ TEST(IoCsvImuTest, IncrementRoundTripIsExact) {
 }
 
 TEST(IoCsvImuTest, RateFormAndSequencePolicy) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // Rows: 0.01 0.02 0.02(dup, other values) 0.015(out of order) 0.03 0.04(repeat values)
   //       0.07 (gap of 0.03 > 1.5 x 0.01).
   const std::string path = WriteText(dir, "rate.csv",
@@ -96,7 +99,8 @@ TEST(IoCsvImuTest, RateFormAndSequencePolicy) {
 // the difference of absolute time stamps (which at t ~ 1.2e9 s is off by up
 // to ~2.4e-7 s, i.e. 5e-5 of a 5 ms interval).
 TEST(IoCsvImuTest, RateFormUsesItsOwnDtColumn) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(dir, "rate_dt.csv",
                                      "t_gps_s,dt_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,"
                                      "acc_x_mps2,acc_y_mps2,acc_z_mps2\n"
@@ -122,7 +126,8 @@ TEST(IoCsvImuTest, RateFormUsesItsOwnDtColumn) {
 }
 
 TEST(IoCsvImuTest, MalformedInputsNameFileLineAndField) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string header =
       "t_gps_s,dt_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dvel_x_mps,dvel_y_mps,dvel_z_"
       "mps\n";
@@ -158,7 +163,8 @@ TEST(IoCsvImuTest, MalformedInputsNameFileLineAndField) {
 }
 
 TEST(IoCsvGnssTest, RoundTripWithAndWithoutVelocity) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   std::vector<GnssSample> in(3);
   for (int k = 0; k < 3; ++k) {
     in[k].t = 1.4e9 + k;
@@ -195,7 +201,8 @@ TEST(IoCsvGnssTest, RoundTripWithAndWithoutVelocity) {
 }
 
 TEST(IoCsvGnssTest, MalformedInputs) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string header = "t_gps_s,lat_deg,lon_deg,h_m,std_e_m,std_n_m,std_u_m\n";
   struct Case {
     std::string body, expect;
@@ -223,7 +230,8 @@ TEST(IoCsvGnssTest, MalformedInputs) {
 }
 
 TEST(IoCsvTrajectoryTest, RoundTripKeepsAttitudeAndFlags) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   Trajectory in(2);
   in[0].state.t = 1000.5;
   in[0].state.lla = Eigen::Vector3d(DegToRad(45.5), DegToRad(-73.55), 20.0);
@@ -257,7 +265,8 @@ TEST(IoCsvTrajectoryTest, RoundTripKeepsAttitudeAndFlags) {
 }
 
 TEST(IoCsvWriterTest, WritersRefuseWhatTheReadersWouldRefuse) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   auto imu = MakeImu(3, 100.0, 0.01);
   imu[1].dt = 0.0;
   Status s = WriteImuCsv(dir + "/imu.csv", imu);
@@ -281,7 +290,8 @@ TEST(IoCsvWriterTest, WritersRefuseWhatTheReadersWouldRefuse) {
 }
 
 TEST(IoCsvTrajectoryTest, NonMonotonicTimeIsAnError) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(dir, "t.csv",
                                      "t_gps_s,lat_deg,lon_deg,h_m\n"
                                      "5,45,-73,1\n"

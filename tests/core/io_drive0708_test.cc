@@ -14,6 +14,7 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
@@ -188,7 +189,8 @@ std::string WriteTag(const std::string& dir, uint32_t time_s, double frac,
 }
 
 TEST(Drive0708SyntheticTest, PartialLinesMappingAndMounting) {
-  const std::string dir = testing::TestDir();
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // 2025-07-08 19:34:21 GPST as Unix-style GPST seconds: 1752003261 (from the real tag).
   const std::string tag = WriteTag(dir, 1752003261u, 0.5, {100, 200, 2000});
   const std::string csv = testing::WriteText(dir, "imu.csv",
@@ -224,7 +226,8 @@ TEST(Drive0708SyntheticTest, PartialLinesMappingAndMounting) {
 }
 
 TEST(Drive0708SyntheticTest, MalformedInputs) {
-  const std::string dir = testing::TestDir();
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string tag = WriteTag(dir, 1752003261u, 0.5, {100, 2000});
   const std::string csv = testing::WriteText(dir, "bad.csv",
                                              "0,0,1,0,0,10,1000\n"

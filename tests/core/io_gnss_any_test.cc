@@ -6,16 +6,18 @@
 #include "core/io/readers.h"
 #include "core/time.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
-using testing::TestDir;
+using ::bridgenav::testing::TempDir;
 using testing::ReadText;
 using testing::WriteText;
 
 TEST(IoGnssAnyFormatTest, DispatchesByExtension) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // Project CSV (any other name).
   const std::string csv = WriteText(dir, "g.csv",
                                     "t_gps_s,lat_deg,lon_deg,h_m\n"

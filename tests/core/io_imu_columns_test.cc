@@ -12,12 +12,13 @@
 #include "core/rotation.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TestDir;
 using testing::WriteText;
 
 ImuColumnsOptions ByIndex() {
@@ -34,7 +35,8 @@ ImuColumnsOptions ByIndex() {
 }
 
 TEST(IoImuColumnsTest, IndexColumnsUnitsRateAndGzip) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string text =
       "gyro_x_dps,gyro_y_dps,gyro_z_dps,acc_x_g,acc_y_g,acc_z_g\n"
       "1,2,3,0,0,-1\n"
@@ -71,7 +73,8 @@ TEST(IoImuColumnsTest, IndexColumnsUnitsRateAndGzip) {
 }
 
 TEST(IoImuColumnsTest, NamedColumnsTimeColumnAndBlanks) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(dir, "b.txt",
                                      "# logger v1\n"
                                      "t_ms ax ay az gx gy gz\n"
@@ -103,7 +106,8 @@ TEST(IoImuColumnsTest, NamedColumnsTimeColumnAndBlanks) {
 }
 
 TEST(IoImuColumnsTest, BadOptionsAndRows) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   ImuColumnsOptions o = ByIndex();
   std::string err;
   EXPECT_TRUE(o.Validate(&err)) << err;
@@ -161,7 +165,8 @@ TEST(IoImuColumnsTest, Adis16405StaticRecord) {
 }
 
 TEST(IoKmlTest, LineStringAndEscaping) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   Trajectory t(2);
   t[0].state.lla = Eigen::Vector3d(DegToRad(45.5), DegToRad(-73.55), 20.0);
   t[1].state.lla = Eigen::Vector3d(DegToRad(45.5001), DegToRad(-73.5501), 21.5);

@@ -11,16 +11,18 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TestDir;
 using testing::WriteText;
 
 TEST(IoKfGinsTest, ImuFrdIsConvertedToRfu) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // Forward-right-down: +x forward, +z down. A level static IMU measures
   // specific force -g along down -> dvel_z < 0 in FRD, > 0 (up) in RFU.
   const std::string path = WriteText(dir, "imu.txt",
@@ -47,7 +49,8 @@ TEST(IoKfGinsTest, ImuFrdIsConvertedToRfu) {
 }
 
 TEST(IoKfGinsTest, ImuWriteReadRoundTrip) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   std::vector<ImuSample> in;
   const double t0 = GpsSecondsFromWeek(2374, 200000.0);
   for (int k = 1; k <= 20; ++k) {
@@ -71,7 +74,8 @@ TEST(IoKfGinsTest, ImuWriteReadRoundTrip) {
 }
 
 TEST(IoKfGinsTest, GnssRoundTripAndStdPermutation) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(dir, "gnss.txt",
                                      "356400.0 30.4447 114.4718 20.5 0.5 0.6 1.2\n"
                                      "356401.0 30.4448 114.4719 20.6 0.5 0.6 1.2\n");
@@ -105,7 +109,8 @@ TEST(IoKfGinsTest, GnssRoundTripAndStdPermutation) {
 }
 
 TEST(IoKfGinsTest, GnssWriterRefusesUnknownStdAndLeavesNoFile) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   std::vector<GnssSample> in(1);
   in[0].t = 1e9;
   ASSERT_FALSE(WriteKfGinsGnss(dir + "/g.txt", in).ok());
@@ -113,7 +118,8 @@ TEST(IoKfGinsTest, GnssWriterRefusesUnknownStdAndLeavesNoFile) {
 }
 
 TEST(IoKfGinsTest, TruthAttitudeConvention) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // Roll 10, pitch 5, yaw 90 (nose east) in KF-GINS' NED/FRD aerospace angles.
   const std::string path =
       WriteText(dir, "truth.nav",
@@ -152,7 +158,8 @@ TEST(IoKfGinsTest, TruthAttitudeConvention) {
 }
 
 TEST(IoKfGinsTest, MalformedInputs) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string imu = WriteText(dir, "imu.txt", "1 0 0 0 0 0 0\n2 0 0 0 0 0\n");
   auto r1 = ReadKfGinsImu(imu, 0);
   ASSERT_FALSE(r1.ok());

@@ -10,12 +10,13 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TestDir;
 using testing::WriteText;
 
 // Appends "*HH" (XOR of the characters after '$').
@@ -28,7 +29,8 @@ std::string Nmea(const std::string& body) {
 }
 
 TEST(IoNmeaTest, ClassicSentencesWithPublishedChecksums) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // The textbook GGA/RMC pair (checksums 47 and 6A as published with the
   // NMEA 0183 examples). 1994-03-23 12:35:19 UTC; GPS - UTC = 9 s then
   // (10 s only from 1994-07-01, IERS Bulletin C).
@@ -58,7 +60,8 @@ TEST(IoNmeaTest, ClassicSentencesWithPublishedChecksums) {
 }
 
 TEST(IoNmeaTest, BadChecksumsAreCountedAndSkipped) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   std::string text;
   text += Nmea("GNRMC,235959.00,A,4530.5414,N,07333.4507,W,0.0,,311224,,,A");
   text +=
@@ -96,7 +99,8 @@ TEST(IoNmeaTest, BadChecksumsAreCountedAndSkipped) {
 }
 
 TEST(IoNmeaTest, SatelliteCountsGstAndDateHint) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   std::string text;
   // GSV before any timed sentence of the epoch is attached to the previous one;
   // here the order is u-blox's: GGA, GSA x2, GSV x3, GST, VTG.
@@ -139,7 +143,8 @@ TEST(IoNmeaTest, SatelliteCountsGstAndDateHint) {
 }
 
 TEST(IoNmeaTest, MalformedFieldWithValidChecksumIsAnError) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(
       dir, "d.nmea",
       Nmea("GPRMC,101010.00,A,4530.0000,N,07330.0000,W,0.1,,080725,,,A") +

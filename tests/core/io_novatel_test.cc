@@ -12,12 +12,13 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TestDir;
 using testing::WriteText;
 
 // The INSPVAXA example of the NovAtel SPAN/OEM7 manuals, with its published
@@ -56,7 +57,8 @@ std::string Inspva(double sow, double roll, double pitch, double azimuth,
 }
 
 TEST(IoNovatelTest, ManualInspvaxExample) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(dir, "a.asc", std::string(kManualInspvax) + "\r\n");
   NovatelReadStats stats;
   const auto traj = ReadNovatelInspva(path, &stats);
@@ -84,7 +86,8 @@ TEST(IoNovatelTest, ManualInspvaxExample) {
 }
 
 TEST(IoNovatelTest, AttitudeMeaningAndMergeWithInspvax) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   std::string text = "<OK\r\n";  // console echo: skipped
   text += Inspva(309427.0, 0.0, 10.0, 30.0);
   text += Inspva(309427.5, 20.0, 0.0, 0.0);
@@ -125,7 +128,8 @@ TEST(IoNovatelTest, AttitudeMeaningAndMergeWithInspvax) {
 }
 
 TEST(IoNovatelTest, MalformedInputs) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // Valid CRC but a non-numeric latitude.
   const std::string p1 = WriteText(
       dir, "c.asc",

@@ -11,6 +11,7 @@
 
 #include "core/io/readers.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
@@ -23,7 +24,8 @@ Status StatusOf(const StatusOr<T>& r) {
 }
 
 void CheckAllPrefixesAndCorruptions(const std::string& good, const Reader& read) {
-  const std::string dir = testing::TestDir();
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = dir + "/f";
   // The good file itself reads.
   testing::WriteText(dir, "f", good);

@@ -10,12 +10,13 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TestDir;
 using testing::WriteText;
 
 const char kLlhHeader[] =
@@ -25,7 +26,8 @@ const char kLlhHeader[] =
     "sdu(m)  sdne(m)  sdeu(m)  sdun(m) age(s)  ratio\n";
 
 TEST(IoRtklibTest, LlhDegreesGpstWithoutVelocity) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(
       dir, "a.pos",
       std::string(kLlhHeader) +
@@ -51,7 +53,8 @@ TEST(IoRtklibTest, LlhDegreesGpstWithoutVelocity) {
 }
 
 TEST(IoRtklibTest, EcefCovarianceIsRotatedIntoEnu) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   // Position with a covariance that is diagonal in ENU: sigma_e 1, sigma_n 2,
   // sigma_u 3; expressed in ECEF it has off-diagonal terms, which the reader
   // must rotate back (RTKLIB writes sign(c) sqrt|c| for covariances).
@@ -87,7 +90,8 @@ TEST(IoRtklibTest, EcefCovarianceIsRotatedIntoEnu) {
 }
 
 TEST(IoRtklibTest, UtcDmsAndVelocity) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(dir, "u.pos",
                                      "%  UTC                   latitude(d'\")   "
                                      "longitude(d'\")  height(m)   Q  ns   sdn(m)   "
@@ -124,7 +128,8 @@ TEST(IoRtklibTest, UtcDmsAndVelocity) {
 }
 
 TEST(IoRtklibTest, MalformedInputs) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string row =
       "2025/07/08 19:34:18.499 40.0 -105.0 1601.0 1 9 0.1 0.1 0.2 0 0 0 0.0 0.0\n";
   struct Case {

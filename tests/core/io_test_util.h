@@ -1,26 +1,13 @@
-// Helpers shared by the io_*_test.cc files: a per-test temporary directory
-// and writing small sample files into it.
+// Helpers shared by the io_*_test.cc files: writing and reading small sample
+// files (in a tests/test_util/temp_dir.h TempDir).
 #ifndef BRIDGENAV_TESTS_CORE_IO_TEST_UTIL_H_
 #define BRIDGENAV_TESTS_CORE_IO_TEST_UTIL_H_
-
-#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace bridgenav::io::testing {
-
-// A fresh directory under the system temp dir, named after the running test.
-inline std::string TestDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      ("bridgenav_io_" + std::string(info->test_suite_name()) + "_" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
 
 inline std::string WriteText(const std::string& dir, const std::string& name,
                              const std::string& text) {

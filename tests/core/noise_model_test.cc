@@ -10,9 +10,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/test_util/temp_dir.h"
+
 namespace bridgenav {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
 
 ImuNoiseModel SampleModel() {
@@ -40,8 +43,6 @@ ImuNoiseModel SampleModel() {
   return m;
 }
 
-std::string TempPath(const std::string& name) { return ::testing::TempDir() + name; }
-
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }
@@ -58,8 +59,9 @@ void ExpectAxisEq(const AxisNoiseModel& a, const AxisNoiseModel& b) {
 }
 
 TEST(NoiseModelTest, RoundTripIsExact) {
+  const TempDir temp_dir("bridgenav_noise");
   const ImuNoiseModel m = SampleModel();
-  const std::string path = TempPath("noise_roundtrip.yaml");
+  const std::string path = temp_dir.File("noise_roundtrip.yaml");
   ASSERT_TRUE(WriteNoiseModel(m, path).ok());
   const auto back = ReadNoiseModel(path);
   ASSERT_TRUE(back.ok()) << back.status().message();
@@ -90,11 +92,12 @@ int LineOf(const std::string& text, const std::string& needle) {
 }
 
 TEST(NoiseModelTest, UnknownKeyIsReportedWithFileAndLine) {
+  const TempDir temp_dir("bridgenav_noise");
   std::string text = ValidText();
   const std::string anchor = "gm_beta_per_s";
   const size_t pos = text.find(anchor);  // first one: gyro.x
   text.insert(pos, "gm_beta_typo: 1\n    ");  // axis keys are indented by 4
-  const std::string path = TempPath("noise_unknown.yaml");
+  const std::string path = temp_dir.File("noise_unknown.yaml");
   WriteText(path, text);
   const auto r = ReadNoiseModel(path);
   ASSERT_FALSE(r.ok());
@@ -105,12 +108,13 @@ TEST(NoiseModelTest, UnknownKeyIsReportedWithFileAndLine) {
 }
 
 TEST(NoiseModelTest, MissingAxisAndMissingKeyAreErrors) {
+  const TempDir temp_dir("bridgenav_noise");
   {
     std::string text = ValidText();
     const size_t pos = text.rfind('\n', text.find("white_noise_mps2_per_sqrt_hz")) + 1;
     const size_t end = text.find('\n', pos);
     text.erase(pos, end - pos + 1);  // the whole line
-    const std::string path = TempPath("noise_missing_key.yaml");
+    const std::string path = temp_dir.File("noise_missing_key.yaml");
     WriteText(path, text);
     const auto r = ReadNoiseModel(path);
     ASSERT_FALSE(r.ok());
@@ -121,7 +125,7 @@ TEST(NoiseModelTest, MissingAxisAndMissingKeyAreErrors) {
     const std::string text =
         "format: bridgenav_noise_model\nversion: 1\nimu_name: a\nrate_hz: 100\n"
         "gyro: {}\naccel: {}\n";
-    const std::string path = TempPath("noise_missing_axis.yaml");
+    const std::string path = temp_dir.File("noise_missing_axis.yaml");
     WriteText(path, text);
     const auto r = ReadNoiseModel(path);
     ASSERT_FALSE(r.ok());
@@ -140,6 +144,7 @@ std::string ReplaceValue(std::string text, const std::string& key, const std::st
 }
 
 TEST(NoiseModelTest, BadValuesAreErrorsNamingTheField) {
+  const TempDir temp_dir("bridgenav_noise");
   struct Case {
     std::string key, value, field, what;
   };
@@ -159,7 +164,7 @@ TEST(NoiseModelTest, BadValuesAreErrorsNamingTheField) {
   };
   for (const Case& c : cases) {
     const std::string text = ReplaceValue(ValidText(), c.key, c.value);
-    const std::string path = TempPath("noise_bad.yaml");
+    const std::string path = temp_dir.File("noise_bad.yaml");
     WriteText(path, text);
     const auto r = ReadNoiseModel(path);
     ASSERT_FALSE(r.ok()) << c.key << " = " << c.value;
@@ -171,9 +176,10 @@ TEST(NoiseModelTest, BadValuesAreErrorsNamingTheField) {
 }
 
 TEST(NoiseModelTest, UnreadableFilesAreErrors) {
-  EXPECT_THAT(ReadNoiseModel(TempPath("does_not_exist.yaml")).status().message(),
+  const TempDir temp_dir("bridgenav_noise");
+  EXPECT_THAT(ReadNoiseModel(temp_dir.File("does_not_exist.yaml")).status().message(),
               HasSubstr("cannot open"));
-  const std::string path = TempPath("noise_syntax.yaml");
+  const std::string path = temp_dir.File("noise_syntax.yaml");
   WriteText(path, "format: bridgenav_noise_model\nversion: [1\n");
   const auto r = ReadNoiseModel(path);
   ASSERT_FALSE(r.ok());
@@ -183,9 +189,10 @@ TEST(NoiseModelTest, UnreadableFilesAreErrors) {
 }
 
 TEST(NoiseModelTest, InvalidModelIsNotWritten) {
+  const TempDir temp_dir("bridgenav_noise");
   ImuNoiseModel m = SampleModel();
   m.gyro[1].gm_sigma = -1.0;
-  const std::string path = TempPath("noise_invalid_out.yaml");
+  const std::string path = temp_dir.File("noise_invalid_out.yaml");
   std::remove(path.c_str());
   const Status st = WriteNoiseModel(m, path);
   ASSERT_FALSE(st.ok());

@@ -11,6 +11,7 @@
 #include "sim/outages.h"
 #include "sim/satellites.h"
 #include "sim/scenarios.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::sim {
 namespace {
@@ -23,8 +24,11 @@ SimulatedTruth ShortTruth(const Scenario& s, double rate_hz) {
   return GenerateTruth(s.profile, o);
 }
 
-std::string TempFile(const std::string& name, const std::string& content) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+using ::bridgenav::testing::TempDir;
+
+std::string TempFile(const TempDir& dir, const std::string& name,
+                     const std::string& content) {
+  const std::string path = dir.File(name);
   std::ofstream(path) << content;
   return path;
 }
@@ -109,6 +113,7 @@ TEST(GnssModel, DeterministicAndOutliers) {
 }
 
 TEST(GnssProfile, DataFileEqualsBuiltInDefaultAndRoundTrips) {
+  const TempDir temp_dir("bridgenav_sim");
   const StatusOr<GnssErrorProfile> f =
       LoadGnssErrorProfile(std::string(BRIDGENAV_SOURCE_DIR) + "/data/profiles/ublox7_like.yaml");
   ASSERT_TRUE(f.ok()) << f.status().message();
@@ -129,13 +134,13 @@ TEST(GnssProfile, DataFileEqualsBuiltInDefaultAndRoundTrips) {
     EXPECT_EQ(p->inflation_5_sats, d.inflation_5_sats);
   }
   const StatusOr<GnssErrorProfile> r =
-      LoadGnssErrorProfile(TempFile("gnss_rt.yaml", GnssErrorProfileToYaml(d)));
+      LoadGnssErrorProfile(TempFile(temp_dir, "gnss_rt.yaml", GnssErrorProfileToYaml(d)));
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_EQ(r->white_sigma_m, d.white_sigma_m);
   EXPECT_EQ(r->lever_arm_b_m, d.lever_arm_b_m);
 
-  const StatusOr<GnssErrorProfile> bad =
-      LoadGnssErrorProfile(TempFile("gnss_bad.yaml", "rate_hz: 1\nwhite_sigma_m: 0.7\n"));
+  const StatusOr<GnssErrorProfile> bad = LoadGnssErrorProfile(
+      TempFile(temp_dir, "gnss_bad.yaml", "rate_hz: 1\nwhite_sigma_m: 0.7\n"));
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("gnss_bad.yaml:2"), std::string::npos)
       << bad.status().message();
@@ -204,11 +209,12 @@ TEST(Outages, RelativeAndAbsoluteInjectionWithCounts) {
 }
 
 TEST(Outages, ScheduleFileRoundTripAndStrictErrors) {
+  const TempDir temp_dir("bridgenav_sim");
   OutageSchedule s;
   s.relative_to_first_epoch = false;
   s.windows = {{100.5, 130.0, "#1 tunnel"}, {200.0, 380.0, ""}};
   const StatusOr<OutageSchedule> r =
-      LoadOutageSchedule(TempFile("outages_rt.yaml", OutageScheduleToYaml(s)));
+      LoadOutageSchedule(TempFile(temp_dir, "outages_rt.yaml", OutageScheduleToYaml(s)));
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_FALSE(r->relative_to_first_epoch);
   ASSERT_EQ(r->windows.size(), 2u);
@@ -216,12 +222,13 @@ TEST(Outages, ScheduleFileRoundTripAndStrictErrors) {
   EXPECT_EQ(r->windows[0].label, "#1 tunnel");
   EXPECT_EQ(r->windows[1].end_s, 380.0);
   const StatusOr<OutageSchedule> bad = LoadOutageSchedule(
-      TempFile("outages_bad.yaml", "outages:\n  - {start_s: 1, end_s: 2}\n  - {start_s: 5, stop_s: 9}\n"));
+      TempFile(temp_dir, "outages_bad.yaml",
+               "outages:\n  - {start_s: 1, end_s: 2}\n  - {start_s: 5, stop_s: 9}\n"));
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("outages_bad.yaml:3"), std::string::npos)
       << bad.status().message();
   const StatusOr<OutageSchedule> reversed = LoadOutageSchedule(
-      TempFile("outages_rev.yaml", "outages:\n  - {start_s: 9, end_s: 2}\n"));
+      TempFile(temp_dir, "outages_rev.yaml", "outages:\n  - {start_s: 9, end_s: 2}\n"));
   ASSERT_FALSE(reversed.ok());
   EXPECT_NE(reversed.status().message().find("end_s"), std::string::npos);
 }

@@ -9,6 +9,7 @@
 
 #include "core/units.h"
 #include "sim/gauss_markov.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::sim {
 namespace {
@@ -24,8 +25,11 @@ std::vector<ImuSample> StaticIdeal(size_t n, double dt) {
   return v;
 }
 
-std::string TempFile(const std::string& name, const std::string& content) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+using ::bridgenav::testing::TempDir;
+
+std::string TempFile(const TempDir& dir, const std::string& name,
+                     const std::string& content) {
+  const std::string path = dir.File(name);
   std::ofstream(path) << content;
   return path;
 }
@@ -183,12 +187,14 @@ TEST(ImuErrorProfile, DataFileEqualsTheBuiltInDefault) {
 }
 
 TEST(ImuErrorProfile, YamlRoundTrip) {
+  const TempDir temp_dir("bridgenav_sim");
   ImuErrorProfile p = MicroIbbLikeProfile();
   p.quantization_mode = QuantizationMode::kRounding;
   p.turn_on_bias_distribution = TurnOnBiasDistribution::kNormal;
   p.accel.scale_factor = Eigen::Vector3d(100e-6, 200e-6, -300e-6);
   p.accel.misalignment << 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3;
-  const std::string path = TempFile("roundtrip_imu.yaml", ImuErrorProfileToYaml(p));
+  const std::string path =
+      TempFile(temp_dir, "roundtrip_imu.yaml", ImuErrorProfileToYaml(p));
   const StatusOr<ImuErrorProfile> q = LoadImuErrorProfile(path);
   ASSERT_TRUE(q.ok()) << q.status().message();
   EXPECT_EQ(q->quantization_mode, QuantizationMode::kRounding);
@@ -200,22 +206,26 @@ TEST(ImuErrorProfile, YamlRoundTrip) {
 }
 
 TEST(ImuErrorProfile, StrictErrorsNameFileLineAndKey) {
+  const TempDir temp_dir("bridgenav_sim");
   const std::string unknown =
-      TempFile("unknown_key.yaml", "name: x\ngyro:\n  white_noise_dps_per_sqrt_hz: 0.03\n"
-                                   "  white_noise_dps: 0.03\n");
+      TempFile(temp_dir, "unknown_key.yaml",
+               "name: x\ngyro:\n  white_noise_dps_per_sqrt_hz: 0.03\n"
+               "  white_noise_dps: 0.03\n");
   const StatusOr<ImuErrorProfile> a = LoadImuErrorProfile(unknown);
   ASSERT_FALSE(a.ok());
   EXPECT_NE(a.status().message().find("unknown_key.yaml:4"), std::string::npos)
       << a.status().message();
   EXPECT_NE(a.status().message().find("gyro.white_noise_dps"), std::string::npos);
 
-  const std::string negative = TempFile("negative.yaml", "accel:\n  gm_correlation_time_s: [1, -2, 3]\n");
+  const std::string negative = TempFile(temp_dir, "negative.yaml",
+                                        "accel:\n  gm_correlation_time_s: [1, -2, 3]\n");
   const StatusOr<ImuErrorProfile> b = LoadImuErrorProfile(negative);
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.status().message().find("accel.gm_correlation_time_s"), std::string::npos)
       << b.status().message();
 
-  const std::string wrong_len = TempFile("wrong_len.yaml", "accel:\n  gm_sigma_mg: [1, 2]\n");
+  const std::string wrong_len =
+      TempFile(temp_dir, "wrong_len.yaml", "accel:\n  gm_sigma_mg: [1, 2]\n");
   const StatusOr<ImuErrorProfile> c = LoadImuErrorProfile(wrong_len);
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.status().message().find("wrong_len.yaml:2"), std::string::npos)

@@ -12,6 +12,7 @@
 #include "core/io/readers.h"
 #include "core/outages.h"
 #include "sim/outages.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::sim {
 namespace {
@@ -37,7 +38,8 @@ TEST(Simulation, FreewayOutputsReadBackAndOutagesAreGaps) {
     EXPECT_NEAR(detected[i].end, expected[i].end_s, 1e-6);
   }
 
-  const std::string dir = ::testing::TempDir() + "/sim_freeway";
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_sim");
+  const std::string dir = temp_dir.File("sim_freeway");
   SimulationWriteOptions o;
   o.write_kfgins = true;
   ASSERT_TRUE(WriteSimulation(dir, s, MicroIbbLikeProfile(), Ublox7LikeProfile(), 42, r, o).ok());
@@ -67,8 +69,9 @@ TEST(Simulation, FreewayOutputsReadBackAndOutagesAreGaps) {
 
 TEST(Simulation, SameSeedSameFilesDifferentSeedDifferent) {
   const Scenario s = StaticScenario(30.0, 0.5);
-  const std::string a = ::testing::TempDir() + "/sim_a", b = ::testing::TempDir() + "/sim_b",
-                    c = ::testing::TempDir() + "/sim_c";
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_sim");
+  const std::string a = temp_dir.File("sim_a"), b = temp_dir.File("sim_b"),
+                    c = temp_dir.File("sim_c");
   for (const auto& [dir, seed] : {std::make_pair(a, 1), std::make_pair(b, 1), std::make_pair(c, 2)}) {
     const SimulationResult r = RunSimulation(s, MicroIbbLikeProfile(), Ublox7LikeProfile(), seed);
     ASSERT_TRUE(WriteSimulation(dir, s, MicroIbbLikeProfile(), Ublox7LikeProfile(), seed, r,
