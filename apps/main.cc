@@ -66,9 +66,9 @@ void PrintSubcommandHelp(const Subcommand& cmd) {
 // the command line win over the file. Unknown keys, keys of other
 // subcommands and invalid values are errors naming file, line and key.
 bridgenav::Status ApplyConfigFile(const std::string& path, const Subcommand& cmd) {
-  bridgenav::StatusOr<bridgenav::io::YamlMap> loaded = bridgenav::io::LoadYamlMap(path);
-  if (!loaded.ok()) return loaded.status();
-  const YAML::Node& root = loaded->node();
+  BRIDGENAV_ASSIGN_OR_RETURN(const bridgenav::io::YamlMap loaded,
+                             bridgenav::io::LoadYamlMap(path));
+  const YAML::Node& root = loaded.node();
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const int line = kv.first.Mark().line + 1;

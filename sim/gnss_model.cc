@@ -78,9 +78,7 @@ GnssErrorProfile ZeroGnssErrorProfile() {
 }
 
 StatusOr<GnssErrorProfile> LoadGnssErrorProfile(const std::string& path) {
-  StatusOr<io::YamlMap> loaded = io::LoadYamlMap(path);
-  if (!loaded.ok()) return loaded.status();
-  io::YamlMap& m = *loaded;
+  BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap m, io::LoadYamlMap(path));
   GnssErrorProfile p = ZeroGnssErrorProfile();
   p.name = "custom";
   BRIDGENAV_RETURN_IF_ERROR(m.GetOptional("name", &p.name));

@@ -73,9 +73,7 @@ Status ReadTriad(io::YamlMap* parent, const std::string& name, const TriadUnits&
     double unused;
     return parent->GetOptional(name, &unused);
   }
-  StatusOr<io::YamlMap> child = parent->Child(name);
-  if (!child.ok()) return child.status();
-  io::YamlMap& m = *child;
+  BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap m, parent->Child(name));
   BRIDGENAV_RETURN_IF_ERROR(GetOptionalScaled(&m, "white_noise_" + u.white, u.white_to_si, &p->white_noise));
   BRIDGENAV_RETURN_IF_ERROR(GetOptionalScaled(&m, "quantization_" + u.lsb, u.lsb_to_si, &p->quantization_lsb));
   BRIDGENAV_RETURN_IF_ERROR(GetOptionalScaled(&m, "turn_on_bias_max_" + u.rate, u.rate_to_si, &p->turn_on_bias_max));
@@ -250,9 +248,7 @@ ImuErrorProfile ZeroImuErrorProfile() {
 }
 
 StatusOr<ImuErrorProfile> LoadImuErrorProfile(const std::string& path) {
-  StatusOr<io::YamlMap> loaded = io::LoadYamlMap(path);
-  if (!loaded.ok()) return loaded.status();
-  io::YamlMap& m = *loaded;
+  BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap m, io::LoadYamlMap(path));
   ImuErrorProfile p = ZeroImuErrorProfile();
   p.name = "custom";
   BRIDGENAV_RETURN_IF_ERROR(m.GetOptional("name", &p.name));

@@ -46,9 +46,7 @@ StatusOr<OutageReport> ApplyOutages(const OutageSchedule& schedule, GnssData* gn
 }
 
 StatusOr<OutageSchedule> LoadOutageSchedule(const std::string& path) {
-  StatusOr<io::YamlMap> loaded = io::LoadYamlMap(path);
-  if (!loaded.ok()) return loaded.status();
-  io::YamlMap& m = *loaded;
+  BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap m, io::LoadYamlMap(path));
   OutageSchedule schedule;
   BRIDGENAV_RETURN_IF_ERROR(
       m.GetOptional("relative_to_first_epoch", &schedule.relative_to_first_epoch));

@@ -101,8 +101,7 @@ Drive0708Options DefaultDrive0708Options() {
 StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
                                    const std::string& tag_path,
                                    const Drive0708Options& options) {
-  StatusOr<TimeTag> tag = ReadTimeTag(tag_path);
-  if (!tag.ok()) return tag.status();
+  BRIDGENAV_ASSIGN_OR_RETURN(const TimeTag tag, ReadTimeTag(tag_path));
 
   // f_b(RFU) = C_rfu_frd * C_bs * f_s, with C_bs = Euler_to_CTM of the summed
   // angles (Groves 2013, eq. 2.22; README "Geometry").
@@ -159,9 +158,9 @@ StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
     return DataError(csv_path, raw.back().line, "t_ms",
                      "counter does not advance over the file");
   }
-  const double scale = tag->span_s / (c1 - c0);
+  const double scale = tag.span_s / (c1 - c0);
   for (RawImuRow& r : raw) {
-    r.t = tag->start_gps + (r.t - c0) * scale + options.logging_delay_s;
+    r.t = tag.start_gps + (r.t - c0) * scale + options.logging_delay_s;
   }
   return BuildImuSequence(raw, ImuRowKind::kRate, csv_path, stats);
 }

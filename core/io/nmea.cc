@@ -435,10 +435,10 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
 
 StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps) {
   NmeaReadStats stats;
-  StatusOr<std::vector<NmeaEpoch>> epochs = ReadNmeaEpochs(path, date_hint_gps, &stats);
-  if (!epochs.ok()) return epochs.status();
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<NmeaEpoch> epochs,
+                             ReadNmeaEpochs(path, date_hint_gps, &stats));
   GnssData data;
-  for (const NmeaEpoch& e : *epochs) {
+  for (const NmeaEpoch& e : epochs) {
     if (e.has_fix) data.samples.push_back(e.sample);
   }
   if (data.samples.empty()) {

@@ -264,11 +264,10 @@ Eigen::Vector3d SqrtDiagonal(const Eigen::Matrix3d& cov) {
 }  // namespace
 
 StatusOr<GnssData> ReadRtklibPos(const std::string& path) {
-  StatusOr<std::vector<PosEpoch>> epochs = ReadPosEpochs(path);
-  if (!epochs.ok()) return epochs.status();
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path));
   GnssData data;
-  data.samples.reserve(epochs->size());
-  for (const PosEpoch& e : *epochs) {
+  data.samples.reserve(epochs.size());
+  for (const PosEpoch& e : epochs) {
     GnssSample s;
     s.t = e.t;
     s.lla = e.lla;
@@ -284,11 +283,10 @@ StatusOr<GnssData> ReadRtklibPos(const std::string& path) {
 }
 
 StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path) {
-  StatusOr<std::vector<PosEpoch>> epochs = ReadPosEpochs(path);
-  if (!epochs.ok()) return epochs.status();
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path));
   Trajectory traj;
-  traj.reserve(epochs->size());
-  for (const PosEpoch& e : *epochs) {
+  traj.reserve(epochs.size());
+  for (const PosEpoch& e : epochs) {
     TrajectoryPoint p;
     p.state.t = e.t;
     p.state.lla = e.lla;

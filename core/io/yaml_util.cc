@@ -104,10 +104,9 @@ Status YamlMap::CheckNoUnknownKeys() const {
 }
 
 StatusOr<YamlMap> LoadYamlMap(const std::string& path) {
-  StatusOr<YAML::Node> root = LoadYamlFile(path);
-  if (!root.ok()) return root.status();
-  if (!root->IsMap()) return DataError(path, 1, "", "expected a mapping at the top level");
-  return YamlMap(*root, path);
+  BRIDGENAV_ASSIGN_OR_RETURN(const YAML::Node root, LoadYamlFile(path));
+  if (!root.IsMap()) return DataError(path, 1, "", "expected a mapping at the top level");
+  return YamlMap(root, path);
 }
 
 #define BRIDGENAV_YAML_INSTANTIATE(T)                                  \
