@@ -3,7 +3,6 @@
 // optionally also as KF-GINS text (to run the same data through KF-GINS side
 // by side) and KML. Thin: readers and writers are in core/io.
 #include <cstdio>
-#include <iostream>
 #include <string>
 
 #include <gflags/gflags.h>
@@ -21,11 +20,6 @@ DEFINE_bool(to_kml, false, "Also write reference.kml (and gnss.kml) for viewing"
 
 namespace bridgenav::apps {
 namespace {
-
-int Fail(const Status& s) {
-  std::cerr << "bridgenav convert: " << s.message() << "\n";
-  return 1;
-}
 
 StatusOr<ImuData> ReadImu() {
   const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
@@ -57,26 +51,28 @@ Trajectory AsTrajectory(const GnssData& gnss) {
 }
 
 int RunConvert() {
-  if (FLAGS_out.empty()) return Fail(Status::Error("--out DIR is required"));
+  if (FLAGS_out.empty()) return Fail("convert", Status::Error("--out DIR is required"));
   if (FLAGS_imu.empty() && FLAGS_gnss.empty() && FLAGS_reference.empty()) {
-    return Fail(Status::Error("nothing to convert: give --imu, --gnss and/or --reference"));
+    return Fail(
+        "convert",
+        Status::Error("nothing to convert: give --imu, --gnss and/or --reference"));
   }
   // Read and validate everything before writing anything.
   StatusOr<ImuData> imu = Status::Error("unset");
   StatusOr<GnssData> gnss = Status::Error("unset");
   StatusOr<Trajectory> ref = Status::Error("unset");
-  if (!FLAGS_imu.empty() && !(imu = ReadImu()).ok()) return Fail(imu.status());
+  if (!FLAGS_imu.empty() && !(imu = ReadImu()).ok()) return Fail("convert", imu.status());
   if (!FLAGS_gnss.empty() && !(gnss = io::ReadGnssAnyFormat(FLAGS_gnss)).ok()) {
-    return Fail(gnss.status());
+    return Fail("convert", gnss.status());
   }
   if (!FLAGS_reference.empty() &&
       !(ref = io::ReadTrajectoryAnyFormat(FLAGS_reference)).ok()) {
-    return Fail(ref.status());
+    return Fail("convert", ref.status());
   }
   // All outputs appear together or not at all (staged, then moved into --out).
   io::StagedDirectory staged;
   const Status dir = staged.Open(FLAGS_out);
-  if (!dir.ok()) return Fail(dir);
+  if (!dir.ok()) return Fail("convert", dir);
   const std::string out = staged.staging_dir() + "/";
   if (!FLAGS_imu.empty()) {
     const ImuSequenceStats& st = imu->stats;
@@ -90,7 +86,7 @@ int RunConvert() {
                 static_cast<long long>(st.partial_lines_skipped));
     Status s = io::WriteImuCsv(out + "imu.csv", imu->samples);
     if (s.ok() && FLAGS_to_kfgins) s = io::WriteKfGinsImu(out + "imu.txt", imu->samples);
-    if (!s.ok()) return Fail(s);
+    if (!s.ok()) return Fail("convert", s);
   }
   if (!FLAGS_gnss.empty()) {
     std::printf("gnss: %zu epochs %s .. %s\n", gnss->samples.size(),
@@ -99,7 +95,7 @@ int RunConvert() {
     Status s = io::WriteGnssCsv(out + "gnss.csv", gnss->samples);
     if (s.ok() && FLAGS_to_kfgins) s = io::WriteKfGinsGnss(out + "gnss.txt", gnss->samples);
     if (s.ok() && FLAGS_to_kml) s = io::WriteKml(out + "gnss.kml", AsTrajectory(*gnss), "gnss");
-    if (!s.ok()) return Fail(s);
+    if (!s.ok()) return Fail("convert", s);
   }
   if (!FLAGS_reference.empty()) {
     std::printf("reference: %zu epochs%s\n", ref->size(),
@@ -107,10 +103,10 @@ int RunConvert() {
     Status s = io::WriteTrajectoryCsv(out + "reference.csv", *ref);
     if (s.ok() && FLAGS_to_kfgins) s = io::WriteKfGinsTruth(out + "truth.nav", *ref);
     if (s.ok() && FLAGS_to_kml) s = io::WriteKml(out + "reference.kml", *ref, "reference");
-    if (!s.ok()) return Fail(s);
+    if (!s.ok()) return Fail("convert", s);
   }
   const Status committed = staged.CommitAll();
-  if (!committed.ok()) return Fail(committed);
+  if (!committed.ok()) return Fail("convert", committed);
   std::printf("written to %s\n", FLAGS_out.c_str());
   return 0;
 }

@@ -16,11 +16,6 @@ DEFINE_string(schedule, "", "Outage schedule YAML (see docs/simulator.md)");
 namespace bridgenav::apps {
 namespace {
 
-int Fail(const char* cmd, const Status& s) {
-  std::cerr << "bridgenav " << cmd << ": " << s.message() << "\n";
-  return 1;
-}
-
 int RunOutages() {
   if (FLAGS_gnss.empty() || FLAGS_schedule.empty() || FLAGS_out.empty()) {
     return Fail("outages", Status::Error("--gnss, --schedule and --out are required"));
@@ -35,8 +30,9 @@ int RunOutages() {
   if (!s.ok()) return Fail("outages", s);
   for (size_t i = 0; i < schedule->windows.size(); ++i) {
     const sim::OutageWindow& w = schedule->windows[i];
-    std::cout << std::fixed << std::setprecision(3) << "outage " << i + 1 << " [" << w.start_s << ", " << w.end_s << ") " << w.label
-              << ": " << report->removed_per_window[i] << " epochs removed\n";
+    std::cout << std::fixed << std::setprecision(3) << "outage " << i + 1 << " ["
+              << w.start_s << ", " << w.end_s << ") " << w.label << ": "
+              << report->removed_per_window[i] << " epochs removed\n";
   }
   std::cout << report->removed << " epochs removed, " << report->kept << " kept -> " << FLAGS_out
             << "\n";

@@ -26,11 +26,6 @@ DEFINE_double(reference_rate_hz, 10.0, "Rate of reference.csv [Hz] (at most the 
 namespace bridgenav::apps {
 namespace {
 
-int Fail(const char* cmd, const Status& s) {
-  std::cerr << "bridgenav " << cmd << ": " << s.message() << "\n";
-  return 1;
-}
-
 int RunSimulate() {
   if (FLAGS_out.empty()) return Fail("simulate", Status::Error("--out DIR is required"));
   if (FLAGS_seed < 0) return Fail("simulate", Status::Error("--seed: must be >= 0"));

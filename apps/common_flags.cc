@@ -1,5 +1,7 @@
 #include "apps/common_flags.h"
 
+#include <iostream>
+
 DEFINE_string(out, "", "Output file or directory (meaning per subcommand)");
 DEFINE_string(config, "",
               "YAML file of flag values for this subcommand (keys = flag names, which carry their "
@@ -11,3 +13,12 @@ DEFINE_string(reference, "",
               "Reference trajectory by extension: .pos RTKLIB, .nav KF-GINS truth, .asc/.log/.gps "
               "NovAtel SPAN INSPVA(X)A, else project CSV");
 DEFINE_string(format, "", "Input format of --imu when it is not the project CSV");
+
+namespace bridgenav::apps {
+
+int Fail(const char* subcommand, const Status& status) {
+  std::cerr << "bridgenav " << subcommand << ": " << status.message() << "\n";
+  return 1;
+}
+
+}  // namespace bridgenav::apps

@@ -1,9 +1,12 @@
-// Flags shared by several subcommands (defined in common_flags.cc). A
-// subcommand lists the ones it accepts in Subcommand::common_flags.
+// Flags shared by several subcommands (defined in common_flags.cc; a
+// subcommand lists the ones it accepts in Subcommand::common_flags) and the
+// subcommands' common error exit.
 #ifndef BRIDGENAV_APPS_COMMON_FLAGS_H_
 #define BRIDGENAV_APPS_COMMON_FLAGS_H_
 
 #include <gflags/gflags.h>
+
+#include "core/status.h"
 
 DECLARE_string(out);
 DECLARE_string(config);
@@ -12,5 +15,14 @@ DECLARE_string(imu);
 DECLARE_string(gnss);
 DECLARE_string(reference);
 DECLARE_string(format);
+
+namespace bridgenav::apps {
+
+// Reports a failed subcommand: prints "bridgenav <subcommand>: <message>"
+// to stderr and returns 1, the exit code of a subcommand that failed on its
+// input or configuration.
+int Fail(const char* subcommand, const Status& status);
+
+}  // namespace bridgenav::apps
 
 #endif  // BRIDGENAV_APPS_COMMON_FLAGS_H_
