@@ -10,6 +10,7 @@
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
+#include "core/io/text_util.h"
 #include "core/io/yaml_util.h"
 #include "core/status.h"
 
@@ -21,14 +22,11 @@ std::vector<Subcommand>& Registry() {
   return registry;
 }
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 bool FlagBelongsTo(const gflags::CommandLineFlagInfo& f, const Subcommand& cmd) {
-  if (EndsWith(f.filename, "/" + cmd.flag_file) || f.filename == cmd.flag_file) return true;
-  if (EndsWith(f.filename, "common_flags.cc")) {
+  if (io::EndsWith(f.filename, "/" + cmd.flag_file) || f.filename == cmd.flag_file) {
+    return true;
+  }
+  if (io::EndsWith(f.filename, "common_flags.cc")) {
     if (f.name == "config") return true;  // every subcommand takes a config file
     return std::find(cmd.common_flags.begin(), cmd.common_flags.end(), f.name) !=
            cmd.common_flags.end();

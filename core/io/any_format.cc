@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/io/readers.h"
+#include "core/io/text_util.h"
 
 namespace bridgenav::io {
 namespace {
@@ -13,12 +14,8 @@ std::string BaseName(const std::string& path) {
   std::string p = path;
   std::transform(p.begin(), p.end(), p.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (p.size() > 3 && p.compare(p.size() - 3, 3, ".gz") == 0) p.resize(p.size() - 3);
+  if (p.size() > 3 && EndsWith(p, ".gz")) p.resize(p.size() - 3);
   return p;
-}
-
-bool EndsWith(const std::string& s, const std::string& e) {
-  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
 }
 
 }  // namespace

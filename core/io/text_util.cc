@@ -70,6 +70,11 @@ std::string_view Trim(std::string_view s) {
   return s.substr(b, e - b);
 }
 
+bool EndsWith(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 bool IsBlankOrComment(std::string_view line, char comment) {
   const std::string_view t = Trim(line);
   return t.empty() || t.front() == comment;

@@ -1,6 +1,6 @@
-// Internal helpers of the readers and writers: line reading (transparent for
-// gzip-compressed files), field splitting, number parsing that reports
-// "file:line: field 'x': what", and shortest round-trip number formatting.
+// Text helpers of the readers, writers and apps: line reading (transparent
+// for gzip-compressed files), field splitting, number parsing that reports
+// "file:line: field 'x': what", and the number formatters.
 #ifndef BRIDGENAV_CORE_IO_TEXT_UTIL_H_
 #define BRIDGENAV_CORE_IO_TEXT_UTIL_H_
 
@@ -49,6 +49,8 @@ class LineReader {
 };
 
 std::string_view Trim(std::string_view s);
+// True if `s` ends with `suffix` (case-sensitive).
+bool EndsWith(std::string_view s, std::string_view suffix);
 // True for an empty/whitespace line or one whose first non-blank character
 // is `comment`.
 bool IsBlankOrComment(std::string_view line, char comment = '#');
