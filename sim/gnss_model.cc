@@ -102,20 +102,26 @@ StatusOr<GnssErrorProfile> LoadGnssErrorProfile(const std::string& path) {
 
 std::string GnssErrorProfileToYaml(const GnssErrorProfile& p) {
   std::ostringstream os;
-  os << "# bridgenav GNSS error profile (docs/simulator.md). ENU axes, units in the key names.\n"
+  os << "# bridgenav GNSS error profile (docs/simulator.md). ENU axes, units in the key "
+        "names.\n"
      << "name: " << p.name << "\n"
-     << "rate_hz: " << FormatNumber(p.rate_hz) << "\n"
+     << "rate_hz: " << io::FormatSignificant(p.rate_hz, kNumberDigits) << "\n"
      << "gm_sigma_enu_m: " << FormatVec3(p.gm_sigma_m, 1.0) << "\n"
      << "gm_correlation_time_s: " << FormatVec3(p.gm_tc_s, 1.0) << "\n"
      << "white_sigma_enu_m: " << FormatVec3(p.white_sigma_m, 1.0) << "\n"
      << "velocity_sigma_enu_mps: " << FormatVec3(p.vel_white_sigma_mps, 1.0) << "\n"
-     << "outlier_probability: " << FormatNumber(p.outlier_probability) << "\n"
-     << "outlier_magnitude_m: " << FormatNumber(p.outlier_magnitude_m) << "\n"
-     << "outlier_duration_s: " << FormatNumber(p.outlier_duration_s) << "\n"
+     << "outlier_probability: "
+     << io::FormatSignificant(p.outlier_probability, kNumberDigits) << "\n"
+     << "outlier_magnitude_m: "
+     << io::FormatSignificant(p.outlier_magnitude_m, kNumberDigits) << "\n"
+     << "outlier_duration_s: "
+     << io::FormatSignificant(p.outlier_duration_s, kNumberDigits) << "\n"
      << "lever_arm_rfu_m: " << FormatVec3(p.lever_arm_b_m, 1.0) << "\n"
      << "min_satellites_for_fix: " << p.min_satellites_for_fix << "\n"
-     << "inflation_4_sats: " << FormatNumber(p.inflation_4_sats) << "\n"
-     << "inflation_5_sats: " << FormatNumber(p.inflation_5_sats) << "\n";
+     << "inflation_4_sats: " << io::FormatSignificant(p.inflation_4_sats, kNumberDigits)
+     << "\n"
+     << "inflation_5_sats: " << io::FormatSignificant(p.inflation_5_sats, kNumberDigits)
+     << "\n";
   return os.str();
 }
 

@@ -96,12 +96,17 @@ Status ReadTriad(io::YamlMap* parent, const std::string& name, const TriadUnits&
 void WriteTriad(std::ostringstream& os, const std::string& name, const TriadErrorParams& p,
                 const TriadUnits& u) {
   os << name << ":\n"
-     << "  white_noise_" << u.white << ": " << FormatNumber(p.white_noise / u.white_to_si) << "\n"
-     << "  quantization_" << u.lsb << ": " << FormatNumber(p.quantization_lsb / u.lsb_to_si) << "\n"
-     << "  turn_on_bias_max_" << u.rate << ": " << FormatNumber(p.turn_on_bias_max / u.rate_to_si) << "\n"
-     << "  gm_sigma_" << u.rate << ": " << FormatVec3(p.gm_sigma, 1.0 / u.rate_to_si) << "\n"
+     << "  white_noise_" << u.white << ": "
+     << io::FormatSignificant(p.white_noise / u.white_to_si, kNumberDigits) << "\n"
+     << "  quantization_" << u.lsb << ": "
+     << io::FormatSignificant(p.quantization_lsb / u.lsb_to_si, kNumberDigits) << "\n"
+     << "  turn_on_bias_max_" << u.rate << ": "
+     << io::FormatSignificant(p.turn_on_bias_max / u.rate_to_si, kNumberDigits) << "\n"
+     << "  gm_sigma_" << u.rate << ": " << FormatVec3(p.gm_sigma, 1.0 / u.rate_to_si)
+     << "\n"
      << "  gm_correlation_time_s: " << FormatVec3(p.gm_tc_s, 1.0) << "\n"
-     << "  gm2_sigma_" << u.rate << ": " << FormatVec3(p.gm2_sigma, 1.0 / u.rate_to_si) << "\n"
+     << "  gm2_sigma_" << u.rate << ": " << FormatVec3(p.gm2_sigma, 1.0 / u.rate_to_si)
+     << "\n"
      << "  gm2_correlation_time_s: " << FormatVec3(p.gm2_tc_s, 1.0) << "\n"
      << "  scale_factor_ppm: " << FormatVec3(p.scale_factor, 1e6) << "\n"
      << "  misalignment_mrad: " << FormatList(p.misalignment.data(), 6, 1e3) << "\n";
@@ -283,10 +288,12 @@ std::string ImuErrorProfileToYaml(const ImuErrorProfile& p) {
   std::ostringstream os;
   os << "# bridgenav IMU error profile (docs/simulator.md). Units in the key names.\n"
      << "name: " << p.name << "\n"
-     << "sample_rate_hz: " << FormatNumber(p.sample_rate_hz) << "\n"
+     << "sample_rate_hz: " << io::FormatSignificant(p.sample_rate_hz, kNumberDigits)
+     << "\n"
      << "quantization_mode: " << QuantizationName(p.quantization_mode) << "\n"
      << "turn_on_bias_distribution: "
-     << (p.turn_on_bias_distribution == TurnOnBiasDistribution::kUniform ? "uniform" : "normal")
+     << (p.turn_on_bias_distribution == TurnOnBiasDistribution::kUniform ? "uniform"
+                                                                         : "normal")
      << "\n";
   WriteTriad(os, "gyro", p.gyro, GyroUnits());
   WriteTriad(os, "accel", p.accel, AccelUnits());

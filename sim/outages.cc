@@ -80,7 +80,8 @@ std::string OutageScheduleToYaml(const OutageSchedule& schedule) {
   os << "relative_to_first_epoch: " << (schedule.relative_to_first_epoch ? "true" : "false")
      << "\noutages:\n";
   for (const OutageWindow& w : schedule.windows) {
-    os << "  - {start_s: " << FormatNumber(w.start_s) << ", end_s: " << FormatNumber(w.end_s);
+    os << "  - {start_s: " << io::FormatSignificant(w.start_s, kNumberDigits)
+       << ", end_s: " << io::FormatSignificant(w.end_s, kNumberDigits);
     if (!w.label.empty()) os << ", label: \"" << w.label << "\"";
     os << "}\n";
   }

@@ -1,6 +1,5 @@
 #include "sim/profile_yaml.h"
 
-#include <cstdio>
 #include <vector>
 
 namespace bridgenav::sim {
@@ -25,17 +24,11 @@ Status GetOptionalScaled(io::YamlMap* map, const std::string& key, double to_si,
   return Status::Ok();
 }
 
-std::string FormatNumber(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.15g", v);
-  return buf;
-}
-
 std::string FormatList(const double* v, int n, double scale) {
   std::string s = "[";
   for (int i = 0; i < n; ++i) {
     if (i) s += ", ";
-    s += FormatNumber(v[i] * scale);
+    s += io::FormatSignificant(v[i] * scale, kNumberDigits);
   }
   return s + "]";
 }

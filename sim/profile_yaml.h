@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "core/io/text_util.h"
 #include "core/io/yaml_util.h"
 #include "core/status.h"
 
@@ -17,9 +18,11 @@ Status GetOptionalVec3(io::YamlMap* map, const std::string& key, double to_si,
 // Reads an optional scalar scaled by `to_si`.
 Status GetOptionalScaled(io::YamlMap* map, const std::string& key, double to_si, double* out);
 
-// Number with 15 significant digits (exact enough to reload, readable).
-std::string FormatNumber(double v);
-// "[a, b, c]": the n values, each multiplied by `scale` (SI -> edge unit).
+// Significant digits of the numbers the simulator writes to its YAML and CSV
+// files (io::FormatSignificant): exact enough to reload, readable.
+inline constexpr int kNumberDigits = 15;
+// "[a, b, c]": the n values, each multiplied by `scale` (SI -> edge unit),
+// with kNumberDigits significant digits.
 std::string FormatList(const double* v, int n, double scale);
 inline std::string FormatVec3(const Eigen::Vector3d& v, double scale) {
   return FormatList(v.data(), 3, scale);

@@ -62,37 +62,49 @@ std::string ScenarioToYaml(const Scenario& scenario, const SimulationResult& res
      << "name: " << scenario.name << "\n"
      << "description: \"" << scenario.description << "\"\n"
      << "seed: " << seed << "\n"
-     << "start_lat_deg: " << FormatNumber(RadToDeg(scenario.start_lla[0])) << "\n"
-     << "start_lon_deg: " << FormatNumber(RadToDeg(scenario.start_lla[1])) << "\n"
-     << "start_h_m: " << FormatNumber(scenario.start_lla[2]) << "\n"
-     << "t0_gps_s: " << FormatNumber(scenario.t0_gps_s) << "\n"
+     << "start_lat_deg: "
+     << io::FormatSignificant(RadToDeg(scenario.start_lla[0]), kNumberDigits) << "\n"
+     << "start_lon_deg: "
+     << io::FormatSignificant(RadToDeg(scenario.start_lla[1]), kNumberDigits) << "\n"
+     << "start_h_m: " << io::FormatSignificant(scenario.start_lla[2], kNumberDigits)
+     << "\n"
+     << "t0_gps_s: " << io::FormatSignificant(scenario.t0_gps_s, kNumberDigits) << "\n"
      << "t0_gpst: \"" << FormatGpst(scenario.t0_gps_s) << "\"\n"
-     << "duration_s: " << FormatNumber(scenario.profile.duration_s()) << "\n"
-     << "distance_m: " << FormatNumber(scenario.profile.distance_m()) << "\n"
-     << "imu_rate_hz: " << FormatNumber(result.truth.imu_rate_hz) << "\n"
+     << "duration_s: "
+     << io::FormatSignificant(scenario.profile.duration_s(), kNumberDigits) << "\n"
+     << "distance_m: "
+     << io::FormatSignificant(scenario.profile.distance_m(), kNumberDigits) << "\n"
+     << "imu_rate_hz: " << io::FormatSignificant(result.truth.imu_rate_hz, kNumberDigits)
+     << "\n"
      << "initial_state:\n"
      << "  v_enu_mps: " << FormatVec3(x0.v_n, 1.0) << "\n"
      << "  roll_pitch_heading_deg: " << FormatVec3(att0, kRadToDeg) << "\n"
      << "satellites:\n"
      << "  open_sky_min: " << scenario.satellites.open_sky_min << "\n"
      << "  open_sky_max: " << scenario.satellites.open_sky_max << "\n"
-     << "  edge_ramp_s: " << FormatNumber(scenario.satellites.edge_ramp_s) << "\n"
+     << "  edge_ramp_s: "
+     << io::FormatSignificant(scenario.satellites.edge_ramp_s, kNumberDigits) << "\n"
      << "  no_fix_epochs: " << result.gnss.no_fix_epochs << "\n"
      << "outages:\n";
   for (const OutageWindow& w : scenario.outages) {
-    os << "  - {label: \"" << w.label << "\", start_s: " << FormatNumber(w.start_s)
-       << ", end_s: " << FormatNumber(w.end_s)
-       << ", start_gps_s: " << FormatNumber(w.start_s + scenario.t0_gps_s)
-       << ", end_gps_s: " << FormatNumber(w.end_s + scenario.t0_gps_s)
-       << ", duration_s: " << FormatNumber(w.duration_s()) << "}\n";
+    os << "  - {label: \"" << w.label
+       << "\", start_s: " << io::FormatSignificant(w.start_s, kNumberDigits)
+       << ", end_s: " << io::FormatSignificant(w.end_s, kNumberDigits) << ", start_gps_s: "
+       << io::FormatSignificant(w.start_s + scenario.t0_gps_s, kNumberDigits)
+       << ", end_gps_s: "
+       << io::FormatSignificant(w.end_s + scenario.t0_gps_s, kNumberDigits)
+       << ", duration_s: " << io::FormatSignificant(w.duration_s(), kNumberDigits) << "}\n";
   }
   os << "segments:\n";
   for (const MotionSegment& s : scenario.profile.segments()) {
-    os << "  - {kind: " << s.kind << ", t_start_s: " << FormatNumber(s.t_start_s)
-       << ", duration_s: " << FormatNumber(s.duration_s)
-       << ", end_speed_mps: " << FormatNumber(s.end_speed_mps)
-       << ", heading_change_deg: " << FormatNumber(RadToDeg(s.heading_change_rad))
-       << ", end_pitch_deg: " << FormatNumber(RadToDeg(s.end_pitch_rad)) << "}\n";
+    os << "  - {kind: " << s.kind
+       << ", t_start_s: " << io::FormatSignificant(s.t_start_s, kNumberDigits)
+       << ", duration_s: " << io::FormatSignificant(s.duration_s, kNumberDigits)
+       << ", end_speed_mps: " << io::FormatSignificant(s.end_speed_mps, kNumberDigits)
+       << ", heading_change_deg: "
+       << io::FormatSignificant(RadToDeg(s.heading_change_rad), kNumberDigits)
+       << ", end_pitch_deg: "
+       << io::FormatSignificant(RadToDeg(s.end_pitch_rad), kNumberDigits) << "}\n";
   }
   return os.str();
 }
@@ -121,8 +133,8 @@ Status WriteSimulation(const std::string& dir, const Scenario& scenario,
        << gnss_profile.min_satellites_for_fix << "\nt_gps_s,num_satellites,fix\n";
   for (size_t k = 0; k < result.gnss.epoch_t.size(); ++k) {
     const int n = result.gnss.num_satellites[k];
-    sats << FormatNumber(result.gnss.epoch_t[k]) << "," << n << ","
-         << (n >= gnss_profile.min_satellites_for_fix ? 1 : 0) << "\n";
+    sats << io::FormatSignificant(result.gnss.epoch_t[k], kNumberDigits) << "," << n
+         << "," << (n >= gnss_profile.min_satellites_for_fix ? 1 : 0) << "\n";
   }
   BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(p + "satellites.csv", sats.str()));
   BRIDGENAV_RETURN_IF_ERROR(

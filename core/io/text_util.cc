@@ -320,4 +320,10 @@ std::string FormatFixed(double v, int decimals) {
   return std::string(buf, ptr);
 }
 
+std::string FormatSignificant(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+  return buf;
+}
+
 }  // namespace bridgenav::io

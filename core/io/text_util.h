@@ -128,10 +128,18 @@ Status CheckGnssForWriting(const std::string& path,
                            const std::vector<GnssSample>& samples);
 Status CheckTrajectoryForWriting(const std::string& path, const Trajectory& trajectory);
 
-// Shortest decimal text that reads back to the same double; "" for NaN.
+// The number formatters of every text output (data files, YAML, messages);
+// each output keeps its own format.
+// Shortest decimal text that reads back to the same double; "" for NaN,
+// "0" for -0 (the data files and error messages).
 std::string FormatDouble(double v);
-// Fixed-point text with `decimals` digits after the point; "" for NaN.
+// Fixed-point text with `decimals` digits after the point; "" for NaN, -0
+// as 0 (seconds of week, KML coordinates).
 std::string FormatFixed(double v, int decimals);
+// printf "%.<digits>g": at most `digits` significant digits, trailing zeros
+// dropped; NaN, infinities and -0 print as printf prints them (the
+// simulator's YAML and CSV files, 15 digits).
+std::string FormatSignificant(double v, int digits);
 
 }  // namespace bridgenav::io
 
