@@ -29,9 +29,9 @@ int RunOutages() {
   const Status s = io::WriteGnssCsv(FLAGS_out, gnss->samples);
   if (!s.ok()) return Fail("outages", s);
   for (size_t i = 0; i < schedule->windows.size(); ++i) {
-    const sim::OutageWindow& w = schedule->windows[i];
+    const TimeWindow& w = schedule->windows[i];
     std::cout << std::fixed << std::setprecision(3) << "outage " << i + 1 << " ["
-              << w.start_s << ", " << w.end_s << ") " << w.label << ": "
+              << w.start << ", " << w.end << ") " << w.label << ": "
               << report->removed_per_window[i] << " epochs removed\n";
   }
   std::cout << report->removed << " epochs removed, " << report->kept << " kept -> " << FLAGS_out

@@ -21,7 +21,7 @@ std::vector<TimeWindow> DetectOutages(const GnssData& gnss, double min_duration_
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double nominal = sorted[sorted.size() / 2];
   for (size_t i = 0; i < dt.size(); ++i) {
-    const TimeWindow w{t[i] + nominal, t[i + 1]};
+    const TimeWindow w{t[i] + nominal, t[i + 1], /*label=*/""};
     if (dt[i] > 1.5 * nominal && w.duration() >= min_duration_s) out.push_back(w);
   }
   return out;

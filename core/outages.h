@@ -1,19 +1,23 @@
 // GNSS outages: time windows without a valid fix. Shared by the filters (no
-// update), the smoother (one window per outage) and the evaluation
-// (per-outage metrics).
+// update), the smoother (one window per outage), the evaluation (per-outage
+// metrics) and the simulator (scheduled outages, sim/outages.h).
 #ifndef BRIDGENAV_CORE_OUTAGES_H_
 #define BRIDGENAV_CORE_OUTAGES_H_
 
+#include <string>
 #include <vector>
 
 #include "core/types.h"
 
 namespace bridgenav {
 
-// [start, end) in GPS seconds.
+// Half-open window [start, end) [s]: GPS seconds, or seconds after a
+// reference epoch where the owner says so (e.g. the simulator's scenarios
+// and relative outage schedules).
 struct TimeWindow {
   double start = 0.0;
   double end = 0.0;
+  std::string label;  // optional name ("#1 tunnel"); empty for detected outages
   double duration() const { return end - start; }
   bool Contains(double t) const { return t >= start && t < end; }
 };

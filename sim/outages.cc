@@ -9,8 +9,8 @@ namespace bridgenav::sim {
 
 Status OutageSchedule::Validate(const std::string& file) const {
   for (size_t i = 0; i < windows.size(); ++i) {
-    const OutageWindow& w = windows[i];
-    if (!(w.end_s > w.start_s)) {
+    const TimeWindow& w = windows[i];
+    if (!(w.end > w.start)) {
       return DataError(file, 0, "outages[" + std::to_string(i) + "]",
                        "end_s must be greater than start_s");
     }
@@ -57,12 +57,12 @@ StatusOr<OutageSchedule> LoadOutageSchedule(const std::string& path) {
     const std::string ctx = "outages[" + std::to_string(i) + "]";
     if (!list[i].IsMap()) return DataError(path, list[i].Mark().line + 1, ctx, "expected a mapping");
     io::YamlMap w(list[i], path, ctx);
-    OutageWindow win;
-    BRIDGENAV_RETURN_IF_ERROR(w.Get("start_s", &win.start_s));
-    BRIDGENAV_RETURN_IF_ERROR(w.Get("end_s", &win.end_s));
+    TimeWindow win;
+    BRIDGENAV_RETURN_IF_ERROR(w.Get("start_s", &win.start));
+    BRIDGENAV_RETURN_IF_ERROR(w.Get("end_s", &win.end));
     BRIDGENAV_RETURN_IF_ERROR(w.GetOptional("label", &win.label));
     BRIDGENAV_RETURN_IF_ERROR(w.CheckNoUnknownKeys());
-    if (!(win.end_s > win.start_s)) return w.Error("end_s", "must be greater than start_s");
+    if (!(win.end > win.start)) return w.Error("end_s", "must be greater than start_s");
     schedule.windows.push_back(win);
   }
   // Top-level keys: only the two above (YamlMap cannot mark a list consumed).
@@ -79,9 +79,9 @@ std::string OutageScheduleToYaml(const OutageSchedule& schedule) {
   std::ostringstream os;
   os << "relative_to_first_epoch: " << (schedule.relative_to_first_epoch ? "true" : "false")
      << "\noutages:\n";
-  for (const OutageWindow& w : schedule.windows) {
-    os << "  - {start_s: " << io::FormatSignificant(w.start_s, kNumberDigits)
-       << ", end_s: " << io::FormatSignificant(w.end_s, kNumberDigits);
+  for (const TimeWindow& w : schedule.windows) {
+    os << "  - {start_s: " << io::FormatSignificant(w.start, kNumberDigits)
+       << ", end_s: " << io::FormatSignificant(w.end, kNumberDigits);
     if (!w.label.empty()) os << ", label: \"" << w.label << "\"";
     os << "}\n";
   }

@@ -6,25 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "core/outages.h"
 #include "core/status.h"
 #include "core/types.h"
 
 namespace bridgenav::sim {
 
-// Half-open window [start_s, end_s).
-struct OutageWindow {
-  double start_s = 0.0;
-  double end_s = 0.0;
-  std::string label;
-  double duration_s() const { return end_s - start_s; }
-  bool Contains(double t) const { return t >= start_s && t < end_s; }
-};
-
 struct OutageSchedule {
   // true: window times are seconds after the first GNSS epoch of the record;
-  // false: absolute GPS time [s].
+  // false: absolute GPS time [s]. The file keys are start_s and end_s.
   bool relative_to_first_epoch = true;
-  std::vector<OutageWindow> windows;
+  std::vector<TimeWindow> windows;
 
   // end > start for every window (file names the source in errors).
   Status Validate(const std::string& file = "outage schedule") const;

@@ -12,8 +12,9 @@
 namespace bridgenav::sim {
 
 std::vector<int> SimulateSatelliteCounts(const std::vector<double>& t_s,
-                                         const std::vector<OutageWindow>& outages,
-                                         const SatelliteCountOptions& options, uint64_t seed) {
+                                         const std::vector<TimeWindow>& outages,
+                                         const SatelliteCountOptions& options,
+                                         uint64_t seed) {
   CHECK_GE(options.open_sky_min, 6) << "open sky must give a normal (6+) fix";
   CHECK_GE(options.open_sky_max, options.open_sky_min);
   std::mt19937_64 rng = MakeStream(seed, /*stream=*/101);
@@ -28,15 +29,16 @@ std::vector<int> SimulateSatelliteCounts(const std::vector<double>& t_s,
       open_sky = std::clamp(open_sky, options.open_sky_min, options.open_sky_max);
     }
     const double draw = uniform(rng);
-    const OutageWindow* inside = nullptr;
+    const TimeWindow* inside = nullptr;
     double edge_distance = std::numeric_limits<double>::infinity();
-    for (const OutageWindow& w : outages) {
+    for (const TimeWindow& w : outages) {
       if (w.Contains(t)) inside = &w;
-      edge_distance = std::min({edge_distance, std::abs(t - w.start_s), std::abs(t - w.end_s)});
+      edge_distance =
+          std::min({edge_distance, std::abs(t - w.start), std::abs(t - w.end)});
     }
     int n;
     if (inside != nullptr) {
-      const double u = (t - inside->start_s) / inside->duration_s();
+      const double u = (t - inside->start) / inside->duration();
       if (u < 1.0 / 6.0 || u > 5.0 / 6.0) {
         n = 1 + static_cast<int>(draw * 3.0);  // 1..3
       } else {

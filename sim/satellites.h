@@ -26,8 +26,9 @@ struct SatelliteCountOptions {
 
 // Count at each time of `t_s`; windows and times in the same time base.
 std::vector<int> SimulateSatelliteCounts(const std::vector<double>& t_s,
-                                         const std::vector<OutageWindow>& outages,
-                                         const SatelliteCountOptions& options, uint64_t seed);
+                                         const std::vector<TimeWindow>& outages,
+                                         const SatelliteCountOptions& options,
+                                         uint64_t seed);
 
 }  // namespace bridgenav::sim
 

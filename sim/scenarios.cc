@@ -18,9 +18,9 @@ constexpr double kRollPerLateralAccel = 0.3 * kDegToRad;
 // minus a geoid undulation of about -32 m (EGM2008).
 constexpr double kMontrealHeightM = 10.0;
 
-Scenario MakeScenario(const std::string& name, const std::string& description, double lat_deg,
-                      double lon_deg, const MotionProfile& profile,
-                      std::vector<OutageWindow> outages) {
+Scenario MakeScenario(const std::string& name, const std::string& description,
+                      double lat_deg, double lon_deg, const MotionProfile& profile,
+                      std::vector<TimeWindow> outages) {
   return Scenario{name,
                   description,
                   Eigen::Vector3d(DegToRad(lat_deg), DegToRad(lon_deg), kMontrealHeightM),
@@ -32,11 +32,11 @@ Scenario MakeScenario(const std::string& name, const std::string& description, d
 
 }  // namespace
 
-std::vector<OutageWindow> Scenario::AbsoluteOutages() const {
-  std::vector<OutageWindow> abs = outages;
-  for (OutageWindow& w : abs) {
-    w.start_s += t0_gps_s;
-    w.end_s += t0_gps_s;
+std::vector<TimeWindow> Scenario::AbsoluteOutages() const {
+  std::vector<TimeWindow> abs = outages;
+  for (TimeWindow& w : abs) {
+    w.start += t0_gps_s;
+    w.end += t0_gps_s;
   }
   return abs;
 }

@@ -24,11 +24,11 @@ struct Scenario {
   double t0_gps_s = 0.0;
   MotionProfile profile;
   // Outage windows in seconds after t0 (satellite count < 4 inside).
-  std::vector<OutageWindow> outages;
+  std::vector<TimeWindow> outages;
   SatelliteCountOptions satellites;
 
   // The windows in absolute GPS time.
-  std::vector<OutageWindow> AbsoluteOutages() const;
+  std::vector<TimeWindow> AbsoluteOutages() const;
 };
 
 // Start of the built-in drives: GPS week 1995, Tuesday 16:00:00 GPST.

@@ -86,14 +86,14 @@ std::string ScenarioToYaml(const Scenario& scenario, const SimulationResult& res
      << io::FormatSignificant(scenario.satellites.edge_ramp_s, kNumberDigits) << "\n"
      << "  no_fix_epochs: " << result.gnss.no_fix_epochs << "\n"
      << "outages:\n";
-  for (const OutageWindow& w : scenario.outages) {
+  for (const TimeWindow& w : scenario.outages) {
     os << "  - {label: \"" << w.label
-       << "\", start_s: " << io::FormatSignificant(w.start_s, kNumberDigits)
-       << ", end_s: " << io::FormatSignificant(w.end_s, kNumberDigits) << ", start_gps_s: "
-       << io::FormatSignificant(w.start_s + scenario.t0_gps_s, kNumberDigits)
+       << "\", start_s: " << io::FormatSignificant(w.start, kNumberDigits)
+       << ", end_s: " << io::FormatSignificant(w.end, kNumberDigits) << ", start_gps_s: "
+       << io::FormatSignificant(w.start + scenario.t0_gps_s, kNumberDigits)
        << ", end_gps_s: "
-       << io::FormatSignificant(w.end_s + scenario.t0_gps_s, kNumberDigits)
-       << ", duration_s: " << io::FormatSignificant(w.duration_s(), kNumberDigits) << "}\n";
+       << io::FormatSignificant(w.end + scenario.t0_gps_s, kNumberDigits)
+       << ", duration_s: " << io::FormatSignificant(w.duration(), kNumberDigits) << "}\n";
   }
   os << "segments:\n";
   for (const MotionSegment& s : scenario.profile.segments()) {

@@ -149,7 +149,7 @@ TEST(GnssProfile, DataFileEqualsBuiltInDefaultAndRoundTrips) {
 TEST(Satellites, ShapeAroundOutages) {
   std::vector<double> t;
   for (int k = 0; k < 600; ++k) t.push_back(k);
-  const std::vector<OutageWindow> w = {{100, 130, "a"}, {300, 480, "b"}};
+  const std::vector<TimeWindow> w = {{100, 130, "a"}, {300, 480, "b"}};
   const std::vector<int> n = SimulateSatelliteCounts(t, w, SatelliteCountOptions(), 4);
   int zeros_in_b_middle = 0;
   for (size_t k = 0; k < t.size(); ++k) {
@@ -218,9 +218,9 @@ TEST(Outages, ScheduleFileRoundTripAndStrictErrors) {
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_FALSE(r->relative_to_first_epoch);
   ASSERT_EQ(r->windows.size(), 2u);
-  EXPECT_EQ(r->windows[0].start_s, 100.5);
+  EXPECT_EQ(r->windows[0].start, 100.5);
   EXPECT_EQ(r->windows[0].label, "#1 tunnel");
-  EXPECT_EQ(r->windows[1].end_s, 380.0);
+  EXPECT_EQ(r->windows[1].end, 380.0);
   const StatusOr<OutageSchedule> bad = LoadOutageSchedule(
       TempFile(temp_dir, "outages_bad.yaml",
                "outages:\n  - {start_s: 1, end_s: 2}\n  - {start_s: 5, stop_s: 9}\n"));

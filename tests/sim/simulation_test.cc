@@ -32,10 +32,10 @@ TEST(Simulation, FreewayOutputsReadBackAndOutagesAreGaps) {
   EXPECT_EQ(r.gnss.no_fix_epochs, 30 + 180 + 60 + 50 + 30);
   const std::vector<TimeWindow> detected = DetectOutages(r.gnss.data, 5.0);
   ASSERT_EQ(detected.size(), 5u);
-  const std::vector<OutageWindow> expected = s.AbsoluteOutages();
+  const std::vector<TimeWindow> expected = s.AbsoluteOutages();
   for (int i = 0; i < 5; ++i) {
-    EXPECT_NEAR(detected[i].start, expected[i].start_s, 1e-6);
-    EXPECT_NEAR(detected[i].end, expected[i].end_s, 1e-6);
+    EXPECT_NEAR(detected[i].start, expected[i].start, 1e-6);
+    EXPECT_NEAR(detected[i].end, expected[i].end, 1e-6);
   }
 
   const ::bridgenav::testing::TempDir temp_dir("bridgenav_sim");

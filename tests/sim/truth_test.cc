@@ -152,7 +152,7 @@ TEST(Scenarios, ShapedLikeThePaper) {
   EXPECT_LT(fw.profile.duration_s(), 720.0);
   ASSERT_EQ(fw.outages.size(), 5u);
   const double fw_durations[5] = {30, 180, 60, 50, 30};
-  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(fw.outages[i].duration_s(), fw_durations[i]);
+  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(fw.outages[i].duration(), fw_durations[i]);
   EXPECT_NEAR(RadToDeg(fw.start_lla.x()), 45.509023, 1e-12);
   EXPECT_NEAR(RadToDeg(fw.start_lla.y()), -73.557511, 1e-12);
 
@@ -160,20 +160,20 @@ TEST(Scenarios, ShapedLikeThePaper) {
   EXPECT_NEAR(dt.profile.distance_m(), 10500.0, 1050.0);
   EXPECT_NEAR(dt.profile.duration_s(), 3000.0, 300.0);  // ~50 min
   ASSERT_EQ(dt.outages.size(), 5u);
-  EXPECT_DOUBLE_EQ(dt.outages[1].duration_s(), 110.0);
-  EXPECT_DOUBLE_EQ(dt.outages[3].duration_s(), 180.0);
-  EXPECT_DOUBLE_EQ(dt.outages[4].duration_s(), 310.0);
+  EXPECT_DOUBLE_EQ(dt.outages[1].duration(), 110.0);
+  EXPECT_DOUBLE_EQ(dt.outages[3].duration(), 180.0);
+  EXPECT_DOUBLE_EQ(dt.outages[4].duration(), 310.0);
   for (int i : {0, 2}) {
-    EXPECT_GE(dt.outages[i].duration_s(), 60.0);
-    EXPECT_LE(dt.outages[i].duration_s(), 150.0);
+    EXPECT_GE(dt.outages[i].duration(), 60.0);
+    EXPECT_LE(dt.outages[i].duration(), 150.0);
   }
   EXPECT_NEAR(RadToDeg(dt.start_lla.x()), 45.498718, 1e-12);
   EXPECT_NEAR(RadToDeg(dt.start_lla.y()), -73.552831, 1e-12);
   // Every outage lies inside the drive, after the alignment.
   for (const Scenario* s : {&fw, &dt}) {
-    for (const OutageWindow& w : s->outages) {
-      EXPECT_GT(w.start_s, 60.0);
-      EXPECT_LT(w.end_s, s->profile.duration_s());
+    for (const TimeWindow& w : s->outages) {
+      EXPECT_GT(w.start, 60.0);
+      EXPECT_LT(w.end, s->profile.duration_s());
     }
   }
   // Freeway is fast, downtown slow with stops: mean moving speeds.
