@@ -92,13 +92,6 @@ double GpsSecondsFromUtcCalendar(const CalendarTime& utc) {
   return GpsSecondsFromCalendar(utc) + GpsUtcLeapSeconds(utc);
 }
 
-double GpsSecondsFromUnix(double unix_seconds) {
-  CalendarTime utc;
-  const long days = static_cast<long>(std::floor(unix_seconds / kSecondsPerDay));
-  CivilFromDays(days, &utc.year, &utc.month, &utc.day);
-  return unix_seconds - kGpsEpochDays * kSecondsPerDay + GpsUtcLeapSeconds(utc);
-}
-
 double GpsSecondsFromGpstUnixStyle(double gpst_since_1970) {
   return gpst_since_1970 - kGpsEpochDays * kSecondsPerDay;
 }

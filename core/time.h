@@ -33,8 +33,6 @@ CalendarTime CalendarFromGpsSeconds(double t_gps);
 // IERS Bulletin C; 18 s since 2017-01-01).
 int GpsUtcLeapSeconds(const CalendarTime& utc);
 double GpsSecondsFromUtcCalendar(const CalendarTime& utc);
-// Unix time (seconds since 1970-01-01 UTC, no leap seconds) <-> GPS.
-double GpsSecondsFromUnix(double unix_seconds);
 // GPS seconds of a Unix-style count of GPST seconds (RTKLIB gtime_t holds
 // GPST with the 1970 epoch, no leap seconds).
 double GpsSecondsFromGpstUnixStyle(double gpst_since_1970);
