@@ -14,46 +14,48 @@
 
 namespace bridgenav::io {
 
-bool ImuColumnsOptions::Validate(std::string* error) const {
-  auto fail = [error](const std::string& what) {
-    if (error != nullptr) *error = what;
-    return false;
-  };
+Status ImuColumnsOptions::Validate() const {
   const bool has_time = time_column >= 0 || !time_column_name.empty();
   if (has_time == (rate_hz > 0.0)) {
-    return fail("give either a time column or rate_hz > 0 (exactly one)");
+    return Status::Error("give either a time column or rate_hz > 0 (exactly one)");
   }
-  if (has_time && !(time_unit_s > 0.0)) return fail("time_unit_s must be > 0");
+  if (has_time && !(time_unit_s > 0.0)) return Status::Error("time_unit_s must be > 0");
   bool uses_names = !time_column_name.empty();
   for (int i = 0; i < 3; ++i) {
     if (gyro_columns[i] < 0 && gyro_column_names[i].empty()) {
-      return fail("gyro column " + std::to_string(i) + " not given (index or name)");
+      return Status::Error("gyro column " + std::to_string(i) +
+                           " not given (index or name)");
     }
     if (acc_columns[i] < 0 && acc_column_names[i].empty()) {
-      return fail("acc column " + std::to_string(i) + " not given (index or name)");
+      return Status::Error("acc column " + std::to_string(i) +
+                           " not given (index or name)");
     }
     uses_names =
         uses_names || !gyro_column_names[i].empty() || !acc_column_names[i].empty();
   }
-  if (header_lines < 0) return fail("header_lines must be >= 0");
+  if (header_lines < 0) return Status::Error("header_lines must be >= 0");
   if (uses_names && header_lines == 0) {
-    return fail("columns given by name need a header line (header_lines >= 1)");
+    return Status::Error("columns given by name need a header line (header_lines >= 1)");
   }
   if (delimiter != ',' && delimiter != ';' && delimiter != '\t' && delimiter != ' ') {
-    return fail("delimiter must be ',', ';', tab or ' ' (blanks)");
+    return Status::Error("delimiter must be ',', ';', tab or ' ' (blanks)");
   }
   const double orth = (C_bs * C_bs.transpose() - Eigen::Matrix3d::Identity()).norm();
   if (!(orth < 1e-6) || !(C_bs.determinant() > 0.0)) {
-    return fail("C_bs must be a rotation matrix (orthonormal, det +1)");
+    return Status::Error("C_bs must be a rotation matrix (orthonormal, det +1)");
   }
-  return true;
+  return Status::Ok();
+}
+
+bool ImuColumnsOptions::Validate(std::string* error) const {
+  const Status status = Validate();
+  if (!status.ok() && error != nullptr) *error = status.message();
+  return status.ok();
 }
 
 StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path,
                                     const ImuColumnsOptions& opt) {
-  std::string error;
-  if (!opt.Validate(&error))
-    return Status::Error(path + ": IMU column options: " + error);
+  BRIDGENAV_RETURN_IF_ERROR(opt.Validate().WithContext(path + ": IMU column options"));
   LineReader reader;
   BRIDGENAV_RETURN_IF_ERROR(reader.Open(path));
   std::string line;

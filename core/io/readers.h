@@ -141,6 +141,11 @@ struct ImuColumnsOptions {
   char delimiter = ',';  // ' ' means runs of blanks
   // Mounting: w_b = C_bs * w_s, f_b = C_bs * f_s.
   Eigen::Matrix3d C_bs = Eigen::Matrix3d::Identity();
+  // OK, or an error saying what is wrong (no file context: callers add it).
+  Status Validate() const;
+  // The former bool form, kept only because apps/cmd_identify.cc (another
+  // owner's file) still calls it: false with *error = Validate().message().
+  // Remove once that caller uses Status Validate().
   bool Validate(std::string* error) const;
 };
 // Reads an IMU record in arbitrary column layout, gzip transparent (".gz").

@@ -109,19 +109,25 @@ TEST(IoImuColumnsTest, BadOptionsAndRows) {
   const TempDir temp_dir("bridgenav_io");
   const std::string& dir = temp_dir.path();
   ImuColumnsOptions o = ByIndex();
-  std::string err;
-  EXPECT_TRUE(o.Validate(&err)) << err;
+  const Status valid = o.Validate();
+  EXPECT_TRUE(valid.ok()) << valid.message();
   ImuColumnsOptions both = o;
   both.time_column = 6;
-  EXPECT_FALSE(both.Validate(&err));
-  EXPECT_THAT(err, HasSubstr("exactly one"));
+  const Status both_status = both.Validate();
+  EXPECT_FALSE(both_status.ok());
+  EXPECT_THAT(both_status.message(), HasSubstr("exactly one"));
   ImuColumnsOptions rot = o;
   rot.C_bs = -Eigen::Matrix3d::Identity();  // det -1: a reflection
-  EXPECT_FALSE(rot.Validate(&err));
+  EXPECT_FALSE(rot.Validate().ok());
   ImuColumnsOptions missing = o;
   missing.acc_columns[2] = -1;
+  const Status missing_status = missing.Validate();
+  EXPECT_FALSE(missing_status.ok());
+  EXPECT_THAT(missing_status.message(), HasSubstr("acc column 2"));
+  // The bool form (still used by apps/cmd_identify.cc) reports the same text.
+  std::string err;
   EXPECT_FALSE(missing.Validate(&err));
-  EXPECT_THAT(err, HasSubstr("acc column 2"));
+  EXPECT_EQ(err, missing_status.message());
 
   const std::string p1 = WriteText(dir, "c.csv", "h\n1,2,3,0,0,-1\n1,2,3,0,0\n");
   EXPECT_THAT(ReadImuColumnsCsv(p1, o).status().message(),
