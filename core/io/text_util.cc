@@ -70,6 +70,11 @@ std::string_view Trim(std::string_view s) {
   return s.substr(b, e - b);
 }
 
+bool EndsWith(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 bool IsBlankOrComment(std::string_view line, char comment) {
   const std::string_view t = Trim(line);
   return t.empty() || t.front() == comment;
@@ -313,6 +318,12 @@ std::string FormatFixed(double v, int decimals) {
       std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, decimals);
   if (ec != std::errc()) return std::string();
   return std::string(buf, ptr);
+}
+
+std::string FormatSignificant(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+  return buf;
 }
 
 }  // namespace bridgenav::io

@@ -1,6 +1,6 @@
-// Internal helpers of the readers and writers: line reading (transparent for
-// gzip-compressed files), field splitting, number parsing that reports
-// "file:line: field 'x': what", and shortest round-trip number formatting.
+// Text helpers of the readers, writers and apps: line reading (transparent
+// for gzip-compressed files), field splitting, number parsing that reports
+// "file:line: field 'x': what", and the number formatters.
 #ifndef BRIDGENAV_CORE_IO_TEXT_UTIL_H_
 #define BRIDGENAV_CORE_IO_TEXT_UTIL_H_
 
@@ -49,6 +49,8 @@ class LineReader {
 };
 
 std::string_view Trim(std::string_view s);
+// True if `s` ends with `suffix` (case-sensitive).
+bool EndsWith(std::string_view s, std::string_view suffix);
 // True for an empty/whitespace line or one whose first non-blank character
 // is `comment`.
 bool IsBlankOrComment(std::string_view line, char comment = '#');
@@ -126,10 +128,18 @@ Status CheckGnssForWriting(const std::string& path,
                            const std::vector<GnssSample>& samples);
 Status CheckTrajectoryForWriting(const std::string& path, const Trajectory& trajectory);
 
-// Shortest decimal text that reads back to the same double; "" for NaN.
+// The number formatters of every text output (data files, YAML, messages);
+// each output keeps its own format.
+// Shortest decimal text that reads back to the same double; "" for NaN,
+// "0" for -0 (the data files and error messages).
 std::string FormatDouble(double v);
-// Fixed-point text with `decimals` digits after the point; "" for NaN.
+// Fixed-point text with `decimals` digits after the point; "" for NaN, -0
+// as 0 (seconds of week, KML coordinates).
 std::string FormatFixed(double v, int decimals);
+// printf "%.<digits>g": at most `digits` significant digits, trailing zeros
+// dropped; NaN, infinities and -0 print as printf prints them (the
+// simulator's YAML and CSV files, 15 digits).
+std::string FormatSignificant(double v, int digits);
 
 }  // namespace bridgenav::io
 

@@ -12,12 +12,13 @@
 #include "core/rotation.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TestDir;
 using testing::WriteText;
 
 ImuColumnsOptions ByIndex() {
@@ -34,7 +35,8 @@ ImuColumnsOptions ByIndex() {
 }
 
 TEST(IoImuColumnsTest, IndexColumnsUnitsRateAndGzip) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string text =
       "gyro_x_dps,gyro_y_dps,gyro_z_dps,acc_x_g,acc_y_g,acc_z_g\n"
       "1,2,3,0,0,-1\n"
@@ -71,7 +73,8 @@ TEST(IoImuColumnsTest, IndexColumnsUnitsRateAndGzip) {
 }
 
 TEST(IoImuColumnsTest, NamedColumnsTimeColumnAndBlanks) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   const std::string path = WriteText(dir, "b.txt",
                                      "# logger v1\n"
                                      "t_ms ax ay az gx gy gz\n"
@@ -105,21 +108,28 @@ TEST(IoImuColumnsTest, NamedColumnsTimeColumnAndBlanks) {
 }
 
 TEST(IoImuColumnsTest, BadOptionsAndRows) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   ImuColumnsOptions o = ByIndex();
-  std::string err;
-  EXPECT_TRUE(o.Validate(&err)) << err;
+  const Status valid = o.Validate();
+  EXPECT_TRUE(valid.ok()) << valid.message();
   ImuColumnsOptions both = o;
   both.time_column = 6;
-  EXPECT_FALSE(both.Validate(&err));
-  EXPECT_THAT(err, HasSubstr("exactly one"));
+  const Status both_status = both.Validate();
+  EXPECT_FALSE(both_status.ok());
+  EXPECT_THAT(both_status.message(), HasSubstr("exactly one"));
   ImuColumnsOptions rot = o;
   rot.C_bs = -Eigen::Matrix3d::Identity();  // det -1: a reflection
-  EXPECT_FALSE(rot.Validate(&err));
+  EXPECT_FALSE(rot.Validate().ok());
   ImuColumnsOptions missing = o;
   missing.acc_columns[2] = -1;
+  const Status missing_status = missing.Validate();
+  EXPECT_FALSE(missing_status.ok());
+  EXPECT_THAT(missing_status.message(), HasSubstr("acc column 2"));
+  // The bool form (still used by apps/cmd_identify.cc) reports the same text.
+  std::string err;
   EXPECT_FALSE(missing.Validate(&err));
-  EXPECT_THAT(err, HasSubstr("acc column 2"));
+  EXPECT_EQ(err, missing_status.message());
 
   const std::string p1 = WriteText(dir, "c.csv", "h\n1,2,3,0,0,-1\n1,2,3,0,0\n");
   EXPECT_THAT(ReadImuColumnsCsv(p1, o).status().message(),
@@ -163,7 +173,8 @@ TEST(IoImuColumnsTest, Adis16405StaticRecord) {
 }
 
 TEST(IoKmlTest, LineStringAndEscaping) {
-  const std::string dir = TestDir();
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
   Trajectory t(2);
   t[0].state.lla = Eigen::Vector3d(DegToRad(45.5), DegToRad(-73.55), 20.0);
   t[1].state.lla = Eigen::Vector3d(DegToRad(45.5001), DegToRad(-73.5501), 21.5);
