@@ -65,7 +65,7 @@ BENCHMARK(BM_FullTable2)
 
 // Stages on one axis (gyro x).
 void BM_StageLod(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   const WaveletFilters f = *MakeWavelet("db4");
   std::vector<double> out;
   WaveletWorkspace ws;
@@ -79,7 +79,7 @@ BENCHMARK(BM_StageLod)->Arg(2)->Arg(8)->Unit(benchmark::kMillisecond);
 
 // Autocovariance up to lag N / range(0) (the pipeline's default is N / 2).
 void BM_StageAcov(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   const int max_lag = static_cast<int>(y.size() / state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(Autocovariance(y, max_lag));
 }
@@ -87,7 +87,7 @@ BENCHMARK(BM_StageAcov)->Arg(2)->Arg(4)->Arg(16)->Unit(benchmark::kMillisecond);
 
 // AR(p) fit of one axis: Args({method, order}).
 void BM_StageAr(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   const ArMethod m = static_cast<ArMethod>(state.range(0));
   const int order = static_cast<int>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(FitAr(y, order, m));
@@ -99,13 +99,13 @@ BENCHMARK(BM_StageAr)
     ->Unit(benchmark::kMillisecond);
 
 void BM_StageMl(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   for (auto _ : state) benchmark::DoNotOptimize(FitGaussMarkovWhiteMl(y, 1.0 / 200.0));
 }
 BENCHMARK(BM_StageMl)->Unit(benchmark::kMillisecond);
 
 void BM_StageAllanDenseAndFit(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   AllanFitOptions fo;
   fo.fit_gauss_markov = true;
   for (auto _ : state) {

@@ -22,10 +22,10 @@ Status FieldError(const std::string& field, const std::string& what) {
   return Status::Error("field '" + field + "': " + what);
 }
 
-constexpr const char* kAxisLabels[kNumAxes] = {"Acc x", "Acc y", "Acc z",
-                                               "Gyr x", "Gyr y", "Gyr z"};
-constexpr const char* kAxisKeys[kNumAxes] = {"acc_x", "acc_y", "acc_z",
-                                             "gyr_x", "gyr_y", "gyr_z"};
+constexpr const char* kAxisLabels[kNumAxes] = {"Gyr x", "Gyr y", "Gyr z",
+                                               "Acc x", "Acc y", "Acc z"};
+constexpr const char* kAxisKeys[kNumAxes] = {"gyr_x", "gyr_y", "gyr_z",
+                                             "acc_x", "acc_y", "acc_z"};
 
 std::vector<std::string> SplitCommas(const std::string& s) {
   std::vector<std::string> out;
@@ -465,11 +465,11 @@ std::array<std::vector<double>, kNumAxes> RateSeriesFromImu(const ImuData& imu) 
   std::array<std::vector<double>, kNumAxes> s;
   for (auto& v : s) v.reserve(imu.samples.size());
   for (const ImuSample& x : imu.samples) {
-    const Eigen::Vector3d f = x.specific_force();
     const Eigen::Vector3d w = x.gyro_rate();
+    const Eigen::Vector3d f = x.specific_force();
     for (int i = 0; i < 3; ++i) {
-      s[i].push_back(f[i]);
-      s[3 + i].push_back(w[i]);
+      s[GyroAxis(i)].push_back(w[i]);
+      s[AccelAxis(i)].push_back(f[i]);
     }
   }
   return s;
@@ -520,11 +520,7 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
       if (ax.allan_terms.rate_random_walk > 0.0) m.random_walk = ax.allan_terms.rate_random_walk;
       if (ax.allan_terms.quantization > 0.0) m.quantization = ax.allan_terms.quantization;
     }
-    if (IsGyroAxis(a)) {
-      model.gyro[a - 3] = m;
-    } else {
-      model.accel[a] = m;
-    }
+    (IsGyroAxis(a) ? model.gyro : model.accel)[SensorComponent(a)] = m;
   }
   const Status s = ValidateNoiseModel(model, "noise model");
   if (!s.ok()) return s;
@@ -568,7 +564,7 @@ std::string Table2Markdown(const IdentificationResult& r) {
   std::snprintf(head, sizeof(head),
                 "Table 2: 1GMP parameters per method (%zu samples at %.6g Hz, %.6g s). "
                 "sigma_w^2 = driving-noise variance at the sample interval (eq. 12), "
-                "acc in (m/s^2)^2, gyro in (rad/s)^2; beta = 1/Tc in 1/s.\n\n",
+                "gyro in (rad/s)^2, acc in (m/s^2)^2; beta = 1/Tc in 1/s.\n\n",
                 r.n_samples, 1.0 / r.dt_s, r.n_samples * r.dt_s);
   os << head;
   if (!lod_methods.empty()) {
@@ -614,8 +610,9 @@ std::string AllanCurvesCsv(const IdentificationResult& r) {
 
 std::string AllanTermsMarkdown(const IdentificationResult& r) {
   std::ostringstream os;
-  os << "| Axis | white (VRW m/s/sqrt(h) or ARW deg/sqrt(h)) | bias instability (ug or deg/h) "
-        "| random walk (m/s/h/sqrt(h) or deg/h/sqrt(h)) | 1GMP sigma (ug or deg/h) | 1GMP Tc (s) |\n"
+  os << "| Axis | white (ARW deg/sqrt(h) or VRW m/s/sqrt(h)) "
+        "| bias instability (deg/h or ug) | random walk (deg/h/sqrt(h) or m/s/h/sqrt(h)) "
+        "| 1GMP sigma (deg/h or ug) | 1GMP Tc (s) |\n"
         "|---|---:|---:|---:|---:|---:|\n";
   char buf[256];
   for (int a = 0; a < kNumAxes; ++a) {

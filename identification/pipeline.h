@@ -2,8 +2,9 @@
 // (sections 3.1 and 4.1) for a static IMU record, the Allan curves, and the
 // noise-model file the filters and the smoother read.
 //
-// For each of the six axes (paper order Acc x, y, z, Gyr x, y, z; SI rates:
-// m/s^2 and rad/s) and each method x LOD it reports the 1GMP of eqs. 10-13:
+// For each of the six axes (gyro x, y, z, then acc x, y, z, the axis order of
+// core/noise_model.h, the simulator and the readers; SI rates: rad/s and
+// m/s^2) and each method x LOD it reports the 1GMP of eqs. 10-13:
 //   beta = 1/Tc, the steady-state variance sigma^2 and the driving-noise
 //   variance at the full sample interval dt,
 //     sigma_w^2 = sigma^2 (1 - exp(-2 beta dt))      (eq. 12),
@@ -63,10 +64,16 @@ StatusOr<std::vector<int>> ParseLodList(const std::string& list,
 // True for the methods that run on the LOD-denoised series.
 bool MethodUsesLod(IdentMethod method);
 
-// Axis index 0..5 <-> "Acc x" ... "Gyr z".
+// Axis index 0..5 <-> "Gyr x", "Gyr y", "Gyr z", "Acc x", "Acc y", "Acc z":
+// gyro first, as everywhere in the project.
 constexpr int kNumAxes = 6;
 const char* AxisLabel(int axis);
-inline bool IsGyroAxis(int axis) { return axis >= 3; }
+// Axis index of gyro / accelerometer component i (0, 1, 2 = x, y, z).
+constexpr int GyroAxis(int i) { return i; }
+constexpr int AccelAxis(int i) { return 3 + i; }
+constexpr bool IsGyroAxis(int axis) { return axis < 3; }
+// Component (0, 1, 2 = x, y, z) of an axis index within its sensor.
+constexpr int SensorComponent(int axis) { return axis % 3; }
 
 struct PipelineOptions {
   std::vector<int> lods = {2, 6, 8};
@@ -146,13 +153,14 @@ struct IdentificationResult {
 };
 
 // Runs the pipeline on six rate series of equal length at interval dt_s, in
-// paper order (acc x, y, z [m/s^2], gyro x, y, z [rad/s]). Errors: unequal
+// axis order (gyro x, y, z [rad/s], acc x, y, z [m/s^2]). Errors: unequal
 // or too short series, non-finite samples (axis and index), bad options.
 StatusOr<IdentificationResult> IdentifyRateSeries(
     const std::array<std::vector<double>, kNumAxes>& series, double dt_s,
     const PipelineOptions& options);
 
-// Rates of an IMU record (increments / dt of each sample), paper order.
+// Rates of an IMU record (increments / dt of each sample), axis order (gyro
+// first).
 std::array<std::vector<double>, kNumAxes> RateSeriesFromImu(const ImuData& imu);
 
 // IdentifyRateSeries on an IMU record at dt_s (the nominal rate of the
@@ -179,14 +187,18 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
 StatusOr<IdentMethod> DefaultNoiseModelMethod(const IdentificationResult& result, int lod);
 
 // Table 2 in the paper's layout: one Markdown table per LOD (and one for the
-// raw-series methods), rows Acc x..Gyr z, per method the pair sigma_w^2 and
+// raw-series methods), rows Gyr x..Acc z, per method the pair sigma_w^2 and
 // beta, beta printed in 1/s and as 1/Tc like the paper (e.g. "3.85e-04 =
 // 1/2600"). SI units.
 std::string Table2Markdown(const IdentificationResult& result);
-// Long format: axis,method,lod,ok,sigma_w2,beta_per_s,tc_s,sigma2,a1.
+// Long format: axis,method,lod,ok,sigma_w2,beta_per_s,tc_s,sigma2,a1; one
+// row per axis (gyr_x, gyr_y, gyr_z, acc_x, acc_y, acc_z, in this order) and
+// estimate (LOD methods x LODs, then ml, allan), lod "raw" for the raw-series
+// methods, ok 0/1, numbers %.17g.
 std::string Table2Csv(const IdentificationResult& result);
 // "axis,tau_s,avar,adev,n_terms,adev_rel_sigma,edf,avar_lo,avar_hi" for all
-// axes that have an Allan curve (axis as "acc_x" ... "gyr_z").
+// axes that have an Allan curve, axis by axis in axis order (axis as "gyr_x"
+// ... "acc_z"), tau increasing.
 std::string AllanCurvesCsv(const IdentificationResult& result);
 // Allan noise terms in datasheet units (VRW m/s/sqrt(h), ARW deg/sqrt(h),
 // bias instability ug and deg/h, ...) as a Markdown table.

@@ -17,24 +17,31 @@ namespace {
 
 // Six axes of 1GMP (sigma, Tc) + white (sigma_v) + constant, exact
 // discretisation, 2^15 samples at 100 Hz (328 s): small enough for a unit
-// test, long enough (T / Tc >= 30) for every method to find a 1GMP.
+// test, long enough (T / Tc >= 30) for every method to find a 1GMP. The
+// accelerometer axes are drawn first (Tc 4, 5, 6 s), then the gyros (Tc 7,
+// 8, 9 s): the draw order of the record as first written, so its numbers do
+// not depend on the axis order of the arrays.
 std::array<std::vector<double>, kNumAxes> SmallRecord(uint64_t seed, double dt) {
   std::mt19937_64 gen(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   const int n = 1 << 15;
   std::array<std::vector<double>, kNumAxes> s;
-  for (int a = 0; a < kNumAxes; ++a) {
-    const double sigma = a < 3 ? 2e-3 : 1e-3;
-    const double tc = 4.0 + a;
-    const double sigma_v = a < 3 ? 4e-3 : 3e-3;
-    const double offset = a == 2 ? 9.8 : 0.01 * a;
-    const double phi = std::exp(-dt / tc);
-    const double q = sigma * std::sqrt(1.0 - phi * phi);
-    double x = sigma * normal(gen);
-    s[a].resize(n);
-    for (int k = 0; k < n; ++k) {
-      x = phi * x + q * normal(gen);
-      s[a][k] = offset + x + sigma_v * normal(gen);
+  int draw = 0;
+  for (const bool gyro : {false, true}) {
+    for (int i = 0; i < 3; ++i, ++draw) {
+      const int a = gyro ? GyroAxis(i) : AccelAxis(i);
+      const double sigma = gyro ? 1e-3 : 2e-3;
+      const double tc = 4.0 + draw;
+      const double sigma_v = gyro ? 3e-3 : 4e-3;
+      const double offset = !gyro && i == 2 ? 9.8 : 0.01 * draw;
+      const double phi = std::exp(-dt / tc);
+      const double q = sigma * std::sqrt(1.0 - phi * phi);
+      double x = sigma * normal(gen);
+      s[a].resize(n);
+      for (int k = 0; k < n; ++k) {
+        x = phi * x + q * normal(gen);
+        s[a][k] = offset + x + sigma_v * normal(gen);
+      }
     }
   }
   return s;
@@ -139,8 +146,8 @@ TEST(Pipeline, NoiseModelRoundTripAndChoice) {
   ASSERT_TRUE(model.ok()) << model.status().message();
   EXPECT_DOUBLE_EQ(model->rate_hz, 100.0);
   for (int i = 0; i < 3; ++i) {
-    const MethodEstimate* acc = r->Find(i, IdentMethod::kMl, 0);
-    const MethodEstimate* gyr = r->Find(3 + i, IdentMethod::kMl, 0);
+    const MethodEstimate* acc = r->Find(AccelAxis(i), IdentMethod::kMl, 0);
+    const MethodEstimate* gyr = r->Find(GyroAxis(i), IdentMethod::kMl, 0);
     EXPECT_DOUBLE_EQ(model->accel[i].gm_beta_per_s, acc->beta_per_s);
     EXPECT_DOUBLE_EQ(model->gyro[i].gm_sigma, std::sqrt(gyr->sigma2));
     EXPECT_EQ(model->gyro[i].method, "gm_white_ml");
@@ -165,7 +172,8 @@ TEST(Pipeline, NoiseModelRoundTripAndChoice) {
   ASSERT_TRUE(burg.ok()) << burg.status().message();
   EXPECT_EQ(burg->accel[0].method, "burg");
   EXPECT_EQ(burg->accel[0].lod, 4);
-  EXPECT_DOUBLE_EQ(burg->accel[0].gm_beta_per_s, r->Find(0, IdentMethod::kBurg, 4)->beta_per_s);
+  EXPECT_DOUBLE_EQ(burg->accel[0].gm_beta_per_s,
+                   r->Find(AccelAxis(0), IdentMethod::kBurg, 4)->beta_per_s);
   choice.lod = 6;  // not run
   EXPECT_FALSE(BuildNoiseModel(*r, choice).ok());
 
@@ -188,7 +196,7 @@ TEST(Pipeline, TablesHaveEveryRowAndColumn) {
   auto r = IdentifyRateSeries(SmallRecord(2, dt), dt, SmallOptions());
   ASSERT_TRUE(r.ok());
   const std::string md = Table2Markdown(*r);
-  for (const char* s : {"Acc x", "Acc y", "Acc z", "Gyr x", "Gyr y", "Gyr z", "2 LODs", "4 LODs",
+  for (const char* s : {"Gyr x", "Gyr y", "Gyr z", "Acc x", "Acc y", "Acc z", "2 LODs", "4 LODs",
                         "ACF-based", "YW-ARP-based", "BURG's-ARP-based", "MCOV-ARP-based",
                         "ML 1GMP+white", "Allan fit"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
@@ -219,11 +227,11 @@ TEST(Pipeline, BadInputIsAnError) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("lod"), std::string::npos) << r.status().message();
   o = SmallOptions();
-  s[4][77] = std::nan("");
+  s[GyroAxis(1)][77] = std::nan("");
   r = IdentifyRateSeries(s, dt, o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("gyr_y[77]"), std::string::npos) << r.status().message();
-  s[4].pop_back();
+  s[GyroAxis(1)].pop_back();
   EXPECT_FALSE(IdentifyRateSeries(s, dt, o).ok());
   EXPECT_FALSE(ParseIdentMethodList("acf,foo").ok());
   EXPECT_FALSE(ParseIdentMethodList("yw,yw").ok());

@@ -32,7 +32,7 @@ struct TrueAxis {
 
 // Error-free static record (zero increments: only the sensor errors remain;
 // the pipeline removes the mean, so gravity and earth rate do not matter)
-// corrupted by the profile, as six rate series in paper order.
+// corrupted by the profile, as six rate series in axis order (gyro first).
 std::array<std::vector<double>, kNumAxes> Simulate(const sim::ImuErrorProfile& profile,
                                                    double duration_s, uint64_t seed) {
   const int64_t n = static_cast<int64_t>(std::llround(duration_s / kDt));
@@ -49,8 +49,8 @@ std::array<std::vector<double>, kNumAxes> Simulate(const sim::ImuErrorProfile& p
 std::array<TrueAxis, kNumAxes> Truth(const sim::ImuErrorProfile& p) {
   std::array<TrueAxis, kNumAxes> t;
   for (int i = 0; i < 3; ++i) {
-    t[i] = {p.accel.gm_sigma[i], p.accel.gm_tc_s[i]};
-    t[3 + i] = {p.gyro.gm_sigma[i], p.gyro.gm_tc_s[i]};
+    t[GyroAxis(i)] = {p.gyro.gm_sigma[i], p.gyro.gm_tc_s[i]};
+    t[AccelAxis(i)] = {p.accel.gm_sigma[i], p.accel.gm_tc_s[i]};
   }
   return t;
 }
@@ -184,7 +184,7 @@ TEST(TruthRecovery, FullMicroIbbLikeProfileTable) {
     const MethodEstimate* ml = r->Find(a, IdentMethod::kMl, 0);
     ASSERT_NE(ml, nullptr);
     ASSERT_TRUE(ml->ok) << ml->error;
-    const double tc2 = IsGyroAxis(a) ? p.gyro.gm2_tc_s[a - 3] : p.accel.gm2_tc_s[a];
+    const double tc2 = (IsGyroAxis(a) ? p.gyro.gm2_tc_s : p.accel.gm2_tc_s)[SensorComponent(a)];
     EXPECT_GT(ml->tc_s, tc2) << AxisLabel(a);
     EXPECT_LT(ml->tc_s, truth[a].tc_s) << AxisLabel(a);
     for (const MethodEstimate& e : r->axes[a].estimates) {
