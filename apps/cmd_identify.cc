@@ -1,11 +1,10 @@
 // bridgenav identify: stochastic error identification of a static IMU record
 // (paper sections 3.1 and 4.1): Table 2 (sigma_w^2 and beta per axis, method
 // and LOD), the Allan curves and the noise-model file read by the filters and
-// the smoother. The work is in identification/pipeline.h; this file parses,
-// validates, reads the record, calls the library and writes the outputs
-// atomically (all outputs are prepared before any is committed).
-#include <malloc.h>
-
+// the smoother. The work is in identification/pipeline.h and the readers
+// (core/io/readers.h); this file parses the flags, reads the record, calls the
+// library and writes the outputs atomically (all outputs are prepared before
+// any is committed).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +21,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/readers.h"
 #include "core/noise_model.h"
+#include "identification/heap_tuning.h"
 #include "identification/pipeline.h"
 
 DEFINE_double(rate, 0.0,
@@ -57,15 +57,18 @@ DEFINE_int32(columns_time, -1, "--format columns: 0-based time column [s], -1 = 
 namespace bridgenav::apps {
 namespace {
 
-// An error about an option or a value that is not from a file line:
-// "field 'name': what" (the FormatDataError layout without file and line).
-Status FieldError(const std::string& field, const std::string& what) {
-  return Status::Error("field '" + field + "': " + what);
-}
+using identification::FieldError;
 
 int Fail(const Status& s) {
   std::cerr << "bridgenav identify: " << s.message() << "\n";
   return 1;
+}
+
+// `value`, or its error with "context: " prepended.
+template <typename T>
+StatusOr<T> WithContext(StatusOr<T> value, const std::string& context) {
+  if (!value.ok()) return value.status().WithContext(context);
+  return value;
 }
 
 Status ParseThreeInts(const std::string& flag, const std::string& text, int out[3]) {
@@ -84,45 +87,45 @@ Status ParseThreeInts(const std::string& flag, const std::string& text, int out[
   return Status::Ok();
 }
 
+// --format columns: the layout of the --columns_* flags.
+StatusOr<io::ImuColumnsOptions> ColumnsFromFlags() {
+  io::ImuColumnsOptions opt;
+  BRIDGENAV_RETURN_IF_ERROR(
+      ParseThreeInts("columns_gyro", FLAGS_columns_gyro, opt.gyro_columns));
+  BRIDGENAV_RETURN_IF_ERROR(
+      ParseThreeInts("columns_acc", FLAGS_columns_acc, opt.acc_columns));
+  if (FLAGS_columns_gyro_unit == "dps") {
+    opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kDegPerS;
+  } else if (FLAGS_columns_gyro_unit == "rad_per_s") {
+    opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kRadPerS;
+  } else {
+    return FieldError("columns_gyro_unit", "expected dps or rad_per_s");
+  }
+  if (FLAGS_columns_acc_unit == "g") {
+    opt.acc_unit = io::ImuColumnsOptions::AccUnit::kG;
+  } else if (FLAGS_columns_acc_unit == "mps2") {
+    opt.acc_unit = io::ImuColumnsOptions::AccUnit::kMps2;
+  } else {
+    return FieldError("columns_acc_unit", "expected g or mps2");
+  }
+  opt.header_lines = FLAGS_columns_header_lines;
+  opt.time_column = FLAGS_columns_time;
+  return opt;
+}
+
 StatusOr<ImuData> ReadRecord() {
   const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
   if (format == "csv") return io::ReadImuCsv(FLAGS_imu);
   io::ImuColumnsOptions opt;
-  if (format == "adis16405") {
-    // gyro_x_dps,gyro_y_dps,gyro_z_dps,acc_x_g,acc_y_g,acc_z_g, one header
-    // line, no time column (README of the record). Sensor axes are kept
-    // (z down): identification is per sensor axis and removes the mean.
-    for (int i = 0; i < 3; ++i) {
-      opt.gyro_columns[i] = i;
-      opt.acc_columns[i] = 3 + i;
-    }
-    opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kDegPerS;
-    opt.acc_unit = io::ImuColumnsOptions::AccUnit::kG;
-    opt.header_lines = 1;
-  } else if (format == "columns") {
-    Status s = ParseThreeInts("columns_gyro", FLAGS_columns_gyro, opt.gyro_columns);
-    if (!s.ok()) return s;
-    s = ParseThreeInts("columns_acc", FLAGS_columns_acc, opt.acc_columns);
-    if (!s.ok()) return s;
-    if (FLAGS_columns_gyro_unit == "dps") {
-      opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kDegPerS;
-    } else if (FLAGS_columns_gyro_unit == "rad_per_s") {
-      opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kRadPerS;
-    } else {
-      return FieldError("columns_gyro_unit", "expected dps or rad_per_s");
-    }
-    if (FLAGS_columns_acc_unit == "g") {
-      opt.acc_unit = io::ImuColumnsOptions::AccUnit::kG;
-    } else if (FLAGS_columns_acc_unit == "mps2") {
-      opt.acc_unit = io::ImuColumnsOptions::AccUnit::kMps2;
-    } else {
-      return FieldError("columns_acc_unit", "expected g or mps2");
-    }
-    opt.header_lines = FLAGS_columns_header_lines;
-    opt.time_column = FLAGS_columns_time;
+  if (format == "columns") {
+    BRIDGENAV_ASSIGN_OR_RETURN(opt, ColumnsFromFlags());
   } else {
-    return FieldError("format", "unknown IMU format '" + format +
-                                          "' for identify (csv | columns | adis16405)");
+    StatusOr<io::ImuColumnsOptions> preset = io::ImuColumnsPreset(format);
+    if (!preset.ok()) {
+      return FieldError("format", "unknown IMU format '" + format +
+                                      "' for identify (csv | columns | " + "adis16405)");
+    }
+    opt = *preset;
   }
   if (opt.time_column < 0 && !(FLAGS_rate > 0.0)) {
     return FieldError("rate", "--rate HZ is required when the file has no time column");
@@ -133,82 +136,81 @@ StatusOr<ImuData> ReadRecord() {
   return io::ReadImuColumnsCsv(FLAGS_imu, opt);
 }
 
-int RunIdentify() {
-  // Keep freed large blocks in the heap instead of returning them to the
-  // kernel: every stage allocates multi-megabyte scratch vectors (FFT
-  // buffers, demeaned copies), and with glibc's defaults each one is
-  // mmapped and page-faulted anew. Measured on the 2 h, 200 Hz, 6-axis
-  // benchmark (bench/identification_bench): 5.0 s -> 3.2 s CPU.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  if (FLAGS_imu.empty()) return Fail(FieldError("imu", "--imu FILE is required"));
-  if (FLAGS_rate < 0.0 || !std::isfinite(FLAGS_rate)) {
-    return Fail(FieldError("rate", "must be a positive rate in Hz"));
-  }
+StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
   identification::PipelineOptions options;
-  {
-    auto methods = identification::ParseIdentMethodList(FLAGS_methods, "methods");
-    if (!methods.ok()) return Fail(methods.status());
-    options.methods = *methods;
-    auto lods = identification::ParseLodList(FLAGS_lod, "lod");
-    if (!lods.ok()) return Fail(lods.status());
-    options.lods = *lods;
-    auto mode = identification::ParseWaveletMode(FLAGS_wavelet_mode);
-    if (!mode.ok()) return Fail(mode.status().WithContext("--wavelet_mode"));
-    options.wavelet_mode = *mode;
-    options.wavelet = FLAGS_wavelet;
-    auto conv = identification::ParseAllanConvention(FLAGS_allan_convention);
-    if (!conv.ok()) return Fail(conv.status().WithContext("--allan_convention"));
-    options.allan.convention = *conv;
-    options.allan_per_decade = FLAGS_allan_per_decade;
-    options.threads = FLAGS_identify_threads;
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      options.methods, identification::ParseIdentMethodList(FLAGS_methods, "methods"));
+  BRIDGENAV_ASSIGN_OR_RETURN(options.lods,
+                             identification::ParseLodList(FLAGS_lod, "lod"));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      options.wavelet_mode,
+      WithContext(identification::ParseWaveletMode(FLAGS_wavelet_mode),
+                  "--wavelet_mode"));
+  options.wavelet = FLAGS_wavelet;
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      options.allan.convention,
+      WithContext(identification::ParseAllanConvention(FLAGS_allan_convention),
+                  "--allan_convention"));
+  options.allan_per_decade = FLAGS_allan_per_decade;
+  options.threads = FLAGS_identify_threads;
+  return options;
+}
+
+Status Identify() {
+  // Process-wide allocator setting for the pipeline's large scratch vectors;
+  // what it measured: identification/heap_tuning.h.
+  identification::KeepFreedMemoryInHeap();
+  if (FLAGS_imu.empty()) return FieldError("imu", "--imu FILE is required");
+  if (FLAGS_rate < 0.0 || !std::isfinite(FLAGS_rate)) {
+    return FieldError("rate", "must be a positive rate in Hz");
   }
+  BRIDGENAV_ASSIGN_OR_RETURN(identification::PipelineOptions options,
+                             PipelineOptionsFromFlags());
   identification::NoiseModelChoice choice;
   choice.lod = FLAGS_model_lod > 0 ? FLAGS_model_lod : options.lods.front();
   choice.imu_name = FLAGS_imu_name;
   const bool auto_model = FLAGS_model_method == "auto";
   if (!auto_model) {
-    auto m = identification::ParseIdentMethod(FLAGS_model_method);
-    if (!m.ok()) return Fail(m.status().WithContext("--model_method"));
-    choice.gm_method = *m;
+    BRIDGENAV_ASSIGN_OR_RETURN(
+        choice.gm_method,
+        WithContext(identification::ParseIdentMethod(FLAGS_model_method),
+                    "--model_method"));
   }
 
-  StatusOr<ImuData> imu = ReadRecord();
-  if (!imu.ok()) return Fail(imu.status());
-  if (imu->samples.size() < 2) {
-    return Fail(DataError(FLAGS_imu, 0, "imu", "fewer than two samples"));
-  }
-  double dt_s = imu->stats.nominal_dt;
+  BRIDGENAV_ASSIGN_OR_RETURN(const ImuData imu, ReadRecord());
+  if (imu.samples.size() < 2)
+    return DataError(FLAGS_imu, 0, "imu", "fewer than two samples");
+  double dt_s = imu.stats.nominal_dt;
   if (FLAGS_rate > 0.0) {
     const double dt_flag = 1.0 / FLAGS_rate;
     if (dt_s > 0.0 && std::abs(dt_s - dt_flag) > 0.01 * dt_flag) {
       char buf[160];
       std::snprintf(buf, sizeof(buf), "--rate %.6g Hz disagrees with the record's %.6g Hz",
                     FLAGS_rate, 1.0 / dt_s);
-      return Fail(DataError(FLAGS_imu, 0, "rate", buf));
+      return DataError(FLAGS_imu, 0, "rate", buf);
     }
     dt_s = dt_flag;
   }
-  if (!(dt_s > 0.0)) return Fail(DataError(FLAGS_imu, 0, "rate", "no sample interval"));
-  if (imu->stats.gaps > 0) {
-    std::cerr << "bridgenav identify: warning: " << imu->stats.gaps
+  if (!(dt_s > 0.0)) return DataError(FLAGS_imu, 0, "rate", "no sample interval");
+  if (imu.stats.gaps > 0) {
+    std::cerr << "bridgenav identify: warning: " << imu.stats.gaps
               << " gaps in the record; the series is treated as uniform\n";
   }
-  std::cerr << "bridgenav identify: " << imu->samples.size() << " samples at " << 1.0 / dt_s
-            << " Hz (" << imu->samples.size() * dt_s << " s)\n";
+  std::cerr << "bridgenav identify: " << imu.samples.size() << " samples at "
+            << 1.0 / dt_s << " Hz (" << imu.samples.size() * dt_s << " s)\n";
   options.progress = [](const std::string& stage, double fraction) {
     std::fprintf(stderr, "bridgenav identify: [%3.0f%%] %s\n", 100.0 * fraction, stage.c_str());
   };
-  StatusOr<identification::IdentificationResult> result =
-      identification::IdentifyImu(*imu, dt_s, options);
-  if (!result.ok()) return Fail(result.status().WithContext(FLAGS_imu));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const identification::IdentificationResult result,
+      WithContext(identification::IdentifyImu(imu, dt_s, options), FLAGS_imu));
 
-  const std::string table = identification::Table2Markdown(*result);
-  const bool has_allan = result->axes[0].has_allan;
+  const std::string table = identification::Table2Markdown(result);
+  const bool has_allan = result.axes[0].has_allan;
   std::string allan_terms;
   if (has_allan) {
     allan_terms = "### Allan noise terms (fit, datasheet units)\n\n" +
-                  identification::AllanTermsMarkdown(*result);
+                  identification::AllanTermsMarkdown(result);
   }
   std::printf("%s%s", table.c_str(), allan_terms.c_str());
 
@@ -216,58 +218,43 @@ int RunIdentify() {
   std::vector<std::unique_ptr<io::AtomicFileWriter>> writers;
   auto stage = [&](const std::string& path, const std::string& content) -> Status {
     auto w = std::make_unique<io::AtomicFileWriter>();
-    Status s = w->Open(path);
-    if (!s.ok()) return s;
+    BRIDGENAV_RETURN_IF_ERROR(w->Open(path));
     w->stream() << content;
     writers.push_back(std::move(w));
     return Status::Ok();
   };
   if (!FLAGS_out.empty()) {
     if (auto_model) {
-      StatusOr<identification::IdentMethod> m =
-          identification::DefaultNoiseModelMethod(*result, choice.lod);
-      if (!m.ok()) return Fail(m.status());
-      choice.gm_method = *m;
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          choice.gm_method, identification::DefaultNoiseModelMethod(result, choice.lod));
       std::cerr << "bridgenav identify: noise model 1GMP from "
-                << identification::IdentMethodName(*m) << "\n";
+                << identification::IdentMethodName(choice.gm_method) << "\n";
     }
-    StatusOr<ImuNoiseModel> model = identification::BuildNoiseModel(*result, choice);
-    if (!model.ok()) return Fail(model.status());
-    Status s = stage(FLAGS_out, NoiseModelToYaml(*model));
-    if (!s.ok()) return Fail(s);
+    BRIDGENAV_ASSIGN_OR_RETURN(const ImuNoiseModel model,
+                               identification::BuildNoiseModel(result, choice));
+    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_out, NoiseModelToYaml(model)));
   }
-  if (!FLAGS_table.empty()) {
-    Status s = stage(FLAGS_table, table + allan_terms);
-    if (!s.ok()) return Fail(s);
-  }
+  if (!FLAGS_table.empty())
+    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_table, table + allan_terms));
   if (!FLAGS_table_csv.empty()) {
-    Status s = stage(FLAGS_table_csv, identification::Table2Csv(*result));
-    if (!s.ok()) return Fail(s);
+    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_table_csv, identification::Table2Csv(result)));
   }
-  std::string allan_csv = FLAGS_allan_csv == "none" ? "" : FLAGS_allan_csv;
-  if (FLAGS_allan_csv.empty() && has_allan) {
-    // Default: beside the table (or the noise model), "<stem>_allan.csv".
-    const std::string& base = !FLAGS_table.empty() ? FLAGS_table : FLAGS_out;
-    if (!base.empty()) {
-      const size_t slash = base.find_last_of('/');
-      const size_t dot = base.find_last_of('.');
-      const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
-      allan_csv = (has_ext ? base.substr(0, dot) : base) + "_allan.csv";
-    }
-  }
+  const std::string allan_csv = identification::AllanCurvesCsvPath(
+      FLAGS_allan_csv, has_allan, FLAGS_table, FLAGS_out);
   if (!allan_csv.empty()) {
-    if (!has_allan) {
-      return Fail(FieldError("allan_csv", "needs the allan method in --methods"));
-    }
-    Status s = stage(allan_csv, identification::AllanCurvesCsv(*result));
-    if (!s.ok()) return Fail(s);
+    if (!has_allan) return FieldError("allan_csv", "needs the allan method in --methods");
+    BRIDGENAV_RETURN_IF_ERROR(stage(allan_csv, identification::AllanCurvesCsv(result)));
   }
   for (auto& w : writers) {
-    Status s = w->Commit();
-    if (!s.ok()) return Fail(s);
+    BRIDGENAV_RETURN_IF_ERROR(w->Commit());
     std::cerr << "bridgenav identify: wrote " << w->path() << "\n";
   }
-  return 0;
+  return Status::Ok();
+}
+
+int RunIdentify() {
+  const Status s = Identify();
+  return s.ok() ? 0 : Fail(s);
 }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{

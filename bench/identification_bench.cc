@@ -6,8 +6,6 @@
 // Run: build/bench/identification_bench --benchmark_min_time=0.01
 #include <benchmark/benchmark.h>
 
-#include <malloc.h>
-
 #include <array>
 #include <vector>
 
@@ -16,6 +14,7 @@
 #include "identification/ar_models.h"
 #include "identification/autocovariance.h"
 #include "identification/gm_white_ml.h"
+#include "identification/heap_tuning.h"
 #include "identification/pipeline.h"
 #include "identification/wavelet.h"
 #include "sim/imu_error_model.h"
@@ -42,11 +41,9 @@ const std::array<std::vector<double>, kNumAxes>& Record() {
 void BM_FullTable2(benchmark::State& state) {
   const auto& record = Record();
   if (state.range(1) != 0) {
-    // What `bridgenav identify` does (apps/cmd_identify.cc): keep freed
-    // large blocks in the heap instead of unmapping them, so the
-    // multi-megabyte scratch vectors of each stage do not page-fault anew.
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    // What `bridgenav identify` does (identification/heap_tuning.h). Process
+    // wide and not undone: the runs with range(1) = 0 come first.
+    KeepFreedMemoryInHeap();
   }
   PipelineOptions o;  // defaults: acf, yw, burg, mcov at LOD 2/6/8, ml, allan
   o.threads = static_cast<int>(state.range(0));  // range(1): heap tuning on

@@ -295,9 +295,8 @@ StatusOr<GaussMarkovParams> GaussMarkovFromAr1(const ArModel& ar1, double dt_s) 
 
 StatusOr<GaussMarkovParams> GaussMarkovByAr1(const std::vector<double>& x, double dt_s,
                                              ArMethod method, const ArOptions& options) {
-  StatusOr<ArModel> fit = FitAr(x, 1, method, options);
-  if (!fit.ok()) return fit.status();
-  return GaussMarkovFromAr1(*fit, dt_s);
+  BRIDGENAV_ASSIGN_OR_RETURN(const ArModel fit, FitAr(x, 1, method, options));
+  return GaussMarkovFromAr1(fit, dt_s);
 }
 
 }  // namespace bridgenav::identification

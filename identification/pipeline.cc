@@ -14,13 +14,12 @@
 #include "identification/series_ops.h"
 
 namespace bridgenav::identification {
-namespace {
 
-// An error about an option or a value that is not from a file line:
-// "field 'name': what" (the FormatDataError layout without file and line).
 Status FieldError(const std::string& field, const std::string& what) {
   return Status::Error("field '" + field + "': " + what);
 }
+
+namespace {
 
 constexpr const char* kAxisLabels[kNumAxes] = {"Gyr x", "Gyr y", "Gyr z",
                                                "Acc x", "Acc y", "Acc z"};
@@ -405,8 +404,7 @@ StatusOr<IdentificationResult> IdentifyRateSeries(
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     return FieldError("rate", "sample interval must be positive and finite");
   }
-  const Status valid = options.Validate();
-  if (!valid.ok()) return valid;
+  BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   const size_t n = series[0].size();
   for (int a = 0; a < kNumAxes; ++a) {
     if (series[a].size() != n) {
@@ -522,8 +520,7 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
     }
     (IsGyroAxis(a) ? model.gyro : model.accel)[SensorComponent(a)] = m;
   }
-  const Status s = ValidateNoiseModel(model, "noise model");
-  if (!s.ok()) return s;
+  BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(model, "noise model"));
   return model;
 }
 
@@ -553,6 +550,20 @@ std::string FormatBetaAsInverse(double beta_per_s) {
     std::snprintf(buf, sizeof(buf), "1/%.3g", tc);
   }
   return buf;
+}
+
+std::string AllanCurvesCsvPath(const std::string& requested, bool has_allan,
+                               const std::string& table_path,
+                               const std::string& model_path) {
+  if (requested == "none") return "";
+  if (!requested.empty()) return requested;
+  const std::string& base = !table_path.empty() ? table_path : model_path;
+  if (!has_allan || base.empty()) return "";
+  const size_t slash = base.find_last_of('/');
+  const size_t dot = base.find_last_of('.');
+  const bool has_ext =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_ext ? base.substr(0, dot) : base) + "_allan.csv";
 }
 
 std::string Table2Markdown(const IdentificationResult& r) {

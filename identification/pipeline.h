@@ -49,6 +49,10 @@
 
 namespace bridgenav::identification {
 
+// An error about an option or a value that is not from a file line:
+// "field 'name': what" (the FormatDataError layout without file and line).
+Status FieldError(const std::string& field, const std::string& what);
+
 enum class IdentMethod { kAcf, kAcfLsq, kYuleWalker, kBurg, kModifiedCovariance, kMl, kAllan };
 
 // "acf", "acf_lsq", "yw", "burg", "mcov", "ml", "allan".
@@ -203,6 +207,16 @@ std::string AllanCurvesCsv(const IdentificationResult& result);
 // Allan noise terms in datasheet units (VRW m/s/sqrt(h), ARW deg/sqrt(h),
 // bias instability ug and deg/h, ...) as a Markdown table.
 std::string AllanTermsMarkdown(const IdentificationResult& result);
+
+// Where `bridgenav identify` writes the Allan curves. `requested` is the
+// --allan_csv value: a path (returned as is), "none" (no file) or empty: the
+// default, which, when the allan method ran (`has_allan`), is beside the
+// table (`table_path`, or without a table the noise model `model_path`) as
+// "<stem>_allan.csv", the stem being that path without the extension of its
+// file name ("out/t2.md" -> "out/t2_allan.csv"). "" means no file.
+std::string AllanCurvesCsvPath(const std::string& requested, bool has_allan,
+                               const std::string& table_path,
+                               const std::string& model_path);
 
 // "1/2600" style: 1/Tc with Tc rounded to 3 significant digits.
 std::string FormatBetaAsInverse(double beta_per_s);

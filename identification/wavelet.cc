@@ -492,21 +492,21 @@ double ApplyThreshold(double v, double t, bool soft) {
 StatusOr<ThresholdResult> ThresholdDenoise(const std::vector<double>& x,
                                            const WaveletFilters& filters, WaveletMode mode,
                                            int level, const ThresholdOptions& options) {
-  StatusOr<WaveletDecomposition> dec = Wavedec(x, filters, mode, level);
-  if (!dec.ok()) return dec.status();  // bad level
+  BRIDGENAV_ASSIGN_OR_RETURN(WaveletDecomposition dec,
+                             Wavedec(x, filters, mode, level));  // error: bad level
   // Universal threshold sqrt(2 ln N). MATLAB wden applies thselect
   // ('sqtwolog') to the wavedec coefficient vector C, so N is the total
   // number of coefficients (approximation + details), slightly above the
   // signal length in symmetric mode (100039 for 100000 samples, db4, L6).
-  size_t n_coeffs = dec->approx.size();
-  for (const auto& d : dec->details) n_coeffs += d.size();
+  size_t n_coeffs = dec.approx.size();
+  for (const auto& d : dec.details) n_coeffs += d.size();
   const double universal = std::sqrt(2.0 * std::log(static_cast<double>(n_coeffs)));
   ThresholdResult result;
   result.sigma.assign(level, 1.0);
   result.threshold.assign(level, universal);
-  const double sigma_first = NoiseSigma(dec->details[level - 1]);
+  const double sigma_first = NoiseSigma(dec.details[level - 1]);
   for (int j = 1; j <= level; ++j) {  // j = decomposition level, 1 = finest
-    std::vector<double>& d = dec->details[level - j];
+    std::vector<double>& d = dec.details[level - j];
     double sigma = 1.0;
     switch (options.noise_scale) {
       case ThresholdOptions::NoiseScale::kFirstLevel:
@@ -527,7 +527,7 @@ StatusOr<ThresholdResult> ThresholdDenoise(const std::vector<double>& x,
     }
     result.total_coefficients += d.size();
   }
-  result.denoised = Waverec(*dec, filters);
+  result.denoised = Waverec(dec, filters);
   return result;
 }
 

@@ -49,6 +49,21 @@ bool ImuColumnsOptions::Validate(std::string* error) const {
   return true;
 }
 
+StatusOr<ImuColumnsOptions> ImuColumnsPreset(const std::string& name) {
+  ImuColumnsOptions opt;
+  if (name == "adis16405") {
+    for (int i = 0; i < 3; ++i) {
+      opt.gyro_columns[i] = i;
+      opt.acc_columns[i] = 3 + i;
+    }
+    opt.gyro_unit = ImuColumnsOptions::GyroUnit::kDegPerS;
+    opt.acc_unit = ImuColumnsOptions::AccUnit::kG;
+    opt.header_lines = 1;
+    return opt;
+  }
+  return Status::Error("unknown IMU column preset '" + name + "' (adis16405)");
+}
+
 StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path,
                                     const ImuColumnsOptions& opt) {
   std::string error;

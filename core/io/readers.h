@@ -146,6 +146,13 @@ struct ImuColumnsOptions {
 // Reads an IMU record in arbitrary column layout, gzip transparent (".gz").
 // Rows are rates; increments follow the IMU sequence policy.
 StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path, const ImuColumnsOptions& opt);
+// Named column layouts of known records, for `--format NAME` (rate_hz is
+// left 0: the caller sets it, or a time column). Error for an unknown name.
+//   "adis16405"  the ADIS16405 static record (adis16405_static/, README of
+//                the record): gyro_x_dps,gyro_y_dps,gyro_z_dps,acc_x_g,
+//                acc_y_g,acc_z_g, one header line, no time column; sensor
+//                axes kept (z down, C_bs = I).
+StatusOr<ImuColumnsOptions> ImuColumnsPreset(const std::string& name);
 
 // ---- Writers for viewing ------------------------------------------------------
 Status WriteKml(const std::string& path, const Trajectory& trajectory, const std::string& name);

@@ -67,6 +67,39 @@ TEST_F(IdentifyCliTest, SimulatedStaticLogGivesTableAllanCurvesAndNoiseModel) {
   EXPECT_NEAR(model->gyro[2].white_noise_density / 5.236e-4, 1.0, 0.2);
 }
 
+// --format adis16405: the reader's column preset of the ADIS16405 record
+// (gyro deg/s then acc g, one header line, no time column, rate from --rate).
+TEST_F(IdentifyCliTest, Adis16405PresetReadsDegreesAndG) {
+  {
+    std::ofstream f(Path("adis.csv"));
+    f << "gyro_x_dps,gyro_y_dps,gyro_z_dps,acc_x_g,acc_y_g,acc_z_g\n";
+    unsigned state = 1;
+    auto noise = [&state]() {  // deterministic, in [-0.5, 0.5)
+      state = state * 1103515245u + 12345u;
+      return static_cast<double>((state >> 8) & 0xffff) / 65536.0 - 0.5;
+    };
+    for (int k = 0; k < 2000; ++k) {
+      f << 0.1 * noise() << "," << 0.1 * noise() << "," << 0.1 * noise() << ","
+        << 1e-3 * noise() << "," << 1e-3 * noise() << "," << -1.0 + 1e-3 * noise()
+        << "\n";
+    }
+  }
+  CliResult r = RunCli(
+      "identify --imu " + Path("adis.csv") +
+      " --format adis16405 --rate 100 --lod 2 --methods yw --table_csv " + Path("t.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2000 samples at 100 Hz"), std::string::npos) << r.output;
+  EXPECT_NE(ReadAll(Path("t.csv")).find("\ngyr_x,yw,2,1,"), std::string::npos);
+  // No time column: --rate is required.
+  r = RunCli("identify --imu " + Path("adis.csv") + " --format adis16405 --methods yw");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("field 'rate'"), std::string::npos) << r.output;
+  r = RunCli("identify --imu " + Path("adis.csv") + " --format adis16404 --rate 100");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("unknown IMU format 'adis16404'"), std::string::npos)
+      << r.output;
+}
+
 TEST_F(IdentifyCliTest, MalformedInputNamesFileLineFieldAndLeavesNoOutput) {
   std::ofstream(Path("imu.csv"))
       << "t_gps_s,dt_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dvel_x_mps,dvel_y_mps,dvel_z_mps\n"

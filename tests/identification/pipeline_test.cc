@@ -209,6 +209,28 @@ TEST(Pipeline, TablesHaveEveryRowAndColumn) {
   EXPECT_NE(allan.find("gyr_z,"), std::string::npos);
 }
 
+// Where `bridgenav identify` writes the Allan curves (--allan_csv).
+TEST(Pipeline, AllanCurvesCsvPathBesideTheTableOrTheModel) {
+  // Explicit path or "none" win; the path is kept even without allan (the
+  // caller reports that error).
+  EXPECT_EQ(AllanCurvesCsvPath("curves.csv", true, "t.md", "m.yaml"), "curves.csv");
+  EXPECT_EQ(AllanCurvesCsvPath("curves.csv", false, "", ""), "curves.csv");
+  EXPECT_EQ(AllanCurvesCsvPath("none", true, "t.md", "m.yaml"), "");
+  // Default: beside the table, else beside the noise model, extension dropped.
+  EXPECT_EQ(AllanCurvesCsvPath("", true, "out/table2.md", "out/model.yaml"),
+            "out/table2_allan.csv");
+  EXPECT_EQ(AllanCurvesCsvPath("", true, "", "out/model.yaml"), "out/model_allan.csv");
+  EXPECT_EQ(AllanCurvesCsvPath("", true, "a.d/table2", ""), "a.d/table2_allan.csv");
+  EXPECT_EQ(AllanCurvesCsvPath("", true, "table2.v1.md", ""), "table2.v1_allan.csv");
+  // No allan method or nothing to sit beside: no file.
+  EXPECT_EQ(AllanCurvesCsvPath("", false, "t.md", "m.yaml"), "");
+  EXPECT_EQ(AllanCurvesCsvPath("", true, "", ""), "");
+}
+
+TEST(Pipeline, FieldErrorNamesTheField) {
+  EXPECT_EQ(FieldError("lod", "no LOD given").message(), "field 'lod': no LOD given");
+}
+
 TEST(Pipeline, BetaFormattedLikeThePaper) {
   EXPECT_EQ(FormatBetaAsInverse(1.0 / 2600.0), "1/2600");
   EXPECT_EQ(FormatBetaAsInverse(1.0 / 2613.7), "1/2610");
