@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
-#include <sstream>
 
 #include "core/units.h"
 
@@ -273,20 +271,6 @@ StatusOr<std::vector<AllanPoint>> OverlappingAllanVariance(
     curve.push_back(p);
   }
   return curve;
-}
-
-std::string AllanCurveCsv(const std::vector<AllanPoint>& curve) {
-  std::ostringstream out;
-  out << "tau_s,avar,adev,n_terms,adev_rel_sigma,edf,avar_lo,avar_hi\n";
-  char line[512];
-  for (const AllanPoint& p : curve) {
-    std::snprintf(line, sizeof(line),
-                  "%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g,%.17g\n", p.tau_s,
-                  p.avar, p.adev, static_cast<long long>(p.n_terms),
-                  p.adev_rel_sigma, p.edf, p.avar_lo, p.avar_hi);
-    out << line;
-  }
-  return out.str();
 }
 
 }  // namespace bridgenav::identification

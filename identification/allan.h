@@ -108,10 +108,6 @@ double AllanEdf(AllanEdfModel model, int64_t n_samples, int64_t m);
 // intervals): ample for error bars.
 double ChiSquareQuantile(double p, double dof);
 
-// Writes "tau_s,avar,adev,n_terms,adev_rel_sigma,edf,avar_lo,avar_hi" rows
-// as CSV text (one header line), %.17g. Used by the CLI for Allan curves.
-std::string AllanCurveCsv(const std::vector<AllanPoint>& curve);
-
 }  // namespace bridgenav::identification
 
 #endif  // BRIDGENAV_IDENTIFICATION_ALLAN_H_
