@@ -125,12 +125,11 @@ StatusOr<AllanConvention> ParseAllanConvention(const std::string& name) {
                        "' (allantools, matlab, smac_mo)");
 }
 
-bool AllanOptions::Validate(std::string* error) const {
+Status AllanOptions::Validate() const {
   if (!(confidence > 0.0 && confidence < 1.0)) {
-    *error = "AllanOptions.confidence must be in (0, 1)";
-    return false;
+    return Status::Error("AllanOptions.confidence must be in (0, 1)");
   }
-  return true;
+  return Status::Ok();
 }
 
 std::vector<int64_t> OctaveClusterSizes(int64_t n_samples) {
@@ -209,8 +208,7 @@ double ChiSquareQuantile(double p, double dof) {
 StatusOr<std::vector<AllanPoint>> OverlappingAllanVariance(
     const std::vector<double>& y, double dt_s,
     const std::vector<int64_t>& cluster_sizes, const AllanOptions& options) {
-  std::string error;
-  if (!options.Validate(&error)) return Status::Error(error);
+  BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     return DataError("", 0, "dt_s", "sampling interval must be > 0");
   }

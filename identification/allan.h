@@ -73,7 +73,7 @@ struct AllanOptions {
   AllanConvention convention = AllanConvention::kAllantools;
   AllanEdfModel edf_model = AllanEdfModel::kIeee952;
   double confidence = 0.683;  // in (0, 1)
-  bool Validate(std::string* error) const;
+  Status Validate() const;
 };
 
 // m = 1, 2, 4, ... with 2m <= N-1 (every convention has >= 1 term).

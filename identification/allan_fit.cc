@@ -193,25 +193,21 @@ double GaussMarkovAvar(double sigma, double tc_s, double tau_s) {
          (2.0 * x - 3.0 + 4.0 * std::exp(-x) - std::exp(-2.0 * x));
 }
 
-bool AllanFitOptions::Validate(std::string* error) const {
+Status AllanFitOptions::Validate() const {
   if (!(fit_quantization || fit_white || fit_bias_instability ||
         fit_rate_random_walk || fit_gauss_markov)) {
-    *error = "AllanFitOptions: no term enabled";
-    return false;
+    return Status::Error("AllanFitOptions: no term enabled");
   }
   if (fit_gauss_markov && gm_grid_points < 3) {
-    *error = "AllanFitOptions.gm_grid_points must be >= 3";
-    return false;
+    return Status::Error("AllanFitOptions.gm_grid_points must be >= 3");
   }
   if (gm_tc_min_s > 0.0 && gm_tc_max_s > 0.0 && gm_tc_max_s <= gm_tc_min_s) {
-    *error = "AllanFitOptions: gm_tc_max_s must exceed gm_tc_min_s";
-    return false;
+    return Status::Error("AllanFitOptions: gm_tc_max_s must exceed gm_tc_min_s");
   }
   if (reweight_iterations < 0 || min_clusters < 2.0) {
-    *error = "AllanFitOptions: reweight_iterations >= 0, min_clusters >= 2";
-    return false;
+    return Status::Error("AllanFitOptions: reweight_iterations >= 0, min_clusters >= 2");
   }
-  return true;
+  return Status::Ok();
 }
 
 double AllanModelAvar(const AllanNoiseTerms& t, double tau_s) {
@@ -227,8 +223,7 @@ double AllanModelAvar(const AllanNoiseTerms& t, double tau_s) {
 
 StatusOr<AllanNoiseTerms> FitAllanNoiseTerms(
     const std::vector<AllanPoint>& curve, const AllanFitOptions& options) {
-  std::string error;
-  if (!options.Validate(&error)) return Status::Error(error);
+  BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   Usable u;
   for (const AllanPoint& p : curve) {
     if (p.clusters >= options.min_clusters && p.avar > 0.0 && p.tau_s > 0.0) {

@@ -51,7 +51,7 @@ struct AllanFitOptions {
   // times.
   int reweight_iterations = 3;
   AllanEdfModel edf_model = AllanEdfModel::kIeee952;
-  bool Validate(std::string* error) const;
+  Status Validate() const;
 };
 
 // Fitted terms in the unit u of the series the curve was computed from.

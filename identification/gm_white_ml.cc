@@ -226,33 +226,29 @@ double Arma11ExactLogLikelihood(const std::vector<double>& z, double gamma0,
   return -0.5 * (n * std::log(2.0 * kPi) + s.d + s.q);
 }
 
-bool GmWhiteMlOptions::Validate(std::string* error) const {
+Status GmWhiteMlOptions::Validate() const {
   if (target_blocks < 10 || min_blocks < 10 || max_blocks < target_blocks) {
-    *error = "GmWhiteMlOptions: need target_blocks, min_blocks >= 10 and "
-             "max_blocks >= target_blocks";
-    return false;
+    return Status::Error(
+        "GmWhiteMlOptions: need target_blocks, min_blocks >= 10 and "
+        "max_blocks >= target_blocks");
   }
   if (!(pole_step > 0.0) || !(max_pole_step >= pole_step)) {
-    *error = "GmWhiteMlOptions: need 0 < pole_step <= max_pole_step";
-    return false;
+    return Status::Error("GmWhiteMlOptions: need 0 < pole_step <= max_pole_step");
   }
   if (grid_points < 5) {
-    *error = "GmWhiteMlOptions.grid_points must be >= 5";
-    return false;
+    return Status::Error("GmWhiteMlOptions.grid_points must be >= 5");
   }
   if (beta_min_per_s > 0.0 && beta_max_per_s > 0.0 &&
       beta_max_per_s <= beta_min_per_s) {
-    *error = "GmWhiteMlOptions: beta_max_per_s must exceed beta_min_per_s";
-    return false;
+    return Status::Error("GmWhiteMlOptions: beta_max_per_s must exceed beta_min_per_s");
   }
-  return true;
+  return Status::Ok();
 }
 
 StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
     const std::vector<double>& y, double dt_s,
     const GmWhiteMlOptions& options) {
-  std::string error;
-  if (!options.Validate(&error)) return Status::Error(error);
+  BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     return DataError("", 0, "dt_s", "sampling interval must be > 0");
   }

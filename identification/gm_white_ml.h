@@ -57,7 +57,7 @@ struct GmWhiteMlOptions {
   double beta_max_per_s = 0.0;
   int grid_points = 48;
   bool demean = true;  // remove the turn-on bias (mu) before blocking
-  bool Validate(std::string* error) const;
+  Status Validate() const;
 };
 
 struct GmWhiteMlResult {

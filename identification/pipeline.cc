@@ -382,10 +382,10 @@ Status PipelineOptions::Validate() const {
     return FieldError("acf_lsq_window_factor", "must be > 0");
   }
   if (threads < 1) return FieldError("threads", "must be >= 1");
-  std::string err;
-  if (!ml.Validate(&err)) return FieldError("ml", err);
-  if (!allan.Validate(&err)) return FieldError("allan", err);
-  if (!allan_fit.Validate(&err)) return FieldError("allan_fit", err);
+  if (const Status s = ml.Validate(); !s.ok()) return FieldError("ml", s.message());
+  if (const Status s = allan.Validate(); !s.ok()) return FieldError("allan", s.message());
+  if (const Status s = allan_fit.Validate(); !s.ok())
+    return FieldError("allan_fit", s.message());
   return Status::Ok();
 }
 

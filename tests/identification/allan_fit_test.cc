@@ -218,8 +218,10 @@ TEST(AllanFit, RejectsTooFewPointsAndBadOptions) {
   AllanFitOptions none;
   none.fit_quantization = none.fit_white = none.fit_bias_instability =
       none.fit_rate_random_walk = false;
-  std::string error;
-  EXPECT_FALSE(none.Validate(&error));
+  const Status valid = none.Validate();
+  EXPECT_FALSE(valid.ok());
+  EXPECT_NE(valid.message().find("no term enabled"), std::string::npos)
+      << valid.message();
 }
 
 }  // namespace

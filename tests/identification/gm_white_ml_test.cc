@@ -239,8 +239,9 @@ TEST(GmWhiteMl, BadInputGivesStatus) {
   EXPECT_NE(bad.status().message().find("y[17]"), std::string::npos);
   GmWhiteMlOptions options;
   options.grid_points = 2;
-  std::string error;
-  EXPECT_FALSE(options.Validate(&error));
+  const Status valid = options.Validate();
+  EXPECT_FALSE(valid.ok());
+  EXPECT_NE(valid.message().find("grid_points"), std::string::npos) << valid.message();
 }
 
 }  // namespace
