@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/noise_discretization.h"
 #include "core/units.h"
 #include "identification/golden_section.h"
 
@@ -317,8 +318,10 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
   out.beta_per_s = std::exp(pass.log_beta);
   out.tc_s = 1.0 / out.beta_per_s;
   out.sigma = std::sqrt(pass.sigma2);
-  const double phi0 = std::exp(-out.beta_per_s * dt_s);
-  out.sigma_w = out.sigma * std::sqrt(1.0 - phi0 * phi0);
+  const GaussMarkovDiscrete discrete =
+      DiscretizeGaussMarkov(out.sigma, out.beta_per_s, dt_s);
+  const double phi0 = discrete.phi;
+  out.sigma_w = std::sqrt(discrete.qd);
   const double v2_block = pass.sigma2 * std::exp(pass.log_ratio);
   out.sigma_v_block_ml = std::sqrt(v2_block);
   out.pole = std::exp(-out.beta_per_s * out.block_dt_s);

@@ -65,6 +65,7 @@ struct GmWhiteMlResult {
   double tc_s = 0.0;
   double sigma = 0.0;          // steady-state std of the 1GMP [u]
   double sigma_w = 0.0;        // driving-noise std at dt: sigma sqrt(1 - phi0^2)
+                               // (DiscretizeGaussMarkov, core/noise_discretization.h)
   double sigma_v = 0.0;        // white std per sample, full-rate estimate [u]
   double white_density = 0.0;  // sigma_v sqrt(dt) [u / sqrt(Hz)]
   double sigma_v_block_ml = 0.0;  // white std per sample from the block ML

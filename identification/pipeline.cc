@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/noise_discretization.h"
 #include "identification/autocovariance.h"
 #include "identification/gm_acf_fit.h"
 #include "identification/series_ops.h"
@@ -38,12 +39,6 @@ std::vector<std::string> SplitCommas(const std::string& s) {
   return out;
 }
 
-// Eq. 12 of the paper solved for the driving noise of the discrete 1GMP at
-// interval dt: sigma_w^2 = sigma^2 (1 - exp(-2 beta dt)).
-double DrivingNoiseVariance(double sigma2, double beta_per_s, double dt_s) {
-  return sigma2 * -std::expm1(-2.0 * beta_per_s * dt_s);
-}
-
 MethodEstimate FromGm(IdentMethod method, int lod, double sigma2, double beta, double dt_s) {
   MethodEstimate e;
   e.method = method;
@@ -58,8 +53,10 @@ MethodEstimate FromGm(IdentMethod method, int lod, double sigma2, double beta, d
   e.sigma2 = sigma2;
   e.beta_per_s = beta;
   e.tc_s = 1.0 / beta;
-  e.sigma_w2 = DrivingNoiseVariance(sigma2, beta, dt_s);
-  e.a1 = std::exp(-beta * dt_s);
+  // Eq. 12 solved for the driving noise of the discrete 1GMP at dt.
+  const GaussMarkovDiscrete d = DiscretizeGaussMarkov(std::sqrt(sigma2), beta, dt_s);
+  e.sigma_w2 = d.qd;
+  e.a1 = d.phi;
   return e;
 }
 
