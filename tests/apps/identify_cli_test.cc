@@ -12,6 +12,7 @@
 
 #include "core/noise_model.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace {
 
@@ -27,15 +28,18 @@ std::string ReadAll(const fs::path& p) {
   return ss.str();
 }
 
-class IdentifyCliTest : public bridgenav::testing::TempDirTest {
+// A fresh directory per test (tests/test_util/temp_dir.h).
+class IdentifyCliTest : public ::testing::Test {
  protected:
+  std::string Path(const std::string& name) const { return tmp_.Path(name); }
   void ExpectOnlyFiles(std::initializer_list<std::string> names) const {
-    for (const auto& e : fs::directory_iterator(dir_)) {
+    for (const auto& e : fs::directory_iterator(tmp_.dir())) {
       bool listed = false;
       for (const std::string& n : names) listed = listed || e.path().filename() == n;
       EXPECT_TRUE(listed) << "unexpected file " << e.path();
     }
   }
+  const bridgenav::testing::ScopedTempDir tmp_;
 };
 
 TEST_F(IdentifyCliTest, SimulatedStaticLogGivesTableAllanCurvesAndNoiseModel) {
@@ -144,7 +148,7 @@ TEST_F(IdentifyCliTest, BadFlagsAreRejectedWithoutOutput) {
   EXPECT_NE(r.output.find("model_method"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(Path("model.yaml")));
   EXPECT_FALSE(fs::exists(Path("t.md")));
-  for (const auto& e : fs::directory_iterator(dir_)) {
+  for (const auto& e : fs::directory_iterator(tmp_.dir())) {
     EXPECT_EQ(e.path().filename().string().find("model.yaml"), std::string::npos) << e.path();
     EXPECT_EQ(e.path().filename().string().find("t.md"), std::string::npos) << e.path();
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <random>
 #include <string>
 
@@ -11,6 +10,7 @@
 
 #include "identification/autocovariance.h"
 #include "identification/gm_acf_fit.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -158,11 +158,10 @@ TEST(Pipeline, NoiseModelRoundTripAndChoice) {
     EXPECT_NEAR(model->accel[i].white_noise_density / (4e-3 * std::sqrt(dt)), 1.0, 0.1);
     EXPECT_NEAR(model->gyro[i].white_noise_density / (3e-3 * std::sqrt(dt)), 1.0, 0.1);
   }
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "bridgenav_pipeline_model_test.yaml").string();
+  const bridgenav::testing::ScopedTempDir tmp;
+  const std::string path = tmp.Path("model.yaml");
   ASSERT_TRUE(WriteNoiseModel(*model, path).ok());
   auto back = ReadNoiseModel(path);
-  std::filesystem::remove(path);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(NoiseModelToYaml(*back), NoiseModelToYaml(*model));
 
