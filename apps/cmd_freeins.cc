@@ -23,11 +23,6 @@ DEFINE_double(freeins_min_outage_s, 5.0, "Shortest GNSS gap reported as an outag
 namespace bridgenav::apps {
 namespace {
 
-int Fail(const Status& s) {
-  std::cerr << "bridgenav freeins: " << s.message() << "\n";
-  return 1;
-}
-
 double DriftAt(const Trajectory& nav, const Trajectory& ref, double t) {
   auto a = InterpolateTrajectory(nav, t, 0.05);
   auto b = InterpolateTrajectory(ref, t, 0.05);
@@ -37,17 +32,17 @@ double DriftAt(const Trajectory& nav, const Trajectory& ref, double t) {
 
 int RunFreeIns() {
   if (FLAGS_imu.empty() || FLAGS_reference.empty()) {
-    return Fail(Status::Error("--imu and --reference are required"));
+    return Fail("freeins", Status::Error("--imu and --reference are required"));
   }
   auto imu = io::ReadImuCsv(FLAGS_imu);
-  if (!imu.ok()) return Fail(imu.status());
+  if (!imu.ok()) return Fail("freeins", imu.status());
   auto ref = io::ReadTrajectoryAnyFormat(FLAGS_reference);
-  if (!ref.ok()) return Fail(ref.status());
-  if (imu->samples.empty() || ref->empty()) return Fail(Status::Error("no data"));
+  if (!ref.ok()) return Fail("freeins", ref.status());
+  if (imu->samples.empty() || ref->empty()) return Fail("freeins", Status::Error("no data"));
   std::vector<TimeWindow> outages;
   if (!FLAGS_gnss.empty()) {
     auto gnss = io::ReadGnssAnyFormat(FLAGS_gnss);
-    if (!gnss.ok()) return Fail(gnss.status());
+    if (!gnss.ok()) return Fail("freeins", gnss.status());
     outages = DetectOutages(*gnss, FLAGS_freeins_min_outage_s);
   }
   // Start at the first reference epoch the IMU covers (the first IMU sample
@@ -57,15 +52,15 @@ int RunFreeIns() {
   auto first = std::find_if(ref->begin(), ref->end(), [&](const TrajectoryPoint& p) {
     return p.state.t >= imu_start - 1e-6;
   });
-  if (first == ref->end()) return Fail(Status::Error("the reference ends before the IMU starts"));
+  if (first == ref->end()) return Fail("freeins", Status::Error("the reference ends before the IMU starts"));
   const double t0 = first->state.t;
   LOG(INFO) << "free-inertial from " << FormatGpst(t0) << " over "
             << imu->samples.size() << " IMU samples";
   ImuPropagatorStats prop;
   auto run = RunFreeInertial(first->state, imu->samples, &prop);
-  if (!run.ok()) return Fail(run.status().WithContext(FLAGS_imu));
+  if (!run.ok()) return Fail("freeins", run.status().WithContext(FLAGS_imu));
   const Trajectory& nav = *run;
-  if (nav.empty()) return Fail(Status::Error("the IMU ends before the reference starts"));
+  if (nav.empty()) return Fail("freeins", Status::Error("the IMU ends before the reference starts"));
   if (prop.gaps_bridged > 0) {
     std::printf("IMU gaps bridged at the last rate: %lld (%.3f s in all)\n",
                 static_cast<long long>(prop.gaps_bridged), prop.bridged_s);
@@ -90,7 +85,7 @@ int RunFreeIns() {
               DriftAt(nav, *ref, nav.back().state.t));
   if (!FLAGS_out.empty()) {
     const Status s = io::WriteTrajectoryCsv(FLAGS_out, nav);
-    if (!s.ok()) return Fail(s);
+    if (!s.ok()) return Fail("freeins", s);
     std::printf("trajectory written to %s\n", FLAGS_out.c_str());
   }
   return 0;

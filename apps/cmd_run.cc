@@ -39,11 +39,6 @@ DEFINE_string(debug_out, "", "Directory for debug outputs [output.debug_out]");
 namespace bridgenav::apps {
 namespace {
 
-int Fail(const Status& s) {
-  std::cerr << "bridgenav run: " << s.message() << "\n";
-  return 1;
-}
-
 // Defaults < --run_config < flat flags (from --config or the command line).
 StatusOr<RunConfig> EffectiveConfig() {
   RunConfig config;
@@ -64,13 +59,13 @@ StatusOr<RunConfig> EffectiveConfig() {
 
 int RunRun() {
   StatusOr<RunConfig> config = EffectiveConfig();
-  if (!config.ok()) return Fail(config.status());
+  if (!config.ok()) return Fail("run", config.status());
   if (FLAGS_print_config) {
     std::cout << RunConfigToYaml(*config);
     return 0;
   }
   const Status inputs = CheckRunInputs(*config);
-  if (!inputs.ok()) return Fail(inputs);
+  if (!inputs.ok()) return Fail("run", inputs);
   // The pipeline call (filters/, estimation/) goes here with the next issue.
   std::cerr
       << "bridgenav run: the estimators (EKF/SOEKF/FIS) arrive with the online-filters "

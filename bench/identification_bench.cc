@@ -6,8 +6,6 @@
 // Run: build/bench/identification_bench --benchmark_min_time=0.01
 #include <benchmark/benchmark.h>
 
-#include <malloc.h>
-
 #include <array>
 #include <vector>
 
@@ -16,6 +14,7 @@
 #include "identification/ar_models.h"
 #include "identification/autocovariance.h"
 #include "identification/gm_white_ml.h"
+#include "identification/heap_tuning.h"
 #include "identification/pipeline.h"
 #include "identification/wavelet.h"
 #include "sim/imu_error_model.h"
@@ -42,11 +41,9 @@ const std::array<std::vector<double>, kNumAxes>& Record() {
 void BM_FullTable2(benchmark::State& state) {
   const auto& record = Record();
   if (state.range(1) != 0) {
-    // What `bridgenav identify` does (apps/cmd_identify.cc): keep freed
-    // large blocks in the heap instead of unmapping them, so the
-    // multi-megabyte scratch vectors of each stage do not page-fault anew.
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    // What `bridgenav identify` does (identification/heap_tuning.h). Process
+    // wide and not undone: the runs with range(1) = 0 come first.
+    KeepFreedMemoryInHeap();
   }
   PipelineOptions o;  // defaults: acf, yw, burg, mcov at LOD 2/6/8, ml, allan
   o.threads = static_cast<int>(state.range(0));  // range(1): heap tuning on
@@ -65,7 +62,7 @@ BENCHMARK(BM_FullTable2)
 
 // Stages on one axis (gyro x).
 void BM_StageLod(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   const WaveletFilters f = *MakeWavelet("db4");
   std::vector<double> out;
   WaveletWorkspace ws;
@@ -79,7 +76,7 @@ BENCHMARK(BM_StageLod)->Arg(2)->Arg(8)->Unit(benchmark::kMillisecond);
 
 // Autocovariance up to lag N / range(0) (the pipeline's default is N / 2).
 void BM_StageAcov(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   const int max_lag = static_cast<int>(y.size() / state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(Autocovariance(y, max_lag));
 }
@@ -87,7 +84,7 @@ BENCHMARK(BM_StageAcov)->Arg(2)->Arg(4)->Arg(16)->Unit(benchmark::kMillisecond);
 
 // AR(p) fit of one axis: Args({method, order}).
 void BM_StageAr(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   const ArMethod m = static_cast<ArMethod>(state.range(0));
   const int order = static_cast<int>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(FitAr(y, order, m));
@@ -99,13 +96,13 @@ BENCHMARK(BM_StageAr)
     ->Unit(benchmark::kMillisecond);
 
 void BM_StageMl(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   for (auto _ : state) benchmark::DoNotOptimize(FitGaussMarkovWhiteMl(y, 1.0 / 200.0));
 }
 BENCHMARK(BM_StageMl)->Unit(benchmark::kMillisecond);
 
 void BM_StageAllanDenseAndFit(benchmark::State& state) {
-  const auto& y = Record()[3];
+  const auto& y = Record()[GyroAxis(0)];
   AllanFitOptions fo;
   fo.fit_gauss_markov = true;
   for (auto _ : state) {

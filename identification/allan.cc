@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
-#include <sstream>
 
 #include "core/units.h"
 
@@ -127,12 +125,11 @@ StatusOr<AllanConvention> ParseAllanConvention(const std::string& name) {
                        "' (allantools, matlab, smac_mo)");
 }
 
-bool AllanOptions::Validate(std::string* error) const {
+Status AllanOptions::Validate() const {
   if (!(confidence > 0.0 && confidence < 1.0)) {
-    *error = "AllanOptions.confidence must be in (0, 1)";
-    return false;
+    return Status::Error("AllanOptions.confidence must be in (0, 1)");
   }
-  return true;
+  return Status::Ok();
 }
 
 std::vector<int64_t> OctaveClusterSizes(int64_t n_samples) {
@@ -211,8 +208,7 @@ double ChiSquareQuantile(double p, double dof) {
 StatusOr<std::vector<AllanPoint>> OverlappingAllanVariance(
     const std::vector<double>& y, double dt_s,
     const std::vector<int64_t>& cluster_sizes, const AllanOptions& options) {
-  std::string error;
-  if (!options.Validate(&error)) return Status::Error(error);
+  BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     return DataError("", 0, "dt_s", "sampling interval must be > 0");
   }
@@ -273,20 +269,6 @@ StatusOr<std::vector<AllanPoint>> OverlappingAllanVariance(
     curve.push_back(p);
   }
   return curve;
-}
-
-std::string AllanCurveCsv(const std::vector<AllanPoint>& curve) {
-  std::ostringstream out;
-  out << "tau_s,avar,adev,n_terms,adev_rel_sigma,edf,avar_lo,avar_hi\n";
-  char line[512];
-  for (const AllanPoint& p : curve) {
-    std::snprintf(line, sizeof(line),
-                  "%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g,%.17g\n", p.tau_s,
-                  p.avar, p.adev, static_cast<long long>(p.n_terms),
-                  p.adev_rel_sigma, p.edf, p.avar_lo, p.avar_hi);
-    out << line;
-  }
-  return out.str();
 }
 
 }  // namespace bridgenav::identification

@@ -73,7 +73,7 @@ struct AllanOptions {
   AllanConvention convention = AllanConvention::kAllantools;
   AllanEdfModel edf_model = AllanEdfModel::kIeee952;
   double confidence = 0.683;  // in (0, 1)
-  bool Validate(std::string* error) const;
+  Status Validate() const;
 };
 
 // m = 1, 2, 4, ... with 2m <= N-1 (every convention has >= 1 term).
@@ -107,10 +107,6 @@ double AllanEdf(AllanEdfModel model, int64_t n_samples, int64_t m);
 // below 1% for dof >= 10 and below 1e-4 for dof >= 100 (0.68-0.95
 // intervals): ample for error bars.
 double ChiSquareQuantile(double p, double dof);
-
-// Writes "tau_s,avar,adev,n_terms,adev_rel_sigma,edf,avar_lo,avar_hi" rows
-// as CSV text (one header line), %.17g. Used by the CLI for Allan curves.
-std::string AllanCurveCsv(const std::vector<AllanPoint>& curve);
 
 }  // namespace bridgenav::identification
 

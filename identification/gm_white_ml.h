@@ -57,7 +57,7 @@ struct GmWhiteMlOptions {
   double beta_max_per_s = 0.0;
   int grid_points = 48;
   bool demean = true;  // remove the turn-on bias (mu) before blocking
-  bool Validate(std::string* error) const;
+  Status Validate() const;
 };
 
 struct GmWhiteMlResult {
@@ -65,6 +65,7 @@ struct GmWhiteMlResult {
   double tc_s = 0.0;
   double sigma = 0.0;          // steady-state std of the 1GMP [u]
   double sigma_w = 0.0;        // driving-noise std at dt: sigma sqrt(1 - phi0^2)
+                               // (DiscretizeGaussMarkov, core/noise_discretization.h)
   double sigma_v = 0.0;        // white std per sample, full-rate estimate [u]
   double white_density = 0.0;  // sigma_v sqrt(dt) [u / sqrt(Hz)]
   double sigma_v_block_ml = 0.0;  // white std per sample from the block ML

@@ -9,23 +9,23 @@
 #include <sstream>
 #include <thread>
 
+#include "core/noise_discretization.h"
 #include "identification/autocovariance.h"
 #include "identification/gm_acf_fit.h"
 #include "identification/series_ops.h"
 
 namespace bridgenav::identification {
-namespace {
 
-// An error about an option or a value that is not from a file line:
-// "field 'name': what" (the FormatDataError layout without file and line).
 Status FieldError(const std::string& field, const std::string& what) {
   return Status::Error("field '" + field + "': " + what);
 }
 
-constexpr const char* kAxisLabels[kNumAxes] = {"Acc x", "Acc y", "Acc z",
-                                               "Gyr x", "Gyr y", "Gyr z"};
-constexpr const char* kAxisKeys[kNumAxes] = {"acc_x", "acc_y", "acc_z",
-                                             "gyr_x", "gyr_y", "gyr_z"};
+namespace {
+
+constexpr const char* kAxisLabels[kNumAxes] = {"Gyr x", "Gyr y", "Gyr z",
+                                               "Acc x", "Acc y", "Acc z"};
+constexpr const char* kAxisKeys[kNumAxes] = {"gyr_x", "gyr_y", "gyr_z",
+                                             "acc_x", "acc_y", "acc_z"};
 
 std::vector<std::string> SplitCommas(const std::string& s) {
   std::vector<std::string> out;
@@ -37,12 +37,6 @@ std::vector<std::string> SplitCommas(const std::string& s) {
     out.push_back(b == std::string::npos ? "" : item.substr(b, e - b + 1));
   }
   return out;
-}
-
-// Eq. 12 of the paper solved for the driving noise of the discrete 1GMP at
-// interval dt: sigma_w^2 = sigma^2 (1 - exp(-2 beta dt)).
-double DrivingNoiseVariance(double sigma2, double beta_per_s, double dt_s) {
-  return sigma2 * -std::expm1(-2.0 * beta_per_s * dt_s);
 }
 
 MethodEstimate FromGm(IdentMethod method, int lod, double sigma2, double beta, double dt_s) {
@@ -59,8 +53,10 @@ MethodEstimate FromGm(IdentMethod method, int lod, double sigma2, double beta, d
   e.sigma2 = sigma2;
   e.beta_per_s = beta;
   e.tc_s = 1.0 / beta;
-  e.sigma_w2 = DrivingNoiseVariance(sigma2, beta, dt_s);
-  e.a1 = std::exp(-beta * dt_s);
+  // Eq. 12 solved for the driving noise of the discrete 1GMP at dt.
+  const GaussMarkovDiscrete d = DiscretizeGaussMarkov(std::sqrt(sigma2), beta, dt_s);
+  e.sigma_w2 = d.qd;
+  e.a1 = d.phi;
   return e;
 }
 
@@ -383,10 +379,10 @@ Status PipelineOptions::Validate() const {
     return FieldError("acf_lsq_window_factor", "must be > 0");
   }
   if (threads < 1) return FieldError("threads", "must be >= 1");
-  std::string err;
-  if (!ml.Validate(&err)) return FieldError("ml", err);
-  if (!allan.Validate(&err)) return FieldError("allan", err);
-  if (!allan_fit.Validate(&err)) return FieldError("allan_fit", err);
+  if (const Status s = ml.Validate(); !s.ok()) return FieldError("ml", s.message());
+  if (const Status s = allan.Validate(); !s.ok()) return FieldError("allan", s.message());
+  if (const Status s = allan_fit.Validate(); !s.ok())
+    return FieldError("allan_fit", s.message());
   return Status::Ok();
 }
 
@@ -405,8 +401,7 @@ StatusOr<IdentificationResult> IdentifyRateSeries(
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     return FieldError("rate", "sample interval must be positive and finite");
   }
-  const Status valid = options.Validate();
-  if (!valid.ok()) return valid;
+  BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   const size_t n = series[0].size();
   for (int a = 0; a < kNumAxes; ++a) {
     if (series[a].size() != n) {
@@ -465,11 +460,11 @@ std::array<std::vector<double>, kNumAxes> RateSeriesFromImu(const ImuData& imu) 
   std::array<std::vector<double>, kNumAxes> s;
   for (auto& v : s) v.reserve(imu.samples.size());
   for (const ImuSample& x : imu.samples) {
-    const Eigen::Vector3d f = x.specific_force();
     const Eigen::Vector3d w = x.gyro_rate();
+    const Eigen::Vector3d f = x.specific_force();
     for (int i = 0; i < 3; ++i) {
-      s[i].push_back(f[i]);
-      s[3 + i].push_back(w[i]);
+      s[GyroAxis(i)].push_back(w[i]);
+      s[AccelAxis(i)].push_back(f[i]);
     }
   }
   return s;
@@ -520,14 +515,9 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
       if (ax.allan_terms.rate_random_walk > 0.0) m.random_walk = ax.allan_terms.rate_random_walk;
       if (ax.allan_terms.quantization > 0.0) m.quantization = ax.allan_terms.quantization;
     }
-    if (IsGyroAxis(a)) {
-      model.gyro[a - 3] = m;
-    } else {
-      model.accel[a] = m;
-    }
+    (IsGyroAxis(a) ? model.gyro : model.accel)[SensorComponent(a)] = m;
   }
-  const Status s = ValidateNoiseModel(model, "noise model");
-  if (!s.ok()) return s;
+  BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(model, "noise model"));
   return model;
 }
 
@@ -559,6 +549,20 @@ std::string FormatBetaAsInverse(double beta_per_s) {
   return buf;
 }
 
+std::string AllanCurvesCsvPath(const std::string& requested, bool has_allan,
+                               const std::string& table_path,
+                               const std::string& model_path) {
+  if (requested == "none") return "";
+  if (!requested.empty()) return requested;
+  const std::string& base = !table_path.empty() ? table_path : model_path;
+  if (!has_allan || base.empty()) return "";
+  const size_t slash = base.find_last_of('/');
+  const size_t dot = base.find_last_of('.');
+  const bool has_ext =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_ext ? base.substr(0, dot) : base) + "_allan.csv";
+}
+
 std::string Table2Markdown(const IdentificationResult& r) {
   std::ostringstream os;
   const PipelineOptions& o = r.options;
@@ -568,7 +572,7 @@ std::string Table2Markdown(const IdentificationResult& r) {
   std::snprintf(head, sizeof(head),
                 "Table 2: 1GMP parameters per method (%zu samples at %.6g Hz, %.6g s). "
                 "sigma_w^2 = driving-noise variance at the sample interval (eq. 12), "
-                "acc in (m/s^2)^2, gyro in (rad/s)^2; beta = 1/Tc in 1/s.\n\n",
+                "gyro in (rad/s)^2, acc in (m/s^2)^2; beta = 1/Tc in 1/s.\n\n",
                 r.n_samples, 1.0 / r.dt_s, r.n_samples * r.dt_s);
   os << head;
   if (!lod_methods.empty()) {
@@ -614,8 +618,9 @@ std::string AllanCurvesCsv(const IdentificationResult& r) {
 
 std::string AllanTermsMarkdown(const IdentificationResult& r) {
   std::ostringstream os;
-  os << "| Axis | white (VRW m/s/sqrt(h) or ARW deg/sqrt(h)) | bias instability (ug or deg/h) "
-        "| random walk (m/s/h/sqrt(h) or deg/h/sqrt(h)) | 1GMP sigma (ug or deg/h) | 1GMP Tc (s) |\n"
+  os << "| Axis | white (ARW deg/sqrt(h) or VRW m/s/sqrt(h)) "
+        "| bias instability (deg/h or ug) | random walk (deg/h/sqrt(h) or m/s/h/sqrt(h)) "
+        "| 1GMP sigma (deg/h or ug) | 1GMP Tc (s) |\n"
         "|---|---:|---:|---:|---:|---:|\n";
   char buf[256];
   for (int a = 0; a < kNumAxes; ++a) {

@@ -47,10 +47,19 @@ Status ImuColumnsOptions::Validate() const {
   return Status::Ok();
 }
 
-bool ImuColumnsOptions::Validate(std::string* error) const {
-  const Status status = Validate();
-  if (!status.ok() && error != nullptr) *error = status.message();
-  return status.ok();
+StatusOr<ImuColumnsOptions> ImuColumnsPreset(const std::string& name) {
+  ImuColumnsOptions opt;
+  if (name == "adis16405") {
+    for (int i = 0; i < 3; ++i) {
+      opt.gyro_columns[i] = i;
+      opt.acc_columns[i] = 3 + i;
+    }
+    opt.gyro_unit = ImuColumnsOptions::GyroUnit::kDegPerS;
+    opt.acc_unit = ImuColumnsOptions::AccUnit::kG;
+    opt.header_lines = 1;
+    return opt;
+  }
+  return Status::Error("unknown IMU column preset '" + name + "' (adis16405)");
 }
 
 StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path,

@@ -12,6 +12,7 @@
 
 #include "core/noise_model.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace {
 
@@ -27,15 +28,18 @@ std::string ReadAll(const fs::path& p) {
   return ss.str();
 }
 
-class IdentifyCliTest : public bridgenav::testing::TempDirTest {
+// A fresh directory per test (tests/test_util/temp_dir.h).
+class IdentifyCliTest : public ::testing::Test {
  protected:
+  std::string Path(const std::string& name) const { return tmp_.File(name); }
   void ExpectOnlyFiles(std::initializer_list<std::string> names) const {
-    for (const auto& e : fs::directory_iterator(dir_)) {
+    for (const auto& e : fs::directory_iterator(tmp_.path())) {
       bool listed = false;
       for (const std::string& n : names) listed = listed || e.path().filename() == n;
       EXPECT_TRUE(listed) << "unexpected file " << e.path();
     }
   }
+  const bridgenav::testing::TempDir tmp_;
 };
 
 TEST_F(IdentifyCliTest, SimulatedStaticLogGivesTableAllanCurvesAndNoiseModel) {
@@ -65,6 +69,39 @@ TEST_F(IdentifyCliTest, SimulatedStaticLogGivesTableAllanCurvesAndNoiseModel) {
   // = 5.24e-4 rad/s/sqrt(Hz); 60 s at 200 Hz pins the Allan white term to a
   // few percent, 20% leaves room for the quantisation and bias terms.
   EXPECT_NEAR(model->gyro[2].white_noise_density / 5.236e-4, 1.0, 0.2);
+}
+
+// --format adis16405: the reader's column preset of the ADIS16405 record
+// (gyro deg/s then acc g, one header line, no time column, rate from --rate).
+TEST_F(IdentifyCliTest, Adis16405PresetReadsDegreesAndG) {
+  {
+    std::ofstream f(Path("adis.csv"));
+    f << "gyro_x_dps,gyro_y_dps,gyro_z_dps,acc_x_g,acc_y_g,acc_z_g\n";
+    unsigned state = 1;
+    auto noise = [&state]() {  // deterministic, in [-0.5, 0.5)
+      state = state * 1103515245u + 12345u;
+      return static_cast<double>((state >> 8) & 0xffff) / 65536.0 - 0.5;
+    };
+    for (int k = 0; k < 2000; ++k) {
+      f << 0.1 * noise() << "," << 0.1 * noise() << "," << 0.1 * noise() << ","
+        << 1e-3 * noise() << "," << 1e-3 * noise() << "," << -1.0 + 1e-3 * noise()
+        << "\n";
+    }
+  }
+  CliResult r = RunCli(
+      "identify --imu " + Path("adis.csv") +
+      " --format adis16405 --rate 100 --lod 2 --methods yw --table_csv " + Path("t.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2000 samples at 100 Hz"), std::string::npos) << r.output;
+  EXPECT_NE(ReadAll(Path("t.csv")).find("\ngyr_x,yw,2,1,"), std::string::npos);
+  // No time column: --rate is required.
+  r = RunCli("identify --imu " + Path("adis.csv") + " --format adis16405 --methods yw");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("field 'rate'"), std::string::npos) << r.output;
+  r = RunCli("identify --imu " + Path("adis.csv") + " --format adis16404 --rate 100");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("unknown IMU format 'adis16404'"), std::string::npos)
+      << r.output;
 }
 
 TEST_F(IdentifyCliTest, MalformedInputNamesFileLineFieldAndLeavesNoOutput) {
@@ -111,7 +148,7 @@ TEST_F(IdentifyCliTest, BadFlagsAreRejectedWithoutOutput) {
   EXPECT_NE(r.output.find("model_method"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(Path("model.yaml")));
   EXPECT_FALSE(fs::exists(Path("t.md")));
-  for (const auto& e : fs::directory_iterator(dir_)) {
+  for (const auto& e : fs::directory_iterator(tmp_.path())) {
     EXPECT_EQ(e.path().filename().string().find("model.yaml"), std::string::npos) << e.path();
     EXPECT_EQ(e.path().filename().string().find("t.md"), std::string::npos) << e.path();
   }

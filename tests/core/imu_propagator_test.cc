@@ -13,11 +13,12 @@
 #include "core/trajectory_tools.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav {
 namespace {
 
-using io::testing::TestDir;
+using ::bridgenav::testing::TempDir;
 using io::testing::WriteText;
 
 NavState<double> StartAt(double t) {
@@ -47,7 +48,8 @@ std::string GapFile(const std::string& dir) {
 // At t = 3 s a free-falling IMU started at rest has v_up = -g t: every second
 // of the span is integrated (before the fix, 2.005 s: -19.66 m/s).
 TEST(ImuPropagatorTest, GapIsBridgedSoImuTimeMatchesTheTimeStamps) {
-  const std::string path = GapFile(TestDir());
+  const TempDir tmp("bridgenav_prop");
+  const std::string path = GapFile(tmp.path());
   auto imu = io::ReadImuCsv(path);
   ASSERT_TRUE(imu.ok()) << imu.status().message();
   EXPECT_EQ(imu->stats.gaps, 1);
@@ -79,7 +81,8 @@ TEST(ImuPropagatorTest, GapIsBridgedSoImuTimeMatchesTheTimeStamps) {
 }
 
 TEST(ImuPropagatorTest, OverlappingIntervalIsAnErrorInReaderAndPropagator) {
-  const std::string dir = TestDir();
+  const TempDir tmp("bridgenav_prop");
+  const std::string& dir = tmp.path();
   const std::string path = WriteText(
       dir, "overlap.csv",
       "t_gps_s,dt_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dvel_x_mps,dvel_y_mps,dvel_z_mps\n"

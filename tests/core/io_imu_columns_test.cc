@@ -126,10 +126,6 @@ TEST(IoImuColumnsTest, BadOptionsAndRows) {
   const Status missing_status = missing.Validate();
   EXPECT_FALSE(missing_status.ok());
   EXPECT_THAT(missing_status.message(), HasSubstr("acc column 2"));
-  // The bool form (still used by apps/cmd_identify.cc) reports the same text.
-  std::string err;
-  EXPECT_FALSE(missing.Validate(&err));
-  EXPECT_EQ(err, missing_status.message());
 
   const std::string p1 = WriteText(dir, "c.csv", "h\n1,2,3,0,0,-1\n1,2,3,0,0\n");
   EXPECT_THAT(ReadImuColumnsCsv(p1, o).status().message(),

@@ -4,17 +4,27 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "core/conventions.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav {
 namespace {
 
-using io::testing::TestDir;
 using io::testing::WriteText;
+
+// One directory per test under a process-wide TempDir, removed at exit.
+std::string TestDir() {
+  static const ::bridgenav::testing::TempDir root("bridgenav_run_config");
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string dir = root.File(std::string(info->test_suite_name()) + "_" + info->name());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 using ::testing::HasSubstr;
 
 // Every field changed from its default, with values that need all 17 digits.
