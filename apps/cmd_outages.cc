@@ -16,28 +16,27 @@ DEFINE_string(schedule, "", "Outage schedule YAML (see docs/simulator.md)");
 namespace bridgenav::apps {
 namespace {
 
-int RunOutages() {
+Status Outages() {
   if (FLAGS_gnss.empty() || FLAGS_schedule.empty() || FLAGS_out.empty()) {
-    return Fail("outages", Status::Error("--gnss, --schedule and --out are required"));
+    return Status::Error("--gnss, --schedule and --out are required");
   }
-  StatusOr<sim::OutageSchedule> schedule = sim::LoadOutageSchedule(FLAGS_schedule);
-  if (!schedule.ok()) return Fail("outages", schedule.status());
-  StatusOr<GnssData> gnss = io::ReadGnssAnyFormat(FLAGS_gnss);
-  if (!gnss.ok()) return Fail("outages", gnss.status());
-  StatusOr<sim::OutageReport> report = sim::ApplyOutages(*schedule, &*gnss);
-  if (!report.ok()) return Fail("outages", report.status());
-  const Status s = io::WriteGnssCsv(FLAGS_out, gnss->samples);
-  if (!s.ok()) return Fail("outages", s);
-  for (size_t i = 0; i < schedule->windows.size(); ++i) {
-    const TimeWindow& w = schedule->windows[i];
+  BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
+                             sim::LoadOutageSchedule(FLAGS_schedule));
+  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+  BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageReport report, sim::ApplyOutages(schedule, &gnss));
+  BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(FLAGS_out, gnss.samples));
+  for (size_t i = 0; i < schedule.windows.size(); ++i) {
+    const TimeWindow& w = schedule.windows[i];
     std::cout << std::fixed << std::setprecision(3) << "outage " << i + 1 << " ["
               << w.start << ", " << w.end << ") " << w.label << ": "
-              << report->removed_per_window[i] << " epochs removed\n";
+              << report.removed_per_window[i] << " epochs removed\n";
   }
-  std::cout << report->removed << " epochs removed, " << report->kept << " kept -> " << FLAGS_out
+  std::cout << report.removed << " epochs removed, " << report.kept << " kept -> " << FLAGS_out
             << "\n";
-  return 0;
+  return Status::Ok();
 }
+
+int RunOutages() { return ExitCode("outages", Outages()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "outages",

@@ -22,6 +22,11 @@ namespace bridgenav::apps {
 // to stderr and returns 1, the exit code of a subcommand that failed on its
 // input or configuration.
 int Fail(const char* subcommand, const Status& status);
+// 0 for OK, else Fail(subcommand, status): the exit code of a subcommand
+// whose body returns a Status.
+inline int ExitCode(const char* subcommand, const Status& status) {
+  return status.ok() ? 0 : Fail(subcommand, status);
+}
 
 }  // namespace bridgenav::apps
 

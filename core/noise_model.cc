@@ -157,9 +157,7 @@ Status WriteNoiseModel(const ImuNoiseModel& model, const std::string& path) {
 }
 
 StatusOr<ImuNoiseModel> ReadNoiseModel(const std::string& path) {
-  StatusOr<io::YamlMap> loaded = io::LoadYamlMap(path);
-  if (!loaded.ok()) return loaded.status();
-  io::YamlMap& top = *loaded;
+  BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap top, io::LoadYamlMap(path));
   ImuNoiseModel model;
   std::string format;
   BRIDGENAV_RETURN_IF_ERROR(top.Get("format", &format));
@@ -177,15 +175,13 @@ StatusOr<ImuNoiseModel> ReadNoiseModel(const std::string& path) {
   if (!(model.rate_hz > 0.0)) return top.Error("rate_hz", "must be positive");
   for (int s = 0; s < 2; ++s) {
     const char* sensor = s == 0 ? "gyro" : "accel";
-    StatusOr<io::YamlMap> sensor_map = top.Child(sensor);
-    if (!sensor_map.ok()) return sensor_map.status();
+    BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap sensor_map, top.Child(sensor));
     for (int i = 0; i < 3; ++i) {
-      StatusOr<io::YamlMap> axis_map = sensor_map->Child(kAxisNames[i]);
-      if (!axis_map.ok()) return axis_map.status();
-      BRIDGENAV_RETURN_IF_ERROR(ReadAxis(*axis_map, s == 0 ? kGyroKeys : kAccelKeys,
+      BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap axis_map, sensor_map.Child(kAxisNames[i]));
+      BRIDGENAV_RETURN_IF_ERROR(ReadAxis(axis_map, s == 0 ? kGyroKeys : kAccelKeys,
                                          s == 0 ? &model.gyro[i] : &model.accel[i]));
     }
-    BRIDGENAV_RETURN_IF_ERROR(sensor_map->CheckNoUnknownKeys());
+    BRIDGENAV_RETURN_IF_ERROR(sensor_map.CheckNoUnknownKeys());
   }
   BRIDGENAV_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
   return model;

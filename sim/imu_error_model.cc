@@ -213,6 +213,36 @@ Status ImuErrorProfile::Validate(const std::string& file) const {
   return ValidateTriad(accel, file, "accel", AccelUnits());
 }
 
+ImuNoiseModel TrueNoiseModel(const ImuErrorProfile& profile) {
+  ImuNoiseModel m;
+  m.imu_name = profile.name;
+  m.rate_hz = profile.sample_rate_hz;
+  const double dt = 1.0 / profile.sample_rate_hz;
+  for (int s = 0; s < 2; ++s) {
+    const TriadErrorParams& t = s == 0 ? profile.gyro : profile.accel;
+    for (int i = 0; i < 3; ++i) {
+      AxisNoiseModel& a = s == 0 ? m.gyro[i] : m.accel[i];
+      a.white_noise_density = t.white_noise;
+      const double v1 = t.gm_sigma[i] * t.gm_sigma[i];
+      const double v2 = t.gm2_sigma[i] * t.gm2_sigma[i];
+      if (v1 + v2 > 0.0) {
+        a.gm_sigma = std::sqrt(v1 + v2);
+        a.gm_beta_per_s = (v1 + v2) / (v1 * t.gm_tc_s[i] + v2 * t.gm2_tc_s[i]);
+      }
+      if (t.quantization_lsb > 0.0) a.quantization = t.quantization_lsb * dt / std::sqrt(12.0);
+      a.method = "truth_moment_matched";
+      a.lod = 0;
+    }
+  }
+  return m;
+}
+
+double TurnOnBiasSigma(const ImuErrorProfile& profile, const TriadErrorParams& triad) {
+  return profile.turn_on_bias_distribution == TurnOnBiasDistribution::kUniform
+             ? triad.turn_on_bias_max / std::sqrt(3.0)
+             : triad.turn_on_bias_max / 3.0;
+}
+
 ImuErrorProfile MicroIbbLikeProfile() {
   ImuErrorProfile p;
   p.name = "micro_ibb_like";

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "core/noise_model.h"
 #include "core/status.h"
 #include "core/types.h"
 
@@ -71,6 +72,25 @@ struct ImuErrorProfile {
 ImuErrorProfile MicroIbbLikeProfile();
 // All errors off (ideal IMU).
 ImuErrorProfile ZeroImuErrorProfile();
+
+// The true stochastic model of a profile as a noise-model file
+// (core/noise_model.h), the one documented conversion from the simulator's
+// units (correlation times, per-triad white noise, two coloured components)
+// to the filters' (beta = 1/Tc, SI, one 1GMP per axis):
+//   white_noise_density = white noise of the triad;
+//   the two 1GMP components b1 + b2 become the one 1GMP that keeps their
+//   total variance and their zero-frequency PSD (the area of the ACF, which
+//   sets how the integrated bias grows over long outages):
+//     sigma^2 = s1^2 + s2^2,  Tc = (s1^2 Tc1 + s2^2 Tc2) / sigma^2;
+//   quantisation Q = LSB * dt / sqrt(12) (IEEE 952 angle / velocity
+//   quantisation; informative, Allan term);
+//   method "truth_moment_matched", lod 0, rate = the profile's rate.
+// The turn-on bias is not a stochastic term: it belongs to the initial
+// covariance (TurnOnBiasSigma, core/sensor_setup.h).
+ImuNoiseModel TrueNoiseModel(const ImuErrorProfile& profile);
+// 1-sigma of the turn-on bias per triad [rad/s], [m/s^2]: b_max / sqrt(3)
+// for the uniform distribution, b_max / 3 for the clipped normal one.
+double TurnOnBiasSigma(const ImuErrorProfile& profile, const TriadErrorParams& triad);
 
 // Strict YAML (unknown keys are errors; keys carry units, e.g.
 // gyro.white_noise_dps_per_sqrt_hz). See docs/simulator.md.

@@ -132,7 +132,8 @@ TEST_F(CliTest, SimulateThenFreeInertialWithIdealImuDoesNotDrift) {
                             " --minloglevel=1");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   for (const char* f : {"imu.csv", "imu_ideal.csv", "gnss.csv", "reference.csv",
-                        "imu_profile.yaml", "gnss_profile.yaml", "scenario.yaml"}) {
+                        "imu_profile.yaml", "gnss_profile.yaml", "scenario.yaml",
+                        "noise_model_true.yaml"}) {
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   }
   const CliResult ins = RunCli("freeins --imu " + dir + "/imu_ideal.csv --reference " + dir +

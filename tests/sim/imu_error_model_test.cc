@@ -234,3 +234,46 @@ TEST(ImuErrorProfile, StrictErrorsNameFileLineAndKey) {
 
 }  // namespace
 }  // namespace bridgenav::sim
+
+namespace bridgenav::sim {
+namespace {
+
+// The profile -> noise-model conversion (sim::TrueNoiseModel): white noise as
+// is, the two 1GMP components moment-matched (variance and ACF area), the
+// file round-trips through the strict reader.
+TEST(TrueNoiseModelTest, MicroIbbLikeProfileConvertsWithMomentMatching) {
+  const ImuErrorProfile p = MicroIbbLikeProfile();
+  const ImuNoiseModel m = TrueNoiseModel(p);
+  EXPECT_EQ(m.rate_hz, 200.0);
+  EXPECT_DOUBLE_EQ(m.gyro[0].white_noise_density, DegToRad(0.03));
+  EXPECT_NEAR(m.accel[0].white_noise_density, 220e-6 * 9.80665, 1e-9);
+  // Gyro x: s1 = 0.010 dps, Tc1 = 1700 s; s2 = 0.006 dps, Tc2 = 20 s.
+  const double v1 = std::pow(DegToRad(0.010), 2), v2 = std::pow(DegToRad(0.006), 2);
+  EXPECT_NEAR(m.gyro[0].gm_sigma, std::sqrt(v1 + v2), 1e-15);
+  const double tc = (v1 * 1700.0 + v2 * 20.0) / (v1 + v2);
+  EXPECT_NEAR(1.0 / m.gyro[0].gm_beta_per_s, tc, 1e-9);
+  EXPECT_NEAR(tc, 1255.3, 0.1);  // the value quoted in docs/simulator.md
+  // Integral of the ACF (s^2 Tc summed) is preserved on every axis.
+  for (int i = 0; i < 3; ++i) {
+    const double area = p.accel.gm_sigma[i] * p.accel.gm_sigma[i] * p.accel.gm_tc_s[i] +
+                        p.accel.gm2_sigma[i] * p.accel.gm2_sigma[i] * p.accel.gm2_tc_s[i];
+    EXPECT_NEAR(m.accel[i].gm_sigma * m.accel[i].gm_sigma / m.accel[i].gm_beta_per_s, area,
+                1e-12 * area);
+  }
+  ASSERT_TRUE(m.gyro[0].quantization.has_value());
+  EXPECT_NEAR(*m.gyro[0].quantization, DegToRad(8.75e-3) * 0.005 / std::sqrt(12.0), 1e-15);
+  EXPECT_EQ(m.gyro[2].method, "truth_moment_matched");
+  EXPECT_NEAR(TurnOnBiasSigma(p, p.gyro), DegToRad(0.5) / std::sqrt(3.0), 1e-15);
+
+  const ::bridgenav::testing::TempDir tmp("bridgenav_truenoise");
+  ASSERT_TRUE(WriteNoiseModel(m, tmp.File("n.yaml")).ok());
+  const StatusOr<ImuNoiseModel> back = ReadNoiseModel(tmp.File("n.yaml"));
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->gyro[1].gm_beta_per_s, m.gyro[1].gm_beta_per_s);
+  EXPECT_EQ(back->accel[2].white_noise_density, m.accel[2].white_noise_density);
+  // The ideal IMU converts to an all-zero model, which is still valid.
+  EXPECT_TRUE(ValidateNoiseModel(TrueNoiseModel(ZeroImuErrorProfile())).ok());
+}
+
+}  // namespace
+}  // namespace bridgenav::sim
