@@ -44,7 +44,7 @@ Trajectory AsTrajectory(const GnssData& gnss) {
     p.state.lla = s.lla;
     p.has_attitude = false;
     p.has_velocity = false;
-    p.source = "gnss";
+    p.source = SolutionSource::kGnss;
     t.push_back(p);
   }
   return t;

@@ -2,10 +2,12 @@
 // state, printing the horizontal position drift at the GNSS outage times.
 // This is the foundation's check that the simulator and the mechanization
 // agree (with an ideal IMU) and shows how fast a MEMS IMU drifts (with the
-// noisy one).
+// noisy one). The IMU is streamed through the propagator (core/imu_source.h)
+// and the output trajectory is written point by point, so memory does not
+// grow with the record.
 #include <algorithm>
 #include <cstdio>
-#include <iostream>
+#include <memory>
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -19,82 +21,122 @@
 #include "core/trajectory_tools.h"
 
 DEFINE_double(freeins_min_outage_s, 5.0, "Shortest GNSS gap reported as an outage [s]");
+DEFINE_double(freeins_output_rate_hz, 0.0,
+              "Rate of the --out trajectory [Hz]; 0 = every propagation step (IMU rate)");
 
 namespace bridgenav::apps {
 namespace {
 
-double DriftAt(const Trajectory& nav, const Trajectory& ref, double t) {
-  auto a = InterpolateTrajectory(nav, t, 0.05);
-  auto b = InterpolateTrajectory(ref, t, 0.05);
-  if (!a.ok() || !b.ok()) return kNaN;
-  return EnuDifference(b->lla, a->lla).head<2>().norm();
-}
-
-int RunFreeIns() {
+Status FreeIns() {
   if (FLAGS_imu.empty() || FLAGS_reference.empty()) {
-    return Fail("freeins", Status::Error("--imu and --reference are required"));
+    return Status::Error("--imu and --reference are required");
   }
-  auto imu = io::ReadImuCsv(FLAGS_imu);
-  if (!imu.ok()) return Fail("freeins", imu.status());
-  auto ref = io::ReadTrajectoryAnyFormat(FLAGS_reference);
-  if (!ref.ok()) return Fail("freeins", ref.status());
-  if (imu->samples.empty() || ref->empty()) return Fail("freeins", Status::Error("no data"));
+  if (!(FLAGS_freeins_output_rate_hz >= 0.0)) {
+    return Status::Error("--freeins_output_rate_hz: must be >= 0");
+  }
+  BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory ref, io::ReadTrajectoryAnyFormat(FLAGS_reference));
+  if (ref.empty()) return Status::Error(FLAGS_reference + ": no epochs");
   std::vector<TimeWindow> outages;
   if (!FLAGS_gnss.empty()) {
-    auto gnss = io::ReadGnssAnyFormat(FLAGS_gnss);
-    if (!gnss.ok()) return Fail("freeins", gnss.status());
-    outages = DetectOutages(*gnss, FLAGS_freeins_min_outage_s);
+    BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+    outages = DetectOutages(gnss, FLAGS_freeins_min_outage_s);
   }
   // Start at the first reference epoch the IMU covers (the first IMU sample
   // integrates over (t - dt, t]), so no interpolation error enters the
   // initial state.
-  const double imu_start = imu->samples.front().t - imu->samples.front().dt;
-  auto first = std::find_if(ref->begin(), ref->end(), [&](const TrajectoryPoint& p) {
+  ImuSample first_sample;
+  {
+    BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> peek,
+                               io::OpenImuCsvStream(FLAGS_imu));
+    BRIDGENAV_ASSIGN_OR_RETURN(const bool any, peek->Next(&first_sample));
+    if (!any) return Status::Error(FLAGS_imu + ": no IMU samples");
+  }
+  const double imu_start = first_sample.t - first_sample.dt;
+  const auto first = std::find_if(ref.begin(), ref.end(), [&](const TrajectoryPoint& p) {
     return p.state.t >= imu_start - 1e-6;
   });
-  if (first == ref->end()) return Fail("freeins", Status::Error("the reference ends before the IMU starts"));
+  if (first == ref.end()) return Status::Error("the reference ends before the IMU starts");
   const double t0 = first->state.t;
-  LOG(INFO) << "free-inertial from " << FormatGpst(t0) << " over "
-            << imu->samples.size() << " IMU samples";
-  ImuPropagatorStats prop;
-  auto run = RunFreeInertial(first->state, imu->samples, &prop);
-  if (!run.ok()) return Fail("freeins", run.status().WithContext(FLAGS_imu));
-  const Trajectory& nav = *run;
-  if (nav.empty()) return Fail("freeins", Status::Error("the IMU ends before the reference starts"));
-  if (prop.gaps_bridged > 0) {
-    std::printf("IMU gaps bridged at the last rate: %lld (%.3f s in all)\n",
-                static_cast<long long>(prop.gaps_bridged), prop.bridged_s);
-  }
 
+  // Drift query times: outage bounds, fixed elapsed times, the reference end.
+  std::vector<double> times;
+  for (const TimeWindow& w : outages) times.insert(times.end(), {w.start, w.end});
+  const double elapsed[] = {60.0, 300.0, 600.0};
+  for (double dt : elapsed) times.push_back(t0 + dt);
+  times.push_back(ref.back().state.t);
+  StreamSampler sampler(times);
+
+  io::TrajectoryCsvWriter writer;
+  if (!FLAGS_out.empty()) {
+    const double interval =
+        FLAGS_freeins_output_rate_hz > 0.0 ? 1.0 / FLAGS_freeins_output_rate_hz : 0.0;
+    BRIDGENAV_RETURN_IF_ERROR(writer.Open(FLAGS_out, interval));
+  }
+  LOG(INFO) << "free-inertial from " << FormatGpst(t0) << " on " << FLAGS_imu;
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> imu,
+                             io::OpenImuCsvStream(FLAGS_imu));
+  auto on_state = [&](const NavState<double>& x) -> Status {
+    sampler.Add(x);
+    if (FLAGS_out.empty()) return Status::Ok();
+    TrajectoryPoint p;
+    p.state = x;
+    p.source = SolutionSource::kFreeInertial;
+    return writer.Append(p);
+  };
+  BRIDGENAV_ASSIGN_OR_RETURN(const ImuPropagatorStats stats,
+                             PropagateFreeInertial(first->state, imu.get(), on_state)
+                                 .WithContext(FLAGS_imu));
+  if (!sampler.last()) return Status::Error("the IMU ends before the reference starts");
+
+  // Horizontal drift at sample i; at the end, at the last common epoch.
+  auto drift = [&](size_t i) {
+    const std::optional<NavState<double>>& nav = sampler.samples()[i];
+    if (!nav) return kNaN;
+    const auto r = InterpolateTrajectory(ref, nav->t, 0.05);
+    return r.ok() ? EnuDifference(r->lla, nav->lla).head<2>().norm() : kNaN;
+  };
+  if (stats.gaps_bridged > 0) {
+    std::printf("IMU gaps bridged at the last rate: %lld (%.3f s in all)\n",
+                static_cast<long long>(stats.gaps_bridged), stats.bridged_s);
+  }
   std::printf("free-inertial navigation from the true initial state at %s\n",
               FormatGpst(t0).c_str());
-  std::printf("%-8s %12s %12s %14s %14s\n", "outage", "start_s", "end_s",
-              "drift_start_m", "drift_end_m");
+  std::printf("%-8s %12s %12s %14s %14s\n", "outage", "start_s", "end_s", "drift_start_m",
+              "drift_end_m");
   for (size_t i = 0; i < outages.size(); ++i) {
     std::printf("%-8zu %12.1f %12.1f %14.6f %14.6f\n", i + 1, outages[i].start - t0,
-                outages[i].end - t0, DriftAt(nav, *ref, outages[i].start),
-                DriftAt(nav, *ref, outages[i].end));
+                outages[i].end - t0, drift(2 * i), drift(2 * i + 1));
   }
   std::printf("%-8s %12s %12s %14s\n", "elapsed", "t_s", "", "drift_m");
-  for (double dt : {60.0, 300.0, 600.0}) {
-    if (t0 + dt <= nav.back().state.t) {
-      std::printf("%-8s %12.1f %12s %14.6f\n", "", dt, "", DriftAt(nav, *ref, t0 + dt));
+  for (size_t k = 0; k < 3; ++k) {
+    const size_t i = 2 * outages.size() + k;
+    if (sampler.samples()[i]) {
+      std::printf("%-8s %12.1f %12s %14.6f\n", "", elapsed[k], "", drift(i));
     }
   }
-  std::printf("%-8s %12.1f %12s %14.6f\n", "end", nav.back().state.t - t0, "",
-              DriftAt(nav, *ref, nav.back().state.t));
-  if (!FLAGS_out.empty()) {
-    const Status s = io::WriteTrajectoryCsv(FLAGS_out, nav);
-    if (!s.ok()) return Fail("freeins", s);
-    std::printf("trajectory written to %s\n", FLAGS_out.c_str());
+  const size_t end_index = times.size() - 1;
+  double end_t = ref.back().state.t, end_drift = drift(end_index);
+  if (!sampler.samples()[end_index]) {  // the IMU ends first
+    end_t = sampler.last()->t;
+    const auto r = InterpolateTrajectory(ref, end_t, 0.05);
+    end_drift = r.ok() ? EnuDifference(r->lla, sampler.last()->lla).head<2>().norm() : kNaN;
   }
-  return 0;
+  std::printf("%-8s %12.1f %12s %14.6f\n", "end", end_t - t0, "", end_drift);
+  if (!FLAGS_out.empty()) {
+    BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
+    std::printf("trajectory written to %s (%lld epochs)\n", FLAGS_out.c_str(),
+                static_cast<long long>(writer.written()));
+  }
+  return Status::Ok();
 }
+
+int RunFreeIns() { return ExitCode("freeins", FreeIns()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "freeins",
     "free-inertial navigation from the reference's initial state; drift at outages",
-    "bridgenav freeins --imu imu.csv --reference reference.csv [--gnss gnss.csv] [--out traj.csv]",
+    "bridgenav freeins --imu imu.csv --reference reference.csv [--gnss gnss.csv] [--out traj.csv]"
+    " [--freeins_output_rate_hz HZ]",
     "cmd_freeins.cc", &RunFreeIns, {"imu", "gnss", "reference", "out"}});
 
 }  // namespace

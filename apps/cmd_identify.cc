@@ -59,13 +59,6 @@ namespace {
 
 using identification::FieldError;
 
-// `value`, or its error with "context: " prepended.
-template <typename T>
-StatusOr<T> WithContext(StatusOr<T> value, const std::string& context) {
-  if (!value.ok()) return value.status().WithContext(context);
-  return value;
-}
-
 Status ParseThreeInts(const std::string& flag, const std::string& text, int out[3]) {
   std::istringstream in(text);
   std::string item;
@@ -139,13 +132,11 @@ StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
                              identification::ParseLodList(FLAGS_lod, "lod"));
   BRIDGENAV_ASSIGN_OR_RETURN(
       options.wavelet_mode,
-      WithContext(identification::ParseWaveletMode(FLAGS_wavelet_mode),
-                  "--wavelet_mode"));
+      identification::ParseWaveletMode(FLAGS_wavelet_mode).WithContext("--wavelet_mode"));
   options.wavelet = FLAGS_wavelet;
   BRIDGENAV_ASSIGN_OR_RETURN(
       options.allan.convention,
-      WithContext(identification::ParseAllanConvention(FLAGS_allan_convention),
-                  "--allan_convention"));
+      identification::ParseAllanConvention(FLAGS_allan_convention).WithContext("--allan_convention"));
   options.allan_per_decade = FLAGS_allan_per_decade;
   options.threads = FLAGS_identify_threads;
   return options;
@@ -168,8 +159,7 @@ Status Identify() {
   if (!auto_model) {
     BRIDGENAV_ASSIGN_OR_RETURN(
         choice.gm_method,
-        WithContext(identification::ParseIdentMethod(FLAGS_model_method),
-                    "--model_method"));
+        identification::ParseIdentMethod(FLAGS_model_method).WithContext("--model_method"));
   }
 
   BRIDGENAV_ASSIGN_OR_RETURN(const ImuData imu, ReadRecord());
@@ -198,7 +188,7 @@ Status Identify() {
   };
   BRIDGENAV_ASSIGN_OR_RETURN(
       const identification::IdentificationResult result,
-      WithContext(identification::IdentifyImu(imu, dt_s, options), FLAGS_imu));
+      identification::IdentifyImu(imu, dt_s, options).WithContext(FLAGS_imu));
 
   const std::string table = identification::Table2Markdown(result);
   const bool has_allan = result.axes[0].has_allan;

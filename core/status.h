@@ -53,6 +53,11 @@ class StatusOr {
 
   bool ok() const { return status_.ok(); }
   const Status& status() const { return status_; }
+  // The value, or the error with "context: " prepended.
+  StatusOr<T> WithContext(const std::string& context) && {
+    if (ok()) return std::move(*this);
+    return status_.WithContext(context);
+  }
   const T& value() const& {
     CHECK(ok()) << status_.message();
     return *value_;

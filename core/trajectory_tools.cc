@@ -1,6 +1,7 @@
 #include "core/trajectory_tools.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/geodesy.h"
 #include "core/time.h"
@@ -46,19 +47,55 @@ StatusOr<NavState<double>> InterpolateTrajectory(const Trajectory& traj, double 
   return InterpolateNavState(std::prev(it)->state, it->state, t);
 }
 
-StatusOr<Trajectory> RunFreeInertial(const NavState<double>& initial, ImuSource* imu,
-                                     ImuPropagatorStats* stats) {
+StreamSampler::StreamSampler(std::vector<double> times)
+    : order_(times.size()), samples_(times.size()) {
+  for (size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  std::sort(order_.begin(), order_.end(), [&](size_t a, size_t b) { return times[a] < times[b]; });
+  times_.reserve(times.size());
+  for (size_t i : order_) times_.push_back(times[i]);
+}
+
+void StreamSampler::Add(const NavState<double>& state) {
+  // Times before the first state are never covered; times within 1 ns of a
+  // state take it.
+  constexpr double kSame = 1e-9;
+  while (next_ < times_.size() && times_[next_] <= state.t + kSame) {
+    const double t = times_[next_];
+    if (std::abs(t - state.t) <= kSame) {
+      samples_[order_[next_]] = state;
+    } else if (last_ && t >= last_->t) {
+      samples_[order_[next_]] = InterpolateNavState(*last_, state, t);
+    }
+    ++next_;
+  }
+  last_ = state;
+}
+
+StatusOr<ImuPropagatorStats> PropagateFreeInertial(
+    const NavState<double>& initial, ImuSource* imu,
+    const std::function<Status(const NavState<double>&)>& on_state) {
   ImuPropagator propagator(initial, imu);
-  Trajectory out;
   while (true) {
     BRIDGENAV_ASSIGN_OR_RETURN(const bool more, propagator.Step());
     if (!more) break;
-    TrajectoryPoint p;
-    p.state = propagator.state();
-    p.source = "free-inertial";
-    out.push_back(p);
+    BRIDGENAV_RETURN_IF_ERROR(on_state(propagator.state()));
   }
-  if (stats != nullptr) *stats = propagator.stats();
+  return propagator.stats();
+}
+
+StatusOr<Trajectory> RunFreeInertial(const NavState<double>& initial, ImuSource* imu,
+                                     ImuPropagatorStats* stats) {
+  Trajectory out;
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const ImuPropagatorStats s,
+      PropagateFreeInertial(initial, imu, [&out](const NavState<double>& x) {
+        TrajectoryPoint p;
+        p.state = x;
+        p.source = SolutionSource::kFreeInertial;
+        out.push_back(p);
+        return Status::Ok();
+      }));
+  if (stats != nullptr) *stats = s;
   return out;
 }
 

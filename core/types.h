@@ -64,8 +64,24 @@ struct GnssData {
   std::vector<GnssSample> samples;
 };
 
+// Which estimator produced a trajectory epoch: one byte per epoch instead of
+// a string (a 2 h drive at 200 Hz has 1.44 M epochs). The names are those of
+// the `source` column of the trajectory CSV (docs/formats.md).
+enum class SolutionSource : uint8_t {
+  kUnknown,       // ""
+  kReference,     // "reference" (SPAN, RTK, simulator truth)
+  kGnss,          // "gnss" (a GNSS solution as a trajectory)
+  kFreeInertial,  // "free-inertial"
+  kFilter,        // "filter"
+  kSmoother,      // "smoother"
+};
+const char* SolutionSourceName(SolutionSource source);
+// false for a name that is not one of the above.
+bool ParseSolutionSource(const std::string& name, SolutionSource* source);
+
 // A trajectory epoch, e.g. reference (SPAN, RTK, simulator truth) or a
-// solution. Standard deviations are NaN when unknown.
+// solution. Standard deviations are NaN when unknown. 240 bytes: hold a long
+// drive in memory only when needed; writers stream (io::TrajectoryCsvWriter).
 struct TrajectoryPoint {
   NavState<double> state;  // biases zero unless the source estimates them
   Eigen::Vector3d pos_std = Eigen::Vector3d::Constant(kNaN);  // ENU [m]
@@ -73,8 +89,7 @@ struct TrajectoryPoint {
   Eigen::Vector3d att_std = Eigen::Vector3d::Constant(kNaN);  // roll, pitch, heading [rad]
   bool has_attitude = true;   // false for position/velocity-only sources
   bool has_velocity = true;
-  // Which estimator produced the epoch ("filter", "smoother", "reference"...).
-  std::string source;
+  SolutionSource source = SolutionSource::kUnknown;
 };
 
 using Trajectory = std::vector<TrajectoryPoint>;

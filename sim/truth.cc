@@ -101,7 +101,7 @@ Trajectory TruthToTrajectory(const SimulatedTruth& truth, int decimation) {
     p.state = truth.states[k];
     // Standard deviations stay NaN ("unknown"): the truth is exact, but
     // readers require a positive std when one is given.
-    p.source = "reference";
+    p.source = SolutionSource::kReference;
     out.push_back(p);
   }
   return out;

@@ -436,18 +436,57 @@ StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path) {
     Eigen::Vector3d att_std_deg;
     BRIDGENAV_RETURN_IF_ERROR(csv.OptionalStd(kAttStd, &att_std_deg));
     p.att_std = att_std_deg * kDegToRad;  // NaN stays NaN
-    p.source = std::string(csv.Field("source"));
+    if (!ParseSolutionSource(std::string(csv.Field("source")), &p.source)) {
+      return DataError(path, csv.line(), "source",
+                       "unknown source '" + std::string(csv.Field("source")) +
+                           "' (reference, gnss, free-inertial, filter, smoother or empty)");
+    }
     traj.push_back(std::move(p));
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
   return traj;
 }
 
-Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory) {
-  BRIDGENAV_RETURN_IF_ERROR(CheckTrajectoryForWriting(path, trajectory));
-  AtomicFileWriter w;
-  BRIDGENAV_RETURN_IF_ERROR(w.Open(path));
-  std::ostream& o = w.stream();
+struct TrajectoryCsvWriter::Impl {
+  AtomicFileWriter file;
+  std::string path;
+  double min_interval_s = 0.0;
+  int64_t appended = 0;
+  int64_t written = 0;
+  double last_t = 0.0;          // time of the last appended point
+  double last_written_t = 0.0;  // time of the last written point
+  bool has_pending = false;     // a skipped point, written at Commit if last
+  TrajectoryPoint pending;
+
+  void Write(const TrajectoryPoint& p) {
+    std::ostream& o = file.stream();
+    const NavState<double>& s = p.state;
+    o << FormatDouble(s.t) << ',' << FormatDouble(RadToDeg(s.lla[0])) << ','
+      << FormatDouble(RadToDeg(s.lla[1])) << ',' << FormatDouble(s.lla[2]);
+    for (int i = 0; i < 3; ++i) o << ',' << (p.has_velocity ? FormatDouble(s.v_n[i]) : "");
+    const Eigen::Vector3d att = QnbToAttitude(s.q_nb);
+    for (int i = 0; i < 3; ++i)
+      o << ',' << (p.has_attitude ? FormatDouble(RadToDeg(att[i])) : "");
+    for (int i = 0; i < 3; ++i) o << ',' << FormatDouble(p.pos_std[i]);
+    for (int i = 0; i < 3; ++i) o << ',' << FormatDouble(p.vel_std[i]);
+    for (int i = 0; i < 3; ++i) o << ',' << FormatDouble(RadToDeg(p.att_std[i]));
+    o << ',' << SolutionSourceName(p.source) << '\n';
+    last_written_t = s.t;
+    ++written;
+  }
+};
+
+TrajectoryCsvWriter::TrajectoryCsvWriter() : impl_(std::make_unique<Impl>()) {}
+TrajectoryCsvWriter::~TrajectoryCsvWriter() = default;
+
+Status TrajectoryCsvWriter::Open(const std::string& path, double min_interval_s) {
+  if (!(min_interval_s >= 0.0) || !std::isfinite(min_interval_s)) {
+    return Status::Error(path + ": output interval must be finite and >= 0");
+  }
+  impl_->path = path;
+  impl_->min_interval_s = min_interval_s;
+  BRIDGENAV_RETURN_IF_ERROR(impl_->file.Open(path));
+  std::ostream& o = impl_->file.stream();
   o << "# bridgenav trajectory: WGS-84 ellipsoidal height, ENU velocity, attitude of the "
        "RFU "
        "body (heading clockwise from north), GPS time (docs/formats.md)\n";
@@ -456,24 +495,47 @@ Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory)
     for (int i = 0; i < 3; ++i) o << ',' << group[i];
   }
   o << ",source\n";
-  for (const TrajectoryPoint& p : trajectory) {
-    const NavState<double>& s = p.state;
-    if (p.source.find_first_of(",\n\r") != std::string::npos) {
-      return Status::Error(path + ": source name '" + p.source +
-                           "' contains a comma or newline");
-    }
-    o << FormatDouble(s.t) << ',' << FormatDouble(RadToDeg(s.lla[0])) << ','
-      << FormatDouble(RadToDeg(s.lla[1])) << ',' << FormatDouble(s.lla[2]);
-    for (int i = 0; i < 3; ++i)
-      o << ',' << (p.has_velocity ? FormatDouble(s.v_n[i]) : "");
-    const Eigen::Vector3d att = QnbToAttitude(s.q_nb);
-    for (int i = 0; i < 3; ++i)
-      o << ',' << (p.has_attitude ? FormatDouble(RadToDeg(att[i])) : "");
-    for (int i = 0; i < 3; ++i) o << ',' << FormatDouble(p.pos_std[i]);
-    for (int i = 0; i < 3; ++i) o << ',' << FormatDouble(p.vel_std[i]);
-    for (int i = 0; i < 3; ++i) o << ',' << FormatDouble(RadToDeg(p.att_std[i]));
-    o << ',' << p.source << '\n';
+  return Status::Ok();
+}
+
+Status TrajectoryCsvWriter::Append(const TrajectoryPoint& p) {
+  Impl& m = *impl_;
+  const std::string what = TrajectoryPointProblem(p);
+  if (!std::isfinite(p.state.t) || (m.appended > 0 && !(p.state.t > m.last_t)) ||
+      !what.empty()) {
+    const std::string reason = !std::isfinite(p.state.t) ? "time is not finite"
+                               : !what.empty()           ? what
+                                                         : "time is not after the previous sample's";
+    return Status::Error(m.path + ": sample " + std::to_string(m.appended) +
+                         " (t = " + FormatDouble(p.state.t) + " s): " + reason +
+                         "; nothing written");
   }
+  const bool first = m.appended == 0;
+  ++m.appended;
+  m.last_t = p.state.t;
+  if (first || p.state.t >= m.last_written_t + m.min_interval_s - 1e-9) {
+    m.Write(p);
+    m.has_pending = false;
+  } else {
+    m.pending = p;
+    m.has_pending = true;
+  }
+  return Status::Ok();
+}
+
+Status TrajectoryCsvWriter::Commit() {
+  if (impl_->has_pending) impl_->Write(impl_->pending);  // the last epoch is always kept
+  impl_->has_pending = false;
+  return impl_->file.Commit();
+}
+
+int64_t TrajectoryCsvWriter::written() const { return impl_->written; }
+
+Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory) {
+  BRIDGENAV_RETURN_IF_ERROR(CheckTrajectoryForWriting(path, trajectory));
+  TrajectoryCsvWriter w;
+  BRIDGENAV_RETURN_IF_ERROR(w.Open(path));
+  for (const TrajectoryPoint& p : trajectory) BRIDGENAV_RETURN_IF_ERROR(w.Append(p));
   return w.Commit();
 }
 

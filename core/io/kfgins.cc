@@ -203,7 +203,7 @@ StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path) {
     const Eigen::Vector3d e = euler_deg * kDegToRad;
     s.q_nb =
         Eigen::Quaterniond(CnbFromCnedFrd(EulerZyxToDcm(e[0], e[1], e[2]))).normalized();
-    p.source = "reference";
+    p.source = SolutionSource::kReference;
     traj.push_back(std::move(p));
   }
   BRIDGENAV_RETURN_IF_ERROR(st);

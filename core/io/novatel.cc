@@ -132,7 +132,7 @@ Status ParsePva(const Fields& f, size_t i, bool with_undulation, const std::stri
       AttitudeToQnb(DegToRad(att_deg[0]), DegToRad(att_deg[1]), DegToRad(att_deg[2]));
   p->has_attitude = true;
   p->has_velocity = true;
-  p->source = "reference";
+  p->source = SolutionSource::kReference;
   return Status::Ok();
 }
 

@@ -34,6 +34,26 @@ Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samp
 
 StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path);
 Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory);
+// The same file written point by point (a filter's output need not be held
+// in memory), atomically: nothing appears at `path` before Commit(), and a
+// writer destroyed without Commit() leaves nothing. min_interval_s > 0
+// decimates: a point is written when it is at least that long after the last
+// written one (1 / output rate); the first and the last appended points are
+// always written.
+class TrajectoryCsvWriter {
+ public:
+  TrajectoryCsvWriter();
+  ~TrajectoryCsvWriter();
+  Status Open(const std::string& path, double min_interval_s = 0.0);
+  // Validates the point (finite, strictly later than the previous one).
+  Status Append(const TrajectoryPoint& point);
+  Status Commit();
+  int64_t written() const;  // points written so far
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // ---- RTKLIB, NMEA, NovAtel ---------------------------------------------------
 StatusOr<GnssData> ReadRtklibPos(const std::string& path);

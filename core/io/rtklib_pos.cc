@@ -295,7 +295,7 @@ StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path) {
     p.has_velocity = e.has_velocity;
     if (e.has_velocity) p.vel_std = SqrtDiagonal(e.vcov_enu);
     p.has_attitude = false;
-    p.source = "reference";
+    p.source = SolutionSource::kReference;
     traj.push_back(std::move(p));
   }
   return traj;

@@ -289,16 +289,17 @@ Status CheckGnssForWriting(const std::string& path,
       });
 }
 
+std::string TrajectoryPointProblem(const TrajectoryPoint& p) {
+  if (!p.state.lla.allFinite()) return "position is not finite";
+  if (p.has_velocity && !p.state.v_n.allFinite()) return "velocity is not finite";
+  if (p.has_attitude && !p.state.q_nb.coeffs().allFinite()) return "attitude is not finite";
+  return "";
+}
+
 Status CheckTrajectoryForWriting(const std::string& path, const Trajectory& trajectory) {
   return CheckSequence(
       path, trajectory, [](const TrajectoryPoint& p) { return p.state.t; },
-      [](const TrajectoryPoint& p) -> std::string {
-        if (!p.state.lla.allFinite()) return "position is not finite";
-        if (p.has_velocity && !p.state.v_n.allFinite()) return "velocity is not finite";
-        if (p.has_attitude && !p.state.q_nb.coeffs().allFinite())
-          return "attitude is not finite";
-        return "";
-      });
+      TrajectoryPointProblem);
 }
 
 std::string FormatDouble(double v) {

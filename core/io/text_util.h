@@ -127,6 +127,8 @@ Status CheckImuForWriting(const std::string& path, const std::vector<ImuSample>&
 Status CheckGnssForWriting(const std::string& path,
                            const std::vector<GnssSample>& samples);
 Status CheckTrajectoryForWriting(const std::string& path, const Trajectory& trajectory);
+// What is wrong with one trajectory point for writing ("" when nothing).
+std::string TrajectoryPointProblem(const TrajectoryPoint& p);
 
 // The number formatters of every text output (data files, YAML, messages);
 // each output keeps its own format.

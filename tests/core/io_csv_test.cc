@@ -242,12 +242,12 @@ TEST(IoCsvTrajectoryTest, RoundTripKeepsAttitudeAndFlags) {
   in[0].state.q_nb = AttitudeToQnb(DegToRad(2.0), DegToRad(-3.0), DegToRad(271.0));
   in[0].pos_std = Eigen::Vector3d(0.5, 0.6, 0.7);
   in[0].att_std = Eigen::Vector3d(0.01, 0.02, 0.03);
-  in[0].source = "filter";
+  in[0].source = SolutionSource::kFilter;
   in[1] = in[0];
   in[1].state.t = 1001.0;
   in[1].has_attitude = false;
   in[1].has_velocity = false;
-  in[1].source = "smoother";
+  in[1].source = SolutionSource::kSmoother;
   ASSERT_TRUE(WriteTrajectoryCsv(dir + "/t.csv", in).ok());
   const auto out = ReadTrajectoryCsv(dir + "/t.csv");
   ASSERT_TRUE(out.ok()) << out.status().message();
@@ -261,10 +261,10 @@ TEST(IoCsvTrajectoryTest, RoundTripKeepsAttitudeAndFlags) {
   EXPECT_NEAR((a.att_std - in[0].att_std).norm(), 0.0, 1e-15);
   EXPECT_TRUE(a.vel_std.array().isNaN().all());
   EXPECT_TRUE(a.has_attitude);
-  EXPECT_EQ(a.source, "filter");
+  EXPECT_EQ(a.source, SolutionSource::kFilter);
   EXPECT_FALSE((*out)[1].has_attitude);
   EXPECT_FALSE((*out)[1].has_velocity);
-  EXPECT_EQ((*out)[1].source, "smoother");
+  EXPECT_EQ((*out)[1].source, SolutionSource::kSmoother);
 }
 
 TEST(IoCsvWriterTest, WritersRefuseWhatTheReadersWouldRefuse) {

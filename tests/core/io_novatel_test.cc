@@ -82,7 +82,7 @@ TEST(IoNovatelTest, ManualInspvaxExample) {
   EXPECT_DOUBLE_EQ(p.pos_std[1], 0.9428);
   EXPECT_DOUBLE_EQ(p.vel_std[0], 0.0518);
   EXPECT_NEAR(p.att_std[2], DegToRad(1.000131845), 1e-15);
-  EXPECT_EQ(p.source, "reference");
+  EXPECT_EQ(p.source, SolutionSource::kReference);
 }
 
 TEST(IoNovatelTest, AttitudeMeaningAndMergeWithInspvax) {

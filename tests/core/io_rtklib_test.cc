@@ -124,7 +124,7 @@ TEST(IoRtklibTest, UtcDmsAndVelocity) {
   ASSERT_TRUE(traj.ok());
   EXPECT_FALSE((*traj)[0].has_attitude);
   EXPECT_TRUE((*traj)[0].has_velocity);
-  EXPECT_EQ((*traj)[0].source, "reference");
+  EXPECT_EQ((*traj)[0].source, SolutionSource::kReference);
 }
 
 TEST(IoRtklibTest, MalformedInputs) {

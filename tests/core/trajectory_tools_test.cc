@@ -65,7 +65,7 @@ TEST(TrajectoryToolsTest, FreeInertialStationaryStaysPut) {
   // Half-increment at the start: the stationary solution is exact, so the
   // drift stays at round-off level (< 1 mm after 60 s).
   EXPECT_LT(EnuDifference(init.lla, out.back().state.lla).norm(), 1e-3);
-  EXPECT_EQ(out.back().source, "free-inertial");
+  EXPECT_EQ(out.back().source, SolutionSource::kFreeInertial);
 }
 
 }  // namespace
