@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -156,6 +157,52 @@ TEST_F(CliTest, SimulateThenFreeInertialWithIdealImuDoesNotDrift) {
   EXPECT_EQ(outage_rows, 5) << ins.output;
   EXPECT_GE(end_drift, 0.0) << ins.output;
   EXPECT_LT(end_drift, 0.01) << ins.output;
+}
+
+// Issue 6's gap input through the command a user runs: 200 rows at 5 ms, a
+// 1 s jump, 200 rows, all dt_s = 0.005 and zero increments (free fall).
+// freeins bridges the gap and its trajectory at t = 3 s has v_up = -g t
+// (before the fix: -19.66 m/s, 2.005 s integrated).
+TEST_F(CliTest, FreeinsBridgesAnImuGapSoTheTrajectoryKeepsTime) {
+  std::string imu =
+      "t_gps_s,dt_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dvel_x_mps,dvel_y_mps,dvel_z_mps\n";
+  char line[96];
+  for (int k = 1; k <= 400; ++k) {
+    const double t = k <= 200 ? 0.005 * k : 2.0 + 0.005 * (k - 200);
+    std::snprintf(line, sizeof(line), "%.3f,0.005,0,0,0,0,0,0\n", t);
+    imu += line;
+  }
+  Write("imu.csv", imu);
+  Write("ref.csv",
+        "t_gps_s,lat_deg,lon_deg,h_m,ve_mps,vn_mps,vu_mps,roll_deg,pitch_deg,"
+        "heading_deg\n0,45,-73,100,0,0,0,0,0,0\n3,45,-73,100,0,0,0,0,0,0\n");
+  const CliResult r = RunCli("freeins --imu " + Path("imu.csv") + " --reference " +
+                             Path("ref.csv") + " --out " + Path("nav.csv") +
+                             " --freeins_output_rate_hz 10 --minloglevel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("IMU gaps bridged at the last rate: 1 (1.000 s in all)"),
+            std::string::npos)
+      << r.output;
+  // Decimated to 10 Hz: 0.005, 0.105, ..., 0.905 s (10), the bridge step
+  // ending at 2.0 s, then 2.1 ... 3.0 s (10): 21 epochs.
+  std::ifstream in(Path("nav.csv"));
+  std::string row, last;
+  int rows = 0;
+  while (std::getline(in, row)) {
+    if (!row.empty() && row[0] != '#' && row[0] != 't') {
+      last = row;
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, 21) << r.output;
+  std::stringstream ss(last);
+  std::string field;
+  std::vector<double> v;
+  while (v.size() < 7 && std::getline(ss, field, ',')) v.push_back(std::stod(field));
+  ASSERT_GE(v.size(), 7u);
+  EXPECT_DOUBLE_EQ(v[0], 3.0);
+  // g(45 deg, ~80 m) = 9.8060 m/s^2; -g t within 1e-3 m/s.
+  EXPECT_NEAR(v[6], -9.8060 * 3.0, 2e-3) << last;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "core/io/readers.h"
@@ -302,6 +303,85 @@ TEST(IoCsvTrajectoryTest, NonMonotonicTimeIsAnError) {
   const auto out = ReadTrajectoryCsv(path);
   ASSERT_FALSE(out.ok());
   EXPECT_THAT(out.status().message(), HasSubstr(path + ":3: field 't_gps_s'"));
+}
+
+}  // namespace
+}  // namespace bridgenav::io
+
+namespace bridgenav::io {
+namespace {
+
+Trajectory Line(int n, double t0, double dt) {
+  Trajectory traj(n);
+  for (int k = 0; k < n; ++k) {
+    traj[k].state.t = t0 + k * dt;
+    traj[k].state.lla = Eigen::Vector3d(DegToRad(45.0), DegToRad(-73.0 + 1e-6 * k), 10.0);
+    traj[k].source = SolutionSource::kFilter;
+  }
+  return traj;
+}
+
+// Streaming writer: decimation keeps the first point, one point per interval
+// and always the last; nothing is at the path before Commit; a bad point
+// leaves no file.
+TEST(TrajectoryCsvWriterTest, DecimatesStreamsAtomicallyAndRejectsBadPoints) {
+  const ::bridgenav::testing::TempDir tmp("bridgenav_io");
+  const std::string path = tmp.File("t.csv");
+  const Trajectory in = Line(1001, 100.0, 0.005);  // 5 s at 200 Hz
+  {
+    TrajectoryCsvWriter w;
+    ASSERT_TRUE(w.Open(path, 1.0 / 10.0).ok());
+    for (const TrajectoryPoint& p : in) ASSERT_TRUE(w.Append(p).ok());
+    EXPECT_FALSE(std::filesystem::exists(path));  // atomic: not before Commit
+    ASSERT_TRUE(w.Commit().ok());
+    EXPECT_EQ(w.written(), 51);  // 100.0, 100.1, ..., 105.0
+  }
+  auto out = ReadTrajectoryCsv(path);
+  ASSERT_TRUE(out.ok()) << out.status().message();
+  ASSERT_EQ(out->size(), 51u);
+  EXPECT_EQ(out->front().state.t, 100.0);
+  EXPECT_NEAR((*out)[1].state.t, 100.1, 1e-9);
+  EXPECT_EQ(out->back().state.t, in.back().state.t);
+  EXPECT_EQ(out->back().source, SolutionSource::kFilter);
+
+  // Rate 3 Hz over 200 Hz: the last point (not on the 1/3 s grid) is kept.
+  {
+    TrajectoryCsvWriter w;
+    ASSERT_TRUE(w.Open(path, 1.0 / 3.0).ok());
+    for (int k = 0; k < 301; ++k) ASSERT_TRUE(w.Append(in[k]).ok());  // to 101.5 s
+    ASSERT_TRUE(w.Commit().ok());
+  }
+  out = ReadTrajectoryCsv(path);
+  ASSERT_TRUE(out.ok());
+  EXPECT_EQ(out->back().state.t, in[300].state.t);
+
+  // A point that goes back in time: error naming the sample, no file left.
+  const std::string bad = tmp.File("bad.csv");
+  {
+    TrajectoryCsvWriter w;
+    ASSERT_TRUE(w.Open(bad).ok());
+    ASSERT_TRUE(w.Append(in[5]).ok());
+    const Status s = w.Append(in[4]);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.message().find("sample 1"), std::string::npos) << s.message();
+    TrajectoryPoint nan = in[6];
+    nan.state.lla.x() = kNaN;
+    EXPECT_NE(w.Append(nan).message().find("position is not finite"), std::string::npos);
+  }  // destroyed without Commit
+  EXPECT_FALSE(std::filesystem::exists(bad));
+}
+
+TEST(TrajectoryCsvWriterTest, UnknownSourceNameIsAnErrorWithLine) {
+  const ::bridgenav::testing::TempDir tmp("bridgenav_io");
+  const std::string path = WriteText(tmp.path(), "s.csv",
+                                     "t_gps_s,lat_deg,lon_deg,h_m,source\n"
+                                     "1,45,-73,0,filter\n"
+                                     "2,45,-73,0,kalman\n");
+  const auto out = ReadTrajectoryCsv(path);
+  ASSERT_FALSE(out.ok());
+  EXPECT_NE(out.status().message().find("s.csv:3: field 'source': unknown source 'kalman'"),
+            std::string::npos)
+      << out.status().message();
 }
 
 }  // namespace

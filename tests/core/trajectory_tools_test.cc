@@ -70,3 +70,39 @@ TEST(TrajectoryToolsTest, FreeInertialStationaryStaysPut) {
 
 }  // namespace
 }  // namespace bridgenav
+
+namespace bridgenav {
+namespace {
+
+// StreamSampler: the same states as InterpolateTrajectory on the whole
+// trajectory, in the caller's order, exact at the states, none outside.
+TEST(StreamSamplerTest, SamplesAStreamLikeTheWholeTrajectory) {
+  Trajectory traj;
+  for (int k = 0; k <= 100; ++k) {
+    TrajectoryPoint p;
+    p.state.t = 10.0 + 0.1 * k;
+    p.state.lla = Eigen::Vector3d(DegToRad(45.0) + 1e-6 * k * k, DegToRad(-73.0), 0.5 * k);
+    p.state.v_n = Eigen::Vector3d(k, -k, 0.1 * k);
+    p.state.q_nb = AttitudeToQnb(0.0, 0.0, 0.01 * k);
+    traj.push_back(p);
+  }
+  const std::vector<double> times = {15.05, 9.0, 10.0, 12.3456, 20.0, 25.0};
+  StreamSampler sampler(times);
+  for (const TrajectoryPoint& p : traj) sampler.Add(p.state);
+  const auto& s = sampler.samples();
+  ASSERT_EQ(s.size(), times.size());
+  EXPECT_FALSE(s[1].has_value());  // before the stream
+  EXPECT_FALSE(s[5].has_value());  // after it
+  for (size_t i : {0u, 2u, 3u, 4u}) {
+    ASSERT_TRUE(s[i].has_value()) << i;
+    const NavState<double> ref = InterpolateTrajectory(traj, times[i]).value();
+    EXPECT_EQ(s[i]->t, times[i]);
+    EXPECT_LT(EnuDifference(ref.lla, s[i]->lla).norm(), 1e-9) << i;
+    EXPECT_LT((ref.v_n - s[i]->v_n).norm(), 1e-12) << i;
+  }
+  EXPECT_EQ(s[2]->lla, traj.front().state.lla);  // exactly on a state
+  EXPECT_EQ(sampler.last()->t, traj.back().state.t);
+}
+
+}  // namespace
+}  // namespace bridgenav
