@@ -22,4 +22,4 @@ echo
 echo "== micro-iBB-like MEMS IMU (turn-on bias up to 0.5 deg/s, no aiding, no bias estimation)"
 "$BIN" freeins --imu "$OUT/imu.csv" --reference "$OUT/reference.csv" --gnss "$OUT/gnss.csv" --minloglevel=1
 echo
-echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, scenario.yaml, outages.yaml)"
+echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml)"
