@@ -47,16 +47,20 @@ void ImuPropagator::SetRate(const ImuSample& s) {
   rate_f_ = s.dvel / s.dt;
 }
 
+bool ImuPropagator::Begin(const ImuSample& s, double fraction) {
+  pending_ = Scaled(FromSample(s), fraction);
+  pending_end_ = s.t;
+  last_sample_t_ = s.t;
+  SetRate(s);
+  has_pending_ = true;
+  return true;
+}
+
 StatusOr<bool> ImuPropagator::Fetch() {
   if (has_pending_) return true;
   if (has_queued_) {
     has_queued_ = false;
-    pending_ = FromSample(queued_);
-    pending_end_ = queued_.t;
-    last_sample_t_ = queued_.t;
-    SetRate(queued_);
-    has_pending_ = true;
-    return true;
+    return Begin(queued_, 1.0);
   }
   ImuSample s;
   while (true) {
@@ -81,12 +85,7 @@ StatusOr<bool> ImuPropagator::Fetch() {
   if (!started_ && mismatch < 0.0) {
     // The first sample straddles the initial time: use its part after it.
     started_ = true;
-    pending_ = Scaled(FromSample(s), (s.t - state_.t) / s.dt);
-    pending_end_ = s.t;
-    last_sample_t_ = s.t;
-    SetRate(s);
-    has_pending_ = true;
-    return true;
+    return Begin(s, (s.t - state_.t) / s.dt);
   }
   if (!started_) SetRate(s);  // a gap at the start holds the first rate
   started_ = true;
@@ -110,12 +109,7 @@ StatusOr<bool> ImuPropagator::Fetch() {
     return true;
   }
   stats_.max_mismatch_s = std::max(stats_.max_mismatch_s, std::abs(mismatch));
-  pending_ = FromSample(s);
-  pending_end_ = s.t;
-  last_sample_t_ = s.t;
-  SetRate(s);
-  has_pending_ = true;
-  return true;
+  return Begin(s, 1.0);
 }
 
 void ImuPropagator::Advance(const ImuIncrement<double>& raw, double t_end) {

@@ -69,6 +69,8 @@ class ImuPropagator {
   StatusOr<bool> Fetch();
   void Advance(const ImuIncrement<double>& raw, double t_end);
   void SetRate(const ImuSample& s);
+  // Makes `fraction` of sample s (its end part) the pending segment; true.
+  bool Begin(const ImuSample& s, double fraction);
 
   NavState<double> state_;
   ImuSource* source_;
