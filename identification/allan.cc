@@ -153,21 +153,6 @@ std::vector<int64_t> DenseClusterSizes(int64_t n_samples, int per_decade) {
   return m;
 }
 
-std::vector<int64_t> MatlabExampleClusterSizes(int64_t n_samples, int count) {
-  std::vector<int64_t> m;
-  if (n_samples < 4 || count < 2) return m;
-  const double m_max = std::exp2(
-      std::floor(std::log2(static_cast<double>(n_samples) / 2.0)));
-  const double hi = std::log10(m_max);
-  for (int i = 0; i < count; ++i) {
-    // MATLAB logspace(a, b, n) = 10.^(a + (0:n-1) * (b - a) / (n - 1)).
-    const double e = hi * static_cast<double>(i) / (count - 1);
-    const int64_t v = static_cast<int64_t>(std::ceil(std::pow(10.0, e)));
-    if (m.empty() || v > m.back()) m.push_back(v);
-  }
-  return m;
-}
-
 std::vector<int64_t> ClusterSizesForTaus(const std::vector<double>& taus_s,
                                          double dt_s, int64_t n_samples) {
   std::vector<int64_t> m;

@@ -81,9 +81,6 @@ std::vector<int64_t> OctaveClusterSizes(int64_t n_samples);
 // Log-spaced cluster sizes, `per_decade` points per decade from m = 1 to
 // (N-1)/2, rounded to integers, duplicates removed, increasing.
 std::vector<int64_t> DenseClusterSizes(int64_t n_samples, int per_decade);
-// The MATLAB "Inertial sensor noise analysis using Allan variance" example
-// set: unique(ceil(logspace(0, log10(2^floor(log2(N/2))), count))).
-std::vector<int64_t> MatlabExampleClusterSizes(int64_t n_samples, int count);
 // m = round(tau / dt) for each tau (allantools' tau handling), m >= 1,
 // duplicates removed, increasing, limited to 2m <= N-1.
 std::vector<int64_t> ClusterSizesForTaus(const std::vector<double>& taus_s,

@@ -16,6 +16,25 @@
 namespace bridgenav::identification {
 namespace {
 
+// The cluster sizes of MATLAB's "Inertial sensor noise analysis using Allan
+// variance" example, unique(ceil(logspace(0, log10(2^floor(log2(N/2))),
+// count))): only this test needs them, to reproduce the published readings.
+std::vector<int64_t> MatlabExampleClusterSizes(int64_t n_samples, int count) {
+  std::vector<int64_t> m;
+  if (n_samples < 4 || count < 2) return m;
+  const double m_max = std::exp2(
+      std::floor(std::log2(static_cast<double>(n_samples) / 2.0)));
+  const double hi = std::log10(m_max);
+  for (int i = 0; i < count; ++i) {
+    // MATLAB logspace(a, b, n) = 10.^(a + (0:n-1) * (b - a) / (n - 1)).
+    const double e = hi * static_cast<double>(i) / (count - 1);
+    const int64_t v = static_cast<int64_t>(std::ceil(std::pow(10.0, e)));
+    if (m.empty() || v > m.back()) m.push_back(v);
+  }
+  return m;
+}
+
+
 const std::string kRefDir = std::string(BRIDGENAV_SHARED_DATA_DIR) +
                             "/ident_reference";
 const std::string kAdisDir = std::string(BRIDGENAV_SHARED_DATA_DIR) +
