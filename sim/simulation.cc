@@ -109,6 +109,20 @@ std::string ScenarioToYaml(const Scenario& scenario, const SimulationResult& res
   return os.str();
 }
 
+SensorSetup TrueSensorSetup(const ImuErrorProfile& imu_profile,
+                            const GnssErrorProfile& gnss_profile) {
+  SensorSetup setup;
+  setup.l_ba_b = gnss_profile.lever_arm_b_m;
+  const ImuNoiseModel noise = TrueNoiseModel(imu_profile);
+  const double gyro_on = TurnOnBiasSigma(imu_profile, imu_profile.gyro);
+  const double accel_on = TurnOnBiasSigma(imu_profile, imu_profile.accel);
+  for (int i = 0; i < 3; ++i) {
+    setup.p0_gyro_bias_sigma[i] = std::hypot(gyro_on, noise.gyro[i].gm_sigma);
+    setup.p0_accel_bias_sigma[i] = std::hypot(accel_on, noise.accel[i].gm_sigma);
+  }
+  return setup;
+}
+
 Status WriteSimulation(const std::string& dir, const Scenario& scenario,
                        const ImuErrorProfile& imu_profile, const GnssErrorProfile& gnss_profile,
                        uint64_t seed, const SimulationResult& result,

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/sensor_setup.h"
 #include "core/status.h"
 #include "core/types.h"
 #include "sim/gnss_model.h"
@@ -37,6 +38,15 @@ SimulationResult RunSimulation(const Scenario& scenario, const ImuErrorProfile& 
 std::vector<ImuSample> SimulateStaticImuLog(const ImuErrorProfile& imu_profile,
                                             double duration_s, double heading_rad, uint64_t seed,
                                             ImuErrorComponents* components = nullptr);
+
+// The sensor setup of a simulated run (core/sensor_setup.h): the GNSS
+// profile's lever arm, identity mounting (the simulator generates body-frame
+// IMU data), zero time offset, and bias sigmas of P0 that cover the turn-on
+// bias and the in-run coloured bias: sqrt(TurnOnBiasSigma^2 + sigma_gm^2)
+// per axis with the moment-matched 1GMP of TrueNoiseModel. The other P0
+// sigmas keep their defaults.
+SensorSetup TrueSensorSetup(const ImuErrorProfile& imu_profile,
+                            const GnssErrorProfile& gnss_profile);
 
 struct SimulationWriteOptions {
   double reference_rate_hz = 10.0;  // reference.csv decimation (IMU rate if larger)

@@ -123,3 +123,26 @@ TEST(Simulation, StaticImuLogForIdentification) {
 
 }  // namespace
 }  // namespace bridgenav::sim
+
+namespace bridgenav::sim {
+namespace {
+
+// The simulator's truth in the estimators' terms: the GNSS profile's lever
+// arm and P0 bias sigmas that cover turn-on plus in-run bias.
+TEST(TrueSensorSetupTest, LeverArmAndBiasSigmasComeFromTheProfiles) {
+  const ImuErrorProfile imu = MicroIbbLikeProfile();
+  GnssErrorProfile gnss = Ublox7LikeProfile();
+  gnss.lever_arm_b_m = Eigen::Vector3d(0.1, 1.2, 1.5);
+  const SensorSetup s = TrueSensorSetup(imu, gnss);
+  EXPECT_EQ(s.l_ba_b, gnss.lever_arm_b_m);
+  EXPECT_TRUE(s.C_bs.isIdentity(0.0));
+  // Gyro x: turn-on 0.5 dps uniform -> 0.2887 dps; in-run 0.0117 dps.
+  const double on = DegToRad(0.5) / std::sqrt(3.0);
+  const double gm = TrueNoiseModel(imu).gyro[0].gm_sigma;
+  EXPECT_NEAR(s.p0_gyro_bias_sigma[0], std::sqrt(on * on + gm * gm), 1e-15);
+  EXPECT_GT(s.p0_accel_bias_sigma[2], MilliGToMps2(30.0) / std::sqrt(3.0));
+  EXPECT_TRUE(s.Validate().ok());
+}
+
+}  // namespace
+}  // namespace bridgenav::sim
