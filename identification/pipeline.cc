@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/io/text_util.h"
 #include "core/noise_discretization.h"
 #include "identification/autocovariance.h"
 #include "identification/gm_acf_fit.h"
@@ -256,11 +257,8 @@ std::string Sci(double v) {
   return buf;
 }
 
-std::string Full(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
+// Every digit of a double in the CSV tables (round-trips exactly).
+std::string Full(double v) { return io::FormatSignificant(v, 17); }
 
 const char* ColumnTitle(IdentMethod m) {
   switch (m) {
