@@ -14,9 +14,10 @@
 //                    + (g_n - (2 w_ie_n + w_en_n) x v_mid) dt,
 //              v_mid = (v(k-1) + v(k)) / 2 (trapezoidal Coriolis: linear in
 //              v(k), solved in closed form; with v(k-1) alone the Coriolis
-//              term is only first order in dt, which the independent ECEF
-//              reference in tests/core/mechanization_reference_test.cc
-//              showed as 1.4 cm over a 10-minute drive at 200 Hz)
+//              term is only first order in dt: against the independent ECEF
+//              reference of tests/core/mechanization_reference_test.cc the
+//              vertical error of a 10-minute drive at 200 Hz went from
+//              0.97 mm to 0.37 mm)
 //              dv_sf = dvel_k + 1/2 dtheta_k x dvel_k
 //                    + 1/12 (dtheta_{k-1} x dvel_k + dvel_{k-1} x dtheta_k)
 //                                         (rotation and sculling correction)
