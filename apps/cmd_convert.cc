@@ -50,66 +50,66 @@ Trajectory AsTrajectory(const GnssData& gnss) {
   return t;
 }
 
-int RunConvert() {
-  if (FLAGS_out.empty()) return Fail("convert", Status::Error("--out DIR is required"));
+Status Convert() {
+  if (FLAGS_out.empty()) return Status::Error("--out DIR is required");
   if (FLAGS_imu.empty() && FLAGS_gnss.empty() && FLAGS_reference.empty()) {
-    return Fail(
-        "convert",
-        Status::Error("nothing to convert: give --imu, --gnss and/or --reference"));
+    return Status::Error("nothing to convert: give --imu, --gnss and/or --reference");
   }
   // Read and validate everything before writing anything.
-  StatusOr<ImuData> imu = Status::Error("unset");
-  StatusOr<GnssData> gnss = Status::Error("unset");
-  StatusOr<Trajectory> ref = Status::Error("unset");
-  if (!FLAGS_imu.empty() && !(imu = ReadImu()).ok()) return Fail("convert", imu.status());
-  if (!FLAGS_gnss.empty() && !(gnss = io::ReadGnssAnyFormat(FLAGS_gnss)).ok()) {
-    return Fail("convert", gnss.status());
+  ImuData imu;
+  GnssData gnss;
+  Trajectory ref;
+  if (!FLAGS_imu.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(imu, ReadImu());
   }
-  if (!FLAGS_reference.empty() &&
-      !(ref = io::ReadTrajectoryAnyFormat(FLAGS_reference)).ok()) {
-    return Fail("convert", ref.status());
+  if (!FLAGS_gnss.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+  }
+  if (!FLAGS_reference.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(ref, io::ReadTrajectoryAnyFormat(FLAGS_reference));
   }
   // All outputs appear together or not at all (staged, then moved into --out).
   io::StagedDirectory staged;
-  const Status dir = staged.Open(FLAGS_out);
-  if (!dir.ok()) return Fail("convert", dir);
+  BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
   const std::string out = staged.staging_dir() + "/";
   if (!FLAGS_imu.empty()) {
-    const ImuSequenceStats& st = imu->stats;
+    const ImuSequenceStats& st = imu.stats;
     std::printf("imu: %zu samples %s .. %s, nominal dt %.6f s; %lld duplicates, %lld out of "
                 "order dropped, %lld gaps, %lld repeated values, %lld partial lines\n",
-                imu->samples.size(), FormatGpst(imu->samples.front().t).c_str(),
-                FormatGpst(imu->samples.back().t).c_str(), st.nominal_dt,
+                imu.samples.size(), FormatGpst(imu.samples.front().t).c_str(),
+                FormatGpst(imu.samples.back().t).c_str(), st.nominal_dt,
                 static_cast<long long>(st.duplicates_dropped),
                 static_cast<long long>(st.out_of_order_dropped),
                 static_cast<long long>(st.gaps), static_cast<long long>(st.repeated_values),
                 static_cast<long long>(st.partial_lines_skipped));
-    Status s = io::WriteImuCsv(out + "imu.csv", imu->samples);
-    if (s.ok() && FLAGS_to_kfgins) s = io::WriteKfGinsImu(out + "imu.txt", imu->samples);
-    if (!s.ok()) return Fail("convert", s);
+    BRIDGENAV_RETURN_IF_ERROR(io::WriteImuCsv(out + "imu.csv", imu.samples));
+    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsImu(out + "imu.txt", imu.samples));
   }
   if (!FLAGS_gnss.empty()) {
-    std::printf("gnss: %zu epochs %s .. %s\n", gnss->samples.size(),
-                gnss->samples.empty() ? "-" : FormatGpst(gnss->samples.front().t).c_str(),
-                gnss->samples.empty() ? "-" : FormatGpst(gnss->samples.back().t).c_str());
-    Status s = io::WriteGnssCsv(out + "gnss.csv", gnss->samples);
-    if (s.ok() && FLAGS_to_kfgins) s = io::WriteKfGinsGnss(out + "gnss.txt", gnss->samples);
-    if (s.ok() && FLAGS_to_kml) s = io::WriteKml(out + "gnss.kml", AsTrajectory(*gnss), "gnss");
-    if (!s.ok()) return Fail("convert", s);
+    std::printf("gnss: %zu epochs %s .. %s\n", gnss.samples.size(),
+                gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.front().t).c_str(),
+                gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str());
+    BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(out + "gnss.csv", gnss.samples));
+    if (FLAGS_to_kfgins) {
+      BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsGnss(out + "gnss.txt", gnss.samples));
+    }
+    if (FLAGS_to_kml) {
+      BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss"));
+    }
   }
   if (!FLAGS_reference.empty()) {
-    std::printf("reference: %zu epochs%s\n", ref->size(),
-                !ref->empty() && !ref->front().has_attitude ? " (no attitude)" : "");
-    Status s = io::WriteTrajectoryCsv(out + "reference.csv", *ref);
-    if (s.ok() && FLAGS_to_kfgins) s = io::WriteKfGinsTruth(out + "truth.nav", *ref);
-    if (s.ok() && FLAGS_to_kml) s = io::WriteKml(out + "reference.kml", *ref, "reference");
-    if (!s.ok()) return Fail("convert", s);
+    std::printf("reference: %zu epochs%s\n", ref.size(),
+                !ref.empty() && !ref.front().has_attitude ? " (no attitude)" : "");
+    BRIDGENAV_RETURN_IF_ERROR(io::WriteTrajectoryCsv(out + "reference.csv", ref));
+    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsTruth(out + "truth.nav", ref));
+    if (FLAGS_to_kml) BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "reference.kml", ref, "reference"));
   }
-  const Status committed = staged.CommitAll();
-  if (!committed.ok()) return Fail("convert", committed);
+  BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
   std::printf("written to %s\n", FLAGS_out.c_str());
-  return 0;
+  return Status::Ok();
 }
+
+int RunConvert() { return ExitCode("convert", Convert()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "convert",

@@ -26,49 +26,45 @@ DEFINE_double(reference_rate_hz, 10.0, "Rate of reference.csv [Hz] (at most the 
 namespace bridgenav::apps {
 namespace {
 
-int RunSimulate() {
-  if (FLAGS_out.empty()) return Fail("simulate", Status::Error("--out DIR is required"));
-  if (FLAGS_seed < 0) return Fail("simulate", Status::Error("--seed: must be >= 0"));
-  StatusOr<sim::Scenario> scenario = sim::ScenarioByName(
-      FLAGS_scenario, FLAGS_duration_s, DegToRad(FLAGS_static_heading_deg), "--scenario");
-  if (!scenario.ok()) return Fail("simulate", scenario.status());
+Status Simulate() {
+  if (FLAGS_out.empty()) return Status::Error("--out DIR is required");
+  if (FLAGS_seed < 0) return Status::Error("--seed: must be >= 0");
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const sim::Scenario scenario,
+      sim::ScenarioByName(FLAGS_scenario, FLAGS_duration_s, DegToRad(FLAGS_static_heading_deg),
+                          "--scenario"));
   sim::ImuErrorProfile imu_profile = sim::MicroIbbLikeProfile();
   if (!FLAGS_imu_profile.empty()) {
-    StatusOr<sim::ImuErrorProfile> p = sim::LoadImuErrorProfile(FLAGS_imu_profile);
-    if (!p.ok()) return Fail("simulate", p.status());
-    imu_profile = *p;
+    BRIDGENAV_ASSIGN_OR_RETURN(imu_profile, sim::LoadImuErrorProfile(FLAGS_imu_profile));
   }
   sim::GnssErrorProfile gnss_profile = sim::Ublox7LikeProfile();
   if (!FLAGS_gnss_profile.empty()) {
-    StatusOr<sim::GnssErrorProfile> p = sim::LoadGnssErrorProfile(FLAGS_gnss_profile);
-    if (!p.ok()) return Fail("simulate", p.status());
-    gnss_profile = *p;
+    BRIDGENAV_ASSIGN_OR_RETURN(gnss_profile, sim::LoadGnssErrorProfile(FLAGS_gnss_profile));
   }
   LOG(INFO) << "effective IMU profile:\n" << sim::ImuErrorProfileToYaml(imu_profile);
   LOG(INFO) << "effective GNSS profile:\n" << sim::GnssErrorProfileToYaml(gnss_profile);
   const uint64_t seed = static_cast<uint64_t>(FLAGS_seed);
   const sim::SimulationResult result =
-      sim::RunSimulation(*scenario, imu_profile, gnss_profile, seed);
+      sim::RunSimulation(scenario, imu_profile, gnss_profile, seed);
   sim::SimulationWriteOptions options;
   options.reference_rate_hz = FLAGS_reference_rate_hz;
   options.write_ideal_imu = FLAGS_ideal_imu;
   options.write_kfgins = FLAGS_kfgins;
   // All files appear together or not at all (staged, then moved into --out).
   io::StagedDirectory staged;
-  Status s = staged.Open(FLAGS_out);
-  if (s.ok()) {
-    s = sim::WriteSimulation(staged.staging_dir(), *scenario, imu_profile, gnss_profile, seed,
-                             result, options);
-  }
-  if (s.ok()) s = staged.CommitAll();
-  if (!s.ok()) return Fail("simulate", s);
-  std::cout << "scenario " << scenario->name << ": " << scenario->profile.duration_s() << " s, "
-            << scenario->profile.distance_m() << " m, " << result.imu.size() << " IMU samples, "
+  BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
+  BRIDGENAV_RETURN_IF_ERROR(sim::WriteSimulation(staged.staging_dir(), scenario, imu_profile,
+                                                 gnss_profile, seed, result, options));
+  BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
+  std::cout << "scenario " << scenario.name << ": " << scenario.profile.duration_s() << " s, "
+            << scenario.profile.distance_m() << " m, " << result.imu.size() << " IMU samples, "
             << result.gnss.data.samples.size() << " GNSS fixes (" << result.gnss.no_fix_epochs
-            << " epochs without fix), " << scenario->outages.size() << " outages -> "
+            << " epochs without fix), " << scenario.outages.size() << " outages -> "
             << FLAGS_out << "\n";
-  return 0;
+  return Status::Ok();
 }
+
+int RunSimulate() { return ExitCode("simulate", Simulate()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "simulate",

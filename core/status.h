@@ -93,6 +93,7 @@ class StatusOr {
 // enclosing function, else moves the value into `lhs` (a declaration such as
 // `auto x` / `const Foo x`, or an existing variable):
 //   BRIDGENAV_ASSIGN_OR_RETURN(auto imu, io::ReadImuCsv(path));
+// It expands to several statements: under an `if`, use braces.
 #define BRIDGENAV_ASSIGN_OR_RETURN(lhs, expr) \
   BRIDGENAV_ASSIGN_OR_RETURN_IMPL_(BRIDGENAV_STATUS_CONCAT_(status_or_, __LINE__), lhs, expr)
 #define BRIDGENAV_STATUS_CONCAT_INNER_(a, b) a##b
