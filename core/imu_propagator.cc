@@ -130,27 +130,34 @@ StatusOr<bool> ImuPropagator::Step() {
   return true;
 }
 
-StatusOr<bool> ImuPropagator::PropagateTo(double t) {
+StatusOr<bool> ImuPropagator::StepUntil(double t) {
   if (t < state_.t - kSameTime_s) {
     return Status::Error("cannot propagate back from " + FormatGpst(state_.t) + " to " +
                          FormatGpst(t));
   }
-  while (state_.t < t - kSameTime_s) {
-    BRIDGENAV_ASSIGN_OR_RETURN(const bool more, Fetch());
-    if (!more) return false;
-    if (pending_end_ <= t + kSameTime_s) {
-      has_pending_ = false;
-      Advance(pending_, pending_end_);
-      continue;
-    }
-    // Split at t: constant rate over the interval.
-    const double f = (t - state_.t) / (pending_end_ - state_.t);
-    const ImuIncrement<double> first = Scaled(pending_, f);
-    pending_ = Scaled(pending_, 1.0 - f);
-    ++stats_.splits;
-    Advance(first, t);
+  if (state_.t >= t - kSameTime_s) return true;  // already there
+  BRIDGENAV_ASSIGN_OR_RETURN(const bool more, Fetch());
+  if (!more) return false;
+  if (pending_end_ <= t + kSameTime_s) {
+    has_pending_ = false;
+    Advance(pending_, pending_end_);
+    return true;
   }
+  // Split at t: constant rate over the interval.
+  const double f = (t - state_.t) / (pending_end_ - state_.t);
+  const ImuIncrement<double> first = Scaled(pending_, f);
+  pending_ = Scaled(pending_, 1.0 - f);
+  ++stats_.splits;
+  Advance(first, t);
   return true;
+}
+
+StatusOr<bool> ImuPropagator::PropagateTo(double t) {
+  while (true) {
+    BRIDGENAV_ASSIGN_OR_RETURN(const bool more, StepUntil(t));
+    if (!more) return false;
+    if (state_.t >= t - kSameTime_s) return true;
+  }
 }
 
 }  // namespace bridgenav

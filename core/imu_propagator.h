@@ -59,6 +59,10 @@ class ImuPropagator {
   // contains t. Returns false when the data end before t (the state is then
   // at the last sample).
   StatusOr<bool> PropagateTo(double t);
+  // One step that does not pass t: the rest of the current interval, a gap
+  // bridge, or the part of the interval up to t (split). True without a step
+  // when the state is already at t; false when the data end.
+  StatusOr<bool> StepUntil(double t);
 
   // The bias-corrected increment of the last step (filters linearize on it).
   const ImuIncrement<double>& last_increment() const { return prev_corrected_; }

@@ -16,3 +16,7 @@ if(TARGET bridgenav)
     endif()
   endforeach()
 endif()
+if(TARGET bridgenav_filters)
+  bridgenav_test_suite(NAME filters_tests DIR tests/filters
+    DEPS bridgenav_filters bridgenav_sim Ceres::ceres)
+endif()

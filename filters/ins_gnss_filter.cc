@@ -1,0 +1,147 @@
+#include "filters/ins_gnss_filter.h"
+
+#include <cmath>
+#include <limits>
+
+#include <glog/logging.h>
+
+#include "filters/chi_square.h"
+
+namespace bridgenav::filters {
+namespace {
+
+ImuPropagatorOptions PropagatorOptions(const InsGnssFilterOptions& o) {
+  ImuPropagatorOptions p;
+  if (o.bias_model == BiasModel::kGaussMarkov) p.bias_decay = BiasDecayFromModel(o.noise);
+  return p;
+}
+
+NoisePsd BiasPsd(const InsGnssFilterOptions& o) {
+  NoisePsd q = ContinuousNoisePsd(o.noise);
+  if (o.bias_model == BiasModel::kRandomWalk) {
+    for (int s = 0; s < 2; ++s) {
+      for (int i = 0; i < 3; ++i) {
+        const AxisNoiseModel& a = s == 0 ? o.noise.gyro[i] : o.noise.accel[i];
+        if (a.random_walk) {
+          q((s == 0 ? kNoiseGyroBias : kNoiseAccelBias) + i) = *a.random_walk * *a.random_walk;
+        }
+      }
+    }
+  }
+  return q;
+}
+
+}  // namespace
+
+Status InsGnssFilterOptions::Validate() const {
+  BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(noise, "noise model"));
+  if (!lever_arm_b_m.allFinite()) return Status::Error("lever arm: not finite");
+  if (!(gnss_std.position_std_m > 0.0) || !(gnss_std.vertical_std_ratio > 0.0) ||
+      !(gnss_std.velocity_std_mps > 0.0)) {
+    return Status::Error("GNSS std fallback: must be positive");
+  }
+  if (!(gating_probability > 0.0 && gating_probability <= 1.0)) {
+    return Status::Error("gating probability: must be in (0, 1]");
+  }
+  if (!(covariance_interval_s >= 0.0)) return Status::Error("covariance interval: must be >= 0");
+  if (!(process_noise_scale > 0.0)) return Status::Error("process noise scale: must be > 0");
+  return Status::Ok();
+}
+
+InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState<double>& initial,
+                             const ErrorStateMatrix& P0, ImuSource* imu)
+    : options_(options),
+      propagator_(initial, imu, PropagatorOptions(options)),
+      P_(P0),
+      qc_(BiasPsd(options)),
+      decay_(PropagatorOptions(options).bias_decay),
+      eta_(options.process_noise_scale),
+      interval_start_(initial) {
+  const Status valid = options.Validate();
+  CHECK(valid.ok()) << valid.message();
+  gate_[0] = 0.0;
+  for (int m = 1; m <= kMaxMeasDim; ++m) {
+    gate_[m] = options.gating_probability < 1.0
+                   ? ChiSquareQuantile(m, options.gating_probability)
+                   : std::numeric_limits<double>::infinity();
+  }
+}
+
+Eigen::Vector3d InsGnssFilter::CurrentBodyRate() const {
+  if (dt_prev_ <= 0.0) return rate_last_;
+  return rate_last_ + (rate_last_ - rate_prev_) * (dt_last_ / (dt_last_ + dt_prev_));
+}
+
+void InsGnssFilter::AccumulateStep() {
+  const ImuIncrement<double>& inc = propagator_.last_increment();
+  rate_prev_ = rate_last_;
+  dt_prev_ = dt_last_;
+  rate_last_ = inc.dtheta / inc.dt;
+  dt_last_ = inc.dt;
+  interval_dt_ += inc.dt;
+  interval_dvel_ += inc.dvel;
+  if (interval_dt_ >= options_.covariance_interval_s) FlushCovariance();
+}
+
+void InsGnssFilter::FlushCovariance() {
+  if (interval_dt_ <= 0.0) {
+    interval_start_ = propagator_.state();
+    return;
+  }
+  const ErrorStateModel model =
+      LinearizeErrorState(interval_start_, interval_dvel_ / interval_dt_, decay_);
+  ErrorStateMatrix Phi, Qd;
+  DiscretizeErrorState(model, qc_ * eta_, interval_dt_, &Phi, &Qd);
+  PropagateCovariance(Phi, Qd, &P_);
+  ++stats_.covariance_steps;
+  interval_start_ = propagator_.state();
+  interval_dt_ = 0.0;
+  interval_dvel_.setZero();
+}
+
+StatusOr<bool> InsGnssFilter::StepUntil(double t) {
+  const double before = propagator_.state().t;
+  BRIDGENAV_ASSIGN_OR_RETURN(const bool more, propagator_.StepUntil(t));
+  if (more && propagator_.state().t > before) AccumulateStep();
+  return more;
+}
+
+StatusOr<bool> InsGnssFilter::PropagateTo(double t) {
+  while (propagator_.state().t < t - 1e-9) {
+    BRIDGENAV_ASSIGN_OR_RETURN(const bool more, StepUntil(t));
+    if (!more) return false;
+  }
+  return true;
+}
+
+UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scale) {
+  CHECK_LT(std::abs(g.t - propagator_.state().t), 1e-6)
+      << "Update at " << g.t << " with the state at " << propagator_.state().t;
+  FlushCovariance();
+  ++stats_.gnss_epochs;
+  GnssMeasurement m = BuildGnssMeasurement(propagator_.state(), CurrentBodyRate(), g, options_.lever_arm_b_m,
+                                           options_.gnss_std, options_.use_velocity);
+  if (r_scale.size() == m.dim) {
+    for (int i = 0; i < m.dim; ++i) m.R(i, i) *= r_scale[i];
+  }
+  UpdateReport report;
+  report.dim = m.dim;
+  report.z = m.z;
+  report.S = InnovationCovariance(P_, m.H, m.R);
+  report.nis = m.z.dot(report.S.ldlt().solve(m.z));
+  report.gate = gate_[m.dim];
+  if (!(report.nis <= report.gate)) {
+    ++stats_.rejected;
+    VLOG(1) << "GNSS at " << g.t << " rejected: NIS " << report.nis << " > " << report.gate;
+    return report;
+  }
+  const ErrorState dx = KalmanUpdate(m.z, m.H, m.R, report.S, &P_);
+  propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx)));
+  interval_start_ = propagator_.state();
+  report.accepted = true;
+  ++stats_.updates;
+  stats_.max_accepted_nis = std::max(stats_.max_accepted_nis, report.nis);
+  return report;
+}
+
+}  // namespace bridgenav::filters

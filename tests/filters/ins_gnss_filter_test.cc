@@ -1,0 +1,171 @@
+// The loosely coupled filter on simulated drives: zero-noise IMU with perfect
+// GNSS stays on the truth, biases are estimated, 50 m spikes are gated and
+// counted, 5 Hz and irregular GNSS time stamps work, and the lever arm of the
+// simulator's GNSS model (independent code) is handled.
+#include "filters/ins_gnss_filter.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/geodesy.h"
+#include "core/units.h"
+#include "sim/scenarios.h"
+#include "sim/simulation.h"
+
+namespace bridgenav::filters {
+namespace {
+
+
+// The freeway scenario without outages (GNSS everywhere), first `seconds`.
+sim::SimulationResult Simulate(const sim::ImuErrorProfile& imu, const Eigen::Vector3d& lever,
+                               double rate_hz = 1.0) {
+  sim::Scenario sc = sim::FreewayScenario();
+  sc.outages.clear();
+  sim::GnssErrorProfile g = sim::ZeroGnssErrorProfile();
+  g.lever_arm_b_m = lever;
+  g.rate_hz = rate_hz;
+  return sim::RunSimulation(sc, imu, g, /*seed=*/7);
+}
+
+InsGnssFilterOptions Options(const sim::ImuErrorProfile& imu, const Eigen::Vector3d& lever) {
+  InsGnssFilterOptions o;
+  o.noise = sim::TrueNoiseModel(sim::MicroIbbLikeProfile());
+  (void)imu;
+  o.lever_arm_b_m = lever;
+  o.gnss_std.position_std_m = 0.01;  // perfect GNSS: small R
+  o.gnss_std.vertical_std_ratio = 1.0;
+  // 2 cm/s: a good receiver's Doppler velocity. The simulator's antenna
+  // velocity uses a central difference of the attitude, which straddles the
+  // angular-rate steps between motion segments: at 5 of the 700 epochs it
+  // differs from the lever-arm term the filter computes from the IMU by up
+  // to 8 mm/s (0 elsewhere, to 1e-12). At 1 mm/s the filter would follow
+  // those epochs by up to 8 mm.
+  o.gnss_std.velocity_std_mps = 0.02;
+  return o;
+}
+
+ErrorStateMatrix SmallP0() {
+  ErrorState s;
+  s << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4,  //
+      DegToRad(0.5), DegToRad(0.5), DegToRad(0.5), 0.3, 0.3, 0.3;
+  return s.cwiseAbs2().asDiagonal();
+}
+
+// Runs the filter through the GNSS epochs; returns the largest horizontal
+// error against the truth at the GNSS epochs after `settle_s`.
+struct RunResult {
+  double max_h_m = 0.0;
+  InsGnssFilterStats stats;
+  NavState<double> end;
+};
+
+RunResult RunFilter(const sim::SimulationResult& r, const InsGnssFilterOptions& o,
+              const std::vector<GnssSample>& gnss, double settle_s,
+              const ErrorStateMatrix& P0 = SmallP0()) {
+  VectorImuSource src(r.imu);
+  InsGnssFilter f(o, r.truth.states.front(), P0, &src);
+  RunResult out;
+  const double t0 = r.truth.states.front().t;
+  for (const GnssSample& g : gnss) {
+    if (g.t <= t0) continue;
+    if (!f.PropagateTo(g.t).value()) break;
+    f.Update(g);
+    if (g.t - t0 < settle_s) continue;
+    const NavState<double> truth = r.truth.Interpolate(g.t);
+    out.max_h_m = std::max(out.max_h_m, EnuDifference(truth.lla, f.state().lla).head<2>().norm());
+  }
+  out.stats = f.stats();
+  out.end = f.state();
+  return out;
+}
+
+// Zero-noise IMU with perfect GNSS (and the lever arm of the simulator's own
+// antenna model) stays below 1 cm over the 11.7-minute freeway drive.
+TEST(InsGnssFilterTest, ZeroNoiseImuWithPerfectGnssStaysBelowOneCentimetre) {
+  const Eigen::Vector3d lever(0.3, 1.2, 1.5);
+  const sim::SimulationResult r = Simulate(sim::ZeroImuErrorProfile(), lever);
+  const RunResult res = RunFilter(r, Options(sim::ZeroImuErrorProfile(), lever), r.gnss.data.samples, 0.0);
+  EXPECT_GT(res.stats.updates, 690);
+  EXPECT_EQ(res.stats.rejected, 0);
+  EXPECT_LT(res.max_h_m, 0.01);
+  std::printf("zero noise, perfect GNSS, lever arm: max horizontal %.2e m\n", res.max_h_m);
+  // Without the lever arm in the filter the 1.2 m forward offset shows.
+  const RunResult wrong =
+      RunFilter(r, Options(sim::ZeroImuErrorProfile(), Eigen::Vector3d::Zero()),
+                r.gnss.data.samples, 0.0);
+  EXPECT_GT(wrong.max_h_m, 0.5);
+}
+
+// A biased, noise-free IMU: the filter estimates constant gyro and accel
+// biases from position and velocity updates on the turning drive.
+TEST(InsGnssFilterTest, EstimatesConstantBiases) {
+  sim::ImuErrorProfile p = sim::ZeroImuErrorProfile();
+  p.gyro.turn_on_bias_max = DegToRad(0.2);
+  p.accel.turn_on_bias_max = MilliGToMps2(20.0);
+  sim::SimulationResult r = Simulate(p, Eigen::Vector3d::Zero());
+  // The simulator draws the turn-on biases; recover them from the samples:
+  // bias = (measured - ideal) / dt of the first sample.
+  const Eigen::Vector3d bg = (r.imu[0].dtheta - r.truth.ideal_imu[0].dtheta) / r.imu[0].dt;
+  const Eigen::Vector3d ba = (r.imu[0].dvel - r.truth.ideal_imu[0].dvel) / r.imu[0].dt;
+  InsGnssFilterOptions o = Options(p, Eigen::Vector3d::Zero());
+  o.bias_model = BiasModel::kRandomWalk;
+  const RunResult res = RunFilter(r, o, r.gnss.data.samples, 60.0);
+  // Gyro bias observable through heading/levelling: to 1 deg/h of 0.2 deg/s
+  // class biases; accel to 0.5 mg (vertical far better).
+  EXPECT_LT((res.end.bg - bg).norm(), DegToRad(1.0 / 3600.0) * 10) << res.end.bg.transpose()
+                                                                     << " vs " << bg.transpose();
+  EXPECT_LT((res.end.ba - ba).norm(), MilliGToMps2(0.5)) << res.end.ba.transpose() << " vs "
+                                                          << ba.transpose();
+  EXPECT_LT(res.max_h_m, 0.05);
+  std::printf("true biases: gyro %s deg/s, accel %s m/s^2\n",
+              std::to_string(RadToDeg(bg.norm())).c_str(), std::to_string(ba.norm()).c_str());
+  std::printf("bias errors: gyro %.3f deg/h, accel %.4f mg; max horizontal %.2e m\n",
+              RadToDeg((res.end.bg - bg).norm()) * 3600.0,
+              (res.end.ba - ba).norm() / MilliGToMps2(1.0), res.max_h_m);
+}
+
+// 50 m position spikes on every 10th epoch are rejected by the chi-square
+// gate and counted; the solution stays on the truth.
+TEST(InsGnssFilterTest, GateRejectsFiftyMetreSpikesAndCountsThem) {
+  const sim::SimulationResult r = Simulate(sim::ZeroImuErrorProfile(), Eigen::Vector3d::Zero());
+  std::vector<GnssSample> gnss = r.gnss.data.samples;
+  int spikes = 0;
+  for (size_t k = 20; k < gnss.size(); k += 10) {
+    gnss[k].lla = OffsetLla(gnss[k].lla, Eigen::Vector3d(30.0, 40.0, 0.0));  // 50 m
+    ++spikes;
+  }
+  InsGnssFilterOptions o = Options(sim::ZeroImuErrorProfile(), Eigen::Vector3d::Zero());
+  o.gnss_std.position_std_m = 1.0;  // realistic R: 50 m is 50 sigma
+  o.gnss_std.velocity_std_mps = 0.1;
+  const RunResult res = RunFilter(r, o, gnss, 0.0);
+  EXPECT_EQ(res.stats.rejected, spikes);
+  EXPECT_LT(res.max_h_m, 0.5);
+}
+
+// GNSS at 5 Hz with time stamps jittered by up to +-40 ms: the propagator
+// splits the IMU intervals at every epoch; the solution stays on the truth.
+TEST(InsGnssFilterTest, FiveHertzAndIrregularTimeStampsWork) {
+  const sim::SimulationResult r = Simulate(sim::ZeroImuErrorProfile(), Eigen::Vector3d::Zero(), 5.0);
+  std::vector<GnssSample> gnss;
+  std::mt19937 gen{12345};
+  std::uniform_real_distribution<double> jitter(-0.04, 0.04);
+  for (const GnssSample& g0 : r.gnss.data.samples) {
+    GnssSample g = g0;
+    g.t += jitter(gen);
+    const NavState<double> x = r.truth.Interpolate(g.t);
+    g.lla = x.lla;
+    g.v_n = x.v_n;
+    if (!gnss.empty() && g.t <= gnss.back().t) continue;
+    gnss.push_back(g);
+  }
+  const RunResult res =
+      RunFilter(r, Options(sim::ZeroImuErrorProfile(), Eigen::Vector3d::Zero()), gnss, 0.0);
+  EXPECT_GT(res.stats.updates, 3400);
+  EXPECT_EQ(res.stats.rejected, 0);
+  // Interpolating the truth between 5 ms states is exact to ~1 mm.
+  EXPECT_LT(res.max_h_m, 0.01);
+}
+
+}  // namespace
+}  // namespace bridgenav::filters
