@@ -6,11 +6,17 @@
 
 #include <iostream>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
+#include "core/imu_source.h"
+#include "core/io/readers.h"
+#include "core/noise_model.h"
 #include "core/run_config.h"
+#include "core/sensor_setup.h"
+#include "filters/navigation.h"
 
 DEFINE_string(
     run_config, "",
@@ -57,21 +63,68 @@ StatusOr<RunConfig> EffectiveConfig() {
   return config;
 }
 
-int RunRun() {
-  StatusOr<RunConfig> config = EffectiveConfig();
-  if (!config.ok()) return Fail("run", config.status());
-  if (FLAGS_print_config) {
-    std::cout << RunConfigToYaml(*config);
-    return 0;
+// The IMU as a pull-style source: the project CSV streams; the other formats
+// are read whole (their readers need the record for the sequence policy).
+Status OpenImu(const RunConfig& c, std::unique_ptr<ImuSource>* source, ImuData* held) {
+  switch (c.imu.format) {
+    case ImuFormat::kCsv: {
+      BRIDGENAV_ASSIGN_OR_RETURN(*source, io::OpenImuCsvStream(c.imu.file));
+      return Status::Ok();
+    }
+    case ImuFormat::kKfGins: {
+      BRIDGENAV_ASSIGN_OR_RETURN(*held, io::ReadKfGinsImu(c.imu.file, c.imu.gps_week));
+      break;
+    }
+    case ImuFormat::kDrive0708: {
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          *held, io::ReadDrive0708Imu(c.imu.file, c.imu.tag_file, io::DefaultDrive0708Options()));
+      break;
+    }
   }
-  const Status inputs = CheckRunInputs(*config);
-  if (!inputs.ok()) return Fail("run", inputs);
-  // The pipeline call (filters/, estimation/) goes here with the next issue.
-  std::cerr
-      << "bridgenav run: the estimators (EKF/SOEKF/FIS) arrive with the online-filters "
-         "issue; use --print_config to check a configuration\n";
-  return 2;
+  *source = std::make_unique<VectorImuSource>(held->samples);
+  return Status::Ok();
 }
+
+Status Run() {
+  BRIDGENAV_ASSIGN_OR_RETURN(const RunConfig config, EffectiveConfig());
+  if (FLAGS_print_config) {
+    std::cout << RunConfigToYaml(config);
+    return Status::Ok();
+  }
+  BRIDGENAV_RETURN_IF_ERROR(CheckRunInputs(config));
+  BRIDGENAV_ASSIGN_OR_RETURN(const ImuNoiseModel noise, ReadNoiseModel(config.noise.model_file));
+  BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions options,
+                             filters::NavigationOptionsFromConfig(config, noise));
+  BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
+  Trajectory reference;
+  if (!config.init.reference_file.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(reference, io::ReadTrajectoryAnyFormat(config.init.reference_file));
+  }
+  std::unique_ptr<ImuSource> raw;
+  ImuData held;
+  BRIDGENAV_RETURN_IF_ERROR(OpenImu(config, &raw, &held));
+  const SensorSetup sensor = MakeSensorSetup(config.sensor);
+  MountedImuSource imu(raw.get(), sensor.C_bs, sensor.imu_time_offset_s);
+  io::TrajectoryCsvWriter writer;
+  BRIDGENAV_RETURN_IF_ERROR(writer.Open(config.output.file));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const filters::NavigationSummary s,
+      filters::RunNavigation(options, &imu, gnss.samples,
+                             reference.empty() ? nullptr : &reference,
+                             [&writer](const TrajectoryPoint& p) { return writer.Append(p); })
+          .WithContext(config.imu.file));
+  BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
+  std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
+  std::printf("%.1f s navigated, %lld GNSS updates, %lld rejected by the gate, %lld IMU gaps "
+              "bridged -> %s (%lld epochs)\n",
+              s.t_end - s.t_start, static_cast<long long>(s.filter.updates),
+              static_cast<long long>(s.filter.rejected),
+              static_cast<long long>(s.imu.gaps_bridged), config.output.file.c_str(),
+              static_cast<long long>(writer.written()));
+  return Status::Ok();
+}
+
+int RunRun() { return ExitCode("run", Run()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "run",

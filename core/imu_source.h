@@ -49,6 +49,27 @@ class VectorImuSource final : public ImuSource {
   size_t next_ = 0;
 };
 
+// Applies the IMU mounting and time offset of a SensorSetup to another
+// source: dtheta_b = C_bs dtheta_s, dvel_b = C_bs dvel_s, t_gps = t + offset.
+class MountedImuSource final : public ImuSource {
+ public:
+  MountedImuSource(ImuSource* inner, const Eigen::Matrix3d& C_bs, double time_offset_s)
+      : inner_(inner), C_bs_(C_bs), offset_(time_offset_s) {}
+  StatusOr<bool> Next(ImuSample* sample) override {
+    BRIDGENAV_ASSIGN_OR_RETURN(const bool more, inner_->Next(sample));
+    if (!more) return false;
+    sample->t += offset_;
+    sample->dtheta = C_bs_ * sample->dtheta;
+    sample->dvel = C_bs_ * sample->dvel;
+    return true;
+  }
+
+ private:
+  ImuSource* inner_;
+  Eigen::Matrix3d C_bs_;
+  double offset_;
+};
+
 }  // namespace bridgenav
 
 #endif  // BRIDGENAV_CORE_IMU_SOURCE_H_

@@ -45,18 +45,38 @@ Status InsGnssFilterOptions::Validate() const {
   }
   if (!(covariance_interval_s >= 0.0)) return Status::Error("covariance interval: must be >= 0");
   if (!(process_noise_scale > 0.0)) return Status::Error("process noise scale: must be > 0");
+  if (!(divergence_nis_threshold > 0.0) || divergence_count < 1) {
+    return Status::Error("divergence: threshold must be > 0 and count >= 1");
+  }
   return Status::Ok();
 }
+
+namespace {
+
+bool HoldsTurnOnOffset(const InsGnssFilterOptions& o) {
+  return o.bias_model == BiasModel::kGaussMarkov;
+}
+
+NavState<double> WithoutBiases(NavState<double> x) {
+  x.bg.setZero();
+  x.ba.setZero();
+  return x;
+}
+
+}  // namespace
 
 InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState<double>& initial,
                              const ErrorStateMatrix& P0, ImuSource* imu)
     : options_(options),
-      propagator_(initial, imu, PropagatorOptions(options)),
+      offset_source_(imu, HoldsTurnOnOffset(options) ? initial.bg : Eigen::Vector3d::Zero(),
+                     HoldsTurnOnOffset(options) ? initial.ba : Eigen::Vector3d::Zero()),
+      propagator_(HoldsTurnOnOffset(options) ? WithoutBiases(initial) : initial, &offset_source_,
+                  PropagatorOptions(options)),
       P_(P0),
       qc_(BiasPsd(options)),
       decay_(PropagatorOptions(options).bias_decay),
       eta_(options.process_noise_scale),
-      interval_start_(initial) {
+      interval_start_(propagator_.state()) {
   const Status valid = options.Validate();
   CHECK(valid.ok()) << valid.message();
   gate_[0] = 0.0;
@@ -65,6 +85,33 @@ InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState
                    ? ChiSquareQuantile(m, options.gating_probability)
                    : std::numeric_limits<double>::infinity();
   }
+}
+
+NavState<double> InsGnssFilter::state() const {
+  NavState<double> x = propagator_.state();
+  x.bg += offset_source_.bg_offset();
+  x.ba += offset_source_.ba_offset();
+  return x;
+}
+
+void InsGnssFilter::ResetFromFix(const GnssSample& g, const GnssMeasurement& m) {
+  NavState<double> x = propagator_.state();
+  x.lla = ApplyCurvilinearOffset<double>(g.lla, Eigen::Vector3d(-(x.q_nb * options_.lever_arm_b_m)));
+  if (m.has_velocity) x.v_n = g.v_n;
+  propagator_.SetState(x);
+  interval_start_ = x;
+  // Position/velocity blocks from R, no correlation with the rest.
+  P_.middleRows<6>(kPos).setZero();
+  P_.middleCols<6>(kPos).setZero();
+  P_.block<3, 3>(kPos, kPos) = m.R.topLeftCorner<3, 3>();
+  P_.block<3, 3>(kVel, kVel) = m.has_velocity
+                                   ? Eigen::Matrix3d(m.R.bottomRightCorner<3, 3>())
+                                   : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * 100.0);
+  ++stats_.resets;
+  LOG(WARNING) << "filter diverged (" << consecutive_divergent_
+               << " consecutive rejected epochs): position and velocity re-initialised from "
+                  "the GNSS fix at "
+               << g.t;
 }
 
 Eigen::Vector3d InsGnssFilter::CurrentBodyRate() const {
@@ -119,7 +166,8 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
       << "Update at " << g.t << " with the state at " << propagator_.state().t;
   FlushCovariance();
   ++stats_.gnss_epochs;
-  GnssMeasurement m = BuildGnssMeasurement(propagator_.state(), CurrentBodyRate(), g, options_.lever_arm_b_m,
+  const NavState<double> x = state();  // with the total bias, for w_ib
+  GnssMeasurement m = BuildGnssMeasurement(x, CurrentBodyRate(), g, options_.lever_arm_b_m,
                                            options_.gnss_std, options_.use_velocity);
   if (r_scale.size() == m.dim) {
     for (int i = 0; i < m.dim; ++i) m.R(i, i) *= r_scale[i];
@@ -130,7 +178,19 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   report.S = InnovationCovariance(P_, m.H, m.R);
   report.nis = m.z.dot(report.S.ldlt().solve(m.z));
   report.gate = gate_[m.dim];
-  if (!(report.nis <= report.gate)) {
+  const bool rejected = !(report.nis <= report.gate);
+  if (rejected || report.nis > options_.divergence_nis_threshold) {
+    ++consecutive_divergent_;
+  } else {
+    consecutive_divergent_ = 0;
+  }
+  if (consecutive_divergent_ >= options_.divergence_count) {
+    ResetFromFix(g, m);
+    consecutive_divergent_ = 0;
+    report.reset = true;
+    return report;
+  }
+  if (rejected) {
     ++stats_.rejected;
     VLOG(1) << "GNSS at " << g.t << " rejected: NIS " << report.nis << " > " << report.gate;
     return report;

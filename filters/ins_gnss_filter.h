@@ -10,6 +10,21 @@
 // core/error_state_model.h over intervals of covariance_interval_s (0 = every
 // IMU step) using the mean specific force of the interval, and always up to
 // an update. P is modified only by filters/covariance.h.
+//
+// TURN-ON BIAS. A 1GMP bias decays to zero mean, but a MEMS IMU also has a
+// turn-on (run-to-run) bias that is constant over the drive (up to 0.5 deg/s
+// for micro-iBB-like). With kGaussMarkov the initial bias estimate (e.g. the
+// static alignment's gyro bias) is therefore held as a constant offset,
+// removed from the IMU before the propagator, and the 1GMP bias states model
+// the deviation from it (they start at 0 and decay toward it). Decaying the
+// whole bias instead drifted the heading by 0.06 deg/s on the simulated
+// freeway drive. state() reports the total bias (offset + 1GMP state).
+//
+// DIVERGENCE. An epoch is divergent when the gate rejects it or its NIS
+// exceeds divergence_nis_threshold; after divergence_count consecutive
+// divergent epochs the filter re-initialises position and velocity from the
+// GNSS fix (attitude and biases kept), with their covariance set from R and
+// their cross-covariances cleared, counts it and logs it.
 #ifndef BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 #define BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 
@@ -40,6 +55,8 @@ struct InsGnssFilterOptions {
   double gating_probability = 0.999;  // chi-square gate on the NIS; 1 = no gate
   double covariance_interval_s = 0.0; // 0 = every propagation step
   double process_noise_scale = 1.0;   // Qc multiplier (eta starts here)
+  double divergence_nis_threshold = 100.0;
+  int divergence_count = 10;
   Status Validate() const;
 };
 
@@ -48,11 +65,13 @@ struct InsGnssFilterStats {
   int64_t updates = 0;      // accepted
   int64_t rejected = 0;     // failed the gate
   int64_t covariance_steps = 0;
+  int64_t resets = 0;       // re-initialisations after divergence
   double max_accepted_nis = 0.0;
 };
 
 struct UpdateReport {
   bool accepted = false;
+  bool reset = false;  // this epoch re-initialised the filter
   int dim = 0;
   double nis = 0.0;   // z^T S^-1 z
   double gate = 0.0;  // chi-square quantile for dim (inf without a gate)
@@ -79,7 +98,8 @@ class InsGnssFilter {
   // Process-noise multiplier from now on (the FIS eta).
   void SetProcessNoiseScale(double eta) { eta_ = eta; }
 
-  const NavState<double>& state() const { return propagator_.state(); }
+  // The navigation state with the total biases (turn-on offset + 1GMP).
+  NavState<double> state() const;
   const ErrorStateMatrix& covariance() const { return P_; }
   const InsGnssFilterStats& stats() const { return stats_; }
   const ImuPropagatorStats& imu_stats() const { return propagator_.stats(); }
@@ -89,8 +109,32 @@ class InsGnssFilter {
   Eigen::Vector3d CurrentBodyRate() const;
   void FlushCovariance();
 
+  // Removes the constant turn-on bias offset from the IMU increments.
+  class OffsetSource final : public ImuSource {
+   public:
+    OffsetSource(ImuSource* inner, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba)
+        : inner_(inner), bg_(bg), ba_(ba) {}
+    StatusOr<bool> Next(ImuSample* s) override {
+      BRIDGENAV_ASSIGN_OR_RETURN(const bool more, inner_->Next(s));
+      if (more) {
+        s->dtheta -= bg_ * s->dt;
+        s->dvel -= ba_ * s->dt;
+      }
+      return more;
+    }
+    Eigen::Vector3d bg_offset() const { return bg_; }
+    Eigen::Vector3d ba_offset() const { return ba_; }
+
+   private:
+    ImuSource* inner_;
+    Eigen::Vector3d bg_, ba_;
+  };
+  void ResetFromFix(const GnssSample& g, const GnssMeasurement& m);
+
   InsGnssFilterOptions options_;
+  OffsetSource offset_source_;
   ImuPropagator propagator_;
+  int consecutive_divergent_ = 0;
   ErrorStateMatrix P_;
   NoisePsd qc_;
   BiasDecay decay_;

@@ -1,0 +1,54 @@
+// One drive through the online filter: initialisation, IMU propagation, GNSS
+// updates at every valid fix, and the output trajectory at IMU rate (or
+// thinned), streamed to a callback (e.g. io::TrajectoryCsvWriter) with
+// standard deviations from P. Shared by `bridgenav run` and the tests.
+#ifndef BRIDGENAV_FILTERS_NAVIGATION_H_
+#define BRIDGENAV_FILTERS_NAVIGATION_H_
+
+#include <functional>
+#include <vector>
+
+#include "core/imu_source.h"
+#include "core/run_config.h"
+#include "core/status.h"
+#include "core/types.h"
+#include "filters/initialization.h"
+#include "filters/ins_gnss_filter.h"
+
+namespace bridgenav::filters {
+
+struct NavigationOptions {
+  InsGnssFilterOptions filter;
+  InitOptions init;
+  ErrorStateMatrix P0 = ErrorStateMatrix::Identity();
+  double output_interval_s = 0.0;  // 0 = every propagation step
+};
+
+struct NavigationSummary {
+  Initialization init;
+  InsGnssFilterStats filter;
+  ImuPropagatorStats imu;
+  int64_t outputs = 0;
+  double t_start = 0.0, t_end = 0.0;
+};
+
+// Standard deviations of a trajectory point from P: position and velocity
+// (ENU) from the diagonal; roll, pitch and heading from the attitude block
+// rotated into the body frame (roll about body y, pitch about body x) and its
+// Up component (heading).
+void SetStdFromCovariance(const ErrorStateMatrix& P, TrajectoryPoint* point);
+
+// The options of a run configuration (core/run_config.h) with its noise
+// model. Solutions available in this build: ekf (1GMP biases) and ekf-rw
+// (random-walk biases, KF-GINS style); the SOEKF and FIS solutions are an
+// error that says so.
+StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& config,
+                                                        const ImuNoiseModel& noise);
+
+StatusOr<NavigationSummary> RunNavigation(
+    const NavigationOptions& options, ImuSource* imu, const std::vector<GnssSample>& gnss,
+    const Trajectory* reference, const std::function<Status(const TrajectoryPoint&)>& on_output);
+
+}  // namespace bridgenav::filters
+
+#endif  // BRIDGENAV_FILTERS_NAVIGATION_H_
