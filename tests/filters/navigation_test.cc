@@ -1,0 +1,108 @@
+// A whole simulated drive through RunNavigation: the micro-iBB-like MEMS IMU
+// (turn-on bias up to 0.5 deg/s) and u-blox-7-like GNSS of the freeway
+// scenario, static initialisation, the true noise model.
+#include "filters/navigation.h"
+
+#include <gtest/gtest.h>
+
+#include "core/geodesy.h"
+#include "core/rotation.h"
+#include "core/sensor_setup.h"
+#include "core/trajectory_tools.h"
+#include "core/units.h"
+#include "sim/scenarios.h"
+#include "sim/simulation.h"
+
+namespace bridgenav::filters {
+namespace {
+
+struct DriveErrors {
+  NavigationSummary summary;
+  double rms_outside_m = 0.0;    // horizontal RMS at GNSS epochs outside outages
+  double heading_err_deg = 0.0;  // |heading error| 60 s after motion start
+  double end_err_m = 0.0;        // horizontal error at the last GNSS epoch
+};
+
+DriveErrors RunFreeway(BiasModel bias_model, uint64_t seed) {
+  const sim::Scenario sc = sim::FreewayScenario();
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
+  const sim::SimulationResult r = sim::RunSimulation(sc, imu, gnss, seed);
+  NavigationOptions o;
+  o.filter.noise = sim::TrueNoiseModel(imu);
+  o.filter.bias_model = bias_model;
+  o.filter.lever_arm_b_m = gnss.lever_arm_b_m;
+  o.init.method = InitMethod::kStatic;
+  o.init.lever_arm_b_m = gnss.lever_arm_b_m;
+  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
+  o.output_interval_s = 0.1;
+  Trajectory out;
+  VectorImuSource src(r.imu);
+  DriveErrors e;
+  e.summary = RunNavigation(o, &src, r.gnss.data.samples, nullptr, [&](const TrajectoryPoint& p) {
+                out.push_back(p);
+                return Status::Ok();
+              }).value();
+  const std::vector<TimeWindow> outages = sc.AbsoluteOutages();
+  double sum2 = 0.0;
+  int n = 0;
+  for (const GnssSample& g : r.gnss.data.samples) {
+    if (g.t < e.summary.t_start + 1.0) continue;
+    bool in_outage = false;
+    for (const TimeWindow& w : outages) in_outage = in_outage || (g.t >= w.start && g.t < w.end + 5.0);
+    if (in_outage) continue;
+    const auto est = InterpolateTrajectory(out, g.t, 0.2);
+    if (!est.ok()) continue;
+    const NavState<double> truth = r.truth.Interpolate(g.t);
+    sum2 += EnuDifference(truth.lla, est->lla).head<2>().squaredNorm();
+    ++n;
+  }
+  e.rms_outside_m = std::sqrt(sum2 / n);
+  const double t_end = r.gnss.data.samples.back().t;
+  const auto est_end = InterpolateTrajectory(out, t_end, 0.2);
+  e.end_err_m = est_end.ok() ? EnuDifference(r.truth.Interpolate(t_end).lla, est_end->lla)
+                                   .head<2>()
+                                   .norm()
+                             : 1e9;
+  const double t_check = e.summary.t_start + 60.0;
+  const NavState<double> est = InterpolateTrajectory(out, t_check, 0.2).value();
+  const NavState<double> truth = r.truth.Interpolate(t_check);
+  e.heading_err_deg = std::abs(RadToDeg(
+      WrapPi(QnbToAttitude(est.q_nb).z() - QnbToAttitude(truth.q_nb).z())));
+  return e;
+}
+
+// Outside the outages the random-walk-bias filter follows GNSS of ~1.5 m
+// (1GMP) + 0.7 m (white) horizontal error per axis: RMS below 4 m (KF-GINS
+// with the truth's initial state: 3.44 m on this drive, issue 7); 60 s after
+// the start of motion the heading (from the GNSS course, then estimated) is
+// within 3 deg for both bias models (KF-GINS starts moving 5-25 deg off
+// without a static alignment).
+//
+// Known limitation of the 1GMP-bias EKF here: the accelerometer turn-on bias
+// (up to 30 mg, not separable at rest) sits in a 1GMP state whose model says
+// sigma = 1.1-1.9 mg and decays it, so the covariance is overconfident after
+// the 180 s outage; the gate rejects the returning fixes until the divergence
+// reset (seed 1: 9 rejected, 1 reset, 88 m RMS outside outages). The test
+// pins that it recovers (end error below 10 m), not a 4 m RMS.
+TEST(NavigationTest, FreewayDriveWithStaticAlignment) {
+  for (BiasModel m : {BiasModel::kGaussMarkov, BiasModel::kRandomWalk}) {
+    const DriveErrors e = RunFreeway(m, 1);
+    std::printf("%s: RMS outside outages %.2f m, heading error at motion + 60 s %.2f deg, "
+                "%lld updates, %lld rejected, %lld resets\n",
+                m == BiasModel::kGaussMarkov ? "ekf" : "ekf-rw", e.rms_outside_m,
+                e.heading_err_deg, static_cast<long long>(e.summary.filter.updates),
+                static_cast<long long>(e.summary.filter.rejected),
+                static_cast<long long>(e.summary.filter.resets));
+    if (m == BiasModel::kRandomWalk) {
+      EXPECT_LT(e.rms_outside_m, 4.0);
+    }
+    EXPECT_LT(e.end_err_m, 10.0);
+    EXPECT_LT(e.heading_err_deg, 3.0);
+    EXPECT_EQ(e.summary.init.method_used, InitMethod::kStatic);
+    EXPECT_GT(e.summary.filter.updates, 300);
+  }
+}
+
+}  // namespace
+}  // namespace bridgenav::filters
