@@ -42,7 +42,7 @@
 //                              soekf-gm (1GMP biases, no FIS) | ekf (1GMP) |
 //                              ekf-rw (KF-GINS-style random-walk biases)
 //     gating_probability: 0.999  chi-square innovation gate, (0, 1]; 1 = no gate
-//     covariance_interval_s: 0   covariance propagation step [s]; 0 = every IMU sample
+//     covariance_interval_s: 0.1 covariance propagation step [s]; 0 = every IMU sample
 //     divergence_nis_threshold: 100  NIS above which an epoch counts as divergent (> 0)
 //     divergence_count: 10     consecutive divergent epochs that reset the filter (>= 1)
 //   fis:                       FIS adaptation (used by solution fs)
@@ -134,7 +134,7 @@ struct RunConfig {
   struct Filter {
     Solution solution = Solution::kFs;
     double gating_probability = 0.999;
-    double covariance_interval_s = 0.0;
+    double covariance_interval_s = 0.1;
     double divergence_nis_threshold = 100.0;
     int divergence_count = 10;
   };

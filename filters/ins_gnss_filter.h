@@ -53,7 +53,7 @@ struct InsGnssFilterOptions {
   GnssStdFallback gnss_std;
   bool use_velocity = true;           // GNSS velocity updates when the sample has one
   double gating_probability = 0.999;  // chi-square gate on the NIS; 1 = no gate
-  double covariance_interval_s = 0.0; // 0 = every propagation step
+  double covariance_interval_s = 0.1; // 0 = every propagation step (10x slower)
   double process_noise_scale = 1.0;   // Qc multiplier (eta starts here)
   double divergence_nis_threshold = 100.0;
   int divergence_count = 10;

@@ -38,7 +38,7 @@ noise:
 filter:
   solution: fs            # fs | soekf | soekf-gm | ekf | ekf-rw (--solution)
   gating_probability: 0.999     # chi-square innovation gate, (0, 1]; 1 = no gating
-  covariance_interval_s: 0      # covariance propagation interval [s]; 0 = every IMU sample
+  covariance_interval_s: 0.1    # covariance propagation interval [s]; 0 = every IMU sample (10x slower, build/bench/filter_bench)
   divergence_nis_threshold: 100 # NIS above which an epoch counts as divergent
   divergence_count: 10          # consecutive divergent epochs before a reset
 

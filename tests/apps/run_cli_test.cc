@@ -124,7 +124,7 @@ TEST_F(RunCliTest, ExampleConfigIsAccepted) {
   EXPECT_TRUE(*printed == RunConfig{});
 }
 
-TEST_F(RunCliTest, RunChecksInputsThenReportsTheMissingEstimators) {
+TEST_F(RunCliTest, RunChecksInputsBeforeNavigating) {
   CliResult r = RunCli("run --gnss g.csv --noise_model nm.yaml --out " + Path("t.csv"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("field 'imu.file': required (--imu)"));
@@ -132,13 +132,39 @@ TEST_F(RunCliTest, RunChecksInputsThenReportsTheMissingEstimators) {
              " --gnss g.csv --noise_model nm.yaml --out t.csv");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("cannot open '" + Path("nope.csv") + "'"));
+  // Malformed inputs: the first bad file is named, no output is left.
   r = RunCli("run --imu " + Write("imu.csv", "x\n") + " --gnss " + Write("g.csv", "x\n") +
              " --noise_model " + Write("nm.yaml", "x\n") + " --out " + Path("t.csv"));
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(
-      r.output,
-      "bridgenav run: the estimators (EKF/SOEKF/FIS) arrive with the online-filters "
-      "issue; use --print_config to check a configuration\n");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("nm.yaml"));
+  EXPECT_FALSE(std::filesystem::exists(Path("t.csv")));
+}
+
+// The simulated freeway drive end to end: ekf-rw with static alignment
+// writes a trajectory at the requested rate; fs (SOEKF + FIS) is not in this
+// build and says so.
+TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
+  CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " + Path("fw") +
+                         " --minloglevel=1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string inputs = " --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
+                             " --noise_model " + Path("fw/noise_model_true.yaml") +
+                             " --lever_arm_m 0,0,0 --init static --minloglevel=1";
+  CliResult r = RunCli("run" + inputs + " --solution ekf-rw --output_rate_hz 1 --out " +
+                       Path("nav.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("static alignment over 10.0 s"));
+  EXPECT_THAT(r.output, HasSubstr("0 rejected by the gate"));
+  std::ifstream in(Path("nav.csv"));
+  int rows = 0;
+  std::string line;
+  while (std::getline(in, line)) rows += !line.empty() && line[0] != '#' && line[0] != 't';
+  // 1 Hz from the motion start (35 s) to the end of the IMU (704.3 s).
+  EXPECT_NEAR(rows, 671, 2);
+  r = RunCli("run" + inputs + " --solution fs --out " + Path("fs.csv"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("needs the SOEKF / FIS, which are not in this build yet"));
+  EXPECT_FALSE(std::filesystem::exists(Path("fs.csv")));
 }
 
 }  // namespace

@@ -1,0 +1,82 @@
+// Speed of the loosely coupled EKF (issue 7 target: one hour of 200 Hz IMU
+// with 1 Hz GNSS, from memory, in at most 1 s on one core for the EKF;
+// KF-GINS takes 13-15 s). One iteration = one hour: 720,000 IMU samples of a
+// stationary IMU at 45 deg latitude (the arithmetic per sample does not
+// depend on the motion) and 3,600 GNSS position+velocity updates, with the
+// covariance propagated every IMU step (interval 0) or every 0.1 s.
+// Run: build/bench/filter_bench
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "core/mechanization.h"
+#include "core/units.h"
+#include "filters/ins_gnss_filter.h"
+
+namespace bridgenav::filters {
+namespace {
+
+struct HourOfData {
+  NavState<double> x0;
+  std::vector<ImuSample> imu;
+  std::vector<GnssSample> gnss;
+};
+
+const HourOfData& Data() {
+  static const HourOfData d = [] {
+    HourOfData h;
+    h.x0.lla = Eigen::Vector3d(DegToRad(45.5), DegToRad(-73.5), 30.0);
+    h.x0.q_nb = AttitudeToQnb(0.01, -0.02, 1.0);
+    ImuIncrement<double> zero;
+    const ImuIncrement<double> inc = InverseStrapdownStep(h.x0, zero, h.x0, 0.005);
+    h.imu.resize(720000);
+    for (size_t k = 0; k < h.imu.size(); ++k) {
+      h.imu[k].t = 0.005 * static_cast<double>(k + 1);
+      h.imu[k].dt = 0.005;
+      h.imu[k].dtheta = inc.dtheta;
+      h.imu[k].dvel = inc.dvel;
+    }
+    for (int s = 1; s <= 3600; ++s) {
+      GnssSample g;
+      g.t = s;
+      g.lla = h.x0.lla;
+      g.has_velocity = true;
+      g.pos_std = Eigen::Vector3d(1.5, 1.5, 3.0);
+      g.vel_std = Eigen::Vector3d::Constant(0.1);
+      h.gnss.push_back(g);
+    }
+    return h;
+  }();
+  return d;
+}
+
+void BM_EkfOneHour(benchmark::State& state) {
+  const HourOfData& d = Data();
+  InsGnssFilterOptions o;
+  for (int i = 0; i < 3; ++i) {
+    o.noise.gyro[i].white_noise_density = 5e-4;
+    o.noise.gyro[i].gm_sigma = 2e-4;
+    o.noise.gyro[i].gm_beta_per_s = 1e-3;
+    o.noise.accel[i].white_noise_density = 2e-3;
+    o.noise.accel[i].gm_sigma = 1e-2;
+    o.noise.accel[i].gm_beta_per_s = 1e-3;
+  }
+  o.noise.rate_hz = 200.0;
+  o.covariance_interval_s = state.range(0) / 1000.0;
+  const ErrorStateMatrix P0 = ErrorStateMatrix::Identity() * 0.01;
+  for (auto _ : state) {
+    VectorImuSource src(d.imu);
+    InsGnssFilter f(o, d.x0, P0, &src);
+    for (const GnssSample& g : d.gnss) {
+      if (!f.PropagateTo(g.t).value()) break;
+      f.Update(g);
+    }
+    benchmark::DoNotOptimize(f.covariance());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.imu.size()));
+}
+// Argument: covariance interval in ms.
+BENCHMARK(BM_EkfOneHour)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace bridgenav::filters
