@@ -1,0 +1,1 @@
+bridgenav_library(NAME bridgenav_evaluation DIR evaluation DEPS bridgenav_core)
