@@ -7,6 +7,10 @@ if(TARGET bridgenav_identification)
   bridgenav_test_suite(NAME identification_tests DIR tests/identification
     DEPS bridgenav_identification bridgenav_sim)
 endif()
+if(TARGET bridgenav_evaluation)
+  bridgenav_test_suite(NAME evaluation_tests DIR tests/evaluation
+    DEPS bridgenav_evaluation bridgenav_sim)
+endif()
 if(TARGET bridgenav)
   bridgenav_test_suite(NAME apps_tests DIR tests/apps DEPS bridgenav_core)
   foreach(t apps_tests apps_tests_statistical)
