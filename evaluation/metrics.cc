@@ -141,7 +141,7 @@ WindowSummary SummarizeWindow(const std::vector<const WindowMetrics*>& windows) 
   std::vector<double> values(windows.size());
   for (int m = 0; m < kNumMetrics; ++m) {
     for (size_t r = 0; r < windows.size(); ++r) values[r] = windows[r]->values[m];
-    s.metrics[m] = Summarize(values);
+    s.metrics[m] = SummarizeValues(values);
   }
   return s;
 }
@@ -249,7 +249,7 @@ double StudentTQuantile(double p, double dof) {
   return 0.5 * (lo + hi);
 }
 
-Interval Summarize(const std::vector<double>& values) {
+Interval SummarizeValues(const std::vector<double>& values) {
   std::vector<double> x;
   for (const double v : values) {
     if (std::isfinite(v)) x.push_back(v);

@@ -91,7 +91,7 @@ struct Interval {
   double t_lo = kNaN, t_hi = kNaN;  // t-interval of the mean
   double p_lo = kNaN, p_hi = kNaN;  // 2.5% / 97.5% percentiles
 };
-Interval Summarize(const std::vector<double>& values);
+Interval SummarizeValues(const std::vector<double>& values);
 
 // Quantile of Student's t distribution with `dof` > 0 degrees of freedom,
 // p in (0, 1).
