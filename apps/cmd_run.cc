@@ -1,7 +1,8 @@
 // bridgenav run: the navigation pipeline (online filter + outage smoother)
 // on one drive, configured by a nested YAML (--run_config, core/run_config.h,
 // docs/configuration.md) and flat flags that win over it. Thin: the
-// configuration logic lives in core/run_config.
+// configuration logic lives in core/run_config. --solution and --lever_arm_m
+// are common flags (apps/common_flags.cc), shared with `evaluate`.
 #include <gflags/gflags.h>
 
 #include <iostream>
@@ -21,14 +22,7 @@ DEFINE_bool(print_config, false,
 DEFINE_string(imu_format, "", "IMU format: csv | kfgins | drive0708 [imu.format]");
 DEFINE_string(noise_model, "",
               "IMU noise-model YAML written by `bridgenav identify` [noise.model_file]");
-DEFINE_string(
-    solution, "",
-    "Estimator: fs (FIS-SOEKF) | soekf | soekf-gm | ekf | ekf-rw [filter.solution]");
 DEFINE_string(init, "", "Initialisation: auto | static | moving | reference [init.mode]");
-DEFINE_string(
-    lever_arm_m, "",
-    "GNSS antenna lever arm x,y,z from the IMU in the body frame right,forward,up "
-    "[m] [sensor.lever_arm_m]");
 DEFINE_string(mounting_rpy_deg, "",
               "IMU mounting roll,pitch,yaw of the sensor in the body frame [deg] "
               "[sensor.mounting_rpy_deg]");
@@ -81,7 +75,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "[--print_config]",
     "cmd_run.cc",
     &RunRun,
-    {"imu", "gnss", "reference", "out"}});
+    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -13,6 +13,12 @@ DEFINE_string(reference, "",
               "Reference trajectory by extension: .pos RTKLIB, .nav KF-GINS truth, .asc/.log/.gps "
               "NovAtel SPAN INSPVA(X)A, else project CSV");
 DEFINE_string(format, "", "Input format of --imu when it is not the project CSV");
+DEFINE_string(solution, "",
+              "run: estimator fs (FIS-SOEKF) | soekf | soekf-gm | ekf | ekf-rw "
+              "[filter.solution]; evaluate: the solution trajectory file (formats as --reference)");
+DEFINE_string(lever_arm_m, "",
+              "Lever arm x,y,z in the body frame right,forward,up [m]; run: GNSS antenna from "
+              "the IMU [sensor.lever_arm_m]; evaluate: reference point from the solution point");
 
 namespace bridgenav::apps {
 

@@ -15,6 +15,8 @@ DECLARE_string(imu);
 DECLARE_string(gnss);
 DECLARE_string(reference);
 DECLARE_string(format);
+DECLARE_string(solution);
+DECLARE_string(lever_arm_m);
 
 namespace bridgenav::apps {
 
