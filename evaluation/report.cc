@@ -131,7 +131,9 @@ std::string MarkdownTable(const EvaluationReport& report) {
   row("outside", report.outside);
   out += "\nAll " + std::to_string(report.all.epochs) + " epochs: position NEES (3-dof, ideal 3) " +
          Fixed(report.all[kNeesPos], 3) + ", inside the 95% horizontal bound " +
-         Fixed(100.0 * report.all[kShareIn95], 1) + "% (" +
+         (std::isfinite(report.all[kShareIn95]) ? Fixed(100.0 * report.all[kShareIn95], 1) + "%"
+                                                   : std::string("-")) +
+         " (" +
          std::to_string(report.all.nees_epochs) + " epochs with pos_std).\n";
   return out;
 }
