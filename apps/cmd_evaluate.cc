@@ -1,13 +1,11 @@
-// bridgenav evaluate: a solution trajectory against a reference (SPAN, RTK,
-// simulator truth) per GNSS outage and outside the outages: prints the
-// Markdown table, optionally writes Markdown, JSON and CSV. Thin: alignment,
-// metrics and formats live in evaluation/ (docs/evaluation.md).
+// bridgenav evaluate: a solution against a reference per GNSS outage; Markdown to
+// stdout, files on request. Thin: the work is in evaluation/ (docs/evaluation.md).
+#include <gflags/gflags.h>
+
+#include <Eigen/Core>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <gflags/gflags.h>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
@@ -20,9 +18,10 @@
 #include "evaluation/report.h"
 #include "sim/outages.h"
 
-DEFINE_string(outages, "",
-              "GNSS outage schedule YAML (docs/simulator.md); relative windows count from the "
-              "first --gnss epoch, else from the first reference epoch");
+DEFINE_string(
+    outages, "",
+    "GNSS outage schedule YAML (docs/simulator.md); relative windows count from the "
+    "first --gnss epoch, else from the first reference epoch");
 DEFINE_string(out_md, "", "Write the Markdown table to this file");
 DEFINE_string(out_json, "", "Write the report as JSON to this file");
 DEFINE_string(out_csv, "", "Write the report as CSV to this file");
@@ -31,8 +30,7 @@ DEFINE_double(eval_rate_hz, 10.0, "Evaluation rate [Hz]; 0 = every solution epoc
 namespace bridgenav::apps {
 namespace {
 
-// Shortest GNSS gap taken as an outage when outages are detected [s].
-constexpr double kMinOutageS = 5.0;
+constexpr double kMinOutageS = 5.0;  // shortest GNSS gap detected as an outage [s]
 
 Status ParseLeverArm(const std::string& text, Eigen::Vector3d* l_b) {
   std::vector<std::string_view> fields;
@@ -41,7 +39,8 @@ Status ParseLeverArm(const std::string& text, Eigen::Vector3d* l_b) {
     return Status::Error("--lever_arm_m: expected x,y,z [m], got '" + text + "'");
   }
   for (int k = 0; k < 3; ++k) {
-    BRIDGENAV_RETURN_IF_ERROR(io::ParseDouble(fields[k], "--lever_arm_m", 0, "", &(*l_b)[k]));
+    BRIDGENAV_RETURN_IF_ERROR(
+        io::ParseDouble(fields[k], "--lever_arm_m", 0, "", &(*l_b)[k]));
   }
   return Status::Ok();
 }
@@ -51,8 +50,9 @@ StatusOr<std::vector<TimeWindow>> Outages(double reference_start_t) {
   if (!FLAGS_gnss.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
   }
-  if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageS);  // none without GNSS
-  BRIDGENAV_ASSIGN_OR_RETURN(sim::OutageSchedule schedule, sim::LoadOutageSchedule(FLAGS_outages));
+  if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageS);  // none w/o GNSS
+  BRIDGENAV_ASSIGN_OR_RETURN(sim::OutageSchedule schedule,
+                             sim::LoadOutageSchedule(FLAGS_outages));
   if (schedule.relative_to_first_epoch) {
     const double t0 = gnss.samples.empty() ? reference_start_t : gnss.samples.front().t;
     for (TimeWindow& w : schedule.windows) w.start += t0, w.end += t0;
@@ -91,12 +91,12 @@ Status Evaluate() {
   BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::EvaluationReport report,
                              evaluation::Evaluate(alignment, outages));
   const std::string md = evaluation::MarkdownTable(report);
-  std::printf("%zu epochs evaluated of %lld (outside the reference %lld, thinned %lld, in "
-              "reference gaps %lld), %zu outages\n\n%s",
-              alignment.epochs.size(), static_cast<long long>(report.solution_epochs),
-              static_cast<long long>(report.outside_reference),
-              static_cast<long long>(report.thinned),
-              static_cast<long long>(report.skipped_reference_gap), outages.size(), md.c_str());
+  auto ll = [](int64_t v) { return static_cast<long long>(v); };
+  std::printf(
+      "%zu epochs evaluated of %lld (outside the reference %lld, thinned %lld, in "
+      "reference gaps %lld), %zu outages\n\n%s",
+      alignment.epochs.size(), ll(report.solution_epochs), ll(report.outside_reference),
+      ll(report.thinned), ll(report.skipped_reference_gap), outages.size(), md.c_str());
   BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_md, md));
   BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_json, evaluation::Json(report)));
   return WriteIfRequested(FLAGS_out_csv, evaluation::CsvTable(report));
@@ -110,7 +110,9 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "bridgenav evaluate --solution traj.csv --reference reference.csv [--outages "
     "schedule.yaml | --gnss gnss.csv] [--lever_arm_m x,y,z] [--out_md F] [--out_json F] "
     "[--out_csv F] [--eval_rate_hz HZ]",
-    "cmd_evaluate.cc", &RunEvaluate, {"solution", "reference", "gnss", "lever_arm_m"}});
+    "cmd_evaluate.cc",
+    &RunEvaluate,
+    {"solution", "reference", "gnss", "lever_arm_m"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -20,8 +20,8 @@ constexpr double kTimeTolerance = 1e-6;
 Status CheckIncreasing(const Trajectory& trajectory, const char* what) {
   for (size_t i = 1; i < trajectory.size(); ++i) {
     if (!(trajectory[i].state.t > trajectory[i - 1].state.t)) {
-      return Status::Error(std::string(what) + ": epoch " + std::to_string(i) + " at t = " +
-                           io::FormatDouble(trajectory[i].state.t) +
+      return Status::Error(std::string(what) + ": epoch " + std::to_string(i) +
+                           " at t = " + io::FormatDouble(trajectory[i].state.t) +
                            " s is not after the previous one");
     }
   }
@@ -30,8 +30,8 @@ Status CheckIncreasing(const Trajectory& trajectory, const char* what) {
 
 // Indices of `candidates` (solution epoch indices, increasing time) nearest
 // to the grid t0 + k / rate, each at most once.
-std::vector<size_t> ThinToGrid(const Trajectory& solution, const std::vector<size_t>& candidates,
-                               double rate_hz) {
+std::vector<size_t> ThinToGrid(const Trajectory& solution,
+                               const std::vector<size_t>& candidates, double rate_hz) {
   std::vector<size_t> selected;
   if (candidates.empty()) return selected;
   const double t0 = solution[candidates.front()].state.t;
@@ -41,8 +41,10 @@ std::vector<size_t> ThinToGrid(const Trajectory& solution, const std::vector<siz
   const auto steps = static_cast<int64_t>(std::floor((t1 - t0) * rate_hz + 0.5));
   for (int64_t k = 0; k <= steps; ++k) {
     const double g = t0 + static_cast<double>(k) / rate_hz;
-    while (j + 1 < candidates.size() && std::abs(time(j + 1) - g) < std::abs(time(j) - g)) ++j;
-    if (selected.empty() || selected.back() != candidates[j]) selected.push_back(candidates[j]);
+    while (j + 1 < candidates.size() && std::abs(time(j + 1) - g) < std::abs(time(j) - g))
+      ++j;
+    if (selected.empty() || selected.back() != candidates[j])
+      selected.push_back(candidates[j]);
   }
   return selected;
 }
@@ -66,7 +68,8 @@ Status AlignmentOptions::Validate() const {
   return Status::Ok();
 }
 
-StatusOr<Alignment> AlignToReference(const Trajectory& solution, const Trajectory& reference,
+StatusOr<Alignment> AlignToReference(const Trajectory& solution,
+                                     const Trajectory& reference,
                                      const AlignmentOptions& options) {
   BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   if (reference.size() < 2) return Status::Error("reference: fewer than two epochs");
@@ -80,13 +83,15 @@ StatusOr<Alignment> AlignToReference(const Trajectory& solution, const Trajector
   std::vector<size_t> inside;
   for (size_t i = 0; i < solution.size(); ++i) {
     const double t = solution[i].state.t;
-    if (t >= out.reference_start_t - kTimeTolerance && t <= out.reference_end_t + kTimeTolerance) {
+    if (t >= out.reference_start_t - kTimeTolerance &&
+        t <= out.reference_end_t + kTimeTolerance) {
       inside.push_back(i);
     }
   }
   out.outside_reference = out.solution_epochs - static_cast<int64_t>(inside.size());
   const std::vector<size_t> selected =
-      options.eval_rate_hz > 0.0 ? ThinToGrid(solution, inside, options.eval_rate_hz) : inside;
+      options.eval_rate_hz > 0.0 ? ThinToGrid(solution, inside, options.eval_rate_hz)
+                                 : inside;
   out.thinned = static_cast<int64_t>(inside.size() - selected.size());
   const bool use_lever_arm = !options.lever_arm_b_m.isZero(0.0);
 
@@ -96,8 +101,9 @@ StatusOr<Alignment> AlignToReference(const Trajectory& solution, const Trajector
     const double t = sol.state.t;
     // Bracketing reference epochs lo < hi with ref[lo].t <= t < ref[hi].t
     // (the last interval for t at the end of the span).
-    auto it = std::upper_bound(reference.begin(), reference.end(), t,
-                               [](double x, const TrajectoryPoint& p) { return x < p.state.t; });
+    auto it = std::upper_bound(
+        reference.begin(), reference.end(), t,
+        [](double x, const TrajectoryPoint& p) { return x < p.state.t; });
     size_t hi = static_cast<size_t>(it - reference.begin());
     hi = std::clamp<size_t>(hi, 1, reference.size() - 1);
     const size_t lo = hi - 1;
@@ -112,9 +118,11 @@ StatusOr<Alignment> AlignToReference(const Trajectory& solution, const Trajector
     BRIDGENAV_ASSIGN_OR_RETURN(const NavState<double> ref,
                                InterpolateTrajectory(reference, t, kTimeTolerance));
     const bool ref_attitude =
-        at_a ? a.has_attitude : (at_b ? b.has_attitude : a.has_attitude && b.has_attitude);
+        at_a ? a.has_attitude
+             : (at_b ? b.has_attitude : a.has_attitude && b.has_attitude);
     const bool ref_velocity =
-        at_a ? a.has_velocity : (at_b ? b.has_velocity : a.has_velocity && b.has_velocity);
+        at_a ? a.has_velocity
+             : (at_b ? b.has_velocity : a.has_velocity && b.has_velocity);
 
     AlignedEpoch e;
     e.t = t;

@@ -6,10 +6,9 @@
 #ifndef BRIDGENAV_EVALUATION_ALIGNMENT_H_
 #define BRIDGENAV_EVALUATION_ALIGNMENT_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/status.h"
 #include "core/types.h"
@@ -61,13 +60,14 @@ struct Alignment {
   int64_t solution_epochs = 0;       // epochs of the solution
   int64_t outside_reference = 0;     // before the first or after the last reference epoch
   int64_t thinned = 0;               // inside the span but not selected by eval_rate_hz
-  int64_t skipped_reference_gap = 0; // selected but inside a reference gap
+  int64_t skipped_reference_gap = 0;  // selected but inside a reference gap
 };
 
 // Aligns `solution` with `reference` by GPS time. Both must be in strictly
 // increasing time order; the reference needs at least two epochs. Errors
 // (bad options, unordered input) carry no file context: callers add it.
-StatusOr<Alignment> AlignToReference(const Trajectory& solution, const Trajectory& reference,
+StatusOr<Alignment> AlignToReference(const Trajectory& solution,
+                                     const Trajectory& reference,
                                      const AlignmentOptions& options = {});
 
 // Angle wrapped to (-pi, pi] [rad].

@@ -84,7 +84,8 @@ double RecoveryTime(const std::vector<AlignedEpoch>& epochs, const TimeWindow& w
     if (t >= stop_t) break;
     if (epochs[i].horizontal_error() < options.recovery_threshold_m) {
       if (std::isnan(candidate)) candidate = t;
-      if (t - candidate >= options.recovery_hold_s - kTimeTolerance) return candidate - window.end;
+      if (t - candidate >= options.recovery_hold_s - kTimeTolerance)
+        return candidate - window.end;
     } else {
       candidate = kNaN;
     }
@@ -98,8 +99,8 @@ double IncompleteBeta(double a, double b, double x) {
   if (x <= 0.0) return 0.0;
   if (x >= 1.0) return 1.0;
   if (x > (a + 1.0) / (a + b + 2.0)) return 1.0 - IncompleteBeta(b, a, 1.0 - x);
-  const double log_front =
-      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+                           a * std::log(x) + b * std::log1p(-x);
   constexpr double kTiny = 1e-300;
   double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
   if (std::abs(d) < kTiny) d = kTiny;
@@ -131,7 +132,8 @@ double StudentTCdf(double t, double dof) {
 
 Status CheckSameOutages(size_t a, size_t b, const std::string& what) {
   if (a == b) return Status::Ok();
-  return Status::Error(what + ": " + std::to_string(a) + " outages against " + std::to_string(b) +
+  return Status::Error(what + ": " + std::to_string(a) + " outages against " +
+                       std::to_string(b) +
                        " (evaluate every run with the same outage windows)");
 }
 
@@ -150,7 +152,8 @@ MetricValues RelativeReduction(const MetricValues& a, const MetricValues& b) {
   MetricValues out;
   out.fill(kNaN);
   for (const Metric m : {kRmseH, kMaxH, kEndH, kRmseV, kMaxV, kRmseHeading, kRecovery}) {
-    if (std::isfinite(a[m]) && std::isfinite(b[m]) && b[m] != 0.0) out[m] = 1.0 - a[m] / b[m];
+    if (std::isfinite(a[m]) && std::isfinite(b[m]) && b[m] != 0.0)
+      out[m] = 1.0 - a[m] / b[m];
   }
   return out;
 }
@@ -159,21 +162,33 @@ MetricValues RelativeReduction(const MetricValues& a, const MetricValues& b) {
 
 const char* MetricName(Metric metric) {
   switch (metric) {
-    case kRmseH: return "rmse_h_m";
-    case kMaxH: return "max_h_m";
-    case kEndH: return "end_h_m";
-    case kRmseV: return "rmse_v_m";
-    case kMaxV: return "max_v_m";
-    case kRmseHeading: return "rmse_heading_deg";
-    case kRecovery: return "recovery_s";
-    case kNeesPos: return "nees_pos";
-    case kShareIn95: return "share_in_95";
-    case kNumMetrics: break;
+    case kRmseH:
+      return "rmse_h_m";
+    case kMaxH:
+      return "max_h_m";
+    case kEndH:
+      return "end_h_m";
+    case kRmseV:
+      return "rmse_v_m";
+    case kMaxV:
+      return "max_v_m";
+    case kRmseHeading:
+      return "rmse_heading_deg";
+    case kRecovery:
+      return "recovery_s";
+    case kNeesPos:
+      return "nees_pos";
+    case kShareIn95:
+      return "share_in_95";
+    case kNumMetrics:
+      break;
   }
   return "?";
 }
 
-double MetricReportScale(Metric metric) { return metric == kRmseHeading ? 180.0 / M_PI : 1.0; }
+double MetricReportScale(Metric metric) {
+  return metric == kRmseHeading ? 180.0 / M_PI : 1.0;
+}
 
 Status MetricsOptions::Validate() const {
   if (!(recovery_threshold_m > 0.0) || !std::isfinite(recovery_threshold_m)) {
@@ -193,7 +208,8 @@ StatusOr<EvaluationReport> Evaluate(const Alignment& alignment,
   BRIDGENAV_RETURN_IF_ERROR(options.Validate());
   for (size_t i = 0; i < outages.size(); ++i) {
     if (!(outages[i].end > outages[i].start)) {
-      return Status::Error("outage " + std::to_string(i + 1) + ": end must be after start");
+      return Status::Error("outage " + std::to_string(i + 1) +
+                           ": end must be after start");
     }
   }
   const std::vector<AlignedEpoch>& epochs = alignment.epochs;
@@ -206,8 +222,8 @@ StatusOr<EvaluationReport> Evaluate(const Alignment& alignment,
 
   for (const TimeWindow& w : outages) {
     Accumulator acc;
-    for (size_t i = FirstAtOrAfter(epochs, w.start); i < epochs.size() && w.Contains(epochs[i].t);
-         ++i) {
+    for (size_t i = FirstAtOrAfter(epochs, w.start);
+         i < epochs.size() && w.Contains(epochs[i].t); ++i) {
       acc.Add(epochs[i]);
     }
     WindowMetrics m = acc.Finish(w, /*is_outage=*/true);
@@ -286,8 +302,8 @@ StatusOr<MonteCarloSummary> Summarize(const std::vector<EvaluationReport>& runs)
   s.runs = static_cast<int>(runs.size());
   s.reference_start_t = runs.front().reference_start_t;
   for (size_t r = 1; r < runs.size(); ++r) {
-    BRIDGENAV_RETURN_IF_ERROR(CheckSameOutages(runs[r].outages.size(), runs[0].outages.size(),
-                                               "run " + std::to_string(r + 1)));
+    BRIDGENAV_RETURN_IF_ERROR(CheckSameOutages(
+        runs[r].outages.size(), runs[0].outages.size(), "run " + std::to_string(r + 1)));
   }
   std::vector<const WindowMetrics*> windows(runs.size());
   for (size_t k = 0; k < runs[0].outages.size(); ++k) {
@@ -301,8 +317,10 @@ StatusOr<MonteCarloSummary> Summarize(const std::vector<EvaluationReport>& runs)
   return s;
 }
 
-StatusOr<ImprovementReport> Improvement(const EvaluationReport& a, const EvaluationReport& b) {
-  BRIDGENAV_RETURN_IF_ERROR(CheckSameOutages(a.outages.size(), b.outages.size(), "improvement"));
+StatusOr<ImprovementReport> Improvement(const EvaluationReport& a,
+                                        const EvaluationReport& b) {
+  BRIDGENAV_RETURN_IF_ERROR(
+      CheckSameOutages(a.outages.size(), b.outages.size(), "improvement"));
   ImprovementReport out;
   for (size_t k = 0; k < a.outages.size(); ++k) {
     out.outages.push_back(RelativeReduction(a.outages[k].values, b.outages[k].values));

@@ -22,11 +22,11 @@ namespace bridgenav::evaluation {
 // outages, or everything). NaN where undefined (no epochs, no attitude, no
 // standard deviations, never recovered, not an outage).
 enum Metric : int {
-  kRmseH,        // horizontal RMSE sqrt(mean(dE^2 + dN^2)) [m]
-  kMaxH,         // maximum horizontal error [m]
-  kEndH,         // horizontal error at the last epoch inside the window [m] (outages only)
-  kRmseV,        // vertical RMSE sqrt(mean(dU^2)) [m]
-  kMaxV,         // maximum |dU| [m]
+  kRmseH,  // horizontal RMSE sqrt(mean(dE^2 + dN^2)) [m]
+  kMaxH,   // maximum horizontal error [m]
+  kEndH,   // horizontal error at the last epoch inside the window [m] (outages only)
+  kRmseV,  // vertical RMSE sqrt(mean(dU^2)) [m]
+  kMaxV,   // maximum |dU| [m]
   kRmseHeading,  // heading RMSE over epochs with attitude [rad]
   kRecovery,     // recovery time after the window end [s] (outages only)
   kNeesPos,      // mean 3-dof position NEES over epochs with finite, positive pos_std
@@ -60,7 +60,8 @@ struct WindowMetrics {
 };
 
 struct EvaluationReport {
-  double reference_start_t = kNaN;     // first reference epoch [s] (tables are relative to it)
+  double reference_start_t =
+      kNaN;  // first reference epoch [s] (tables are relative to it)
   std::vector<WindowMetrics> outages;  // one per outage window, in the given order
   WindowMetrics outside;               // epochs outside every outage window
   WindowMetrics all;                   // every aligned epoch
@@ -121,7 +122,8 @@ struct ImprovementReport {
   MetricValues outside;
   MetricValues all;
 };
-StatusOr<ImprovementReport> Improvement(const EvaluationReport& a, const EvaluationReport& b);
+StatusOr<ImprovementReport> Improvement(const EvaluationReport& a,
+                                        const EvaluationReport& b);
 
 }  // namespace bridgenav::evaluation
 

@@ -10,7 +10,8 @@ namespace bridgenav::evaluation {
 namespace {
 
 // The Markdown tables' metric columns, in order.
-constexpr Metric kTableMetrics[] = {kRmseH, kMaxH, kEndH, kRmseV, kRmseHeading, kRecovery};
+constexpr Metric kTableMetrics[] = {kRmseH, kMaxH,        kEndH,
+                                    kRmseV, kRmseHeading, kRecovery};
 
 std::string Fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "-";
@@ -34,7 +35,8 @@ std::string MetricHeader() {
 }
 
 std::string WindowColumns(const std::string& index, const TimeWindow& w, double t0) {
-  return "| " + index + " | " + Fixed(w.start - t0, 1) + " | " + Fixed(w.duration(), 1) + " |";
+  return "| " + index + " | " + Fixed(w.start - t0, 1) + " | " + Fixed(w.duration(), 1) +
+         " |";
 }
 
 std::string IntervalCell(const Interval& iv, Metric m, IntervalKind kind) {
@@ -71,7 +73,8 @@ std::string JsonWindow(const std::string& index, const WindowMetrics& w, double 
   return o.str();
 }
 
-void CsvRow(std::ostringstream& o, const std::string& index, const WindowMetrics& w, double t0) {
+void CsvRow(std::ostringstream& o, const std::string& index, const WindowMetrics& w,
+            double t0) {
   std::string label = w.window.label;  // the CSV has no quoting: keep it one field
   for (char& c : label) {
     if (c == ',' || c == '\n' || c == '\r' || c == '"') c = ' ';
@@ -92,13 +95,27 @@ std::string JsonString(const std::string& text) {
   for (const char ch : text) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20) {
           char buf[8];
@@ -124,17 +141,20 @@ std::string MarkdownTable(const EvaluationReport& report) {
   std::string out = MetricHeader();
   auto row = [&](const std::string& index, const WindowMetrics& w) {
     out += WindowColumns(index, w.window, t0);
-    for (const Metric m : kTableMetrics) out += " " + Fixed(Reported(m, w[m]), Decimals(m)) + " |";
+    for (const Metric m : kTableMetrics)
+      out += " " + Fixed(Reported(m, w[m]), Decimals(m)) + " |";
     out += "\n";
   };
-  for (size_t k = 0; k < report.outages.size(); ++k) row(std::to_string(k + 1), report.outages[k]);
+  for (size_t k = 0; k < report.outages.size(); ++k)
+    row(std::to_string(k + 1), report.outages[k]);
   row("outside", report.outside);
-  out += "\nAll " + std::to_string(report.all.epochs) + " epochs: position NEES (3-dof, ideal 3) " +
-         Fixed(report.all[kNeesPos], 3) + ", inside the 95% horizontal bound " +
-         (std::isfinite(report.all[kShareIn95]) ? Fixed(100.0 * report.all[kShareIn95], 1) + "%"
-                                                   : std::string("-")) +
-         " (" +
-         std::to_string(report.all.nees_epochs) + " epochs with pos_std).\n";
+  out += "\nAll " + std::to_string(report.all.epochs) +
+         " epochs: position NEES (3-dof, ideal 3) " + Fixed(report.all[kNeesPos], 3) +
+         ", inside the 95% horizontal bound " +
+         (std::isfinite(report.all[kShareIn95])
+              ? Fixed(100.0 * report.all[kShareIn95], 1) + "%"
+              : std::string("-")) +
+         " (" + std::to_string(report.all.nees_epochs) + " epochs with pos_std).\n";
   return out;
 }
 
@@ -179,13 +199,14 @@ StatusOr<std::string> ComparisonMarkdown(const std::vector<NamedReport>& reports
     if (r.report.outages.size() != first.outages.size()) {
       return Status::Error("comparison: '" + r.name + "' has " +
                            std::to_string(r.report.outages.size()) + " outages, '" +
-                           reports.front().name + "' " + std::to_string(first.outages.size()));
+                           reports.front().name + "' " +
+                           std::to_string(first.outages.size()));
     }
     header += " " + r.name + " |";
     rule += "---:|";
   }
-  std::string out = "Horizontal error rmse_h_m / max_h_m per outage\n\n" + header + "\n" +
-                    rule + "\n";
+  std::string out =
+      "Horizontal error rmse_h_m / max_h_m per outage\n\n" + header + "\n" + rule + "\n";
   for (size_t k = 0; k <= first.outages.size(); ++k) {
     const bool is_outside = k == first.outages.size();
     const WindowMetrics& w = is_outside ? first.outside : first.outages[k];
@@ -205,7 +226,8 @@ std::string MonteCarloMarkdown(const MonteCarloSummary& summary, IntervalKind ki
                     IntervalTitle(kind) + "]\n\n" + MetricHeader();
   auto row = [&](const std::string& index, const WindowSummary& w) {
     out += WindowColumns(index, w.window, summary.reference_start_t);
-    for (const Metric m : kTableMetrics) out += " " + IntervalCell(w.metrics[m], m, kind) + " |";
+    for (const Metric m : kTableMetrics)
+      out += " " + IntervalCell(w.metrics[m], m, kind) + " |";
     out += "\n";
   };
   for (size_t k = 0; k < summary.outages.size(); ++k) {
@@ -215,8 +237,8 @@ std::string MonteCarloMarkdown(const MonteCarloSummary& summary, IntervalKind ki
   return out;
 }
 
-StatusOr<std::string> MonteCarloComparisonMarkdown(const std::vector<NamedSummary>& summaries,
-                                                   IntervalKind kind) {
+StatusOr<std::string> MonteCarloComparisonMarkdown(
+    const std::vector<NamedSummary>& summaries, IntervalKind kind) {
   if (summaries.empty()) return Status::Error("comparison: no summaries");
   const MonteCarloSummary& first = summaries.front().summary;
   std::string header = "| # | start_s | duration_s |", rule = "|---|---:|---:|";
@@ -224,13 +246,15 @@ StatusOr<std::string> MonteCarloComparisonMarkdown(const std::vector<NamedSummar
     if (s.summary.outages.size() != first.outages.size()) {
       return Status::Error("comparison: '" + s.name + "' has " +
                            std::to_string(s.summary.outages.size()) + " outages, '" +
-                           summaries.front().name + "' " + std::to_string(first.outages.size()));
+                           summaries.front().name + "' " +
+                           std::to_string(first.outages.size()));
     }
     header += " " + s.name + " (" + std::to_string(s.summary.runs) + " runs) |";
     rule += "---:|";
   }
-  std::string out = std::string("Horizontal error rmse_h_m / max_h_m per outage, mean [") +
-                    IntervalTitle(kind) + "]\n\n" + header + "\n" + rule + "\n";
+  std::string out =
+      std::string("Horizontal error rmse_h_m / max_h_m per outage, mean [") +
+      IntervalTitle(kind) + "]\n\n" + header + "\n" + rule + "\n";
   for (size_t k = 0; k <= first.outages.size(); ++k) {
     const bool is_outside = k == first.outages.size();
     const WindowSummary& w = is_outside ? first.outside : first.outages[k];

@@ -62,8 +62,8 @@ struct NamedSummary {
 };
 // ComparisonMarkdown over Monte Carlo summaries: cells
 // "rmse_h mean [lo, hi] / max_h mean [lo, hi]" [m].
-StatusOr<std::string> MonteCarloComparisonMarkdown(const std::vector<NamedSummary>& summaries,
-                                                   IntervalKind kind = IntervalKind::kTMean);
+StatusOr<std::string> MonteCarloComparisonMarkdown(
+    const std::vector<NamedSummary>& summaries, IntervalKind kind = IntervalKind::kTMean);
 
 }  // namespace bridgenav::evaluation
 

@@ -19,14 +19,15 @@
 namespace bridgenav {
 namespace {
 
+using testing::CliResult;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using testing::CliResult;
 using testing::RunCli;
 
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return std::string(std::istreambuf_iterator<char>(in),
+                     std::istreambuf_iterator<char>());
 }
 
 class EvaluateCliTest : public ::testing::Test {
@@ -49,12 +50,14 @@ class EvaluateCliTest : public ::testing::Test {
 
 TEST_F(EvaluateCliTest, ReferenceAgainstItselfHasZeroErrorInEveryOutage) {
   const std::string json = dir_->File("self.json"), csv = dir_->File("self.csv");
-  const CliResult r = RunCli("evaluate --solution " + File("reference.csv") + " --reference " +
-                             File("reference.csv") + " --outages " + File("outages.yaml") +
-                             " --out_json " + json + " --out_csv " + csv);
+  const CliResult r =
+      RunCli("evaluate --solution " + File("reference.csv") + " --reference " +
+             File("reference.csv") + " --outages " + File("outages.yaml") +
+             " --out_json " + json + " --out_csv " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // The freeway's five outages (docs/simulator.md), seconds after the start.
-  EXPECT_THAT(r.output, HasSubstr("| 1 | 80.0 | 30.0 | 0.000 | 0.000 | 0.000 | 0.000 | 0.000 |"));
+  EXPECT_THAT(r.output,
+              HasSubstr("| 1 | 80.0 | 30.0 | 0.000 | 0.000 | 0.000 | 0.000 | 0.000 |"));
   EXPECT_THAT(r.output, HasSubstr("| 2 | 190.0 | 180.0 | 0.000 | 0.000 |"));
   EXPECT_THAT(r.output, HasSubstr("| 5 | 610.0 | 30.0 | 0.000 |"));
   EXPECT_THAT(r.output, HasSubstr("| outside | 0.0 |"));
@@ -64,22 +67,24 @@ TEST_F(EvaluateCliTest, ReferenceAgainstItselfHasZeroErrorInEveryOutage) {
 
 TEST_F(EvaluateCliTest, ShiftedCopyHasTheShiftAsErrorWithDetectedOutages) {
   const std::string md = dir_->File("shift.md");
-  const CliResult r = RunCli("evaluate --solution " + dir_->File("shifted.csv") +
-                             " --reference " + File("reference.csv") + " --gnss " +
-                             File("gnss.csv") + " --out_md " + md);
+  const CliResult r =
+      RunCli("evaluate --solution " + dir_->File("shifted.csv") + " --reference " +
+             File("reference.csv") + " --gnss " + File("gnss.csv") + " --out_md " + md);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // 5.000 m horizontal (to the mm of the table), 0 vertical, recovery never
   // (the error never falls below 5 m).
   EXPECT_THAT(r.output, HasSubstr("5 outages"));
   EXPECT_THAT(r.output, HasSubstr("| 5.000 | 5.000 | 5.000 | 0.000 | 0.000 | - |"));
-  EXPECT_THAT(r.output, HasSubstr("| outside | 0.0 | 704.3 | 5.000 | 5.000 | - | 0.000 |"));
+  EXPECT_THAT(r.output,
+              HasSubstr("| outside | 0.0 | 704.3 | 5.000 | 5.000 | - | 0.000 |"));
   EXPECT_EQ(ReadAll(md), r.output.substr(r.output.find("| #")));
 }
 
 TEST_F(EvaluateCliTest, LeverArmMovesTheSolutionPoint) {
   // A 5 m lever arm straight up in the body frame on a level car is 5 m up.
-  const CliResult r = RunCli("evaluate --solution " + File("reference.csv") + " --reference " +
-                             File("reference.csv") + " --lever_arm_m 0,0,5");
+  const CliResult r =
+      RunCli("evaluate --solution " + File("reference.csv") + " --reference " +
+             File("reference.csv") + " --lever_arm_m 0,0,5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("0 outages"));
   EXPECT_THAT(r.output, Not(HasSubstr("| 1 |")));

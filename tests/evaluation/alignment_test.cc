@@ -1,8 +1,8 @@
 #include "evaluation/alignment.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/rotation.h"
 #include "tests/evaluation/straight_line.h"
@@ -76,7 +76,7 @@ TEST(AlignmentTest, WrapAngleIsHalfOpenAtMinusPi) {
 }
 
 TEST(AlignmentTest, ThinsA100HzSolutionToTheTenHzGrid) {
-  const Trajectory ref = StraightLine(101);       // 10 s at 10 Hz
+  const Trajectory ref = StraightLine(101);          // 10 s at 10 Hz
   const Trajectory sol = StraightLine(1001, 100.0);  // same path at 100 Hz
   const StatusOr<Alignment> a = AlignToReference(sol, ref);
   ASSERT_TRUE(a.ok()) << a.status().message();

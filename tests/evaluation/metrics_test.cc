@@ -1,9 +1,9 @@
 #include "evaluation/metrics.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "tests/evaluation/straight_line.h"
 
@@ -25,7 +25,8 @@ Eigen::Vector3d ErrorProfile(size_t i) {
   const double t = 0.1 * static_cast<double>(i);
   const auto k = static_cast<int>(i) - 200;  // epoch index inside the outage
   if (t < kOutageStart - 1e-9) return Eigen::Vector3d::Zero();
-  if (k < kOutageEpochs) return Eigen::Vector3d(0.0, 10.0 * k / (kOutageEpochs - 1.0), 2.0);
+  if (k < kOutageEpochs)
+    return Eigen::Vector3d(0.0, 10.0 * k / (kOutageEpochs - 1.0), 2.0);
   const int j = k - kOutageEpochs;  // epochs after the outage end
   if (j < 30) return Eigen::Vector3d(0.0, 10.0, 0.0);
   if (j == 60) return Eigen::Vector3d(6.0, 0.0, 0.0);
@@ -64,7 +65,7 @@ TEST_F(OutageProfileTest, RmseMaxEndAndVerticalAsConstructed) {
   EXPECT_NEAR(m[kRmseV], 2.0, 1e-8);
   EXPECT_NEAR(m[kMaxV], 2.0, 1e-8);
   EXPECT_NEAR(m[kRmseHeading], 0.0, 1e-12);  // attitude identical
-  EXPECT_TRUE(std::isnan(m[kNeesPos]));     // no pos_std
+  EXPECT_TRUE(std::isnan(m[kNeesPos]));      // no pos_std
   EXPECT_EQ(r->outside.epochs + m.epochs, 701);
   EXPECT_EQ(r->all.epochs, 701);
   EXPECT_NEAR(r->outside[kMaxH], 10.0, 1e-8);  // the 3 s after the end
@@ -163,15 +164,16 @@ EvaluationReport ReportWithRmse(double rmse, double nees) {
 }
 
 TEST(SummarizeTest, MonteCarloSummaryPerOutageAndMetric) {
-  const StatusOr<MonteCarloSummary> s =
-      Summarize({ReportWithRmse(1.0, 3.0), ReportWithRmse(2.0, 3.0), ReportWithRmse(3.0, 3.0)});
+  const StatusOr<MonteCarloSummary> s = Summarize(
+      {ReportWithRmse(1.0, 3.0), ReportWithRmse(2.0, 3.0), ReportWithRmse(3.0, 3.0)});
   ASSERT_TRUE(s.ok()) << s.status().message();
   EXPECT_EQ(s->runs, 3);
   ASSERT_EQ(s->outages.size(), 2u);
   EXPECT_DOUBLE_EQ(s->outages[1].metrics[kRmseH].mean, 2.0);
   EXPECT_DOUBLE_EQ(s->outages[1].metrics[kMaxH].mean, 4.0);
   // t(0.975, 2) = 4.302652729911275, s = 1.
-  EXPECT_NEAR(s->outside.metrics[kRmseH].t_hi, 2.0 + 4.302652729911275 / std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(s->outside.metrics[kRmseH].t_hi, 2.0 + 4.302652729911275 / std::sqrt(3.0),
+              1e-9);
   EXPECT_EQ(s->outages[0].metrics[kEndH].n, 0);
   EvaluationReport fewer = ReportWithRmse(1.0, 3.0);
   fewer.outages.pop_back();

@@ -1,13 +1,13 @@
 #include "evaluation/report.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <map>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 namespace bridgenav::evaluation {
 namespace {
@@ -145,7 +145,8 @@ TEST(JsonTest, ReportParsesBackWithExactNumbersAndLabels) {
   const auto& v = parsed.values;
   ASSERT_EQ(v.count("outages[0].rmse_h_m"), 1u) << json;
   // 17 significant digits read back to the same double, bit for bit.
-  EXPECT_EQ(std::strtod(v.at("outages[0].rmse_h_m").c_str(), nullptr), r.outages[0][kRmseH]);
+  EXPECT_EQ(std::strtod(v.at("outages[0].rmse_h_m").c_str(), nullptr),
+            r.outages[0][kRmseH]);
   EXPECT_EQ(std::strtod(v.at("outages[0].rmse_heading_deg").c_str(), nullptr),
             r.outages[0][kRmseHeading] * 180.0 / M_PI);
   EXPECT_EQ(std::strtod(v.at("reference_start_gps_s").c_str(), nullptr), 1.4e9);
@@ -156,24 +157,30 @@ TEST(JsonTest, ReportParsesBackWithExactNumbersAndLabels) {
   EXPECT_EQ(v.at("outside.end_h_m"), "null");
   EXPECT_EQ(v.at("all.epochs"), "1000");
   EXPECT_EQ(v.at("alignment.solution_epochs"), "1000");
-  EXPECT_FALSE(FlatJson().Parse(json.substr(0, json.size() - 3)));  // the checker can fail
+  EXPECT_FALSE(
+      FlatJson().Parse(json.substr(0, json.size() - 3)));  // the checker can fail
 }
 
 TEST(MarkdownTest, OneRowPerOutageThenOutside) {
   const std::string md = MarkdownTable(SmallReport());
   EXPECT_THAT(md, HasSubstr("| # | start_s | duration_s | rmse_h_m | max_h_m | end_h_m | "
                             "rmse_v_m | rmse_heading_deg | recovery_s |"));
-  EXPECT_THAT(md, HasSubstr("| 1 | 100.0 | 30.0 | 5.774 | 10.000 | 9.500 | 2.000 | 0.500 | 6.1 |"));
+  EXPECT_THAT(
+      md,
+      HasSubstr("| 1 | 100.0 | 30.0 | 5.774 | 10.000 | 9.500 | 2.000 | 0.500 | 6.1 |"));
   EXPECT_THAT(md, HasSubstr("| outside | 0.0 | 200.0 | 0.250 | 1.000 | - | - | - | - |"));
 }
 
 TEST(CsvTest, HeaderAndRowsWithEmptyNaN) {
   const std::string csv = CsvTable(SmallReport());
-  EXPECT_THAT(csv, HasSubstr("window,label,start_s,end_s,duration_s,epochs,nees_epochs,rmse_h_m,"
-                             "max_h_m,end_h_m,rmse_v_m,max_v_m,rmse_heading_deg,recovery_s,"
-                             "nees_pos,share_in_95\n"));
-  EXPECT_THAT(csv, HasSubstr("\n1,tunnel  A\\B  ,100,130,30,300,0,"));  // quotes, newline: blanks
-  EXPECT_THAT(csv, HasSubstr("\noutside,outside outages,0,200,200,700,0,0.25,1,,,,,,,\n"));
+  EXPECT_THAT(
+      csv, HasSubstr("window,label,start_s,end_s,duration_s,epochs,nees_epochs,rmse_h_m,"
+                     "max_h_m,end_h_m,rmse_v_m,max_v_m,rmse_heading_deg,recovery_s,"
+                     "nees_pos,share_in_95\n"));
+  EXPECT_THAT(
+      csv, HasSubstr("\n1,tunnel  A\\B  ,100,130,30,300,0,"));  // quotes, newline: blanks
+  EXPECT_THAT(csv,
+              HasSubstr("\noutside,outside outages,0,200,200,700,0,0.25,1,,,,,,,\n"));
   EXPECT_THAT(csv, HasSubstr("\nall,"));
 }
 
@@ -181,7 +188,8 @@ TEST(ComparisonTest, Figure11StyleCellsAndMismatchedOutagesRejected) {
   EvaluationReport b = SmallReport();
   b.outages[0].values[kRmseH] = 3.0;
   b.outages[0].values[kMaxH] = 4.5;
-  const StatusOr<std::string> md = ComparisonMarkdown({{"soekf", SmallReport()}, {"fs", b}});
+  const StatusOr<std::string> md =
+      ComparisonMarkdown({{"soekf", SmallReport()}, {"fs", b}});
   ASSERT_TRUE(md.ok()) << md.status().message();
   EXPECT_THAT(*md, HasSubstr("| # | start_s | duration_s | soekf | fs |"));
   EXPECT_THAT(*md, HasSubstr("| 1 | 100.0 | 30.0 | 5.77 / 10.00 | 3.00 / 4.50 |"));
@@ -198,7 +206,8 @@ TEST(MonteCarloTableTest, CellsShowMeanAndTheChosenInterval) {
   const StatusOr<MonteCarloSummary> s = Summarize({a, b, c});
   ASSERT_TRUE(s.ok());
   // t(0.975, 2) s / sqrt(3) with s = 1: 2.484; percentiles 1.05 and 2.95.
-  EXPECT_THAT(MonteCarloMarkdown(*s), HasSubstr("| 1 | 100.0 | 30.0 | 2.000 [-0.484, 4.484] |"));
+  EXPECT_THAT(MonteCarloMarkdown(*s),
+              HasSubstr("| 1 | 100.0 | 30.0 | 2.000 [-0.484, 4.484] |"));
   EXPECT_THAT(MonteCarloMarkdown(*s, IntervalKind::kPercentile),
               HasSubstr("| 1 | 100.0 | 30.0 | 2.000 [1.050, 2.950] |"));
   const StatusOr<std::string> cmp = MonteCarloComparisonMarkdown({{"fs", *s}});

@@ -4,10 +4,9 @@
 #ifndef BRIDGENAV_TESTS_EVALUATION_STRAIGHT_LINE_H_
 #define BRIDGENAV_TESTS_EVALUATION_STRAIGHT_LINE_H_
 
+#include <Eigen/Core>
 #include <cmath>
 #include <functional>
-
-#include <Eigen/Core>
 
 #include "core/geodesy.h"
 #include "core/rotation.h"
@@ -20,7 +19,8 @@ namespace bridgenav::testing {
 constexpr double kT0 = 1.4e9;
 
 // Epoch i at kT0 + i / rate_hz, moving east at 20 m/s, heading 90 deg.
-inline Trajectory StraightLine(int epochs, double rate_hz = 10.0, double heading = M_PI / 2) {
+inline Trajectory StraightLine(int epochs, double rate_hz = 10.0,
+                               double heading = M_PI / 2) {
   const Eigen::Vector3d origin(0.5323, 1.9954, 25.0);  // ~30.5 N, 114.3 E [rad, m]
   Trajectory out(epochs);
   for (int i = 0; i < epochs; ++i) {
