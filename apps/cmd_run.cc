@@ -17,6 +17,10 @@
 #include "core/noise_model.h"
 #include "core/run_config.h"
 #include "core/sensor_setup.h"
+#include "core/outages.h"
+#include "evaluation/alignment.h"
+#include "evaluation/metrics.h"
+#include "evaluation/report.h"
 #include "filters/navigation.h"
 
 DEFINE_string(
@@ -115,6 +119,15 @@ Status Run() {
               static_cast<long long>(s.filter.rejected),
               static_cast<long long>(s.imu.gaps_bridged), config.output.file.c_str(),
               static_cast<long long>(writer.written()));
+  if (!reference.empty()) {
+    // Per-outage errors against the reference, outages from the GNSS input.
+    BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution, io::ReadTrajectoryCsv(config.output.file));
+    BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::Alignment aligned,
+                               evaluation::AlignToReference(solution, reference));
+    BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::EvaluationReport report,
+                               evaluation::Evaluate(aligned, DetectOutages(gnss, 5.0)));
+    std::cout << evaluation::MarkdownTable(report);
+  }
   return Status::Ok();
 }
 
