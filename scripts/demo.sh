@@ -5,7 +5,7 @@
 # navigation from the true initial state, printing the horizontal drift at the
 # outage times: first with the ideal IMU (proves simulator and mechanization
 # agree), then with the simulated MEMS IMU (shows why aiding and stochastic
-# modelling are needed).
+# modelling are needed), then the GPS/INS filter with its per-outage errors.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh bridgenav
@@ -21,5 +21,10 @@ echo "== ideal IMU (zero error): drift must stay at round-off level"
 echo
 echo "== micro-iBB-like MEMS IMU (turn-on bias up to 0.5 deg/s, no aiding, no bias estimation)"
 "$BIN" freeins --imu "$OUT/imu.csv" --reference "$OUT/reference.csv" --gnss "$OUT/gnss.csv" --minloglevel=1
+echo
+echo "== GPS/INS filter (ekf-rw, static alignment) on the same MEMS IMU with the simulated GNSS"
+"$BIN" run --imu "$OUT/imu.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
+  --solution ekf-rw --init static --reference "$OUT/reference.csv" --out "$OUT/nav_ekf_rw.csv" \
+  --minloglevel=1
 echo
 echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml)"
