@@ -66,7 +66,7 @@ StatusOr<StaticAlignment> AlignStatic(ImuSource* imu, double duration_s) {
   const double mean_fn = sum_fn / a.samples;
   a.force_norm_std = std::sqrt(std::max(0.0, sum_f2 / a.samples - mean_fn * mean_fn));
   LevelFromSpecificForce(a.mean_force, &a.roll, &a.pitch);
-  a.at_rest = a.force_norm_std < 0.1 && a.mean_rate.norm() < DegToRad(1.0);
+  a.at_rest = a.force_norm_std < 0.5 && a.mean_rate.norm() < DegToRad(1.0);
   return a;
 }
 

@@ -11,7 +11,8 @@
 //   reference the state of a reference trajectory at its first epoch inside
 //             the IMU data (side-by-side tests), biases 0.
 //   auto      static if the alignment window is at rest (specific-force norm
-//             std < 0.1 m/s^2 and mean rate < 1 deg/s), else moving.
+//             std < 0.5 m/s^2, above engine-idle vibration: 0.13 m/s^2 on
+//             drive_0708; and mean rate < 1 deg/s), else moving.
 // Position and velocity come from the GNSS fix (antenna moved to the IMU
 // with the lever arm) except for `reference`.
 #ifndef BRIDGENAV_FILTERS_INITIALIZATION_H_
