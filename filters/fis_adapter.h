@@ -11,19 +11,24 @@
 //                                                       incompatibility)
 //   tau_n,i  = (COV_ii - alpha_ii) / (COV_ii + alpha_ii) in [-1, 1]
 //            = tanh(ln(COV_ii / alpha_ii) / 2)
-//   dtau_n,i = tau_n,i(k) - tau_n,i(k-1)               (0 at the first full window)
+//   dtau_n,i = tau_n(COV_ii, alpha_ii(k)) - tau_n(COV_ii, alpha_ii(k-1))
+//              (the change of tau between epochs due to the innovations, at
+//              the current COV, so that the adapter's own mu steps and the
+//              convergence of P do not count; 0 at the first full window)
 // The Mamdani engine of the rule file (fuzzylite FLL, data/fis/fis_soekf.fll)
 // maps (tau_n,i, dtau_n,i) to log steps (delta_mu_i, delta_eta_i); then
-//   mu_i(k) = clamp(mu_i(k-1) exp(delta_mu_i), mu_min, mu_max)
-//   eta(k)  = clamp(eta(k-1) exp(mean_i delta_eta_i), eta_min, eta_max).
+//   ln mu_i(k) = ln mu_i(k-1) + delta_mu_i,  clamped to [mu_min, mu_max]
+//   ln eta(k)  = (1 - 1/D) ln eta(k-1) + mean_i delta_eta_i,
+//                                           clamped to [eta_min, eta_max].
 // The normalisation makes the universes dimensionless and symmetric: an R too
-// large by a factor f gives the same |tau_n| as one too small by f. See
-// docs/fis.md for the rule table and what the tests show.
+// large by a factor f gives the same |tau_n| as one too small by f. eta
+// forgets with the window's time constant: a pure sum of fuzzy steps is a
+// random walk. See docs/fis.md for the rule table and what the tests show.
 //
 // Measurement kinds: the axis layout of a GNSS update changes between epochs
 // (position only, position + velocity). Each kind (0 <= kind < kMaxKinds,
 // chosen by the caller, e.g. 0 = position, 1 = position + velocity) has its
-// own innovation window, its own mu and its own previous tau_n; its dimension
+// own innovation window, its own mu and its own previous alpha; its dimension
 // is fixed by its first update. eta is shared by all kinds, since the filter
 // has one Q. Until a kind's window holds D innovations its mu is 1 (neutral)
 // and it does not change eta.
