@@ -9,6 +9,8 @@
 #include <fstream>
 #include <utility>
 
+#include "core/io/text_util.h"
+
 namespace bridgenav::filters {
 namespace {
 
@@ -25,10 +27,11 @@ Status FieldError(const std::string& field, const std::string& what) {
 Status CheckScaleBounds(double min, double max, const char* min_key,
                         const char* max_key) {
   if (!(min > 0.0 && min <= 1.0)) {
-    return FieldError(min_key, "must be in (0, 1], got " + std::to_string(min));
+    return FieldError(min_key, "must be in (0, 1], got " + io::FormatSignificant(min, 6));
   }
   if (!(max >= 1.0 && std::isfinite(max))) {
-    return FieldError(max_key, "must be >= 1 and finite, got " + std::to_string(max));
+    return FieldError(max_key,
+                      "must be >= 1 and finite, got " + io::FormatSignificant(max, 6));
   }
   return Status::Ok();
 }
