@@ -75,7 +75,7 @@ Status OpenImu(const RunConfig& c, std::unique_ptr<ImuSource>* source, ImuData* 
     }
     case ImuFormat::kDrive0708: {
       BRIDGENAV_ASSIGN_OR_RETURN(
-          *held, io::ReadDrive0708Imu(c.imu.file, c.imu.tag_file, io::DefaultDrive0708Options()));
+          *held, io::ReadDrive0708Imu(c.imu.file, ImuTagFile(c.imu), io::DefaultDrive0708Options()));
       break;
     }
   }

@@ -490,6 +490,10 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
   return Status::Ok();
 }
 
+std::string ImuTagFile(const RunConfig::Imu& imu) {
+  return imu.tag_file.empty() ? imu.file + ".tag" : imu.tag_file;
+}
+
 Status CheckRunInputs(const RunConfig& c) {
   const std::tuple<const std::string*, const char*, const char*> required[] = {
       {&c.imu.file, "imu.file", "--imu"},
@@ -502,12 +506,9 @@ Status CheckRunInputs(const RunConfig& c) {
   if (c.imu.format == ImuFormat::kKfGins && c.imu.gps_week < 0) {
     return FieldError("imu.gps_week", "required (>= 0) by imu format 'kfgins'");
   }
-  if (c.imu.format == ImuFormat::kDrive0708 && c.imu.tag_file.empty()) {
-    return FieldError("imu.tag_file", "required by imu format 'drive0708'");
-  }
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.imu.file, "imu.file"));
-  if (!c.imu.tag_file.empty()) {
-    BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.imu.tag_file, "imu.tag_file"));
+  if (c.imu.format == ImuFormat::kDrive0708) {
+    BRIDGENAV_RETURN_IF_ERROR(CheckReadable(ImuTagFile(c.imu), "imu.tag_file"));
   }
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.gnss.file, "gnss.file"));
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.noise.model_file, "noise.model_file"));

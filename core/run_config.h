@@ -15,6 +15,7 @@
 //     rate_hz: 0               nominal IMU rate [Hz]; 0 = from the time stamps
 //     gps_week: -1             kfgins only: GPS week of its seconds-of-week (>= 0)
 //     tag_file: ""             drive0708 only: the RTKLIB .tag time-tag file
+//                              ("" = the IMU file name + ".tag")
 //   gnss:                      GNSS solution (.pos RTKLIB, .nmea NMEA, else CSV)
 //     file: ""                 path (required by `run`)
 //     position_std_source: fixed  fallback when the file gives no std: fixed
@@ -218,6 +219,9 @@ const std::array<const char*, 12>& FlatSettingNames();
 // and output.file set, and every input file named (imu, tag, gnss, noise
 // model, reference) readable. Does not read their contents.
 Status CheckRunInputs(const RunConfig& config);
+
+// The drive0708 time-tag file: imu.tag_file, or imu.file + ".tag" when empty.
+std::string ImuTagFile(const RunConfig::Imu& imu);
 
 // SI SensorSetup of the sensor section (deg -> rad, mg -> m/s^2, ...).
 SensorSetup MakeSensorSetup(const RunConfig::Sensor& sensor);

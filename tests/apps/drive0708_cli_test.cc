@@ -1,0 +1,74 @@
+// The real drive ../shared/data/drive_0708 with its protocol_v1 GNSS input
+// (1 Hz, 2 m / 4 m noise, eight 15 s outages) through `bridgenav run` and
+// `bridgenav evaluate`, as scripts/drive0708_protocol_v1.sh does. Skipped
+// when the shared data are absent.
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/apps/cli_runner.h"
+
+namespace {
+
+using bridgenav::testing::CliResult;
+using bridgenav::testing::RunCli;
+
+class Drive0708CliTest : public bridgenav::testing::TempDirTest {};
+
+// Per-outage horizontal RMSE rows ("| k | start | dur | rmse_h | ...") and
+// the "outside" row of evaluate's Markdown table.
+void ParseTable(const std::string& md, std::vector<double>* rmse, double* outside) {
+  std::istringstream in(md);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("| ", 0) != 0) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, '|')) f.push_back(cell);
+    if (f.size() < 5) continue;
+    if (f[1].find("outside") != std::string::npos) {
+      *outside = std::stod(f[4]);
+    } else if (!f[1].empty() && std::isdigit(static_cast<unsigned char>(f[1][1]))) {
+      rmse->push_back(std::stod(f[4]));
+    }
+  }
+}
+
+// Target of issue 7: mean outage RMSE at most 9.5 m (the best causal public
+// anchor on this protocol, rtklibexplorer GNSS_IMU causal, is 9.52 m; KF-GINS
+// with the measured noise 17.3 m). Measured with the bundled configuration
+// (ekf-rw, process noise x30 chosen on this drive, docs/results.md): 7.39 m
+// mean, 1.12 m outside the outages. Limits: the target, and 2 m outside (the
+// degraded GNSS input itself has 2.79 m).
+TEST_F(Drive0708CliTest, ProtocolV1MeanOutageRmseBelowTarget) {
+  const std::string d = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
+  if (!std::filesystem::exists(d + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
+    GTEST_SKIP() << "shared data absent: " << d;
+  }
+  const std::string src = BRIDGENAV_SOURCE_DIR;
+  CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
+                       " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
+                       " --imu " + d + "/imu_1934.csv --gnss " + d +
+                       "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + Path("nav.csv") +
+                       " --minloglevel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunCli("evaluate --solution " + Path("nav.csv") + " --reference " + d +
+             "/gnss_1934_sf.pos --outages " + d +
+             "/protocol_v1/outages.yaml --lever_arm_m -0.05,0,0 --minloglevel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<double> rmse;
+  double outside = -1.0;
+  ParseTable(r.output, &rmse, &outside);
+  ASSERT_EQ(rmse.size(), 8u) << r.output;
+  double mean = 0.0;
+  for (double v : rmse) mean += v / rmse.size();
+  EXPECT_LT(mean, 9.5) << r.output;
+  EXPECT_GT(outside, 0.0);
+  EXPECT_LT(outside, 2.0) << r.output;
+}
+
+}  // namespace
