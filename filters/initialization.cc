@@ -81,8 +81,10 @@ StatusOr<Initialization> Initialize(const InitOptions& o, ImuSource* imu,
     ImuSample first;
     BRIDGENAV_ASSIGN_OR_RETURN(const bool any, imu->Next(&first));
     if (!any) return Status::Error("init reference: no IMU data");
+    // The first sample is consumed here: start at or after its end, so the
+    // propagator sees no missing interval.
     for (const TrajectoryPoint& p : *reference) {
-      if (p.state.t < first.t - first.dt - 1e-6) continue;
+      if (p.state.t < first.t - 1e-6) continue;
       if (!p.has_attitude) return Status::Error("init reference: the reference has no attitude");
       init.state = p.state;
       init.state.bg.setZero();

@@ -106,3 +106,40 @@ TEST(NavigationTest, FreewayDriveWithStaticAlignment) {
 
 }  // namespace
 }  // namespace bridgenav::filters
+
+namespace bridgenav::filters {
+namespace {
+
+// init reference: the state of the reference at its first epoch after the
+// first IMU sample; no interval is left out at the start (no gap bridged),
+// and a zero-noise IMU with error-free GNSS stays on the truth.
+TEST(NavigationTest, ReferenceInitStartsWithoutAGap) {
+  sim::Scenario sc = sim::FreewayScenario();
+  sc.outages.clear();
+  const sim::SimulationResult r = sim::RunSimulation(sc, sim::ZeroImuErrorProfile(),
+                                                     sim::ZeroGnssErrorProfile(), 3);
+  const Trajectory reference = sim::TruthToTrajectory(r.truth, 20);  // 10 Hz
+  NavigationOptions o;
+  o.filter.noise = sim::TrueNoiseModel(sim::MicroIbbLikeProfile());
+  o.filter.gnss_std.position_std_m = 0.05;
+  o.filter.gnss_std.velocity_std_mps = 0.02;
+  o.init.method = InitMethod::kReference;
+  ErrorState s0;
+  s0 << 0.05, 0.05, 0.05, 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3;
+  o.P0 = s0.cwiseAbs2().asDiagonal();
+  VectorImuSource src(r.imu);
+  double max_h = 0.0;
+  const NavigationSummary sum =
+      RunNavigation(o, &src, r.gnss.data.samples, &reference, [&](const TrajectoryPoint& p) {
+        max_h = std::max(max_h,
+                         EnuDifference(r.truth.Interpolate(p.state.t).lla, p.state.lla).head<2>().norm());
+        return Status::Ok();
+      }).value();
+  EXPECT_EQ(sum.init.method_used, InitMethod::kReference);
+  EXPECT_EQ(sum.imu.gaps_bridged, 0);
+  EXPECT_NEAR(sum.t_start, reference[1].state.t, 1e-9);  // after the first 5 ms sample
+  EXPECT_LT(max_h, 0.01);
+}
+
+}  // namespace
+}  // namespace bridgenav::filters
