@@ -91,7 +91,8 @@ Status Convert() {
                 gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str());
     BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(out + "gnss.csv", gnss.samples));
     if (FLAGS_to_kfgins) {
-      BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsGnss(out + "gnss.txt", gnss.samples));
+      BRIDGENAV_RETURN_IF_ERROR(
+          io::WriteKfGinsGnss(out + "gnss.txt", gnss.samples, FLAGS_kfgins_gnss_columns));
     }
     if (FLAGS_to_kml) {
       BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss"));
@@ -116,7 +117,8 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "convert IMU/GNSS/reference files of any supported format to the project CSV (+KF-GINS, KML)",
     "bridgenav convert [--imu F --format csv|kfgins|drive0708 [--tag F.tag] [--gps_week W]] "
     "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR [--to_kfgins] [--to_kml]",
-    "cmd_convert.cc", &RunConvert, {"imu", "format", "gnss", "reference", "out"}});
+    "cmd_convert.cc", &RunConvert,
+    {"imu", "format", "gnss", "reference", "out", "kfgins_gnss_columns"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -50,6 +50,7 @@ Status Simulate() {
   options.reference_rate_hz = FLAGS_reference_rate_hz;
   options.write_ideal_imu = FLAGS_ideal_imu;
   options.write_kfgins = FLAGS_kfgins;
+  options.kfgins_gnss_columns = FLAGS_kfgins_gnss_columns;
   // All files appear together or not at all (staged, then moved into --out).
   io::StagedDirectory staged;
   BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
@@ -71,7 +72,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "simulate IMU, GNSS and reference for the freeway/downtown/static scenarios",
     "bridgenav simulate --scenario freeway|downtown|static --seed N --out DIR "
     "[--imu_profile p.yaml] [--gnss_profile p.yaml] [--duration_s S] [--kfgins]",
-    "cmd_simulate.cc", &RunSimulate, {"out", "seed"}});
+    "cmd_simulate.cc", &RunSimulate, {"out", "seed", "kfgins_gnss_columns"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -12,6 +12,9 @@ DEFINE_string(gnss, "", "GNSS solution file by extension: .pos RTKLIB, .nmea NME
 DEFINE_string(reference, "",
               "Reference trajectory by extension: .pos RTKLIB, .nav KF-GINS truth, .asc/.log/.gps "
               "NovAtel SPAN INSPVA(X)A, else project CSV");
+DEFINE_int32(kfgins_gnss_columns, 0,
+             "KF-GINS gnss.txt layout: 13 (with velocity, KF-GINS order), 7 (position only) or "
+             "0 = 13 when every epoch has a velocity, else 7");
 DEFINE_string(format, "", "Input format of --imu when it is not the project CSV");
 DEFINE_string(solution, "",
               "run: estimator fs (FIS-SOEKF) | soekf | soekf-gm | ekf | ekf-rw "

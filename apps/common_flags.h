@@ -15,6 +15,7 @@ DECLARE_string(imu);
 DECLARE_string(gnss);
 DECLARE_string(reference);
 DECLARE_string(format);
+DECLARE_int32(kfgins_gnss_columns);
 DECLARE_string(solution);
 DECLARE_string(lever_arm_m);
 

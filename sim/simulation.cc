@@ -166,7 +166,8 @@ Status WriteSimulation(const std::string& dir, const Scenario& scenario,
 
   if (options.write_kfgins) {
     BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsImu(p + "imu.txt", result.imu));
-    BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsGnss(p + "gnss.txt", result.gnss.data.samples));
+    BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsGnss(p + "gnss.txt", result.gnss.data.samples,
+                                                    options.kfgins_gnss_columns));
     BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsTruth(p + "truth.nav", reference));
   }
   return Status::Ok();

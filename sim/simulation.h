@@ -52,6 +52,7 @@ struct SimulationWriteOptions {
   double reference_rate_hz = 10.0;  // reference.csv decimation (IMU rate if larger)
   bool write_ideal_imu = false;     // imu_ideal.csv
   bool write_kfgins = false;        // imu.txt, gnss.txt, truth.nav (KF-GINS formats)
+  int kfgins_gnss_columns = 0;  // io::WriteKfGinsGnss: 7, 13 or 0 (auto)
 };
 
 // Writes into `dir` (created if needed): imu.csv, gnss.csv, reference.csv,

@@ -89,8 +89,8 @@ StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week) {
   while (rows.Next(&st)) {
     BRIDGENAV_RETURN_IF_ERROR(
         rows.ExpectColumns({7, 13},
-                           "KF-GINS GNSS (sow lat lon h std_n std_e std_d [vn ve vd "
-                           "std_vn std_ve std_vd])"));
+                           "KF-GINS GNSS (sow lat lon h std_n std_e std_d, or sow lat lon h "
+                           "vn ve vd std_n std_e std_d std_vn std_ve std_vd)"));
     GnssSample s;
     double sow, lat_deg, lon_deg;
     BRIDGENAV_RETURN_IF_ERROR(rows.Double(0, "sow_s", &sow));
@@ -105,17 +105,22 @@ StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week) {
     BRIDGENAV_RETURN_IF_ERROR(CheckHeight(path, rows.line(), "h_m", s.lla[2]));
     s.lla[0] = DegToRad(lat_deg);
     s.lla[1] = DegToRad(lon_deg);
+    // KF-GINS order (src/fileio/gnssfileloader.h): 7 columns = sow lat lon h
+    // std_n std_e std_d; 13 columns = sow lat lon h vn ve vd std_n std_e std_d
+    // std_vn std_ve std_vd (the position std in columns 7-9).
+    const bool with_velocity = rows.size() == 13;
+    const int std0 = with_velocity ? 7 : 4;
     Eigen::Vector3d std_ned;
-    BRIDGENAV_RETURN_IF_ERROR(rows.Positive(4, "std_n_m", &std_ned[0]));
-    BRIDGENAV_RETURN_IF_ERROR(rows.Positive(5, "std_e_m", &std_ned[1]));
-    BRIDGENAV_RETURN_IF_ERROR(rows.Positive(6, "std_d_m", &std_ned[2]));
+    BRIDGENAV_RETURN_IF_ERROR(rows.Positive(std0 + 0, "std_n_m", &std_ned[0]));
+    BRIDGENAV_RETURN_IF_ERROR(rows.Positive(std0 + 1, "std_e_m", &std_ned[1]));
+    BRIDGENAV_RETURN_IF_ERROR(rows.Positive(std0 + 2, "std_d_m", &std_ned[2]));
     // Standard deviations are magnitudes: permute N,E,D -> E,N,U without sign.
     s.pos_std = Eigen::Vector3d(std_ned[1], std_ned[0], std_ned[2]);
-    if (rows.size() == 13) {
+    if (with_velocity) {
       Eigen::Vector3d v_ned, vstd_ned;
-      BRIDGENAV_RETURN_IF_ERROR(rows.Double(7, "vn_mps", &v_ned[0]));
-      BRIDGENAV_RETURN_IF_ERROR(rows.Double(8, "ve_mps", &v_ned[1]));
-      BRIDGENAV_RETURN_IF_ERROR(rows.Double(9, "vd_mps", &v_ned[2]));
+      BRIDGENAV_RETURN_IF_ERROR(rows.Double(4, "vn_mps", &v_ned[0]));
+      BRIDGENAV_RETURN_IF_ERROR(rows.Double(5, "ve_mps", &v_ned[1]));
+      BRIDGENAV_RETURN_IF_ERROR(rows.Double(6, "vd_mps", &v_ned[2]));
       BRIDGENAV_RETURN_IF_ERROR(rows.Positive(10, "std_vn_mps", &vstd_ned[0]));
       BRIDGENAV_RETURN_IF_ERROR(rows.Positive(11, "std_ve_mps", &vstd_ned[1]));
       BRIDGENAV_RETURN_IF_ERROR(rows.Positive(12, "std_vd_mps", &vstd_ned[2]));
@@ -129,11 +134,15 @@ StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week) {
   return data;
 }
 
-Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& samples) {
+Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& samples,
+                       int columns) {
+  if (columns != 0 && columns != 7 && columns != 13) {
+    return Status::Error(path + ": KF-GINS GNSS columns must be 7, 13 or 0 (auto), got " +
+                         std::to_string(columns));
+  }
   BRIDGENAV_RETURN_IF_ERROR(CheckGnssForWriting(path, samples));
-  // KF-GINS needs a standard deviation for every epoch; velocity columns are
-  // written only when every sample has a velocity with its deviations.
-  bool with_velocity = !samples.empty();
+  // KF-GINS needs a standard deviation for every epoch.
+  bool all_velocity = !samples.empty();
   for (size_t k = 0; k < samples.size(); ++k) {
     const GnssSample& s = samples[k];
     if (!(s.pos_std.array() > 0.0).all()) {
@@ -141,8 +150,16 @@ Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& s
           path + ": sample " + std::to_string(k) + " (t = " + FormatDouble(s.t) +
           " s) has no positive position standard deviation; KF-GINS needs one");
     }
-    with_velocity = with_velocity && s.has_velocity && (s.vel_std.array() > 0.0).all();
+    const bool v = s.has_velocity && (s.vel_std.array() > 0.0).all();
+    if (columns == 13 && !v) {
+      return Status::Error(path + ": sample " + std::to_string(k) + " (t = " +
+                           FormatDouble(s.t) +
+                           " s) has no velocity with positive deviations; the 13-column "
+                           "KF-GINS layout needs one (write 7 columns)");
+    }
+    all_velocity = all_velocity && v;
   }
+  const bool with_velocity = columns == 13 || (columns == 0 && all_velocity);
   AtomicFileWriter w;
   BRIDGENAV_RETURN_IF_ERROR(w.Open(path));
   std::ostream& o = w.stream();
@@ -150,13 +167,17 @@ Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& s
   for (const GnssSample& s : samples) {
     o << FormatFixed(SecondsOfWeek(s.t, week), kSowDecimals) << ' '
       << FormatDouble(RadToDeg(s.lla[0])) << ' ' << FormatDouble(RadToDeg(s.lla[1]))
-      << ' ' << FormatDouble(s.lla[2]) << ' ' << FormatDouble(s.pos_std[1]) << ' '
-      << FormatDouble(s.pos_std[0]) << ' ' << FormatDouble(s.pos_std[2]);
+      << ' ' << FormatDouble(s.lla[2]);
     if (with_velocity) {
       const Eigen::Vector3d v_ned = EnuFromNed().transpose() * s.v_n;
       o << ' ' << FormatDouble(v_ned[0]) << ' ' << FormatDouble(v_ned[1]) << ' '
-        << FormatDouble(v_ned[2]) << ' ' << FormatDouble(s.vel_std[1]) << ' '
-        << FormatDouble(s.vel_std[0]) << ' ' << FormatDouble(s.vel_std[2]);
+        << FormatDouble(v_ned[2]);
+    }
+    o << ' ' << FormatDouble(s.pos_std[1]) << ' ' << FormatDouble(s.pos_std[0]) << ' '
+      << FormatDouble(s.pos_std[2]);
+    if (with_velocity) {
+      o << ' ' << FormatDouble(s.vel_std[1]) << ' ' << FormatDouble(s.vel_std[0]) << ' '
+        << FormatDouble(s.vel_std[2]);
     }
     o << '\n';
   }

@@ -127,7 +127,12 @@ StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week);
 Status WriteKfGinsImu(const std::string& path, const std::vector<ImuSample>& samples);
 // GNSS: "sow lat_deg lon_deg h_m std_n std_e std_d" (+ optional velocity).
 StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week);
-Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& samples);
+// KF-GINS's own column order (src/fileio/gnssfileloader.h): 7 columns
+// `sow lat lon h std_n std_e std_d`, or 13 columns `sow lat lon h vn ve vd
+// std_n std_e std_d std_vn std_ve std_vd`. columns = 7, 13, or 0 (auto: 13
+// when every sample has a velocity with positive deviations, else 7).
+Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& samples,
+                       int columns = 0);
 // truth.nav: "week sow lat lon h vn ve vd roll pitch yaw" (deg, NED/FRD).
 StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path);
 Status WriteKfGinsTruth(const std::string& path, const Trajectory& trajectory);

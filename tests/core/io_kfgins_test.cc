@@ -97,8 +97,10 @@ TEST(IoKfGinsTest, GnssRoundTripAndStdPermutation) {
   }
   ASSERT_TRUE(WriteKfGinsGnss(dir + "/gnss_v.txt", in).ok());
   const std::string text = testing::ReadText(dir + "/gnss_v.txt");
-  // NED velocity order in the file: vn=4 ve=3 vd=0.5, stds 0.2 0.1 0.3.
-  EXPECT_THAT(text, HasSubstr(" 4 3 0.5 0.2 0.1 0.3\n"));
+  // KF-GINS's 13-column order (src/fileio/gnssfileloader.h reads the position
+  // std from columns 7-9): sow lat lon h, vn ve vd (NED: 4 3 0.5), std_n
+  // std_e std_d (0.5 0.6 1.2), std_vn std_ve std_vd (0.2 0.1 0.3).
+  EXPECT_THAT(text, HasSubstr(" 20.6 4 3 0.5 0.5 0.6 1.2 0.2 0.1 0.3\n"));
   const auto back = ReadKfGinsGnss(dir + "/gnss_v.txt", 2374);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_TRUE(back->samples[1].has_velocity);
@@ -106,6 +108,33 @@ TEST(IoKfGinsTest, GnssRoundTripAndStdPermutation) {
   EXPECT_EQ(back->samples[1].vel_std, in[1].vel_std);
   EXPECT_EQ(back->samples[1].pos_std, in[1].pos_std);
   EXPECT_NEAR(back->samples[1].t, in[1].t, 7.5e-7);  // sow to 1 us
+}
+
+// The 7-column layout on request (KF-GINS's default loader width) drops the
+// velocity; 13 columns without velocities is an error naming the sample.
+TEST(IoKfGinsTest, GnssSevenColumnsOnRequestAndThirteenNeedsVelocity) {
+  const TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
+  std::vector<GnssSample> in(2);
+  for (int k = 0; k < 2; ++k) {
+    in[k].t = 1.4e9 + k;
+    in[k].lla = Eigen::Vector3d(DegToRad(30.0), DegToRad(114.0), 20.0);
+    in[k].pos_std = Eigen::Vector3d(0.6, 0.5, 1.2);
+    in[k].has_velocity = true;
+    in[k].v_n = Eigen::Vector3d(3.0, 4.0, -0.5);
+    in[k].vel_std = Eigen::Vector3d(0.1, 0.2, 0.3);
+  }
+  ASSERT_TRUE(WriteKfGinsGnss(dir + "/g7.txt", in, 7).ok());
+  EXPECT_THAT(testing::ReadText(dir + "/g7.txt"), HasSubstr(" 20 0.5 0.6 1.2\n"));
+  const auto back = ReadKfGinsGnss(dir + "/g7.txt", 2315);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_FALSE(back->samples[0].has_velocity);
+  EXPECT_EQ(back->samples[0].pos_std, in[0].pos_std);
+  in[1].has_velocity = false;
+  const Status s = WriteKfGinsGnss(dir + "/g13.txt", in, 13);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("sample 1"));
+  EXPECT_FALSE(WriteKfGinsGnss(dir + "/g9.txt", in, 9).ok());
 }
 
 TEST(IoKfGinsTest, GnssWriterRefusesUnknownStdAndLeavesNoFile) {
