@@ -28,6 +28,12 @@ Eigen::Vector3d AntennaPosition(const NavState<double>& x, const Eigen::Vector3d
   return ApplyCurvilinearOffset<double>(x.lla, x.q_nb * l_ba_b);
 }
 
+Eigen::Vector3d ImuPositionFromAntenna(const Eigen::Vector3d& lla_antenna,
+                                       const Eigen::Quaterniond& q_nb,
+                                       const Eigen::Vector3d& l_ba_b) {
+  return ApplyCurvilinearOffset<double>(lla_antenna, Eigen::Vector3d(-(q_nb * l_ba_b)));
+}
+
 Eigen::Vector3d AntennaVelocity(const NavState<double>& x, const Eigen::Vector3d& w_ib_b,
                                 const Eigen::Vector3d& l_ba_b) {
   return x.v_n + x.q_nb * BodyRateWrtNav(x, w_ib_b).cross(l_ba_b);

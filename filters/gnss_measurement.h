@@ -41,6 +41,11 @@ struct GnssMeasurement {
 
 // Predicted antenna position (lat, lon, h) for the IMU state x.
 Eigen::Vector3d AntennaPosition(const NavState<double>& x, const Eigen::Vector3d& l_ba_b);
+// The IMU position under an antenna at lla_antenna (the inverse of
+// AntennaPosition for the attitude q_nb).
+Eigen::Vector3d ImuPositionFromAntenna(const Eigen::Vector3d& lla_antenna,
+                                       const Eigen::Quaterniond& q_nb,
+                                       const Eigen::Vector3d& l_ba_b);
 // Predicted antenna velocity, ENU [m/s]; w_ib_b is the bias-corrected gyro rate.
 Eigen::Vector3d AntennaVelocity(const NavState<double>& x, const Eigen::Vector3d& w_ib_b,
                                 const Eigen::Vector3d& l_ba_b);

@@ -7,6 +7,7 @@
 #include "core/rotation.h"
 #include "core/time.h"
 #include "core/units.h"
+#include "filters/gnss_measurement.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -27,7 +28,7 @@ NavState<double> StateAtFix(const GnssSample& g, const Eigen::Quaterniond& q_nb,
   NavState<double> x;
   x.t = g.t;
   x.q_nb = q_nb;
-  x.lla = ApplyCurvilinearOffset<double>(g.lla, Eigen::Vector3d(-(q_nb * lever)));
+  x.lla = ImuPositionFromAntenna(g.lla, q_nb, lever);
   x.v_n = g.v_n;
   return x;
 }

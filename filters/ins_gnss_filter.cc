@@ -31,6 +31,16 @@ NoisePsd BiasPsd(const InsGnssFilterOptions& o) {
   return q;
 }
 
+bool HoldsTurnOnOffset(const InsGnssFilterOptions& o) {
+  return o.bias_model == BiasModel::kGaussMarkov;
+}
+
+NavState<double> WithoutBiases(NavState<double> x) {
+  x.bg.setZero();
+  x.ba.setZero();
+  return x;
+}
+
 }  // namespace
 
 Status InsGnssFilterOptions::Validate() const {
@@ -50,20 +60,6 @@ Status InsGnssFilterOptions::Validate() const {
   }
   return Status::Ok();
 }
-
-namespace {
-
-bool HoldsTurnOnOffset(const InsGnssFilterOptions& o) {
-  return o.bias_model == BiasModel::kGaussMarkov;
-}
-
-NavState<double> WithoutBiases(NavState<double> x) {
-  x.bg.setZero();
-  x.ba.setZero();
-  return x;
-}
-
-}  // namespace
 
 InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState<double>& initial,
                              const ErrorStateMatrix& P0, ImuSource* imu)
@@ -96,7 +92,7 @@ NavState<double> InsGnssFilter::state() const {
 
 void InsGnssFilter::ResetFromFix(const GnssSample& g, const GnssMeasurement& m) {
   NavState<double> x = propagator_.state();
-  x.lla = ApplyCurvilinearOffset<double>(g.lla, Eigen::Vector3d(-(x.q_nb * options_.lever_arm_b_m)));
+  x.lla = ImuPositionFromAntenna(g.lla, x.q_nb, options_.lever_arm_b_m);
   if (m.has_velocity) x.v_n = g.v_n;
   propagator_.SetState(x);
   interval_start_ = x;
