@@ -5,6 +5,10 @@
 // are common flags (apps/common_flags.cc), shared with `evaluate`.
 #include <gflags/gflags.h>
 
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
 #include <iostream>
 #include <map>
 #include <memory>
@@ -13,6 +17,7 @@
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
 #include "core/imu_source.h"
+#include "core/io/atomic_file.h"
 #include "core/io/readers.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
@@ -83,6 +88,44 @@ Status OpenImu(const RunConfig& c, std::unique_ptr<ImuSource>* source, ImuData* 
   return Status::Ok();
 }
 
+// --debug_out: one row per GNSS epoch offered to the filter.
+class GnssEpochCsv {
+ public:
+  Status Open(const std::string& dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) return Status::Error(dir + ": cannot create the debug directory: " + ec.message());
+    BRIDGENAV_RETURN_IF_ERROR(out_.Open(dir + "/gnss_epochs.csv"));
+    std::ostream& o = out_.stream();
+    o << "# bridgenav run --debug_out: one row per GNSS epoch; innovation z = measured - "
+         "predicted (ENU m, m/s), S = its predicted covariance diagonal, mu = R scales, "
+         "eta = Q scale (FIS)\n";
+    o << "t_s,dim,accepted,reset,nis,gate";
+    for (const char* n : {"z", "S", "mu"}) {
+      for (const char* a : {"e", "n", "u", "ve", "vn", "vu"}) o << "," << n << "_" << a;
+    }
+    o << ",eta\n";
+    return Status::Ok();
+  }
+  Status Append(const filters::GnssEpochRecord& r) {
+    std::ostream& o = out_.stream();
+    const filters::UpdateReport& u = *r.report;
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.3f", r.sample->t);
+    o << buf << "," << u.dim << "," << (u.accepted ? 1 : 0) << "," << (u.reset ? 1 : 0) << ","
+      << u.nis << "," << u.gate;
+    for (int i = 0; i < 6; ++i) o << "," << (i < u.dim ? u.z[i] : std::nan(""));
+    for (int i = 0; i < 6; ++i) o << "," << (i < u.dim ? u.S(i, i) : std::nan(""));
+    for (int i = 0; i < 6; ++i) o << "," << (i < r.mu.size() ? r.mu[i] : std::nan(""));
+    o << "," << r.eta << "\n";
+    return Status::Ok();
+  }
+  Status Commit() { return out_.Commit(); }
+
+ private:
+  io::AtomicFileWriter out_;
+};
+
 Status Run() {
   BRIDGENAV_ASSIGN_OR_RETURN(const RunConfig config, EffectiveConfig());
   if (FLAGS_print_config) {
@@ -91,8 +134,13 @@ Status Run() {
   }
   BRIDGENAV_RETURN_IF_ERROR(CheckRunInputs(config));
   BRIDGENAV_ASSIGN_OR_RETURN(const ImuNoiseModel noise, ReadNoiseModel(config.noise.model_file));
-  BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions options,
+  BRIDGENAV_ASSIGN_OR_RETURN(filters::NavigationOptions options,
                              filters::NavigationOptionsFromConfig(config, noise));
+  GnssEpochCsv debug;
+  if (!config.output.debug_out.empty()) {
+    BRIDGENAV_RETURN_IF_ERROR(debug.Open(config.output.debug_out));
+    options.on_gnss_epoch = [&debug](const filters::GnssEpochRecord& r) { return debug.Append(r); };
+  }
   BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
   Trajectory reference;
   if (!config.init.reference_file.empty()) {
@@ -112,6 +160,7 @@ Status Run() {
                              [&writer](const TrajectoryPoint& p) { return writer.Append(p); })
           .WithContext(config.imu.file));
   BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
+  if (!config.output.debug_out.empty()) BRIDGENAV_RETURN_IF_ERROR(debug.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
   std::printf("%.1f s navigated, %lld GNSS updates, %lld rejected by the gate, %lld IMU gaps "
               "bridged -> %s (%lld epochs)\n",

@@ -1,7 +1,9 @@
 // The one place that modifies the filter covariance P (STYLE.md: EKF and SOEKF
 // share the state and this helper): propagation P = Phi P Phi^T + Qd and the
 // Joseph-form measurement update, both symmetrised, with fixed-size Eigen
-// and no heap allocation.
+// and no heap allocation. Templated on the state dimension N: the filter
+// runs the 15 error states of core/nav_state.h, augmented to 21 with the
+// turn-on bias constants (filters/ins_gnss_filter.h).
 #ifndef BRIDGENAV_FILTERS_COVARIANCE_H_
 #define BRIDGENAV_FILTERS_COVARIANCE_H_
 
@@ -17,25 +19,59 @@ constexpr int kMaxMeasDim = 6;
 using MeasVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMeasDim, 1>;
 using MeasMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMeasDim,
                                  kMaxMeasDim>;
-using MeasJacobian =
-    Eigen::Matrix<double, Eigen::Dynamic, kErrorStateDim, 0, kMaxMeasDim, kErrorStateDim>;
+template <int N>
+using MeasJacobianN = Eigen::Matrix<double, Eigen::Dynamic, N, 0, kMaxMeasDim, N>;
+using MeasJacobian = MeasJacobianN<kErrorStateDim>;
+template <int N>
+using SquareMatrix = Eigen::Matrix<double, N, N>;
 
-void Symmetrize(ErrorStateMatrix* P);
+template <int N>
+void Symmetrize(SquareMatrix<N>* P) {
+  *P = 0.5 * (*P + P->transpose()).eval();
+}
 
 // P = Phi P Phi^T + Qd.
-void PropagateCovariance(const ErrorStateMatrix& Phi, const ErrorStateMatrix& Qd,
-                         ErrorStateMatrix* P);
+template <int N>
+void PropagateCovariance(const SquareMatrix<N>& Phi, const SquareMatrix<N>& Qd,
+                         SquareMatrix<N>* P) {
+  SquareMatrix<N> tmp;
+  tmp.noalias() = Phi * (*P);
+  P->noalias() = tmp * Phi.transpose();
+  *P += Qd;
+  Symmetrize(P);
+}
 
 // Innovation covariance S = H P H^T + R.
-MeasMatrix InnovationCovariance(const ErrorStateMatrix& P, const MeasJacobian& H,
-                                const MeasMatrix& R);
+template <int N>
+MeasMatrix InnovationCovariance(const SquareMatrix<N>& P, const MeasJacobianN<N>& H,
+                                const MeasMatrix& R) {
+  MeasMatrix S = H * P * H.transpose();
+  S += R;
+  return S;
+}
 
 // Kalman update with innovation z (= measurement - prediction, z ~ H dx + n):
 // K = P H^T S^-1 (S = H P H^T + R, by LDLT), dx = K z, and the Joseph form
 // P = (I - K H) P (I - K H)^T + K R K^T (the paper's eq. 7 with its typo
 // corrected: P = P^- - K S K^T is the same in exact arithmetic). Returns dx.
-ErrorState KalmanUpdate(const MeasVector& z, const MeasJacobian& H, const MeasMatrix& R,
-                        const MeasMatrix& S, ErrorStateMatrix* P);
+template <int N>
+Eigen::Matrix<double, N, 1> KalmanUpdate(const MeasVector& z, const MeasJacobianN<N>& H,
+                                         const MeasMatrix& R, const MeasMatrix& S,
+                                         SquareMatrix<N>* P) {
+  const Eigen::LDLT<MeasMatrix> ldlt(S);
+  // K^T = S^-1 H P (S and P symmetric).
+  const MeasJacobianN<N> Kt = ldlt.solve(H * (*P));
+  const Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, kMaxMeasDim> K = Kt.transpose();
+  const Eigen::Matrix<double, N, 1> dx = K * z;
+  SquareMatrix<N> IKH = SquareMatrix<N>::Identity();
+  IKH.noalias() -= K * H;
+  SquareMatrix<N> tmp;
+  tmp.noalias() = IKH * (*P);
+  P->noalias() = tmp * IKH.transpose();
+  P->noalias() += K * R * K.transpose();
+  Symmetrize(P);
+  return dx;
+}
 
 }  // namespace bridgenav::filters
 

@@ -6,6 +6,7 @@
 #include <glog/logging.h>
 
 #include "filters/chi_square.h"
+#include "filters/second_order.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -18,6 +19,10 @@ ImuPropagatorOptions PropagatorOptions(const InsGnssFilterOptions& o) {
 
 NoisePsd BiasPsd(const InsGnssFilterOptions& o) {
   NoisePsd q = ContinuousNoisePsd(o.noise);
+  if (o.bias_model == BiasModel::kNone) {
+    q.segment<6>(kNoiseGyroBias).setZero();
+    return q;
+  }
   if (o.bias_model == BiasModel::kRandomWalk) {
     for (int s = 0; s < 2; ++s) {
       for (int i = 0; i < 3; ++i) {
@@ -33,6 +38,26 @@ NoisePsd BiasPsd(const InsGnssFilterOptions& o) {
 
 bool HoldsTurnOnOffset(const InsGnssFilterOptions& o) {
   return o.bias_model == BiasModel::kGaussMarkov;
+}
+
+// kGaussMarkov: the P0 bias block goes to the turn-on constants c and the
+// 1GMP states start at their stationary variance sigma^2 (uncorrelated with
+// the rest). Otherwise the augmented rows are zero.
+AugStateMatrix InitialP(const InsGnssFilterOptions& o, const ErrorStateMatrix& P0) {
+  AugStateMatrix P = AugStateMatrix::Zero();
+  P.topLeftCorner<kErrorStateDim, kErrorStateDim>() = P0;
+  if (!HoldsTurnOnOffset(o)) return P;
+  // P = S P0 S^T, S moving the bias rows of P0 to the c rows.
+  Eigen::Matrix<double, kAugStateDim, kErrorStateDim> S =
+      Eigen::Matrix<double, kAugStateDim, kErrorStateDim>::Zero();
+  S.topLeftCorner<kBg, kBg>().setIdentity();
+  S.block<6, 6>(kTurnOnBg, kBg).setIdentity();
+  P = S * P0 * S.transpose();
+  for (int i = 0; i < 3; ++i) {
+    P(kBg + i, kBg + i) = o.noise.gyro[i].gm_sigma * o.noise.gyro[i].gm_sigma;
+    P(kBa + i, kBa + i) = o.noise.accel[i].gm_sigma * o.noise.accel[i].gm_sigma;
+  }
+  return P;
 }
 
 NavState<double> WithoutBiases(NavState<double> x) {
@@ -68,13 +93,14 @@ InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState
                      HoldsTurnOnOffset(options) ? initial.ba : Eigen::Vector3d::Zero()),
       propagator_(HoldsTurnOnOffset(options) ? WithoutBiases(initial) : initial, &offset_source_,
                   PropagatorOptions(options)),
-      P_(P0),
+      P_(InitialP(options, P0)),
       qc_(BiasPsd(options)),
       decay_(PropagatorOptions(options).bias_decay),
       eta_(options.process_noise_scale),
       interval_start_(propagator_.state()) {
   const Status valid = options.Validate();
   CHECK(valid.ok()) << valid.message();
+  UpdateTotalCovariance();
   gate_[0] = 0.0;
   for (int m = 1; m <= kMaxMeasDim; ++m) {
     gate_[m] = options.gating_probability < 1.0
@@ -103,6 +129,7 @@ void InsGnssFilter::ResetFromFix(const GnssSample& g, const GnssMeasurement& m) 
   P_.block<3, 3>(kVel, kVel) = m.has_velocity
                                    ? Eigen::Matrix3d(m.R.bottomRightCorner<3, 3>())
                                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * 100.0);
+  UpdateTotalCovariance();
   ++stats_.resets;
   LOG(WARNING) << "filter diverged (" << consecutive_divergent_
                << " consecutive rejected epochs): position and velocity re-initialised from "
@@ -126,6 +153,15 @@ void InsGnssFilter::AccumulateStep() {
   if (interval_dt_ >= options_.covariance_interval_s) FlushCovariance();
 }
 
+void InsGnssFilter::UpdateTotalCovariance() {
+  // P15 = T P T^T, T = [I_15 | (0; I_6)]: the c rows and columns are added to
+  // the bias rows and columns.
+  Eigen::Matrix<double, kAugStateDim, kErrorStateDim> A = P_.leftCols<kErrorStateDim>();
+  A.rightCols<6>() += P_.rightCols<6>();
+  P15_ = A.topRows<kErrorStateDim>();
+  P15_.bottomRows<6>() += A.bottomRows<6>();
+}
+
 void InsGnssFilter::FlushCovariance() {
   if (interval_dt_ <= 0.0) {
     interval_start_ = propagator_.state();
@@ -135,7 +171,34 @@ void InsGnssFilter::FlushCovariance() {
       LinearizeErrorState(interval_start_, interval_dvel_ / interval_dt_, decay_);
   ErrorStateMatrix Phi, Qd;
   DiscretizeErrorState(model, qc_ * eta_, interval_dt_, &Phi, &Qd);
-  PropagateCovariance(Phi, Qd, &P_);
+  if (options_.second_order) {
+    // Terms at the interval start, with the prior P (eqs. 2-3).
+    const SecondOrderTerms t =
+        ProcessSecondOrderTerms(interval_start_, interval_dvel_ / interval_dt_, interval_dt_);
+    const auto mean = SecondOrderMean(t, P15_);
+    const auto cov = SecondOrderCovariance(t, P15_);
+    ErrorState m = ErrorState::Zero();
+    for (int i = 0; i < t.rows; ++i) {
+      m(t.row[i]) = mean[i];
+      for (int j = 0; j < t.rows; ++j) Qd(t.row[i], t.row[j]) += cov(i, j);
+    }
+    propagator_.SetState(Plus(propagator_.state(), ErrorState(-m)));
+  }
+  // Augmented transition: the turn-on constants enter like the biases (the F
+  // columns of the bias states, without the 1GMP decay rows) and stay
+  // constant; Phi_c = B dt + F B dt^2 / 2 to the order of Phi, no noise.
+  AugStateMatrix Phi21 = AugStateMatrix::Identity();
+  AugStateMatrix Qd21 = AugStateMatrix::Zero();
+  Phi21.topLeftCorner<kErrorStateDim, kErrorStateDim>() = Phi;
+  Qd21.topLeftCorner<kErrorStateDim, kErrorStateDim>() = Qd;
+  if (HoldsTurnOnOffset(options_)) {
+    Eigen::Matrix<double, kErrorStateDim, 6> B = model.F.middleCols<6>(kBg);
+    B.middleRows<6>(kBg).setZero();
+    const double dt = interval_dt_;
+    Phi21.block<kErrorStateDim, 6>(0, kTurnOnBg) = B * dt + model.F * B * (0.5 * dt * dt);
+  }
+  PropagateCovariance(Phi21, Qd21, &P_);
+  UpdateTotalCovariance();
   ++stats_.covariance_steps;
   interval_start_ = propagator_.state();
   interval_dt_ = 0.0;
@@ -168,10 +231,21 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   if (r_scale.size() == m.dim) {
     for (int i = 0; i < m.dim; ++i) m.R(i, i) *= r_scale[i];
   }
+  if (options_.second_order) {
+    // Predicted measurement + 1/2 tr(H_xx P); R + 1/2 tr(H_xx P H_xx P).
+    const SecondOrderTerms t =
+        MeasurementSecondOrderTerms(x, CurrentBodyRate(), options_.lever_arm_b_m, m.has_velocity);
+    const auto mean = SecondOrderMean(t, P15_);
+    const auto cov = SecondOrderCovariance(t, P15_);
+    for (int i = 0; i < t.rows; ++i) {
+      m.z(t.row[i]) -= mean[i];
+      for (int j = 0; j < t.rows; ++j) m.R(t.row[i], t.row[j]) += cov(i, j);
+    }
+  }
   UpdateReport report;
   report.dim = m.dim;
   report.z = m.z;
-  report.S = InnovationCovariance(P_, m.H, m.R);
+  report.S = InnovationCovariance(P15_, m.H, m.R);
   report.nis = m.z.dot(report.S.ldlt().solve(m.z));
   report.gate = gate_[m.dim];
   const bool rejected = !(report.nis <= report.gate);
@@ -191,8 +265,13 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
     VLOG(1) << "GNSS at " << g.t << " rejected: NIS " << report.nis << " > " << report.gate;
     return report;
   }
-  const ErrorState dx = KalmanUpdate(m.z, m.H, m.R, report.S, &P_);
-  propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx)));
+  MeasJacobianN<kAugStateDim> H21(m.dim, kAugStateDim);
+  H21.leftCols<kErrorStateDim>() = m.H;
+  H21.rightCols<6>() = m.H.middleCols<6>(kBg);
+  const AugState dx = KalmanUpdate(m.z, H21, m.R, report.S, &P_);
+  UpdateTotalCovariance();
+  propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
+  offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
   interval_start_ = propagator_.state();
   report.accepted = true;
   ++stats_.updates;

@@ -13,12 +13,28 @@
 //
 // TURN-ON BIAS. A 1GMP bias decays to zero mean, but a MEMS IMU also has a
 // turn-on (run-to-run) bias that is constant over the drive (up to 0.5 deg/s
-// for micro-iBB-like). With kGaussMarkov the initial bias estimate (e.g. the
-// static alignment's gyro bias) is therefore held as a constant offset,
-// removed from the IMU before the propagator, and the 1GMP bias states model
-// the deviation from it (they start at 0 and decay toward it). Decaying the
-// whole bias instead drifted the heading by 0.06 deg/s on the simulated
-// freeway drive. state() reports the total bias (offset + 1GMP state).
+// and 30 mg for micro-iBB-like), and identification from a static record
+// removes it with the mean. With kGaussMarkov the total bias is therefore
+// b = c + g: a random constant c (the turn-on bias, initial estimate from the
+// alignment, covariance the P0 bias block) plus the 1GMP g of the noise
+// model (eq. 22; starts at 0 with its stationary variance sigma^2). The
+// filter carries both: 21 error states [dr dv psi dg_g dg_a dc_g dc_a], the
+// state the mechanization sees holds g and the IMU is compensated by c
+// before the propagator. Holding c fixed at the alignment value (the first
+// version) left the accelerometer turn-on bias unmodelled: on the simulated
+// freeway drive the GM-bias EKF then diverged after the 180 s outage (76 m
+// RMSE outside outages, against 2.7 m for random-walk biases). covariance()
+// and state() report the total bias (the 15 error states of nav_state.h,
+// P15 = T P21 T^T with T summing g and c). Without 1GMP states (kRandomWalk,
+// kNone) the c rows of P stay zero and cost only flops.
+//
+// SOEKF (second_order). At every covariance step the predicted error mean
+// 1/2 tr(A_i P) (it is zero in the EKF, since the closed loop feeds every
+// estimate back) is fed back into the state at once, x = Plus(x, -m), and
+// 1/2 tr(A_i P A_j P) is added to Qd. At an update the predicted measurement
+// gets its second-order mean (the innovation z - m) and R its covariance
+// term: S = H P H^T + R + S2, K = P H^T S^-1, P = P - K S K^T (Joseph form
+// with R + S2), the paper's eqs. 4-7 with its typos corrected (SPEC 4).
 //
 // DIVERGENCE. An epoch is divergent when the gate rejects it or its NIS
 // exceeds divergence_nis_threshold; after divergence_count consecutive
@@ -44,11 +60,24 @@ namespace bridgenav::filters {
 enum class BiasModel {
   kGaussMarkov,  // 1GMP with beta and sigma of the noise model (eq. 22)
   kRandomWalk,   // constant mean, driving PSD: the model's random walk, else 2 beta sigma^2
+  kNone,         // no stochastic bias model: random constants (P0, no process noise,
+                 // no decay; the paper's SOEKF without stochastic modelling)
 };
+
+// The filter's augmented error state: the 15 of core/nav_state.h plus the
+// turn-on bias constants dc_g, dc_a (kGaussMarkov only).
+constexpr int kTurnOnBg = kErrorStateDim;
+constexpr int kTurnOnBa = kErrorStateDim + 3;
+constexpr int kAugStateDim = kErrorStateDim + 6;
+using AugStateMatrix = Eigen::Matrix<double, kAugStateDim, kAugStateDim>;
+using AugState = Eigen::Matrix<double, kAugStateDim, 1>;
 
 struct InsGnssFilterOptions {
   ImuNoiseModel noise;  // white noise + one 1GMP per axis (body RFU)
   BiasModel bias_model = BiasModel::kGaussMarkov;
+  // SOEKF: the second-order mean and covariance terms of filters/
+  // second_order.h in the propagation and the GNSS update (eqs. 2-7).
+  bool second_order = false;
   Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();  // l_ba_b, RFU [m]
   GnssStdFallback gnss_std;
   bool use_velocity = true;           // GNSS velocity updates when the sample has one
@@ -81,7 +110,8 @@ struct UpdateReport {
 
 class InsGnssFilter {
  public:
-  // `imu` is not owned; P0 in the error-state order of conventions.h.
+  // `imu` is not owned; P0 in the error-state order of conventions.h (its
+  // bias block is the turn-on uncertainty).
   InsGnssFilter(const InsGnssFilterOptions& options, const NavState<double>& initial,
                 const ErrorStateMatrix& P0, ImuSource* imu);
 
@@ -98,9 +128,12 @@ class InsGnssFilter {
   // Process-noise multiplier from now on (the FIS eta).
   void SetProcessNoiseScale(double eta) { eta_ = eta; }
 
-  // The navigation state with the total biases (turn-on offset + 1GMP).
+  // The navigation state with the total biases (turn-on + 1GMP).
   NavState<double> state() const;
-  const ErrorStateMatrix& covariance() const { return P_; }
+  // Covariance of the 15 error states of state() (total biases).
+  const ErrorStateMatrix& covariance() const { return P15_; }
+  // The augmented covariance (turn-on constants in rows 15..20).
+  const AugStateMatrix& augmented_covariance() const { return P_; }
   const InsGnssFilterStats& stats() const { return stats_; }
   const ImuPropagatorStats& imu_stats() const { return propagator_.stats(); }
 
@@ -108,8 +141,9 @@ class InsGnssFilter {
   void AccumulateStep();
   Eigen::Vector3d CurrentBodyRate() const;
   void FlushCovariance();
+  void UpdateTotalCovariance();
 
-  // Removes the constant turn-on bias offset from the IMU increments.
+  // Removes the turn-on bias estimate c from the IMU increments.
   class OffsetSource final : public ImuSource {
    public:
     OffsetSource(ImuSource* inner, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba)
@@ -124,6 +158,10 @@ class InsGnssFilter {
     }
     Eigen::Vector3d bg_offset() const { return bg_; }
     Eigen::Vector3d ba_offset() const { return ba_; }
+    void Correct(const Eigen::Vector3d& dbg, const Eigen::Vector3d& dba) {
+      bg_ -= dbg;
+      ba_ -= dba;
+    }
 
    private:
     ImuSource* inner_;
@@ -135,7 +173,8 @@ class InsGnssFilter {
   OffsetSource offset_source_;
   ImuPropagator propagator_;
   int consecutive_divergent_ = 0;
-  ErrorStateMatrix P_;
+  AugStateMatrix P_;
+  ErrorStateMatrix P15_;  // T P_ T^T
   NoisePsd qc_;
   BiasDecay decay_;
   double eta_;

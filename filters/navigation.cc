@@ -1,6 +1,8 @@
 #include "filters/navigation.h"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include <glog/logging.h>
 
@@ -24,16 +26,27 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
                                                         const ImuNoiseModel& noise) {
   NavigationOptions o;
   switch (c.filter.solution) {
+    case Solution::kFs:
+      o.filter.bias_model = BiasModel::kGaussMarkov;
+      o.filter.second_order = true;
+      o.use_fis = true;
+      o.fis = FisOptionsFromConfig(c.fis);
+      BRIDGENAV_RETURN_IF_ERROR(o.fis.Validate());
+      break;
+    case Solution::kSoekf:
+      o.filter.bias_model = BiasModel::kNone;
+      o.filter.second_order = true;
+      break;
+    case Solution::kSoekfGm:
+      o.filter.bias_model = BiasModel::kGaussMarkov;
+      o.filter.second_order = true;
+      break;
     case Solution::kEkf:
       o.filter.bias_model = BiasModel::kGaussMarkov;
       break;
     case Solution::kEkfRw:
       o.filter.bias_model = BiasModel::kRandomWalk;
       break;
-    default:
-      return Status::Error(std::string("field 'filter.solution': '") + ToString(c.filter.solution) +
-                           "' needs the SOEKF / FIS, which are not in this build yet; "
-                           "available: ekf, ekf-rw");
   }
   if (c.gnss.position_std_source == GnssStdSource::kHdop) {
     return Status::Error(
@@ -73,6 +86,39 @@ StatusOr<NavigationSummary> RunNavigation(
   BRIDGENAV_ASSIGN_OR_RETURN(summary.init, Initialize(options.init, imu, gnss, reference));
   LOG(INFO) << "init: " << summary.init.description;
   InsGnssFilter filter(options.filter, summary.init.state, options.P0, imu);
+  std::optional<FisAdapter> fis;
+  if (options.use_fis) {
+    BRIDGENAV_ASSIGN_OR_RETURN(FisAdapter created, FisAdapter::Create(options.fis));
+    fis.emplace(std::move(created));
+  }
+  // R scales per measurement kind: 0 = position, 1 = position + velocity.
+  FisAdapter::AxisVector mu[2];
+  for (int k = 0; k < 2; ++k) mu[k].setOnes(3 * (k + 1));
+  double eta = 1.0;
+  auto update = [&](const GnssSample& g) -> Status {
+    const bool with_velocity = options.filter.use_velocity && g.has_velocity;
+    const int kind = with_velocity ? 1 : 0;
+    const UpdateReport report = filter.Update(g, mu[kind]);
+    if (options.on_gnss_epoch) {
+      GnssEpochRecord record;
+      record.sample = &g;
+      record.report = &report;
+      record.mu = mu[kind];
+      record.eta = eta;
+      BRIDGENAV_RETURN_IF_ERROR(options.on_gnss_epoch(record));
+    }
+    if (!fis) return Status::Ok();
+    if (report.reset) {
+      fis->Reset();
+      for (int k = 0; k < 2; ++k) mu[k].setOnes(3 * (k + 1));
+    } else if (report.accepted) {
+      const FisAdapter::Scales scales = fis->Update(kind, report.z, report.S);
+      mu[kind] = scales.mu;
+    }
+    eta = fis->eta();
+    filter.SetProcessNoiseScale(options.filter.process_noise_scale * eta);
+    return Status::Ok();
+  };
   summary.t_start = filter.state().t;
   double last_output_t = -1e300;
   auto emit = [&](bool force) -> Status {
@@ -98,12 +144,14 @@ StatusOr<NavigationSummary> RunNavigation(
     BRIDGENAV_ASSIGN_OR_RETURN(more, filter.StepUntil(t_limit));
     if (!more) break;
     const bool at_fix = next < gnss.size() && std::abs(filter.state().t - t_limit) < 1e-9;
-    if (at_fix) filter.Update(gnss[next]);
+    if (at_fix) BRIDGENAV_RETURN_IF_ERROR(update(gnss[next]));
     BRIDGENAV_RETURN_IF_ERROR(emit(false));
   }
   if (last_output_t < filter.state().t) BRIDGENAV_RETURN_IF_ERROR(emit(true));
   summary.filter = filter.stats();
   summary.imu = filter.imu_stats();
+  summary.final_eta = eta;
+  if (fis) summary.fis_rejected = fis->rejected_updates();
   summary.t_end = filter.state().t;
   return summary;
 }

@@ -12,16 +12,33 @@
 #include "core/run_config.h"
 #include "core/status.h"
 #include "core/types.h"
+#include "filters/fis_adapter.h"
 #include "filters/initialization.h"
 #include "filters/ins_gnss_filter.h"
 
 namespace bridgenav::filters {
+
+// One GNSS epoch as the filter saw it (the --debug_out record).
+struct GnssEpochRecord {
+  const GnssSample* sample = nullptr;
+  const UpdateReport* report = nullptr;
+  FisAdapter::AxisVector mu;  // the R scales this update used (1 without FIS)
+  double eta = 1.0;           // the Q scale (FIS eta; 1 without FIS)
+};
 
 struct NavigationOptions {
   InsGnssFilterOptions filter;
   InitOptions init;
   ErrorStateMatrix P0 = ErrorStateMatrix::Identity();
   double output_interval_s = 0.0;  // 0 = every propagation step
+  // FIS adaptation of R and Q (solution fs): per measurement kind (position
+  // only, position + velocity) the FIS mu scales R; eta multiplies the
+  // configured process_noise_scale. Updates the gate rejected do not enter
+  // the innovation windows; a divergence reset empties them.
+  bool use_fis = false;
+  FisOptions fis;
+  // Called after every GNSS epoch offered to the filter (optional).
+  std::function<Status(const GnssEpochRecord&)> on_gnss_epoch;
 };
 
 struct NavigationSummary {
@@ -29,6 +46,8 @@ struct NavigationSummary {
   InsGnssFilterStats filter;
   ImuPropagatorStats imu;
   int64_t outputs = 0;
+  double final_eta = 1.0;     // FIS Q scale at the end (1 without FIS)
+  int64_t fis_rejected = 0;   // epochs the FIS could not use
   double t_start = 0.0, t_end = 0.0;
 };
 
@@ -39,9 +58,9 @@ struct NavigationSummary {
 void SetStdFromCovariance(const ErrorStateMatrix& P, TrajectoryPoint* point);
 
 // The options of a run configuration (core/run_config.h) with its noise
-// model. Solutions available in this build: ekf (1GMP biases) and ekf-rw
-// (random-walk biases, KF-GINS style); the SOEKF and FIS solutions are an
-// error that says so.
+// model. Solutions: fs = SOEKF + 1GMP bias states + FIS; soekf = SOEKF
+// without stochastic bias states (initial biases held); soekf-gm = SOEKF +
+// 1GMP; ekf = EKF + 1GMP; ekf-rw = EKF + random-walk biases (KF-GINS style).
 StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& config,
                                                         const ImuNoiseModel& noise);
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <iterator>
 #include <string>
 
@@ -141,8 +143,8 @@ TEST_F(RunCliTest, RunChecksInputsBeforeNavigating) {
 }
 
 // The simulated freeway drive end to end: ekf-rw with static alignment
-// writes a trajectory at the requested rate; fs (SOEKF + FIS) is not in this
-// build and says so.
+// writes a trajectory at the requested rate; fs (SOEKF + FIS) with
+// --debug_out writes one row per GNSS epoch with its FIS scales.
 TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
   CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " + Path("fw") +
                          " --minloglevel=1");
@@ -161,10 +163,30 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
   while (std::getline(in, line)) rows += !line.empty() && line[0] != '#' && line[0] != 't';
   // 1 Hz from the motion start (35 s) to the end of the IMU (704.3 s).
   EXPECT_NEAR(rows, 671, 2);
-  r = RunCli("run" + inputs + " --solution fs --out " + Path("fs.csv"));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.output, HasSubstr("needs the SOEKF / FIS, which are not in this build yet"));
-  EXPECT_FALSE(std::filesystem::exists(Path("fs.csv")));
+  r = RunCli("run" + inputs + " --solution fs --output_rate_hz 1 --out " + Path("fs.csv") +
+             " --debug_out " + Path("dbg"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("fs: static alignment"));
+  std::ifstream dbg(Path("dbg/gnss_epochs.csv"));
+  ASSERT_TRUE(dbg.good());
+  int epochs = 0, off_neutral = 0;
+  while (std::getline(dbg, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("t_s,dim,accepted", 0) == 0) continue;
+    ++epochs;
+    // The last column is eta; mu_e is column 18 (0-based).
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    ASSERT_EQ(f.size(), 25u) << line;
+    EXPECT_EQ(f[1], "6");  // position and velocity at every simulated fix
+    off_neutral += std::abs(std::stod(f[18]) - 1.0) > 1e-6;
+  }
+  // One row per 1 Hz fix after the motion start (35 s) to the end (704 s),
+  // outside the 350 s of outages: 670 - 350 = 320 (+- the edge epochs).
+  EXPECT_NEAR(epochs, 320, 3);
+  // The FIS moves mu once its window (20 epochs) is full.
+  EXPECT_GT(off_neutral, 100);
 }
 
 }  // namespace
