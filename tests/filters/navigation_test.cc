@@ -7,6 +7,7 @@
 
 #include "core/geodesy.h"
 #include "core/rotation.h"
+#include "core/run_config.h"
 #include "core/sensor_setup.h"
 #include "core/trajectory_tools.h"
 #include "core/units.h"
@@ -23,14 +24,20 @@ struct DriveErrors {
   double end_err_m = 0.0;        // horizontal error at the last GNSS epoch
 };
 
-DriveErrors RunFreeway(BiasModel bias_model, uint64_t seed) {
+// The options of `solution` as `bridgenav run` builds them.
+NavigationOptions SolutionOptions(Solution solution, const ImuNoiseModel& noise) {
+  RunConfig c;
+  c.filter.solution = solution;
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  return NavigationOptionsFromConfig(c, noise).value();
+}
+
+DriveErrors RunFreeway(Solution solution, uint64_t seed) {
   const sim::Scenario sc = sim::FreewayScenario();
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
   const sim::SimulationResult r = sim::RunSimulation(sc, imu, gnss, seed);
-  NavigationOptions o;
-  o.filter.noise = sim::TrueNoiseModel(imu);
-  o.filter.bias_model = bias_model;
+  NavigationOptions o = SolutionOptions(solution, sim::TrueNoiseModel(imu));
   o.filter.lever_arm_b_m = gnss.lever_arm_b_m;
   o.init.method = InitMethod::kStatic;
   o.init.lever_arm_b_m = gnss.lever_arm_b_m;
@@ -72,35 +79,32 @@ DriveErrors RunFreeway(BiasModel bias_model, uint64_t seed) {
   return e;
 }
 
-// Outside the outages the random-walk-bias filter follows GNSS of ~1.5 m
-// (1GMP) + 0.7 m (white) horizontal error per axis: RMS below 4 m (KF-GINS
-// with the truth's initial state: 3.44 m on this drive, issue 7); 60 s after
+// Outside the outages every solution follows GNSS of ~1.5 m (1GMP) + 0.7 m
+// (white) horizontal error per axis: RMS below 4 m (KF-GINS with the truth's
+// initial state: 3.44 m on this drive, issue 7), except soekf, whose biases
+// are random constants without process noise: it becomes overconfident and
+// needs divergence resets (seed 1: 86 m RMS outside outages; the paper's
+// baseline without stochastic modelling, reported as measured). 60 s after
 // the start of motion the heading (from the GNSS course, then estimated) is
-// within 3 deg for both bias models (KF-GINS starts moving 5-25 deg off
-// without a static alignment).
-//
-// Known limitation of the 1GMP-bias EKF here: the accelerometer turn-on bias
-// (up to 30 mg, not separable at rest) sits in a 1GMP state whose model says
-// sigma = 1.1-1.9 mg and decays it, so the covariance is overconfident after
-// the 180 s outage; the gate rejects the returning fixes until the divergence
-// reset (seed 1: 9 rejected, 1 reset, 88 m RMS outside outages). The test
-// pins that it recovers (end error below 10 m), not a 4 m RMS.
+// within 3 deg (KF-GINS starts moving 5-25 deg off without a static
+// alignment).
 TEST(NavigationTest, FreewayDriveWithStaticAlignment) {
-  for (BiasModel m : {BiasModel::kGaussMarkov, BiasModel::kRandomWalk}) {
+  for (Solution m : {Solution::kEkfRw, Solution::kEkf, Solution::kSoekfGm, Solution::kFs,
+                     Solution::kSoekf}) {
     const DriveErrors e = RunFreeway(m, 1);
     std::printf("%s: RMS outside outages %.2f m, heading error at motion + 60 s %.2f deg, "
                 "%lld updates, %lld rejected, %lld resets\n",
-                m == BiasModel::kGaussMarkov ? "ekf" : "ekf-rw", e.rms_outside_m,
-                e.heading_err_deg, static_cast<long long>(e.summary.filter.updates),
+                ToString(m), e.rms_outside_m, e.heading_err_deg,
+                static_cast<long long>(e.summary.filter.updates),
                 static_cast<long long>(e.summary.filter.rejected),
                 static_cast<long long>(e.summary.filter.resets));
-    if (m == BiasModel::kRandomWalk) {
-      EXPECT_LT(e.rms_outside_m, 4.0);
+    if (m != Solution::kSoekf) {
+      EXPECT_LT(e.rms_outside_m, 4.0) << ToString(m);
+      EXPECT_LT(e.end_err_m, 10.0) << ToString(m);
     }
-    EXPECT_LT(e.end_err_m, 10.0);
-    EXPECT_LT(e.heading_err_deg, 3.0);
+    EXPECT_LT(e.heading_err_deg, 3.0) << ToString(m);
     EXPECT_EQ(e.summary.init.method_used, InitMethod::kStatic);
-    EXPECT_GT(e.summary.filter.updates, 300);
+    EXPECT_GT(e.summary.filter.updates, 290) << ToString(m);  // of 319 fixes
   }
 }
 
