@@ -1,9 +1,13 @@
-// Speed of the loosely coupled EKF (issue 7 target: one hour of 200 Hz IMU
-// with 1 Hz GNSS, from memory, in at most 1 s on one core for the EKF;
-// KF-GINS takes 13-15 s). One iteration = one hour: 720,000 IMU samples of a
-// stationary IMU at 45 deg latitude (the arithmetic per sample does not
-// depend on the motion) and 3,600 GNSS position+velocity updates, with the
-// covariance propagated every IMU step (interval 0) or every 0.1 s.
+// Speed of the online filters (issue 7 targets: one hour of 200 Hz IMU with
+// 1 Hz GNSS, from memory, on one core: EKF at most 1 s, FIS-SOEKF at most
+// 2 s; KF-GINS takes 13-15 s). One iteration = one hour: 720,000 IMU
+// samples of a stationary IMU at 45 deg latitude (the arithmetic per sample
+// does not depend on the motion) and 3,600 GNSS position+velocity updates.
+// BM_EkfOneHour: the filter alone, covariance propagated every IMU step
+// (interval 0) or every 0.1 s. BM_SolutionOneHour: RunNavigation as `run`
+// uses it (0.1 s covariance interval, output every IMU step to a callback
+// that keeps nothing), per solution: 0 fs, 1 soekf, 2 soekf-gm, 3 ekf,
+// 4 ekf-rw.
 // Run: build/bench/filter_bench
 #include <benchmark/benchmark.h>
 
@@ -11,7 +15,9 @@
 
 #include "core/mechanization.h"
 #include "core/units.h"
+#include "core/run_config.h"
 #include "filters/ins_gnss_filter.h"
+#include "filters/navigation.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -50,18 +56,24 @@ const HourOfData& Data() {
   return d;
 }
 
+ImuNoiseModel BenchNoise() {
+  ImuNoiseModel n;
+  for (int i = 0; i < 3; ++i) {
+    n.gyro[i].white_noise_density = 5e-4;
+    n.gyro[i].gm_sigma = 2e-4;
+    n.gyro[i].gm_beta_per_s = 1e-3;
+    n.accel[i].white_noise_density = 2e-3;
+    n.accel[i].gm_sigma = 1e-2;
+    n.accel[i].gm_beta_per_s = 1e-3;
+  }
+  n.rate_hz = 200.0;
+  return n;
+}
+
 void BM_EkfOneHour(benchmark::State& state) {
   const HourOfData& d = Data();
   InsGnssFilterOptions o;
-  for (int i = 0; i < 3; ++i) {
-    o.noise.gyro[i].white_noise_density = 5e-4;
-    o.noise.gyro[i].gm_sigma = 2e-4;
-    o.noise.gyro[i].gm_beta_per_s = 1e-3;
-    o.noise.accel[i].white_noise_density = 2e-3;
-    o.noise.accel[i].gm_sigma = 1e-2;
-    o.noise.accel[i].gm_beta_per_s = 1e-3;
-  }
-  o.noise.rate_hz = 200.0;
+  o.noise = BenchNoise();
   o.covariance_interval_s = state.range(0) / 1000.0;
   const ErrorStateMatrix P0 = ErrorStateMatrix::Identity() * 0.01;
   for (auto _ : state) {
@@ -77,6 +89,35 @@ void BM_EkfOneHour(benchmark::State& state) {
 }
 // Argument: covariance interval in ms.
 BENCHMARK(BM_EkfOneHour)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond);
+
+void BM_SolutionOneHour(benchmark::State& state) {
+  const HourOfData& d = Data();
+  const Solution solutions[] = {Solution::kFs, Solution::kSoekf, Solution::kSoekfGm,
+                                Solution::kEkf, Solution::kEkfRw};
+  RunConfig c;
+  c.filter.solution = solutions[state.range(0)];
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  NavigationOptions o = NavigationOptionsFromConfig(c, BenchNoise()).value();
+  o.init.method = InitMethod::kReference;
+  Trajectory reference(1);
+  reference[0].state = d.x0;
+  reference[0].state.t = d.imu.front().t;
+  reference[0].has_attitude = true;
+  int64_t outputs = 0;
+  for (auto _ : state) {
+    VectorImuSource src(d.imu);
+    const NavigationSummary s =
+        RunNavigation(o, &src, d.gnss, &reference, [](const TrajectoryPoint& p) {
+          benchmark::DoNotOptimize(p);
+          return Status::Ok();
+        }).value();
+    outputs = s.outputs;
+  }
+  state.SetLabel(ToString(c.filter.solution));
+  state.counters["outputs"] = static_cast<double>(outputs);
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.imu.size()));
+}
+BENCHMARK(BM_SolutionOneHour)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace bridgenav::filters
