@@ -44,6 +44,7 @@ StatusOr<StaticAlignment> AlignStatic(ImuSource* imu, double duration_s) {
   StaticAlignment a;
   ImuSample s;
   double sum_f2 = 0.0, sum_fn = 0.0, total_dt = 0.0;
+  Eigen::Vector3d sum_w = Eigen::Vector3d::Zero(), sum_w2 = Eigen::Vector3d::Zero();
   while (true) {
     BRIDGENAV_ASSIGN_OR_RETURN(const bool more, imu->Next(&s));
     if (!more) break;
@@ -51,6 +52,9 @@ StatusOr<StaticAlignment> AlignStatic(ImuSource* imu, double duration_s) {
     a.mean_rate += s.dtheta;
     a.mean_force += s.dvel;
     const double fn = s.dvel.norm() / s.dt;
+    const Eigen::Vector3d w = s.dtheta / s.dt;
+    sum_w += w;
+    sum_w2 += w.cwiseAbs2();
     sum_fn += fn;
     sum_f2 += fn * fn;
     total_dt += s.dt;
@@ -65,6 +69,9 @@ StatusOr<StaticAlignment> AlignStatic(ImuSource* imu, double duration_s) {
   a.mean_rate /= total_dt;
   a.mean_force /= total_dt;
   const double mean_fn = sum_fn / a.samples;
+  const double n = static_cast<double>(a.samples);
+  a.mean_rate_std =
+      ((sum_w2 / n - (sum_w / n).cwiseAbs2()).cwiseMax(0.0) / n).cwiseSqrt();
   a.force_norm_std = std::sqrt(std::max(0.0, sum_f2 / a.samples - mean_fn * mean_fn));
   LevelFromSpecificForce(a.mean_force, &a.roll, &a.pitch);
   a.at_rest = a.force_norm_std < 0.5 && a.mean_rate.norm() < DegToRad(1.0);
@@ -122,6 +129,8 @@ StatusOr<Initialization> Initialize(const InitOptions& o, ImuSource* imu,
     // The gyro senses the Earth rate at rest: bias = mean rate - C_bn w_ie.
     init.state.bg = a.mean_rate - q_nb.conjugate() * EarthRateEnu(init.state.lla.x());
     init.method_used = InitMethod::kStatic;
+    init.static_duration_s = a.t_end - a.t_start;
+    init.mean_rate_std = a.mean_rate_std;
     char buf[200];
     std::snprintf(buf, sizeof(buf),
                   "static alignment over %.1f s (roll %.2f, pitch %.2f deg, gyro bias %.3f "

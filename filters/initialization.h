@@ -43,6 +43,8 @@ struct StaticAlignment {
   double t_start = 0.0, t_end = 0.0;
   int64_t samples = 0;
   Eigen::Vector3d mean_rate = Eigen::Vector3d::Zero();   // w_ib_b [rad/s]
+  // Standard error of mean_rate from the sample scatter: std / sqrt(N).
+  Eigen::Vector3d mean_rate_std = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean_force = Eigen::Vector3d::Zero();  // f_ib_b [m/s^2]
   double force_norm_std = 0.0;                           // [m/s^2]
   double roll = 0.0, pitch = 0.0;                        // [rad]
@@ -61,6 +63,10 @@ struct Initialization {
   NavState<double> state;
   InitMethod method_used = InitMethod::kStatic;
   std::string description;  // one line for the log and the summary
+  // Static alignment only: the duration and standard error of its mean rate,
+  // from which RunNavigation narrows the P0 of the gyro bias.
+  double static_duration_s = 0.0;
+  Eigen::Vector3d mean_rate_std = Eigen::Vector3d::Zero();
 };
 
 // The initial state by `options.method` (see the header comment). `imu` is

@@ -85,7 +85,21 @@ StatusOr<NavigationSummary> RunNavigation(
   NavigationSummary summary;
   BRIDGENAV_ASSIGN_OR_RETURN(summary.init, Initialize(options.init, imu, gnss, reference));
   LOG(INFO) << "init: " << summary.init.description;
-  InsGnssFilter filter(options.filter, summary.init.state, options.P0, imu);
+  ErrorStateMatrix P0 = options.P0;
+  if (summary.init.method_used == InitMethod::kStatic && summary.init.static_duration_s > 0.0) {
+    // The alignment measured the gyro bias (turn-on + the coloured bias at
+    // the start) to the standard error of its mean rate: the larger of the
+    // scatter's and the white-noise model's (N / sqrt(T)), plus the 1GMP's
+    // stationary sigma for the coloured part. Keeps P0 if that is smaller.
+    for (int i = 0; i < 3; ++i) {
+      const AxisNoiseModel& a = options.filter.noise.gyro[i];
+      const double model_se = a.white_noise_density / std::sqrt(summary.init.static_duration_s);
+      const double se = std::max(summary.init.mean_rate_std[i], model_se);
+      const double var = se * se + a.gm_sigma * a.gm_sigma;
+      P0(kBg + i, kBg + i) = std::min(P0(kBg + i, kBg + i), var);
+    }
+  }
+  InsGnssFilter filter(options.filter, summary.init.state, P0, imu);
   std::optional<FisAdapter> fis;
   if (options.use_fis) {
     BRIDGENAV_ASSIGN_OR_RETURN(FisAdapter created, FisAdapter::Create(options.fis));

@@ -32,8 +32,7 @@ NavigationOptions SolutionOptions(Solution solution, const ImuNoiseModel& noise)
   return NavigationOptionsFromConfig(c, noise).value();
 }
 
-DriveErrors RunFreeway(Solution solution, uint64_t seed) {
-  const sim::Scenario sc = sim::FreewayScenario();
+DriveErrors RunDrive(const sim::Scenario& sc, Solution solution, uint64_t seed) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
   const sim::SimulationResult r = sim::RunSimulation(sc, imu, gnss, seed);
@@ -91,7 +90,7 @@ DriveErrors RunFreeway(Solution solution, uint64_t seed) {
 TEST(NavigationTest, FreewayDriveWithStaticAlignment) {
   for (Solution m : {Solution::kEkfRw, Solution::kEkf, Solution::kSoekfGm, Solution::kFs,
                      Solution::kSoekf}) {
-    const DriveErrors e = RunFreeway(m, 1);
+    const DriveErrors e = RunDrive(sim::FreewayScenario(), m, 1);
     std::printf("%s: RMS outside outages %.2f m, heading error at motion + 60 s %.2f deg, "
                 "%lld updates, %lld rejected, %lld resets\n",
                 ToString(m), e.rms_outside_m, e.heading_err_deg,
@@ -105,6 +104,24 @@ TEST(NavigationTest, FreewayDriveWithStaticAlignment) {
     EXPECT_LT(e.heading_err_deg, 3.0) << ToString(m);
     EXPECT_EQ(e.summary.init.method_used, InitMethod::kStatic);
     EXPECT_GT(e.summary.filter.updates, 290) << ToString(m);  // of 319 fixes
+  }
+}
+
+// The 50-minute downtown drive (urban canyon GNSS, five outages up to 310 s):
+// the static alignment and the GNSS course give the heading within 3 deg 60
+// s after the motion start, and the filter follows GNSS outside the outages
+// (seed 1: 2.4 m RMS, ekf-rw and fs).
+TEST(NavigationTest, DowntownDriveWithStaticAlignment) {
+  for (Solution m : {Solution::kEkfRw, Solution::kFs}) {
+    const DriveErrors e = RunDrive(sim::DowntownScenario(), m, 1);
+    std::printf("%s downtown: RMS outside outages %.2f m, heading error at motion + 60 s %.2f "
+                "deg, %lld updates, %lld rejected, %lld resets\n",
+                ToString(m), e.rms_outside_m, e.heading_err_deg,
+                static_cast<long long>(e.summary.filter.updates),
+                static_cast<long long>(e.summary.filter.rejected),
+                static_cast<long long>(e.summary.filter.resets));
+    EXPECT_LT(e.heading_err_deg, 3.0) << ToString(m);
+    EXPECT_LT(e.rms_outside_m, 4.0) << ToString(m);
   }
 }
 
