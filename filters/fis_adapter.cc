@@ -12,6 +12,9 @@
 #include "core/io/text_util.h"
 
 namespace bridgenav::filters {
+
+extern const char kDefaultFisRules[];  // data/fis/fis_soekf.fll, compiled in
+
 namespace {
 
 // Variable names the adapter reads and writes; see data/fis/fis_soekf.fll.
@@ -75,12 +78,17 @@ StatusOr<FisAdapter> FisAdapter::Create(const FisOptions& options) {
   auto file_error = [&path](const std::string& what) {
     return DataError(path, 0, "", "FIS rule base: " + what);
   };
-  if (!std::ifstream(path).good()) return file_error("cannot open the file");
+  const bool builtin = !std::ifstream(path).good() && path == FisOptions().rule_file;
+  if (!builtin && !std::ifstream(path).good()) return file_error("cannot open the file");
+  if (builtin) {
+    VLOG(1) << path << " not found from the working directory: using the built-in copy";
+  }
 
   // fuzzylite reports errors by throwing fl::Exception: this is the boundary.
   std::unique_ptr<fl::Engine> engine;
   try {
-    engine.reset(fl::FllImporter().fromFile(path));
+    engine.reset(builtin ? fl::FllImporter().fromString(kDefaultFisRules)
+                         : fl::FllImporter().fromFile(path));
   } catch (const fl::Exception& e) {
     // what() ends in "\n{at <function> [line:N]}", fuzzylite's own location.
     const std::string what = e.what();

@@ -60,6 +60,8 @@ struct FisOptions {
   int window_epochs = 20;  // D of eq. 18, >= 2
   // fuzzylite FLL rule base; a relative path is relative to the working
   // directory. Needs inputs tau_n, dtau_n and outputs delta_mu, delta_eta.
+  // The default path, when it does not exist from the working directory,
+  // loads the copy of data/fis/fis_soekf.fll compiled into the library.
   std::string rule_file = "data/fis/fis_soekf.fll";
   double mu_min = 0.1;  // bounds of the R scale: 0 < mu_min <= 1 <= mu_max
   double mu_max = 10.0;

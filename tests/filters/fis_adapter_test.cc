@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -463,6 +464,34 @@ TEST(FisRuleFileTest, MissingFileIsAnErrorNamingIt) {
   const StatusOr<FisAdapter> a = FisAdapter::Create(o);
   ASSERT_FALSE(a.ok());
   EXPECT_THAT(a.status().message(), HasSubstr("/nonexistent/dir/fis_rules.fll"));
+}
+
+// The default path works from any working directory (the library holds a
+// compiled-in copy of data/fis/fis_soekf.fll), and that copy behaves as the
+// file: the same innovations give the same scales.
+TEST(FisRuleFileTest, DefaultRuleBaseWorksFromAnyDirectory) {
+  FisOptions from_file;
+  from_file.rule_file = DefaultRuleFile();
+  StatusOr<FisAdapter> a = FisAdapter::Create(from_file);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  testing::TempDir dir("fis_cwd");
+  std::filesystem::current_path(dir.path());
+  StatusOr<FisAdapter> b = FisAdapter::Create(FisOptions());
+  std::filesystem::current_path(cwd);
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n01;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 4.0;
+  for (int k = 0; k < 60; ++k) {
+    Eigen::Vector3d v(n01(rng), n01(rng), n01(rng));  // innovations 1/2 of predicted
+    const FisAdapter::Scales sa = a->Update(0, v, cov);
+    const FisAdapter::Scales sb = b->Update(0, v, cov);
+    ASSERT_EQ(sa.mu.size(), sb.mu.size());
+    for (int i = 0; i < sa.mu.size(); ++i) EXPECT_DOUBLE_EQ(sa.mu[i], sb.mu[i]);
+    EXPECT_DOUBLE_EQ(sa.eta, sb.eta);
+  }
+  EXPECT_LT(a->Update(0, Eigen::Vector3d::Zero(), cov).mu[0], 0.9);  // it did adapt
 }
 
 TEST(FisRuleFileTest, MalformedFileIsAnErrorNamingIt) {
