@@ -14,6 +14,7 @@ constexpr SourceName kSourceNames[] = {
     {SolutionSource::kFreeInertial, "free-inertial"},
     {SolutionSource::kFilter, "filter"},
     {SolutionSource::kSmoother, "smoother"},
+    {SolutionSource::kFilterReset, "filter-reset"},
 };
 
 }  // namespace

@@ -74,6 +74,7 @@ enum class SolutionSource : uint8_t {
   kFreeInertial,  // "free-inertial"
   kFilter,        // "filter"
   kSmoother,      // "smoother"
+  kFilterReset,   // "filter-reset": the filter's epoch at a divergence re-initialisation
 };
 const char* SolutionSourceName(SolutionSource source);
 // false for a name that is not one of the above.

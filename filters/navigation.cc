@@ -109,10 +109,12 @@ StatusOr<NavigationSummary> RunNavigation(
   FisAdapter::AxisVector mu[2];
   for (int k = 0; k < 2; ++k) mu[k].setOnes(3 * (k + 1));
   double eta = 1.0;
+  bool reset_pending = false;  // the next output marks a divergence reset
   auto update = [&](const GnssSample& g) -> Status {
     const bool with_velocity = options.filter.use_velocity && g.has_velocity;
     const int kind = with_velocity ? 1 : 0;
     const UpdateReport report = filter.Update(g, mu[kind]);
+    reset_pending = reset_pending || report.reset;
     if (options.on_gnss_epoch) {
       GnssEpochRecord record;
       record.sample = &g;
@@ -137,10 +139,13 @@ StatusOr<NavigationSummary> RunNavigation(
   double last_output_t = -1e300;
   auto emit = [&](bool force) -> Status {
     const double t = filter.state().t;
-    if (!force && t < last_output_t + options.output_interval_s - 1e-9) return Status::Ok();
+    if (!force && !reset_pending && t < last_output_t + options.output_interval_s - 1e-9) {
+      return Status::Ok();
+    }
     TrajectoryPoint p;
     p.state = filter.state();
-    p.source = SolutionSource::kFilter;
+    p.source = reset_pending ? SolutionSource::kFilterReset : SolutionSource::kFilter;
+    reset_pending = false;
     SetStdFromCovariance(filter.covariance(), &p);
     last_output_t = t;
     ++summary.outputs;

@@ -125,6 +125,45 @@ TEST(NavigationTest, DowntownDriveWithStaticAlignment) {
   }
 }
 
+// Divergence: from 300 s on every fix is 200 m north of the truth (a
+// permanent jump the gate rejects). After divergence_count = 10 consecutive
+// rejected epochs the filter re-initialises position and velocity from the
+// fix, counts it, marks the output epoch `filter-reset`, and then follows the
+// shifted fixes.
+TEST(NavigationTest, DivergenceIsDetectedReinitialisedAndMarked) {
+  sim::Scenario sc = sim::FreewayScenario();
+  sc.outages.clear();
+  const sim::SimulationResult r = sim::RunSimulation(sc, sim::ZeroImuErrorProfile(),
+                                                     sim::ZeroGnssErrorProfile(), 3);
+  std::vector<GnssSample> gnss = r.gnss.data.samples;
+  const double t_jump = gnss.front().t + 300.0;
+  for (GnssSample& g : gnss) {
+    if (g.t >= t_jump) g.lla = OffsetLla(g.lla, Eigen::Vector3d(0.0, 200.0, 0.0));
+    g.pos_std = Eigen::Vector3d(0.5, 0.5, 1.0);
+    g.vel_std = Eigen::Vector3d::Constant(0.05);
+  }
+  const Trajectory reference = sim::TruthToTrajectory(r.truth, 20);
+  NavigationOptions o = SolutionOptions(Solution::kEkf, sim::TrueNoiseModel(sim::MicroIbbLikeProfile()));
+  o.init.method = InitMethod::kReference;
+  o.output_interval_s = 1.0;
+  std::vector<TrajectoryPoint> resets;
+  double last_err = 0.0;
+  VectorImuSource src(r.imu);
+  const NavigationSummary sum =
+      RunNavigation(o, &src, gnss, &reference, [&](const TrajectoryPoint& p) {
+        if (p.source == SolutionSource::kFilterReset) resets.push_back(p);
+        const Eigen::Vector3d shifted =
+            OffsetLla(r.truth.Interpolate(p.state.t).lla, Eigen::Vector3d(0.0, 200.0, 0.0));
+        last_err = EnuDifference(shifted, p.state.lla).head<2>().norm();
+        return Status::Ok();
+      }).value();
+  EXPECT_EQ(sum.filter.resets, 1);
+  EXPECT_EQ(sum.filter.rejected, 9);  // the 10th divergent epoch resets instead
+  ASSERT_EQ(resets.size(), 1u);
+  EXPECT_NEAR(resets[0].state.t, t_jump + 9.0, 1e-6);
+  EXPECT_LT(last_err, 1.0);  // on the shifted fixes at the end
+}
+
 }  // namespace
 }  // namespace bridgenav::filters
 
