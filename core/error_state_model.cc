@@ -79,9 +79,10 @@ NoisePsd ContinuousNoisePsd(const ImuNoiseModel& model) {
     const AxisNoiseModel& a = model.accel[i];
     q(kNoiseGyro + i) = g.white_noise_density * g.white_noise_density;
     q(kNoiseAccel + i) = a.white_noise_density * a.white_noise_density;
+    // Only the used terms (core/noise_model.h): never the informative
+    // Allan random walk, which overlaps the 1GMP.
     auto bias_psd = [](const AxisNoiseModel& m) {
-      if (m.gm_sigma > 0.0) return 2.0 * m.gm_beta_per_s * m.gm_sigma * m.gm_sigma;
-      return m.random_walk ? *m.random_walk * *m.random_walk : 0.0;
+      return 2.0 * m.gm_beta_per_s * m.gm_sigma * m.gm_sigma;
     };
     q(kNoiseGyroBias + i) = bias_psd(g);
     q(kNoiseAccelBias + i) = bias_psd(a);

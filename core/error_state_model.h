@@ -85,9 +85,9 @@ struct ErrorStateModel {
 ErrorStateModel LinearizeErrorState(const NavState<double>& x, const Eigen::Vector3d& f_ib_b,
                                     const BiasDecay& decay);
 
-// Diagonal of Qc from a noise model (white noise and 1GMP of each axis;
-// q_b = 2 beta sigma^2). An axis without a 1GMP (sigma = 0) gets q_b =
-// random_walk^2 when the model has a random walk, else 0.
+// Diagonal of Qc from the used terms of a noise model (white noise and 1GMP
+// of each axis; q_b = 2 beta sigma^2, 0 for an axis without a 1GMP). The
+// informative Allan terms are never read.
 NoisePsd ContinuousNoisePsd(const ImuNoiseModel& model);
 
 // The 1GMP betas of the model as a BiasDecay.

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
+#include <Eigen/Core>
+#include <glog/logging.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/io/atomic_file.h"
@@ -12,8 +15,11 @@ namespace bridgenav {
 namespace {
 
 constexpr char kFormat[] = "bridgenav_noise_model";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
+constexpr int kOldestVersion = 1;
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
+constexpr char kUsedSection[] = "used_by_filters";
+constexpr char kInformativeSection[] = "informative";
 
 // Per-sensor YAML key names (SI with unit suffixes).
 struct SensorKeys {
@@ -35,31 +41,45 @@ std::string AxisContext(const std::string& sensor, int axis) {
   return sensor + "." + kAxisNames[axis];
 }
 
-// Returns the problem with one axis ("" if none) and the key it concerns.
+bool ParseAxes(const std::string& name, NoiseModelAxes* axes) {
+  for (NoiseModelAxes a : {NoiseModelAxes::kSensor, NoiseModelAxes::kBodyRfu}) {
+    if (name == NoiseModelAxesName(a)) {
+      *axes = a;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Returns the problem with one axis ("" if none) and the key it concerns
+// (with its section in a version-2 file).
 std::string CheckAxis(const AxisNoiseModel& a, const SensorKeys& keys, std::string* key) {
-  auto bad = [&](const char* k, const std::string& what) {
+  auto bad = [&](const std::string& k, const std::string& what) {
     *key = k;
     return what;
   };
+  const std::string used = std::string(kUsedSection) + ".";
   if (!(a.white_noise_density >= 0.0) || !std::isfinite(a.white_noise_density)) {
-    return bad(keys.white, "must be finite and >= 0");
+    return bad(used + keys.white, "must be finite and >= 0");
   }
   if (!(a.gm_sigma >= 0.0) || !std::isfinite(a.gm_sigma)) {
-    return bad(keys.gm_sigma, "must be finite and >= 0");
+    return bad(used + keys.gm_sigma, "must be finite and >= 0");
   }
   if (!(a.gm_beta_per_s >= 0.0) || !std::isfinite(a.gm_beta_per_s)) {
-    return bad(kBetaKey, "must be finite and >= 0");
+    return bad(used + kBetaKey, "must be finite and >= 0");
   }
   if ((a.gm_sigma > 0.0) != (a.gm_beta_per_s > 0.0)) {
-    return bad(kBetaKey, "1GMP sigma and beta must be both zero (no 1GMP) or both positive");
+    return bad(used + kBetaKey,
+               "1GMP sigma and beta must be both zero (no 1GMP) or both positive");
   }
+  const InformativeNoiseTerms& info = a.informative;
   const std::pair<const std::optional<double>*, const char*> optional_terms[] = {
-      {&a.bias_instability, keys.bias_instability},
-      {&a.random_walk, keys.random_walk},
-      {&a.quantization, keys.quantization}};
+      {&info.bias_instability, keys.bias_instability},
+      {&info.random_walk, keys.random_walk},
+      {&info.quantization, keys.quantization}};
   for (const auto& [value, k] : optional_terms) {
     if (value->has_value() && (!(**value >= 0.0) || !std::isfinite(**value))) {
-      return bad(k, "must be finite and >= 0");
+      return bad(std::string(kInformativeSection) + "." + k, "must be finite and >= 0");
     }
   }
   if (a.lod < 0) return bad("lod", "must be >= 0");
@@ -68,16 +88,26 @@ std::string CheckAxis(const AxisNoiseModel& a, const SensorKeys& keys, std::stri
 
 void EmitAxis(YAML::Emitter& out, const AxisNoiseModel& a, const SensorKeys& keys) {
   out << YAML::BeginMap;
+  out << YAML::Key << kUsedSection << YAML::Value << YAML::BeginMap;
   out << YAML::Key << keys.white << YAML::Value << a.white_noise_density;
   out << YAML::Key << keys.gm_sigma << YAML::Value << a.gm_sigma;
   out << YAML::Key << kBetaKey << YAML::Value << a.gm_beta_per_s;
-  if (a.bias_instability) {
-    out << YAML::Key << keys.bias_instability << YAML::Value << *a.bias_instability;
-  }
-  if (a.random_walk) out << YAML::Key << keys.random_walk << YAML::Value << *a.random_walk;
-  if (a.quantization) out << YAML::Key << keys.quantization << YAML::Value << *a.quantization;
+  out << YAML::EndMap;
   out << YAML::Key << "method" << YAML::Value << YAML::DoubleQuoted << a.method;
   out << YAML::Key << "lod" << YAML::Value << a.lod;
+  const InformativeNoiseTerms& info = a.informative;
+  if (!info.empty()) {
+    out << YAML::Key << kInformativeSection << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "source" << YAML::Value << YAML::DoubleQuoted << info.source;
+    if (info.bias_instability) {
+      out << YAML::Key << keys.bias_instability << YAML::Value << *info.bias_instability;
+    }
+    if (info.random_walk) out << YAML::Key << keys.random_walk << YAML::Value << *info.random_walk;
+    if (info.quantization) {
+      out << YAML::Key << keys.quantization << YAML::Value << *info.quantization;
+    }
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
 }
 
@@ -90,23 +120,84 @@ Status ReadOptional(io::YamlMap& map, const char* key, std::optional<double>* ou
   return Status::Ok();
 }
 
-Status ReadAxis(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
+Status ReadAllanTerms(io::YamlMap& map, const SensorKeys& keys, InformativeNoiseTerms* info) {
+  BRIDGENAV_RETURN_IF_ERROR(ReadOptional(map, keys.bias_instability, &info->bias_instability));
+  BRIDGENAV_RETURN_IF_ERROR(ReadOptional(map, keys.random_walk, &info->random_walk));
+  return ReadOptional(map, keys.quantization, &info->quantization);
+}
+
+Status ReadUsedTerms(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
   BRIDGENAV_RETURN_IF_ERROR(map.Get(keys.white, &a->white_noise_density));
   BRIDGENAV_RETURN_IF_ERROR(map.Get(keys.gm_sigma, &a->gm_sigma));
-  BRIDGENAV_RETURN_IF_ERROR(map.Get(kBetaKey, &a->gm_beta_per_s));
-  BRIDGENAV_RETURN_IF_ERROR(ReadOptional(map, keys.bias_instability, &a->bias_instability));
-  BRIDGENAV_RETURN_IF_ERROR(ReadOptional(map, keys.random_walk, &a->random_walk));
-  BRIDGENAV_RETURN_IF_ERROR(ReadOptional(map, keys.quantization, &a->quantization));
+  return map.Get(kBetaKey, &a->gm_beta_per_s);
+}
+
+// One axis of a version-2 file.
+Status ReadAxis(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
+  for (const char* k : {keys.white, keys.gm_sigma, kBetaKey}) {
+    if (map.Has(k)) {
+      return map.Error(k, std::string("version 2 keeps this term in the axis's '") +
+                              kUsedSection + "' section");
+    }
+  }
+  for (const char* k : {keys.bias_instability, keys.random_walk, keys.quantization}) {
+    if (map.Has(k)) {
+      return map.Error(k, std::string("version 2 keeps this term in the axis's '") +
+                              kInformativeSection + "' section (never used by the filters)");
+    }
+  }
+  BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap used, map.Child(kUsedSection));
+  BRIDGENAV_RETURN_IF_ERROR(ReadUsedTerms(used, keys, a));
+  BRIDGENAV_RETURN_IF_ERROR(used.CheckNoUnknownKeys());
+  BRIDGENAV_RETURN_IF_ERROR(map.Get("method", &a->method));
+  BRIDGENAV_RETURN_IF_ERROR(map.Get("lod", &a->lod));
+  std::optional<io::YamlMap> info;
+  if (map.Has(kInformativeSection)) {
+    BRIDGENAV_ASSIGN_OR_RETURN(info, map.Child(kInformativeSection));
+    BRIDGENAV_RETURN_IF_ERROR(info->GetOptional("source", &a->informative.source));
+    BRIDGENAV_RETURN_IF_ERROR(ReadAllanTerms(*info, keys, &a->informative));
+    BRIDGENAV_RETURN_IF_ERROR(info->CheckNoUnknownKeys());
+  }
+  BRIDGENAV_RETURN_IF_ERROR(map.CheckNoUnknownKeys());
+  std::string key;
+  const std::string problem = CheckAxis(*a, keys, &key);
+  if (problem.empty()) return Status::Ok();
+  // Report on the section that holds the key, so that the line is the key's.
+  const size_t dot = key.find('.');
+  if (dot == std::string::npos) return map.Error(key, problem);
+  const std::string section = key.substr(0, dot), leaf = key.substr(dot + 1);
+  if (section == kUsedSection) return used.Error(leaf, problem);
+  return info ? info->Error(leaf, problem) : map.Error(key, problem);
+}
+
+// One axis of a version-1 file: every term flat; the Allan terms become
+// informative.
+Status ReadAxisVersion1(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
+  BRIDGENAV_RETURN_IF_ERROR(ReadUsedTerms(map, keys, a));
+  BRIDGENAV_RETURN_IF_ERROR(ReadAllanTerms(map, keys, &a->informative));
+  if (!a->informative.empty()) a->informative.source = "allan_fit";
   BRIDGENAV_RETURN_IF_ERROR(map.Get("method", &a->method));
   BRIDGENAV_RETURN_IF_ERROR(map.Get("lod", &a->lod));
   BRIDGENAV_RETURN_IF_ERROR(map.CheckNoUnknownKeys());
   std::string key;
   const std::string problem = CheckAxis(*a, keys, &key);
-  if (!problem.empty()) return map.Error(key, problem);
+  if (!problem.empty()) {
+    const size_t dot = key.find('.');  // version 1 has no sections
+    return map.Error(dot == std::string::npos ? key : key.substr(dot + 1), problem);
+  }
   return Status::Ok();
 }
 
 }  // namespace
+
+const char* NoiseModelAxesName(NoiseModelAxes axes) {
+  switch (axes) {
+    case NoiseModelAxes::kSensor: return "sensor";
+    case NoiseModelAxes::kBodyRfu: return "body_rfu";
+    case NoiseModelAxes::kUnrecorded: return "unrecorded";
+  }
+  return "unrecorded";
+}
 
 Status ValidateNoiseModel(const ImuNoiseModel& model, const std::string& context) {
   const std::string prefix = context.empty() ? "noise model" : context;
@@ -132,13 +223,19 @@ std::string NoiseModelToYaml(const ImuNoiseModel& model) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::Comment(
-      "bridgenav IMU noise model: SI units, white noise as PSD^(1/2), 1GMP sigma = "
-      "steady-state std, beta = 1/Tc");
+      "bridgenav IMU noise model (core/noise_model.h): SI units, white noise as PSD^(1/2), "
+      "1GMP sigma = steady-state std, beta = 1/Tc.\nThe filters and the smoother use only "
+      "'used_by_filters' (white noise + one 1GMP per axis). 'informative' terms (Allan fit)\n"
+      "overlap the 1GMP and are never added to it.");
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << kFormat;
   out << YAML::Key << "version" << YAML::Value << kVersion;
   out << YAML::Key << "imu_name" << YAML::Value << YAML::DoubleQuoted << model.imu_name;
   out << YAML::Key << "rate_hz" << YAML::Value << model.rate_hz;
+  out << YAML::Key << "axes" << YAML::Value << NoiseModelAxesName(model.axes);
+  out << YAML::Comment(model.axes == NoiseModelAxes::kSensor
+                           ? "the IMU record's own axes; run maps them through the mounting"
+                           : "vehicle body right-forward-up");
   for (int s = 0; s < 2; ++s) {
     out << YAML::Key << (s == 0 ? "gyro" : "accel") << YAML::Value << YAML::BeginMap;
     for (int i = 0; i < 3; ++i) {
@@ -153,6 +250,10 @@ std::string NoiseModelToYaml(const ImuNoiseModel& model) {
 
 Status WriteNoiseModel(const ImuNoiseModel& model, const std::string& path) {
   BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(model, path));
+  if (model.axes == NoiseModelAxes::kUnrecorded) {
+    return Status::Error(path + ": field 'axes': say which axes the model refers to "
+                                "(sensor or body_rfu) before writing it");
+  }
   return io::WriteFileAtomically(path, NoiseModelToYaml(model));
 }
 
@@ -166,25 +267,105 @@ StatusOr<ImuNoiseModel> ReadNoiseModel(const std::string& path) {
   }
   int version = 0;
   BRIDGENAV_RETURN_IF_ERROR(top.Get("version", &version));
-  if (version != kVersion) {
+  if (version < kOldestVersion || version > kVersion) {
     return top.Error("version", "unsupported version " + std::to_string(version) +
-                                    " (this build reads " + std::to_string(kVersion) + ")");
+                                    " (this build reads " + std::to_string(kOldestVersion) +
+                                    " and " + std::to_string(kVersion) + ")");
   }
   BRIDGENAV_RETURN_IF_ERROR(top.Get("imu_name", &model.imu_name));
   BRIDGENAV_RETURN_IF_ERROR(top.Get("rate_hz", &model.rate_hz));
   if (!(model.rate_hz > 0.0)) return top.Error("rate_hz", "must be positive");
+  if (version >= 2) {
+    std::string axes;
+    BRIDGENAV_RETURN_IF_ERROR(top.Get("axes", &axes));
+    if (!ParseAxes(axes, &model.axes)) {
+      return top.Error("axes", "expected sensor or body_rfu, got '" + axes + "'");
+    }
+  } else {
+    if (top.Has("axes")) {
+      return top.Error("axes", "version 1 has no 'axes'; write version: 2 with the "
+                               "version-2 layout (docs/identification.md)");
+    }
+    model.axes = NoiseModelAxes::kUnrecorded;
+  }
+  bool had_allan_terms = false;
   for (int s = 0; s < 2; ++s) {
     const char* sensor = s == 0 ? "gyro" : "accel";
     BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap sensor_map, top.Child(sensor));
     for (int i = 0; i < 3; ++i) {
       BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap axis_map, sensor_map.Child(kAxisNames[i]));
-      BRIDGENAV_RETURN_IF_ERROR(ReadAxis(axis_map, s == 0 ? kGyroKeys : kAccelKeys,
-                                         s == 0 ? &model.gyro[i] : &model.accel[i]));
+      AxisNoiseModel& a = s == 0 ? model.gyro[i] : model.accel[i];
+      const SensorKeys& keys = s == 0 ? kGyroKeys : kAccelKeys;
+      BRIDGENAV_RETURN_IF_ERROR(version >= 2 ? ReadAxis(axis_map, keys, &a)
+                                             : ReadAxisVersion1(axis_map, keys, &a));
+      had_allan_terms = had_allan_terms || !a.informative.empty();
     }
     BRIDGENAV_RETURN_IF_ERROR(sensor_map.CheckNoUnknownKeys());
   }
   BRIDGENAV_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
+  if (version == 1) {
+    LOG(WARNING) << path << ": version-1 noise model read as: white noise + 1GMP used by the "
+                 << "filters"
+                 << (had_allan_terms ? "; its Allan terms (bias instability, random walk, "
+                                       "quantisation) are informative only and no longer feed "
+                                       "any filter (ekf-rw takes 2 beta sigma^2 of the 1GMP)"
+                                     : "")
+                 << "; axes unrecorded (accepted with an identity mounting only). Convert it: "
+                 << "rerun `bridgenav identify`, or write version: 2, axes: sensor|body_rfu and "
+                 << "per axis a 'used_by_filters' section (docs/identification.md).";
+  }
   return model;
+}
+
+StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
+                                             const Eigen::Matrix3d& C_bs) {
+  const bool identity = C_bs.isApprox(Eigen::Matrix3d::Identity(), 1e-12);
+  switch (model.axes) {
+    case NoiseModelAxes::kBodyRfu:
+      return model;
+    case NoiseModelAxes::kUnrecorded:
+      if (identity) {
+        ImuNoiseModel out = model;
+        out.axes = NoiseModelAxes::kBodyRfu;
+        return out;
+      }
+      return Status::Error(
+          "noise model '" + model.imu_name +
+          "': field 'axes': the file does not record its axes (version 1) and the IMU "
+          "mounting is not the identity; set version: 2 and axes: sensor (the IMU record's "
+          "axes, as `bridgenav identify` writes) or body_rfu, or rerun `bridgenav identify`");
+    case NoiseModelAxes::kSensor:
+      break;
+  }
+  ImuNoiseModel out = model;
+  out.axes = NoiseModelAxes::kBodyRfu;
+  const Eigen::Matrix3d w = C_bs.cwiseAbs2();  // rows sum to 1 for a rotation
+  for (int s = 0; s < 2; ++s) {
+    const std::array<AxisNoiseModel, 3>& in = s == 0 ? model.gyro : model.accel;
+    std::array<AxisNoiseModel, 3>& body = s == 0 ? out.gyro : out.accel;
+    for (int i = 0; i < 3; ++i) {
+      double white_psd = 0.0, var = 0.0, var_tc = 0.0;
+      int dominant = 0;
+      for (int j = 0; j < 3; ++j) {
+        white_psd += w(i, j) * in[j].white_noise_density * in[j].white_noise_density;
+        const double v = in[j].gm_sigma * in[j].gm_sigma;
+        var += w(i, j) * v;
+        if (v > 0.0) var_tc += w(i, j) * v / in[j].gm_beta_per_s;
+        if (w(i, j) > w(i, dominant)) dominant = j;
+      }
+      AxisNoiseModel& b = body[i];
+      b = AxisNoiseModel();
+      b.white_noise_density = std::sqrt(white_psd);
+      if (var > 0.0) {
+        b.gm_sigma = std::sqrt(var);
+        b.gm_beta_per_s = var / var_tc;
+      }
+      b.method = in[dominant].method;
+      b.lod = in[dominant].lod;
+    }
+  }
+  BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(out, "noise model in body axes"));
+  return out;
 }
 
 }  // namespace bridgenav

@@ -1,41 +1,56 @@
 // Per-IMU stochastic sensor error model, the output of `bridgenav identify`
-// and the input of the filters and the smoother: for each gyro and
-// accelerometer axis a white-noise density, a first-order Gauss-Markov
-// process (steady-state sigma, beta = 1/Tc; paper eqs. 10-13) and optional
-// Allan-variance terms, with the identification method and wavelet LOD.
+// and the input of the filters and the smoother.
 //
-// Everything is SI inside. The YAML file stores SI values with unit suffixes
-// (conventions.h, UNITS), one mapping per axis:
+// What the filters use, per gyro and accelerometer axis: a white-noise
+// density and ONE first-order Gauss-Markov process (steady-state sigma,
+// beta = 1/Tc; paper eqs. 10-13, eq. 22). Nothing else. The Allan fit's
+// bias instability B, random walk K and quantisation Q describe the same
+// low-frequency power as the 1GMP in another parametrisation: added to it
+// they double-count (measured on held-out records, issue 7: the sum's Allan
+// deviation exceeded the measured one by 33-149% at 10-2000 s). They are
+// kept in a separate `informative` section that no filter reads.
+//
+// Everything is SI inside. The YAML file (version 2) stores SI values with
+// unit suffixes (conventions.h, UNITS):
 //
 //   format: bridgenav_noise_model
-//   version: 1
-//   imu_name: micro_ibb
+//   version: 2
+//   imu_name: "micro_ibb"
 //   rate_hz: 200
+//   axes: sensor            # sensor | body_rfu (NoiseModelAxes)
 //   gyro:
 //     x:
-//       white_noise_rad_per_s_per_sqrt_hz: 5.2e-4   # = ARW in rad/sqrt(s)
-//       gm_sigma_rad_per_s: 1.7e-4                   # 1GMP steady-state std
-//       gm_beta_per_s: 0.01                          # 1/Tc
-//       bias_instability_rad_per_s: 2e-5             # optional (Allan B)
-//       rate_random_walk_rad_per_s_per_sqrt_s: 1e-6  # optional (Allan K)
-//       quantization_rad: 1e-6                       # optional (Allan Q)
-//       method: burg                                 # how the GM terms were found
-//       lod: 6                                       # wavelet LOD, 0 = none
+//       used_by_filters:    # white noise + one 1GMP: all the filters read
+//         white_noise_rad_per_s_per_sqrt_hz: 5.2e-4   # = ARW in rad/sqrt(s)
+//         gm_sigma_rad_per_s: 1.7e-4                   # 1GMP steady-state std
+//         gm_beta_per_s: 0.01                          # 1/Tc
+//       method: "gm_white_ml"  # how the 1GMP was found
+//       lod: 0                 # wavelet LOD, 0 = none
+//       informative:        # optional; never read by the filters
+//         source: "allan_fit"
+//         bias_instability_rad_per_s: 2e-5             # optional (Allan B)
+//         rate_random_walk_rad_per_s_per_sqrt_s: 1e-6  # optional (Allan K)
+//         quantization_rad: 1e-6                       # optional (Allan Q)
 //     y: ...
 //     z: ...
 //   accel:
 //     x:
-//       white_noise_mps2_per_sqrt_hz: ...            # = VRW in m/s/sqrt(s)
-//       gm_sigma_mps2: ...
-//       gm_beta_per_s: ...
-//       bias_instability_mps2: ...                   # optional
-//       random_walk_mps2_per_sqrt_s: ...             # optional (Allan K)
-//       quantization_mps: ...                        # optional (Allan Q)
+//       used_by_filters:
+//         white_noise_mps2_per_sqrt_hz: ...   # = VRW in m/s/sqrt(s)
+//         gm_sigma_mps2: ...
+//         gm_beta_per_s: ...
 //       method: ...
 //       lod: ...
+//       informative:
+//         bias_instability_mps2: ...
+//         random_walk_mps2_per_sqrt_s: ...
+//         quantization_mps: ...
 //
 // Reading is strict: unknown or missing keys, negative values and an
-// inconsistent 1GMP are errors naming file:line:key.
+// inconsistent 1GMP are errors naming file:line:key. Version-1 files (the
+// same terms flat in each axis, no `axes`) are still read: their Allan terms
+// go to `informative` and their axes are `kUnrecorded` (usable with an
+// identity mounting only); a warning says how to convert them.
 #ifndef BRIDGENAV_CORE_NOISE_MODEL_H_
 #define BRIDGENAV_CORE_NOISE_MODEL_H_
 
@@ -43,50 +58,100 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "core/status.h"
 
 namespace bridgenav {
 
-// One sensor axis. Units: gyro in rad, rad/s; accelerometer in m/s, m/s^2.
-struct AxisNoiseModel {
-  // White-noise PSD^(1/2): gyro rad/s/sqrt(Hz) (= angle random walk N in
-  // rad/sqrt(s)), accel m/s^2/sqrt(Hz) (= velocity random walk in m/s/sqrt(s)).
-  // A sample at rate f has std white_noise_density * sqrt(f).
-  double white_noise_density = 0.0;
-  // 1GMP: steady-state std sigma (rad/s, m/s^2) and beta = 1/Tc (1/s).
-  // sigma = 0 means no correlated term (then beta must be 0 too).
-  double gm_sigma = 0.0;
-  double gm_beta_per_s = 0.0;
-  // Allan-variance terms (IEEE 952): bias instability B (rad/s, m/s^2), rate /
-  // acceleration random walk K (rad/s/sqrt(s), m/s^2/sqrt(s)), quantisation
-  // Q (rad, m/s).
+// Allan-variance terms (IEEE 952) of one axis, kept for the record: bias
+// instability B (rad/s, m/s^2), rate / acceleration random walk K (rad/s/
+// sqrt(s), m/s^2/sqrt(s)), quantisation Q (rad, m/s). No filter reads them.
+struct InformativeNoiseTerms {
+  std::string source;  // e.g. "allan_fit"
   std::optional<double> bias_instability;
   std::optional<double> random_walk;
   std::optional<double> quantization;
+  bool empty() const {
+    return source.empty() && !bias_instability && !random_walk && !quantization;
+  }
+};
+
+// One sensor axis. Units: gyro in rad, rad/s; accelerometer in m/s, m/s^2.
+struct AxisNoiseModel {
+  // Used by the filters. White-noise PSD^(1/2): gyro rad/s/sqrt(Hz) (= angle
+  // random walk N in rad/sqrt(s)), accel m/s^2/sqrt(Hz) (= velocity random
+  // walk in m/s/sqrt(s)). A sample at rate f has std white_noise_density *
+  // sqrt(f).
+  double white_noise_density = 0.0;
+  // Used by the filters. 1GMP: steady-state std sigma (rad/s, m/s^2) and
+  // beta = 1/Tc (1/s). sigma = 0 means no correlated term (then beta must be
+  // 0 too). Its driving-noise PSD is 2 beta sigma^2.
+  double gm_sigma = 0.0;
+  double gm_beta_per_s = 0.0;
   std::string method;  // e.g. "burg", "acf_lsq", "gm_white_ml", "allan"
   int lod = 0;         // wavelet level of decomposition used; 0 = none
+  InformativeNoiseTerms informative;  // never used by the filters
 };
+
+// The axes the per-axis terms refer to.
+enum class NoiseModelAxes {
+  // "sensor": the IMU's own axes as the reader delivers the record (frame s
+  // of core/sensor_setup.h). What `identify` and the simulator know. `run`
+  // maps the model into the body frame with the mounting C_bs, together with
+  // the data (NoiseModelInBodyAxes).
+  kSensor,
+  // "body_rfu": the vehicle body frame right-forward-up (already mounted).
+  kBodyRfu,
+  // Version-1 files, which did not record their axes. Accepted only with an
+  // identity mounting.
+  kUnrecorded,
+};
+const char* NoiseModelAxesName(NoiseModelAxes axes);  // "sensor", "body_rfu", "unrecorded"
 
 struct ImuNoiseModel {
   std::string imu_name;
   double rate_hz = 0.0;
-  std::array<AxisNoiseModel, 3> gyro;   // x, y, z (body RFU axes)
+  NoiseModelAxes axes = NoiseModelAxes::kSensor;
+  std::array<AxisNoiseModel, 3> gyro;   // x, y, z of `axes`
   std::array<AxisNoiseModel, 3> accel;  // x, y, z
 };
 
-// The YAML text of the model (doubles with 17 significant digits, so that
-// reading it back gives the same values bit for bit).
+// The YAML text of the model, version 2 (doubles with 17 significant digits,
+// so that reading it back gives the same values bit for bit).
 std::string NoiseModelToYaml(const ImuNoiseModel& model);
 
 // Writes the model atomically (core/io/atomic_file.h). Validates first.
+// A kUnrecorded model is not written (choose its axes).
 Status WriteNoiseModel(const ImuNoiseModel& model, const std::string& path);
 
-// Reads and validates a noise-model file.
+// Reads and validates a noise-model file (version 2, or version 1 as above).
 StatusOr<ImuNoiseModel> ReadNoiseModel(const std::string& path);
 
 // Consistency checks (non-negative terms, rate > 0, 1GMP sigma and beta both
 // zero or both positive, lod >= 0). `context` prefixes the message.
 Status ValidateNoiseModel(const ImuNoiseModel& model, const std::string& context = "");
+
+// The model in body axes for an IMU mounted with C_bs (w_b = C_bs w_s,
+// core/sensor_setup.h), so that it describes the rotated data the filter
+// sees. kBodyRfu models are returned as they are; kUnrecorded models only
+// when C_bs is the identity (else an error that says how to fix the file).
+// kSensor models: with the sensor axes independent, body component i is
+// y_b,i = sum_j C_ij y_s,j, so with weights w_ij = C_ij^2 (each row sums to
+// 1; |R|^2 elementwise):
+//   white PSD     N_b,i^2   = sum_j w_ij N_j^2          (exact)
+//   1GMP variance s_b,i^2   = sum_j w_ij s_j^2          (exact)
+//   1GMP Tc       Tc_b,i    = sum_j w_ij s_j^2 Tc_j / s_b,i^2
+// The sum of 1GMPs with different Tc is not a 1GMP; the Tc rule keeps the
+// zero-frequency PSD 2 s^2 Tc (the long-term random walk of the integrated
+// bias) exact besides the variance, the same moment matching as the
+// simulator's noise_model_true.yaml. The cross-axis covariances that a
+// rotation creates are dropped (the filters' Qc is diagonal); under a
+// permutation of the axes (90-degree mountings) the mapping is exact.
+// method/lod come from the sensor axis of largest weight; informative terms
+// are not carried over. The result has axes kBodyRfu.
+StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
+                                             const Eigen::Matrix3d& C_bs);
 
 }  // namespace bridgenav
 

@@ -55,6 +55,10 @@ struct GnssSample {
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();              // ENU [m/s]
   Eigen::Vector3d vel_std = Eigen::Vector3d::Constant(kNaN);  // ENU 1-sigma [m/s]
   int num_satellites = -1;  // -1 unknown
+  // Horizontal dilution of precision (NMEA GGA), NaN unknown. Used for R only
+  // when pos_std is unknown and the run asks for it (gnss.position_std_source:
+  // hdop, filters/gnss_measurement.h).
+  double hdop = kNaN;
   // Solution quality: 0 none, 1 single/standalone, 2 DGNSS, 4 RTK fixed,
   // 5 RTK float, 6 dead reckoning (NMEA GGA fix-quality numbering).
   int quality = 1;

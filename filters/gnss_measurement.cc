@@ -39,6 +39,13 @@ Eigen::Vector3d AntennaVelocity(const NavState<double>& x, const Eigen::Vector3d
   return x.v_n + x.q_nb * BodyRateWrtNav(x, w_ib_b).cross(l_ba_b);
 }
 
+double FallbackHorizontalStd(const GnssSample& g, const GnssStdFallback& fallback) {
+  if (fallback.hdop_uere_m > 0.0 && std::isfinite(g.hdop) && g.hdop > 0.0) {
+    return g.hdop * fallback.hdop_uere_m / std::sqrt(2.0);
+  }
+  return fallback.position_std_m;
+}
+
 GnssMeasurement BuildGnssMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_ib_b,
                                      const GnssSample& g, const Eigen::Vector3d& l_ba_b,
                                      const GnssStdFallback& fallback, bool use_velocity) {
@@ -53,7 +60,7 @@ GnssMeasurement BuildGnssMeasurement(const NavState<double>& x, const Eigen::Vec
   m.z.head<3>() = CurvilinearOffset<double>(AntennaPosition(x, l_ba_b), g.lla);
   m.H.block<3, 3>(0, kPos) = -Eigen::Matrix3d::Identity();
   m.H.block<3, 3>(0, kAtt) = -Skew(l_n);
-  const double h_std = fallback.position_std_m;
+  const double h_std = FallbackHorizontalStd(g, fallback);
   const Eigen::Vector3d pos_std(StdOr(g.pos_std.x(), h_std), StdOr(g.pos_std.y(), h_std),
                                 StdOr(g.pos_std.z(), h_std * fallback.vertical_std_ratio));
   m.R.topLeftCorner<3, 3>() = pos_std.cwiseAbs2().asDiagonal();

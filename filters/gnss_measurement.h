@@ -13,7 +13,12 @@
 // H_v = [0, -I, -[(C (w_nb x l)) x] + C [l x] C^T [w_in x], -C [l x], 0]
 // (checked against numerical differentiation in tests/filters). R is diagonal
 // from the receiver's reported standard deviations (ENU); where a format has
-// none (NaN), the fallback of GnssStdFallback.
+// none (NaN), the fallback of GnssStdFallback: with hdop_uere_m > 0 and an
+// HDOP in the sample (NMEA GGA without GST), the horizontal error sigma_H =
+// HDOP x UERE (Misra & Enge 2006, sec. 6.1: sigma_H^2 = sigma_E^2 +
+// sigma_N^2 = HDOP^2 sigma_UERE^2), split equally, sigma_E = sigma_N =
+// HDOP x UERE / sqrt(2); otherwise position_std_m on E and N. Up is
+// vertical_std_ratio x that per-axis sigma in both cases.
 #ifndef BRIDGENAV_FILTERS_GNSS_MEASUREMENT_H_
 #define BRIDGENAV_FILTERS_GNSS_MEASUREMENT_H_
 
@@ -29,7 +34,14 @@ struct GnssStdFallback {
   double position_std_m = 5.0;      // horizontal 1-sigma [m]
   double vertical_std_ratio = 1.5;  // vertical = ratio x horizontal
   double velocity_std_mps = 0.2;    // per axis [m/s]
+  // User equivalent range error for the HDOP fallback [m]; <= 0 = off (the
+  // fixed position_std_m only).
+  double hdop_uere_m = 0.0;
 };
+
+// The per-axis horizontal (E, N) sigma for a sample without a reported
+// position std (see the header comment) [m].
+double FallbackHorizontalStd(const GnssSample& g, const GnssStdFallback& fallback);
 
 struct GnssMeasurement {
   int dim = 0;                // 3 (position) or 6 (position and velocity)

@@ -16,20 +16,11 @@ ImuPropagatorOptions PropagatorOptions(const InsGnssFilterOptions& o) {
   return p;
 }
 
-NoisePsd BiasPsd(const InsGnssFilterOptions& o) {
-  NoisePsd q = ContinuousNoisePsd(o.noise);
-  if (o.bias_model == BiasModel::kRandomWalk) {
-    for (int s = 0; s < 2; ++s) {
-      for (int i = 0; i < 3; ++i) {
-        const AxisNoiseModel& a = s == 0 ? o.noise.gyro[i] : o.noise.accel[i];
-        if (a.random_walk) {
-          q((s == 0 ? kNoiseGyroBias : kNoiseAccelBias) + i) = *a.random_walk * *a.random_walk;
-        }
-      }
-    }
-  }
-  return q;
-}
+// Both bias models take the bias PSD from the used 1GMP, q_b = 2 beta
+// sigma^2: the random-walk solution keeps its short-term growth and drops
+// the decay (PropagatorOptions). The informative Allan random walk of the
+// noise model overlaps the 1GMP and is never used (core/noise_model.h).
+NoisePsd BiasPsd(const InsGnssFilterOptions& o) { return ContinuousNoisePsd(o.noise); }
 
 bool HoldsTurnOnOffset(const InsGnssFilterOptions& o) {
   return o.bias_model == BiasModel::kGaussMarkov;

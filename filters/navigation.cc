@@ -35,17 +35,16 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
                            "' needs the SOEKF / FIS, which are not in this build yet; "
                            "available: ekf, ekf-rw");
   }
-  if (c.gnss.position_std_source == GnssStdSource::kHdop) {
-    return Status::Error(
-        "field 'gnss.position_std_source': hdop is not available yet (the readers do not "
-        "keep HDOP); use fixed");
-  }
   const SensorSetup sensor = MakeSensorSetup(c.sensor);
-  o.filter.noise = noise;
+  // The data is rotated into the body frame (MountedImuSource): so is the model.
+  BRIDGENAV_ASSIGN_OR_RETURN(o.filter.noise, NoiseModelInBodyAxes(noise, sensor.C_bs));
   o.filter.lever_arm_b_m = sensor.l_ba_b;
   o.filter.gnss_std.position_std_m = c.gnss.position_std_m;
   o.filter.gnss_std.vertical_std_ratio = c.gnss.vertical_std_ratio;
   o.filter.gnss_std.velocity_std_mps = c.gnss.velocity_std_mps;
+  if (c.gnss.position_std_source == GnssStdSource::kHdop) {
+    o.filter.gnss_std.hdop_uere_m = c.gnss.uere_m;
+  }
   o.filter.gating_probability = c.filter.gating_probability;
   o.filter.covariance_interval_s = c.filter.covariance_interval_s;
   o.filter.process_noise_scale = c.noise.process_noise_scale;

@@ -39,9 +39,10 @@ struct NavigationSummary {
 void SetStdFromCovariance(const ErrorStateMatrix& P, TrajectoryPoint* point);
 
 // The options of a run configuration (core/run_config.h) with its noise
-// model. Solutions available in this build: ekf (1GMP biases) and ekf-rw
-// (random-walk biases, KF-GINS style); the SOEKF and FIS solutions are an
-// error that says so.
+// model, mapped into body axes through the mounting as the IMU data is
+// (NoiseModelInBodyAxes, core/noise_model.h). Solutions available in this
+// build: ekf (1GMP biases) and ekf-rw (random-walk biases, KF-GINS style);
+// the SOEKF and FIS solutions are an error that says so.
 StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& config,
                                                         const ImuNoiseModel& noise);
 

@@ -221,6 +221,14 @@ double AllanModelAvar(const AllanNoiseTerms& t, double tau_s) {
   return avar;
 }
 
+double NoiseModelAvar(const AxisNoiseModel& axis, double tau_s) {
+  double avar = axis.white_noise_density * axis.white_noise_density / tau_s;
+  if (axis.gm_sigma > 0.0 && axis.gm_beta_per_s > 0.0) {
+    avar += GaussMarkovAvar(axis.gm_sigma, 1.0 / axis.gm_beta_per_s, tau_s);
+  }
+  return avar;
+}
+
 StatusOr<AllanNoiseTerms> FitAllanNoiseTerms(
     const std::vector<AllanPoint>& curve, const AllanFitOptions& options) {
   BRIDGENAV_RETURN_IF_ERROR(options.Validate());

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/noise_model.h"
 #include "core/status.h"
 #include "identification/allan.h"
 
@@ -71,6 +72,11 @@ struct AllanNoiseTerms {
 
 // Model AVAR of the fitted terms at tau.
 double AllanModelAvar(const AllanNoiseTerms& terms, double tau_s);
+
+// AVAR at tau of the terms of a noise-model axis that the filters use
+// (core/noise_model.h): white N^2 / tau plus the 1GMP (GaussMarkovAvar). The
+// informative terms are left out, as the filters leave them out.
+double NoiseModelAvar(const AxisNoiseModel& axis, double tau_s);
 
 // Weighted NNLS fit of the enabled terms to `curve` (profile search over Tc
 // when fit_gauss_markov). Errors: too few usable points, bad options.

@@ -478,6 +478,7 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
   ImuNoiseModel model;
   model.imu_name = choice.imu_name;
   model.rate_hz = 1.0 / result.dt_s;
+  model.axes = NoiseModelAxes::kSensor;  // the axes of the record, as read
   const int lod = MethodUsesLod(choice.gm_method) ? choice.lod : 0;
   for (int a = 0; a < kNumAxes; ++a) {
     const AxisIdentification& ax = result.axes[a];
@@ -500,18 +501,28 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
     m.method = choice.gm_method == IdentMethod::kMl ? "gm_white_ml" : IdentMethodName(e->method);
     m.lod = lod;
     const bool allan_ok = ax.has_allan && ax.allan_error.empty();
-    if (allan_ok && ax.allan_terms.white > 0.0) {
-      // N [u sqrt(s)] = white-noise density [u / sqrt(Hz)] (allan_fit.h).
+    // The white density from the estimator that found the 1GMP when it
+    // estimates one jointly (ml, allan), so that the two used terms split the
+    // power consistently; for the AR/ACF methods the Allan N (N [u sqrt(s)]
+    // = white-noise density [u / sqrt(Hz)], allan_fit.h), else ml, else the
+    // first-difference estimate.
+    if (choice.gm_method == IdentMethod::kMl && ax.has_ml) {
+      m.white_noise_density = ax.ml.white_density;
+    } else if (allan_ok && ax.allan_terms.white > 0.0) {
       m.white_noise_density = ax.allan_terms.white;
     } else if (ax.has_ml) {
       m.white_noise_density = ax.ml.white_density;
     } else {
       m.white_noise_density = ax.white_sigma_first_diff * std::sqrt(result.dt_s);
     }
+    // The Allan B, K and Q describe the same low-frequency power as the 1GMP
+    // (and Q the short-tau end): informative only, never used terms.
     if (allan_ok) {
-      if (ax.allan_terms.bias_instability > 0.0) m.bias_instability = ax.allan_terms.bias_instability;
-      if (ax.allan_terms.rate_random_walk > 0.0) m.random_walk = ax.allan_terms.rate_random_walk;
-      if (ax.allan_terms.quantization > 0.0) m.quantization = ax.allan_terms.quantization;
+      InformativeNoiseTerms& info = m.informative;
+      if (ax.allan_terms.bias_instability > 0.0) info.bias_instability = ax.allan_terms.bias_instability;
+      if (ax.allan_terms.rate_random_walk > 0.0) info.random_walk = ax.allan_terms.rate_random_walk;
+      if (ax.allan_terms.quantization > 0.0) info.quantization = ax.allan_terms.quantization;
+      if (!info.empty()) info.source = "allan_fit";
     }
     (IsGyroAxis(a) ? model.gyro : model.accel)[SensorComponent(a)] = m;
   }

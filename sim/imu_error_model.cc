@@ -217,6 +217,7 @@ ImuNoiseModel TrueNoiseModel(const ImuErrorProfile& profile) {
   ImuNoiseModel m;
   m.imu_name = profile.name;
   m.rate_hz = profile.sample_rate_hz;
+  m.axes = NoiseModelAxes::kSensor;  // errors are generated on the IMU's own axes
   const double dt = 1.0 / profile.sample_rate_hz;
   for (int s = 0; s < 2; ++s) {
     const TriadErrorParams& t = s == 0 ? profile.gyro : profile.accel;
@@ -229,7 +230,10 @@ ImuNoiseModel TrueNoiseModel(const ImuErrorProfile& profile) {
         a.gm_sigma = std::sqrt(v1 + v2);
         a.gm_beta_per_s = (v1 + v2) / (v1 * t.gm_tc_s[i] + v2 * t.gm2_tc_s[i]);
       }
-      if (t.quantization_lsb > 0.0) a.quantization = t.quantization_lsb * dt / std::sqrt(12.0);
+      if (t.quantization_lsb > 0.0) {
+        a.informative.source = "quantization_lsb";
+        a.informative.quantization = t.quantization_lsb * dt / std::sqrt(12.0);
+      }
       a.method = "truth_moment_matched";
       a.lod = 0;
     }

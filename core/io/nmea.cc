@@ -222,9 +222,9 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
         if (ns < 0) return s.Error(7, "satellite count must be >= 0");
         ep->e.sats_used_gga = ns;
       }
-      double hdop;
-      BRIDGENAV_RETURN_IF_ERROR(s.Double(8, &hdop, &p3));
-      if (p3) ep->e.hdop = hdop;
+      double hdop = kNaN;
+      bool has_hdop = false;
+      BRIDGENAV_RETURN_IF_ERROR(s.Double(8, &hdop, &has_hdop));
       double lat, lon, alt, sep = 0.0;
       BRIDGENAV_RETURN_IF_ERROR(s.Angle(2, 'N', 'S', 90, &lat, &p1));
       BRIDGENAV_RETURN_IF_ERROR(s.Angle(4, 'E', 'W', 180, &lon, &p2));
@@ -232,6 +232,12 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
       bool p_sep = false;
       BRIDGENAV_RETURN_IF_ERROR(s.Double(11, &sep, &p_sep));
       const int quality = QualityFromGga(q);
+      if (quality > 0 && has_hdop && !(hdop > 0.0)) {
+        // HDOP feeds R when the receiver reports no accuracy (GST): a fix
+        // with HDOP <= 0 is a broken line, not "unknown" (leave it empty).
+        return s.Error(8, "HDOP of a fix must be > 0, got " + std::string(s.field(8)));
+      }
+      if (has_hdop) ep->e.sample.hdop = hdop;
       if (quality > 0 && p1 && p2 && p3) {
         if (!s.field(10).empty() && s.field(10) != "M")
           return s.Error(10, "altitude unit must be M");

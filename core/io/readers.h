@@ -79,16 +79,16 @@ struct NmeaReadStats {
 struct NmeaEpoch {
   // `sample.t`; `sample.lla` and `sample.quality` from GGA (without GGA:
   // RMC latitude/longitude with h = NaN, quality 0, no fix); `sample.pos_std`
-  // from GST, else NaN; `sample.num_satellites` = GSA count of used
-  // satellites, else GGA. `sample.has_velocity` stays false: NMEA gives only a
-  // 2D speed/course without accuracy, kept below.
+  // from GST, else NaN; `sample.hdop` from GGA field 8, else NaN;
+  // `sample.num_satellites` = GSA count of used satellites, else GGA.
+  // `sample.has_velocity` stays false: NMEA gives only a 2D speed/course
+  // without accuracy, kept below.
   GnssSample sample;
   bool has_fix = false;            // quality > 0 and a position
   int sats_used_gga = -1;          // GGA field 7
   int sats_used_gsa = -1;          // sum of the PRNs listed by the epoch's GSA sentences
   int sats_in_view_gsv = -1;       // sum over talkers of the GSV "satellites in view"
   int fix_type_gsa = -1;           // GSA: 1 none, 2 2D, 3 3D
-  double hdop = kNaN;
   bool has_horizontal_velocity = false;  // RMC or VTG speed and course
   double speed_mps = kNaN;
   double course_rad = kNaN;        // true course over ground, clockwise from north

@@ -52,7 +52,7 @@ TEST(IoNmeaTest, ClassicSentencesWithPublishedChecksums) {
   EXPECT_NEAR(e.sample.lla[2], 545.4 + 46.9, 1e-9);  // MSL altitude + geoid separation
   EXPECT_EQ(e.sample.quality, 1);
   EXPECT_EQ(e.sample.num_satellites, 8);
-  EXPECT_DOUBLE_EQ(e.hdop, 0.9);
+  EXPECT_DOUBLE_EQ(e.sample.hdop, 0.9);
   ASSERT_TRUE(e.has_horizontal_velocity);
   EXPECT_NEAR(e.speed_mps, 22.4 * 1852.0 / 3600.0, 1e-12);
   EXPECT_NEAR(e.course_rad, DegToRad(84.4), 1e-12);

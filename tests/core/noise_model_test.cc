@@ -1,5 +1,7 @@
 #include "core/noise_model.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -10,6 +12,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include "core/error_state_model.h"
+#include "core/sensor_setup.h"
+#include "core/units.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav {
@@ -36,10 +43,11 @@ ImuNoiseModel SampleModel() {
     a.method = "";
     a.lod = 0;
   }
-  m.gyro[0].bias_instability = 4.8e-5;
-  m.gyro[1].random_walk = 1.234567890123456789e-6;
-  m.gyro[2].quantization = 3e-7;
-  m.accel[2].bias_instability = 0.0;
+  m.gyro[0].informative.source = "allan_fit";
+  m.gyro[0].informative.bias_instability = 4.8e-5;
+  m.gyro[1].informative.random_walk = 1.234567890123456789e-6;
+  m.gyro[2].informative.quantization = 3e-7;
+  m.accel[2].informative.bias_instability = 0.0;
   return m;
 }
 
@@ -51,9 +59,10 @@ void ExpectAxisEq(const AxisNoiseModel& a, const AxisNoiseModel& b) {
   EXPECT_EQ(a.white_noise_density, b.white_noise_density);  // bit-exact (17 digits)
   EXPECT_EQ(a.gm_sigma, b.gm_sigma);
   EXPECT_EQ(a.gm_beta_per_s, b.gm_beta_per_s);
-  EXPECT_EQ(a.bias_instability, b.bias_instability);
-  EXPECT_EQ(a.random_walk, b.random_walk);
-  EXPECT_EQ(a.quantization, b.quantization);
+  EXPECT_EQ(a.informative.source, b.informative.source);
+  EXPECT_EQ(a.informative.bias_instability, b.informative.bias_instability);
+  EXPECT_EQ(a.informative.random_walk, b.informative.random_walk);
+  EXPECT_EQ(a.informative.quantization, b.informative.quantization);
   EXPECT_EQ(a.method, b.method);
   EXPECT_EQ(a.lod, b.lod);
 }
@@ -67,6 +76,7 @@ TEST(NoiseModelTest, RoundTripIsExact) {
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back->imu_name, m.imu_name);
   EXPECT_EQ(back->rate_hz, m.rate_hz);
+  EXPECT_EQ(back->axes, NoiseModelAxes::kSensor);
   for (int i = 0; i < 3; ++i) {
     ExpectAxisEq(back->gyro[i], m.gyro[i]);
     ExpectAxisEq(back->accel[i], m.accel[i]);
@@ -96,14 +106,14 @@ TEST(NoiseModelTest, UnknownKeyIsReportedWithFileAndLine) {
   std::string text = ValidText();
   const std::string anchor = "gm_beta_per_s";
   const size_t pos = text.find(anchor);  // first one: gyro.x
-  text.insert(pos, "gm_beta_typo: 1\n    ");  // axis keys are indented by 4
+  text.insert(pos, "gm_beta_typo: 1\n      ");  // used_by_filters keys: indent 6
   const std::string path = temp_dir.File("noise_unknown.yaml");
   WriteText(path, text);
   const auto r = ReadNoiseModel(path);
   ASSERT_FALSE(r.ok());
   EXPECT_THAT(r.status().message(),
               HasSubstr(path + ":" + std::to_string(LineOf(text, "gm_beta_typo")) +
-                        ": field 'gyro.x.gm_beta_typo'"));
+                        ": field 'gyro.x.used_by_filters.gm_beta_typo'"));
   EXPECT_THAT(r.status().message(), HasSubstr("unknown key"));
 }
 
@@ -118,13 +128,14 @@ TEST(NoiseModelTest, MissingAxisAndMissingKeyAreErrors) {
     WriteText(path, text);
     const auto r = ReadNoiseModel(path);
     ASSERT_FALSE(r.ok());
-    EXPECT_THAT(r.status().message(), HasSubstr("accel.x.white_noise_mps2_per_sqrt_hz"));
+    EXPECT_THAT(r.status().message(),
+                HasSubstr("accel.x.used_by_filters.white_noise_mps2_per_sqrt_hz"));
     EXPECT_THAT(r.status().message(), HasSubstr("missing required key"));
   }
   {
     const std::string text =
-        "format: bridgenav_noise_model\nversion: 1\nimu_name: a\nrate_hz: 100\n"
-        "gyro: {}\naccel: {}\n";
+        "format: bridgenav_noise_model\nversion: 2\nimu_name: a\nrate_hz: 100\n"
+        "axes: sensor\ngyro: {}\naccel: {}\n";
     const std::string path = temp_dir.File("noise_missing_axis.yaml");
     WriteText(path, text);
     const auto r = ReadNoiseModel(path);
@@ -149,18 +160,21 @@ TEST(NoiseModelTest, BadValuesAreErrorsNamingTheField) {
     std::string key, value, field, what;
   };
   const std::vector<Case> cases = {
-      {"white_noise_rad_per_s_per_sqrt_hz", "-1e-4", "gyro.x.white_noise_rad_per_s_per_sqrt_hz",
-       "must be finite and >= 0"},
-      {"white_noise_rad_per_s_per_sqrt_hz", "abc", "gyro.x.white_noise_rad_per_s_per_sqrt_hz",
-       "cannot convert"},
-      {"white_noise_rad_per_s_per_sqrt_hz", ".nan", "gyro.x.white_noise_rad_per_s_per_sqrt_hz",
-       "not finite"},
-      {"gm_beta_per_s", "0", "gyro.x.gm_beta_per_s", "both zero"},
+      {"white_noise_rad_per_s_per_sqrt_hz", "-1e-4",
+       "gyro.x.used_by_filters.white_noise_rad_per_s_per_sqrt_hz", "must be finite and >= 0"},
+      {"white_noise_rad_per_s_per_sqrt_hz", "abc",
+       "gyro.x.used_by_filters.white_noise_rad_per_s_per_sqrt_hz", "cannot convert"},
+      {"white_noise_rad_per_s_per_sqrt_hz", ".nan",
+       "gyro.x.used_by_filters.white_noise_rad_per_s_per_sqrt_hz", "not finite"},
+      {"gm_beta_per_s", "0", "gyro.x.used_by_filters.gm_beta_per_s", "both zero"},
       {"lod", "-2", "gyro.x.lod", "must be >= 0"},
       {"rate_hz", "0", "rate_hz", "must be positive"},
-      {"version", "2", "version", "unsupported version 2"},
+      {"version", "3", "version", "unsupported version 3 (this build reads 1 and 2)"},
+      {"version", "0", "version", "unsupported version 0"},
       {"format", "something_else", "format", "expected 'bridgenav_noise_model'"},
-      {"bias_instability_rad_per_s", "-3", "gyro.x.bias_instability_rad_per_s", ">= 0"},
+      {"axes", "ned", "axes", "expected sensor or body_rfu, got 'ned'"},
+      {"bias_instability_rad_per_s", "-3", "gyro.x.informative.bias_instability_rad_per_s",
+       ">= 0"},
   };
   for (const Case& c : cases) {
     const std::string text = ReplaceValue(ValidText(), c.key, c.value);
@@ -196,7 +210,7 @@ TEST(NoiseModelTest, InvalidModelIsNotWritten) {
   std::remove(path.c_str());
   const Status st = WriteNoiseModel(m, path);
   ASSERT_FALSE(st.ok());
-  EXPECT_THAT(st.message(), HasSubstr("gyro.y.gm_sigma_rad_per_s"));
+  EXPECT_THAT(st.message(), HasSubstr("gyro.y.used_by_filters.gm_sigma_rad_per_s"));
   struct stat info;
   EXPECT_NE(stat(path.c_str(), &info), 0) << "no file may be left behind";
   m = SampleModel();
@@ -204,6 +218,236 @@ TEST(NoiseModelTest, InvalidModelIsNotWritten) {
   EXPECT_FALSE(ValidateNoiseModel(m).ok());
   EXPECT_TRUE(ValidateNoiseModel(SampleModel()).ok());
   EXPECT_FALSE(WriteNoiseModel(SampleModel(), "/nonexistent_dir_xyz/model.yaml").ok());
+}
+
+// The file says which terms the filters use: a `used_by_filters` section with
+// exactly the white noise and the 1GMP, the Allan terms apart, and the axes.
+TEST(NoiseModelTest, FileSeparatesUsedAndInformativeTermsAndRecordsAxes) {
+  const std::string text = NoiseModelToYaml(SampleModel());
+  EXPECT_THAT(text, HasSubstr("version: 2\n"));
+  EXPECT_THAT(text, HasSubstr("axes: sensor"));
+  EXPECT_THAT(text, HasSubstr("used_by_filters:\n      white_noise_rad_per_s_per_sqrt_hz: "));
+  EXPECT_THAT(text, HasSubstr("informative:\n      source: \"allan_fit\"\n"
+                              "      bias_instability_rad_per_s: "));
+  // The used section of gyro x holds three keys and nothing else.
+  const size_t used = text.find("used_by_filters:");
+  const size_t method = text.find("method:", used);
+  const std::string section = text.substr(used, method - used);
+  EXPECT_EQ(std::count(section.begin(), section.end(), '\n'), 4) << section;
+  EXPECT_THAT(section, HasSubstr("gm_sigma_rad_per_s"));
+  EXPECT_THAT(section, HasSubstr("gm_beta_per_s"));
+  // An axis without Allan terms has no informative section.
+  ImuNoiseModel m = SampleModel();
+  for (auto& a : m.gyro) a.informative = InformativeNoiseTerms();
+  for (auto& a : m.accel) a.informative = InformativeNoiseTerms();
+  EXPECT_THAT(NoiseModelToYaml(m), ::testing::Not(HasSubstr("informative:")));
+  m.axes = NoiseModelAxes::kBodyRfu;
+  EXPECT_THAT(NoiseModelToYaml(m), HasSubstr("axes: body_rfu"));
+}
+
+// A version-2 file with a term outside its section says where it belongs.
+TEST(NoiseModelTest, FlatTermInVersionTwoFileNamesItsSection) {
+  const TempDir temp_dir("bridgenav_noise");
+  for (const auto& [key, section] :
+       std::vector<std::pair<std::string, std::string>>{
+           {"rate_random_walk_rad_per_s_per_sqrt_s", "'informative' section"},
+           {"gm_sigma_rad_per_s", "'used_by_filters' section"}}) {
+    std::string text = ValidText();
+    const size_t pos = text.find("    method:");  // gyro.x, axis level (indent 4)
+    text.insert(pos, "    " + key + ": 1e-6\n");
+    const std::string path = temp_dir.File("noise_flat.yaml");
+    WriteText(path, text);
+    const auto r = ReadNoiseModel(path);
+    ASSERT_FALSE(r.ok()) << key;
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+    EXPECT_THAT(r.status().message(),
+                HasSubstr(path + ":" + std::to_string(line) + ": field 'gyro.x." + key + "'"));
+    EXPECT_THAT(r.status().message(), HasSubstr(section));
+  }
+}
+
+// Version-1 files (every term flat, no axes; what `identify` wrote before)
+// are read: the Allan terms become informative and no longer reach Qc (the
+// old random walk here is 100x the 1GMP's), the axes are unrecorded.
+TEST(NoiseModelTest, VersionOneFileIsReadWithAllanTermsInformative) {
+  const TempDir temp_dir("bridgenav_noise");
+  std::string text =
+      "format: bridgenav_noise_model\nversion: 1\nimu_name: old\nrate_hz: 200\n";
+  for (const char* sensor : {"gyro", "accel"}) {
+    const bool g = std::string(sensor) == "gyro";
+    text += std::string(sensor) + ":\n";
+    for (const char* axis : {"x", "y", "z"}) {
+      text += std::string("  ") + axis + ":\n";
+      text += g ? "    white_noise_rad_per_s_per_sqrt_hz: 5e-4\n    gm_sigma_rad_per_s: 1e-4\n"
+                  "    gm_beta_per_s: 0.01\n    bias_instability_rad_per_s: 5e-5\n"
+                  "    rate_random_walk_rad_per_s_per_sqrt_s: 1.4e-4\n"
+                  "    quantization_rad: 3e-7\n"
+                : "    white_noise_mps2_per_sqrt_hz: 2e-3\n    gm_sigma_mps2: 1e-2\n"
+                  "    gm_beta_per_s: 0.001\n    random_walk_mps2_per_sqrt_s: 4.5e-3\n";
+      text += "    method: \"gm_white_ml\"\n    lod: 0\n";
+    }
+  }
+  const std::string path = temp_dir.File("noise_v1.yaml");
+  WriteText(path, text);
+  const auto r = ReadNoiseModel(path);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->axes, NoiseModelAxes::kUnrecorded);
+  EXPECT_EQ(r->gyro[1].white_noise_density, 5e-4);
+  EXPECT_EQ(r->gyro[1].gm_sigma, 1e-4);
+  EXPECT_EQ(r->accel[2].gm_beta_per_s, 0.001);
+  EXPECT_EQ(r->gyro[0].informative.source, "allan_fit");
+  EXPECT_EQ(r->gyro[0].informative.bias_instability, 5e-5);
+  EXPECT_EQ(r->gyro[2].informative.random_walk, 1.4e-4);
+  EXPECT_EQ(r->gyro[2].informative.quantization, 3e-7);
+  EXPECT_EQ(r->accel[0].informative.random_walk, 4.5e-3);
+  EXPECT_FALSE(r->accel[0].informative.bias_instability.has_value());
+  const NoisePsd q = ContinuousNoisePsd(*r);
+  EXPECT_DOUBLE_EQ(q(kNoiseGyroBias + 2), 2.0 * 0.01 * 1e-8);
+  EXPECT_DOUBLE_EQ(q(kNoiseAccelBias + 0), 2.0 * 0.001 * 1e-4);
+  // A version-1 model is not written back without its axes.
+  const Status st = WriteNoiseModel(*r, temp_dir.File("noise_v1_out.yaml"));
+  ASSERT_FALSE(st.ok());
+  EXPECT_THAT(st.message(), HasSubstr("field 'axes'"));
+  // Version 1 with version-2 keys is an error, not a silent mix.
+  WriteText(path, text + "axes: sensor\n");
+  EXPECT_THAT(ReadNoiseModel(path).status().message(), HasSubstr("version 1 has no 'axes'"));
+}
+
+// ---- NoiseModelInBodyAxes ----------------------------------------------------
+
+// Distinct values on every axis, sensor axes.
+ImuNoiseModel Anisotropic() {
+  ImuNoiseModel m;
+  m.imu_name = "aniso";
+  m.rate_hz = 100.0;
+  m.axes = NoiseModelAxes::kSensor;
+  for (int j = 0; j < 3; ++j) {
+    m.gyro[j].white_noise_density = 1e-4 * (1 + j);
+    m.gyro[j].gm_sigma = 1e-5 * (1 + 2 * j);
+    m.gyro[j].gm_beta_per_s = 1.0 / (100.0 * (1 + j));
+    m.gyro[j].method = "g" + std::to_string(j);
+    m.gyro[j].lod = j;
+    m.accel[j].white_noise_density = 2e-3 * (3 - j);
+    m.accel[j].gm_sigma = 1e-3 * (1 + j);
+    m.accel[j].gm_beta_per_s = 1.0 / (50.0 + 500.0 * j);
+    m.accel[j].method = "a" + std::to_string(j);
+  }
+  m.gyro[0].informative.bias_instability = 1e-5;
+  return m;
+}
+
+TEST(NoiseModelAxesTest, IdentityMountingKeepsTheUsedTerms) {
+  const ImuNoiseModel m = Anisotropic();
+  const auto b = NoiseModelInBodyAxes(m, Eigen::Matrix3d::Identity());
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  EXPECT_EQ(b->axes, NoiseModelAxes::kBodyRfu);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(b->gyro[i].white_noise_density, m.gyro[i].white_noise_density);
+    EXPECT_DOUBLE_EQ(b->gyro[i].gm_sigma, m.gyro[i].gm_sigma);
+    EXPECT_DOUBLE_EQ(b->gyro[i].gm_beta_per_s, m.gyro[i].gm_beta_per_s);
+    EXPECT_DOUBLE_EQ(b->accel[i].gm_beta_per_s, m.accel[i].gm_beta_per_s);
+    EXPECT_EQ(b->gyro[i].method, m.gyro[i].method);
+  }
+  EXPECT_TRUE(b->gyro[0].informative.empty());  // not carried into body axes
+}
+
+// A 90-degree yaw mounting permutes the axes: the mapping is exact.
+TEST(NoiseModelAxesTest, NinetyDegreeMountingPermutesAxesExactly) {
+  const ImuNoiseModel m = Anisotropic();
+  const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, 0.0, DegToRad(90.0));
+  const auto b = NoiseModelInBodyAxes(m, C_bs);
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  int moved = 0;
+  for (int i = 0; i < 3; ++i) {
+    int j = 0;
+    C_bs.row(i).cwiseAbs().maxCoeff(&j);
+    moved += j != i;
+    for (const auto* s : {&m.gyro, &m.accel}) {
+      const auto& body = s == &m.gyro ? b->gyro : b->accel;
+      EXPECT_NEAR(body[i].white_noise_density, (*s)[j].white_noise_density,
+                  1e-12 * (*s)[j].white_noise_density);
+      EXPECT_NEAR(body[i].gm_sigma, (*s)[j].gm_sigma, 1e-12 * (*s)[j].gm_sigma);
+      EXPECT_NEAR(body[i].gm_beta_per_s, (*s)[j].gm_beta_per_s, 1e-12 * (*s)[j].gm_beta_per_s);
+      EXPECT_EQ(body[i].method, (*s)[j].method);
+    }
+  }
+  EXPECT_EQ(moved, 2);  // x and y swap, z stays
+}
+
+// 45 degrees about z: body x and y each see half of the power of sensor x and
+// y (weights C^2 = 1/2), the 1GMP Tc is the variance-weighted mean (zero-
+// frequency PSD 2 sigma^2 Tc kept), z is untouched; and under any rotation
+// the totals over the axes of white PSD, 1GMP variance and 2 sigma^2 Tc are
+// kept (the columns of C^2 sum to 1 too).
+TEST(NoiseModelAxesTest, RotationMapsVariancesThroughSquaredElements) {
+  const ImuNoiseModel m = Anisotropic();
+  const Eigen::Matrix3d C45 =
+      Eigen::AngleAxisd(DegToRad(45.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const auto b = NoiseModelInBodyAxes(m, C45);
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  const AxisNoiseModel &gx = m.gyro[0], &gy = m.gyro[1];
+  const double n2 = 0.5 * (gx.white_noise_density * gx.white_noise_density +
+                           gy.white_noise_density * gy.white_noise_density);
+  const double v = 0.5 * (gx.gm_sigma * gx.gm_sigma + gy.gm_sigma * gy.gm_sigma);
+  const double vtc = 0.5 * (gx.gm_sigma * gx.gm_sigma / gx.gm_beta_per_s +
+                            gy.gm_sigma * gy.gm_sigma / gy.gm_beta_per_s);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(b->gyro[i].white_noise_density, std::sqrt(n2), 1e-12 * std::sqrt(n2));
+    EXPECT_NEAR(b->gyro[i].gm_sigma, std::sqrt(v), 1e-12 * std::sqrt(v));
+    EXPECT_NEAR(1.0 / b->gyro[i].gm_beta_per_s, vtc / v, 1e-9 * vtc / v);
+  }
+  // Numbers: sigma^2 = (1e-10 + 9e-10) / 2, Tc = (1e-10 100 + 9e-10 200) / 1e-9 = 190 s.
+  EXPECT_NEAR(1.0 / b->gyro[0].gm_beta_per_s, 190.0, 1e-9);
+  EXPECT_DOUBLE_EQ(b->gyro[2].gm_sigma, m.gyro[2].gm_sigma);
+  EXPECT_DOUBLE_EQ(b->gyro[2].gm_beta_per_s, m.gyro[2].gm_beta_per_s);
+
+  const Eigen::Matrix3d C =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
+  const auto r = NoiseModelInBodyAxes(m, C);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  for (const auto* s : {&m.accel, &m.gyro}) {
+    const auto& body = s == &m.gyro ? r->gyro : r->accel;
+    double n_in = 0, n_out = 0, v_in = 0, v_out = 0, a_in = 0, a_out = 0;
+    for (int i = 0; i < 3; ++i) {
+      n_in += std::pow((*s)[i].white_noise_density, 2);
+      n_out += std::pow(body[i].white_noise_density, 2);
+      v_in += std::pow((*s)[i].gm_sigma, 2);
+      v_out += std::pow(body[i].gm_sigma, 2);
+      a_in += std::pow((*s)[i].gm_sigma, 2) / (*s)[i].gm_beta_per_s;
+      a_out += std::pow(body[i].gm_sigma, 2) / body[i].gm_beta_per_s;
+      EXPECT_GT(body[i].gm_sigma, 0.0);
+    }
+    EXPECT_NEAR(n_out / n_in, 1.0, 1e-12);
+    EXPECT_NEAR(v_out / v_in, 1.0, 1e-12);
+    EXPECT_NEAR(a_out / a_in, 1.0, 1e-12);
+  }
+  // An isotropic model is unchanged by any rotation.
+  ImuNoiseModel iso = m;
+  for (int i = 0; i < 3; ++i) iso.gyro[i] = iso.gyro[0];
+  const auto ri = NoiseModelInBodyAxes(iso, C);
+  ASSERT_TRUE(ri.ok());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(ri->gyro[i].gm_beta_per_s, iso.gyro[0].gm_beta_per_s, 1e-15);
+    EXPECT_NEAR(ri->gyro[i].white_noise_density, iso.gyro[0].white_noise_density, 1e-15);
+  }
+}
+
+TEST(NoiseModelAxesTest, BodyModelIsKeptAndUnrecordedAxesNeedIdentityMounting) {
+  const Eigen::Matrix3d C_bs = MountingFromRpy(DegToRad(180.0), 0.0, DegToRad(90.0));
+  ImuNoiseModel m = Anisotropic();
+  m.axes = NoiseModelAxes::kBodyRfu;
+  auto b = NoiseModelInBodyAxes(m, C_bs);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(b->gyro[0].white_noise_density, m.gyro[0].white_noise_density);
+  EXPECT_EQ(b->gyro[1].gm_sigma, m.gyro[1].gm_sigma);
+  m.axes = NoiseModelAxes::kUnrecorded;
+  b = NoiseModelInBodyAxes(m, Eigen::Matrix3d::Identity());
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(b->axes, NoiseModelAxes::kBodyRfu);
+  b = NoiseModelInBodyAxes(m, C_bs);
+  ASSERT_FALSE(b.ok());
+  EXPECT_THAT(b.status().message(), HasSubstr("field 'axes'"));
+  EXPECT_THAT(b.status().message(), HasSubstr("axes: sensor"));
 }
 
 }  // namespace

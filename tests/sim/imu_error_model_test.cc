@@ -260,8 +260,9 @@ TEST(TrueNoiseModelTest, MicroIbbLikeProfileConvertsWithMomentMatching) {
     EXPECT_NEAR(m.accel[i].gm_sigma * m.accel[i].gm_sigma / m.accel[i].gm_beta_per_s, area,
                 1e-12 * area);
   }
-  ASSERT_TRUE(m.gyro[0].quantization.has_value());
-  EXPECT_NEAR(*m.gyro[0].quantization, DegToRad(8.75e-3) * 0.005 / std::sqrt(12.0), 1e-15);
+  EXPECT_EQ(m.axes, NoiseModelAxes::kSensor);
+  ASSERT_TRUE(m.gyro[0].informative.quantization.has_value());
+  EXPECT_NEAR(*m.gyro[0].informative.quantization, DegToRad(8.75e-3) * 0.005 / std::sqrt(12.0), 1e-15);
   EXPECT_EQ(m.gyro[2].method, "truth_moment_matched");
   EXPECT_NEAR(TurnOnBiasSigma(p, p.gyro), DegToRad(0.5) / std::sqrt(3.0), 1e-15);
 
