@@ -501,14 +501,13 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
     m.method = choice.gm_method == IdentMethod::kMl ? "gm_white_ml" : IdentMethodName(e->method);
     m.lod = lod;
     const bool allan_ok = ax.has_allan && ax.allan_error.empty();
-    // The white density from the estimator that found the 1GMP when it
-    // estimates one jointly (ml, allan), so that the two used terms split the
-    // power consistently; for the AR/ACF methods the Allan N (N [u sqrt(s)]
-    // = white-noise density [u / sqrt(Hz)], allan_fit.h), else ml, else the
-    // first-difference estimate.
-    if (choice.gm_method == IdentMethod::kMl && ax.has_ml) {
-      m.white_noise_density = ax.ml.white_density;
-    } else if (allan_ok && ax.allan_terms.white > 0.0) {
+    // The white density: the Allan N when the fit found it (N [u sqrt(s)] =
+    // white-noise density [u / sqrt(Hz)], allan_fit.h), fitted beside the
+    // quantisation Q; the ML white density absorbs the quantisation's
+    // per-sample variance (accelerometer at 50 Hz: +13 % ADEV at 1 s,
+    // tests/identification/noise_model_allan_stat_test.cc), which does not
+    // integrate like white noise. Else ml, else the first-difference estimate.
+    if (allan_ok && ax.allan_terms.white > 0.0) {
       m.white_noise_density = ax.allan_terms.white;
     } else if (ax.has_ml) {
       m.white_noise_density = ax.ml.white_density;

@@ -3,13 +3,33 @@
 // or fallback standard deviations; chi-square quantiles against tables.
 #include "filters/gnss_measurement.h"
 
+#include <cstdio>
+#include <fstream>
+#include <string>
+
 #include <gtest/gtest.h>
 
+#include "core/io/readers.h"
+#include "core/run_config.h"
 #include "core/units.h"
 #include "filters/chi_square.h"
+#include "filters/navigation.h"
+#include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::filters {
 namespace {
+
+// A valid noise model for NavigationOptionsFromConfig (its values do not
+// matter for R).
+ImuNoiseModel SmallNoiseModel() {
+  ImuNoiseModel m;
+  m.rate_hz = 100.0;
+  for (int i = 0; i < 3; ++i) {
+    m.gyro[i].white_noise_density = 1e-4;
+    m.accel[i].white_noise_density = 1e-3;
+  }
+  return m;
+}
 
 NavState<double> State() {
   NavState<double> x;
@@ -73,6 +93,76 @@ TEST(GnssMeasurementTest, ReportedStdWinsOverFallback) {
   EXPECT_DOUBLE_EQ(m.R(0, 0), 0.64);
   EXPECT_DOUBLE_EQ(m.R(1, 1), 9.0);  // NaN -> fallback
   EXPECT_DOUBLE_EQ(m.R(2, 2), 4.0);
+}
+
+// "$body*HH\r\n" with the NMEA checksum (XOR of the characters after '$').
+std::string Nmea(const std::string& body) {
+  unsigned char x = 0;
+  for (char c : body) x ^= static_cast<unsigned char>(c);
+  char buf[8];
+  std::snprintf(buf, sizeof(buf), "*%02X", x);
+  return "$" + body + buf + "\r\n";
+}
+
+// NMEA without GST, through the reader and the run configuration
+// (gnss.position_std_source: hdop, uere_m: 4): R_EE = R_NN = (HDOP UERE)^2
+// / 2, so that the horizontal error variance R_EE + R_NN = (HDOP UERE)^2;
+// R_UU = (vertical_std_ratio x sqrt(R_EE))^2. A fix without HDOP gets the
+// fixed fallback; a fix with GST keeps the receiver's deviations; with
+// position_std_source: fixed, HDOP is ignored.
+TEST(GnssMeasurementTest, HdopTimesUereWhenTheReceiverReportsNoStd) {
+  const bridgenav::testing::TempDir tmp("bridgenav_hdop");
+  const std::string path = tmp.File("hdop.nmea");
+  std::ofstream(path) << Nmea("GNRMC,120000.00,A,4530.5414,N,07333.4507,W,0.0,,150624,,,A")
+                      << Nmea("GNGGA,120000.00,4530.5414,N,07333.4507,W,1,09,0.8,30.0,M,-32.0,M,,")
+                      << Nmea("GNGGA,120001.00,4530.5415,N,07333.4507,W,1,05,2.5,30.1,M,-32.0,M,,")
+                      << Nmea("GNGGA,120002.00,4530.5416,N,07333.4507,W,1,07,,30.2,M,-32.0,M,,")
+                      << Nmea("GNGGA,120003.00,4530.5417,N,07333.4507,W,1,08,1.1,30.3,M,-32.0,M,,")
+                      << Nmea("GNGST,120003.00,1.2,0.9,0.7,45.0,0.6,0.5,1.4");
+  const auto gnss = io::ReadNmea(path);
+  ASSERT_TRUE(gnss.ok()) << gnss.status().message();
+  ASSERT_EQ(gnss->samples.size(), 4u);
+  EXPECT_DOUBLE_EQ(gnss->samples[0].hdop, 0.8);
+  EXPECT_DOUBLE_EQ(gnss->samples[1].hdop, 2.5);
+  EXPECT_TRUE(std::isnan(gnss->samples[2].hdop));
+
+  RunConfig c;
+  c.filter.solution = Solution::kEkf;
+  c.gnss.position_std_source = GnssStdSource::kHdop;
+  c.gnss.uere_m = 4.0;
+  c.gnss.position_std_m = 6.0;
+  c.gnss.vertical_std_ratio = 1.5;
+  const auto o = NavigationOptionsFromConfig(c, SmallNoiseModel());
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  const NavState<double> x = State();
+  auto R = [&](const GnssSample& g, const GnssStdFallback& fb) {
+    NavState<double> at = x;
+    at.lla = g.lla;
+    return BuildGnssMeasurement(at, Eigen::Vector3d::Zero(), g, Eigen::Vector3d::Zero(), fb, true)
+        .R;
+  };
+  const GnssStdFallback& fb = o->filter.gnss_std;
+  for (int k = 0; k < 2; ++k) {
+    const double hdop = k == 0 ? 0.8 : 2.5;
+    const MeasMatrix r = R(gnss->samples[k], fb);
+    EXPECT_DOUBLE_EQ(r(0, 0), hdop * hdop * 16.0 / 2.0) << k;
+    EXPECT_DOUBLE_EQ(r(1, 1), hdop * hdop * 16.0 / 2.0) << k;
+    EXPECT_DOUBLE_EQ(r(0, 0) + r(1, 1), std::pow(hdop * 4.0, 2)) << k;
+    EXPECT_DOUBLE_EQ(r(2, 2), 1.5 * 1.5 * hdop * hdop * 16.0 / 2.0) << k;
+  }
+  const MeasMatrix no_hdop = R(gnss->samples[2], fb);  // empty HDOP field
+  EXPECT_DOUBLE_EQ(no_hdop(0, 0), 36.0);
+  EXPECT_DOUBLE_EQ(no_hdop(1, 1), 36.0);
+  EXPECT_DOUBLE_EQ(no_hdop(2, 2), 81.0);
+  const MeasMatrix gst = R(gnss->samples[3], fb);  // GST: sd lat 0.6, lon 0.5, alt 1.4
+  EXPECT_DOUBLE_EQ(gst(0, 0), 0.25);
+  EXPECT_DOUBLE_EQ(gst(1, 1), 0.36);
+  EXPECT_DOUBLE_EQ(gst(2, 2), 1.96);
+
+  c.gnss.position_std_source = GnssStdSource::kFixed;
+  const auto fixed = NavigationOptionsFromConfig(c, SmallNoiseModel());
+  ASSERT_TRUE(fixed.ok()) << fixed.status().message();
+  EXPECT_DOUBLE_EQ(R(gnss->samples[1], fixed->filter.gnss_std)(0, 0), 36.0);
 }
 
 // Quantiles from standard tables (e.g. NIST/SEMATECH e-Handbook, table of

@@ -125,6 +125,44 @@ TEST(InsGnssFilterTest, EstimatesConstantBiases) {
               (res.end.ba - ba).norm() / MilliGToMps2(1.0), res.max_h_m);
 }
 
+// ekf-rw: the random-walk bias PSD is the used 1GMP's 2 beta sigma^2, never
+// the noise model's informative Allan random walk (issue 7; here set 100x
+// sigma per sqrt(s), which would dominate). Without updates the bias rows
+// of Phi are unit rows, so P_bb grows by exactly q T.
+TEST(InsGnssFilterTest, RandomWalkBiasPsdComesFromTheUsedGaussMarkovTerm) {
+  InsGnssFilterOptions o;
+  o.noise = sim::TrueNoiseModel(sim::MicroIbbLikeProfile());
+  for (auto* s : {&o.noise.gyro, &o.noise.accel}) {
+    for (AxisNoiseModel& a : *s) a.informative.random_walk = 100.0 * a.gm_sigma;
+  }
+  o.bias_model = BiasModel::kRandomWalk;
+  o.covariance_interval_s = 0.0;
+  NavState<double> x0;
+  x0.t = 0.0;
+  x0.lla = Eigen::Vector3d(DegToRad(45.5), DegToRad(-73.6), 50.0);
+  const double dt = 0.005;
+  std::vector<ImuSample> imu(4200);  // 21 s at rest
+  for (size_t k = 0; k < imu.size(); ++k) {
+    imu[k].t = (k + 1) * dt;
+    imu[k].dt = dt;
+    imu[k].dvel = Eigen::Vector3d(0.0, 0.0, 9.806 * dt);
+  }
+  VectorImuSource src(imu);
+  const ErrorStateMatrix P0 = SmallP0();
+  InsGnssFilter f(o, x0, P0, &src);
+  const double t_end = 20.0;
+  ASSERT_TRUE(f.PropagateTo(t_end).value());
+  for (int i = 0; i < 3; ++i) {
+    for (const auto& [index, axis] : {std::pair<int, const AxisNoiseModel*>{kBg + i, &o.noise.gyro[i]},
+                                      std::pair<int, const AxisNoiseModel*>{kBa + i, &o.noise.accel[i]}}) {
+      const double q = 2.0 * axis->gm_beta_per_s * axis->gm_sigma * axis->gm_sigma;
+      const double grown = f.covariance()(index, index) - P0(index, index);
+      // Round-off: P0 (up to 0.09) x 1e-16 x 4000 steps, far below q T.
+      EXPECT_NEAR(grown, q * t_end, 1e-6 * q * t_end) << "state " << index;
+    }
+  }
+}
+
 // 50 m position spikes on every 10th epoch are rejected by the chi-square
 // gate and counted; the solution stays on the truth.
 TEST(InsGnssFilterTest, GateRejectsFiftyMetreSpikesAndCountsThem) {

@@ -12,11 +12,14 @@
 // whole record, so its ADEV error at tau is taken as at most that of one
 // ADEV point of such a record: s(tau) again. Independent records: the ratio
 // model / measured - 1 has 1-sigma sqrt(2) s(tau); the test allows 3 of
-// those, tol(tau) = 3 sqrt(2) s(tau), over tau = 0.1 s .. T/20 (K >= 20).
+// those, tol(tau) = 3 sqrt(2) s(tau), over tau = 1 s .. T/20 (K >= 20).
+// Below 1 s the quantisation (informative, not a filter term) shows: for the
+// accelerometer at 50 Hz 3 Q^2 / tau^2 is 8 % of the AVAR at 0.1 s, 0.08 %
+// at 1 s.
 //
-// The same check on the file as it was written before (issue 7: the Allan
-// bias instability B and random walk K added to the 1GMP) must fail: that
-// shows the tolerance can tell double counting from statistics.
+// Power of the check: a 1GMP sigma 33 % too large (the smallest excess that
+// issue 7 measured for the old files, which added the Allan B and K to the
+// 1GMP) must fail it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -77,7 +80,8 @@ void Track(double ratio_m1, double tol, double tau_s, Worst* w) {
 }
 
 struct Check {
-  Worst used, old_file, truth;
+  Worst used, old_file, truth, inflated;
+  double used_sum_log2 = 0.0, old_sum_log2 = 0.0;  // sum over tau of log(ratio)^2
 };
 
 // Compares, per axis, the model's analytic ADEV with the held-out curve and
@@ -85,9 +89,9 @@ struct Check {
 std::array<Check, kNumAxes> CompareWithHeldOut(
     const ImuNoiseModel& model, const ImuNoiseModel& truth,
     const std::array<std::vector<double>, kNumAxes>& held_out, double dt, double duration_s,
-    const std::string& title) {
+    double tau_min_s, double tau_max_s, const std::string& title) {
   std::array<Check, kNumAxes> out;
-  const double tau_max = duration_s / 20.0;
+  const double tau_max = std::min(tau_max_s, duration_s / 20.0);
   std::printf("\n#### %s: model ADEV / held-out ADEV - 1 (T = %.0f s)\n\n", title.c_str(),
               duration_s);
   std::printf("| axis | tau [s] | tol | used terms | old file (+B+K) | truth file |\n");
@@ -98,23 +102,29 @@ std::array<Check, kNumAxes> CompareWithHeldOut(
         OverlappingAllanVariance(held_out[a], dt, DenseClusterSizes(n, 10), AllanOptions());
     EXPECT_TRUE(curve.ok()) << curve.status().message();
     if (!curve.ok()) continue;
-    double next_print = 0.1;
+    double next_print = tau_min_s;
     for (const AllanPoint& p : *curve) {
-      if (p.tau_s < 0.1 - 1e-9 || p.tau_s > tau_max) continue;
+      if (p.tau_s < tau_min_s * (1.0 - 1e-9) || p.tau_s > tau_max) continue;
       const double s = 1.0 / std::sqrt(2.0 * (duration_s / p.tau_s - 1.0));
       const double tol = 3.0 * std::sqrt(2.0) * s;
       const double used = std::sqrt(NoiseModelAvar(Axis(model, a), p.tau_s) / p.avar) - 1.0;
       const double old = std::sqrt(OldFileAvar(Axis(model, a), p.tau_s) / p.avar) - 1.0;
       const double tru = std::sqrt(NoiseModelAvar(Axis(truth, a), p.tau_s) / p.avar) - 1.0;
+      AxisNoiseModel inflated = Axis(model, a);
+      inflated.gm_sigma *= 1.33;
       Track(used, tol, p.tau_s, &out[a].used);
       Track(old, tol, p.tau_s, &out[a].old_file);
+      Track(std::sqrt(NoiseModelAvar(inflated, p.tau_s) / p.avar) - 1.0, tol, p.tau_s,
+            &out[a].inflated);
+      out[a].used_sum_log2 += std::pow(std::log1p(used), 2);
+      out[a].old_sum_log2 += std::pow(std::log1p(old), 2);
       // The truth file is not identified from a record: only the held-out
       // curve's own error, 3 s(tau).
       Track(tru, 3.0 * s, p.tau_s, &out[a].truth);
       if (p.tau_s >= next_print * (1.0 - 1e-9)) {
         std::printf("| %s | %.1f | %.3f | %+.3f | %+.3f | %+.3f |\n", AxisLabel(a), p.tau_s, tol,
                     used, old, tru);
-        next_print = p.tau_s * 9.99;  // one row per decade
+        next_print = p.tau_s * 3.16;  // two rows per decade
       }
     }
   }
@@ -163,8 +173,8 @@ TEST(NoiseModelAllan, UsedTermsMatchHeldOutAllanDeviationWithinStatistics) {
   const ImuNoiseModel model = IdentifyAndWrite(Simulate(p, duration_s, 20261218), dt);
   const auto held_out = Simulate(p, duration_s, 20261219);
   const auto checks = CompareWithHeldOut(model, sim::TrueNoiseModel(p), held_out, dt, duration_s,
-                                         "White + 1GMP profile, 50 Hz");
-  int old_fails = 0;
+                                         1.0, 1e300, "White + 1GMP profile, 50 Hz");
+  int inflated_fails = 0;
   for (int a = 0; a < kNumAxes; ++a) {
     const Check& c = checks[a];
     std::printf("%s: used %+.3f at %.0f s (excess over tol %+.3f); old file %+.3f at %.0f s; "
@@ -177,11 +187,40 @@ TEST(NoiseModelAllan, UsedTermsMatchHeldOutAllanDeviationWithinStatistics) {
                                    << c.truth.tau_s << " s";
     EXPECT_LE(c.used.excess, 0.0) << AxisLabel(a) << " used " << c.used.ratio_m1 << " at "
                                   << c.used.tau_s << " s";
-    old_fails += c.old_file.excess > 0.0;
+    inflated_fails += c.inflated.excess > 0.0;
   }
-  // Adding the Allan B and K to the 1GMP (the file before version 2)
-  // overstates the low-frequency noise beyond statistics on some axes.
-  EXPECT_GE(old_fails, 1);
+  // The check sees a 33 % too large 1GMP sigma.
+  EXPECT_GE(inflated_fails, 3);
+}
+
+// The full micro-iBB-like profile at 200 Hz over 2 h (the paper's long
+// correlation times plus a second, faster component: no single 1GMP is
+// exact). Printed for docs/identification.md. The single 1GMP that ML fits
+// is a compromise between the two components, so no statistical tolerance
+// holds over the hump (measured at seeds 31/32: up to +58 % at 100 s for
+// acc x, a model-class error, not double counting; adding B and K makes it
+// worse on five axes and, by chance, better on gyro y, where the 1GMP is
+// 10 % low at 40 s). Asserted: where the white noise dominates (tau <= 4 s)
+// the used terms agree within the statistical tolerance.
+TEST(NoiseModelAllan, FullMicroIbbLikeProfileTable) {
+  const sim::ImuErrorProfile p = sim::MicroIbbLikeProfile();
+  const double dt = 1.0 / p.sample_rate_hz, duration_s = 7200.0;
+  const ImuNoiseModel model = IdentifyAndWrite(Simulate(p, duration_s, 31), dt);
+  const auto held_out = Simulate(p, duration_s, 32);
+  const auto checks = CompareWithHeldOut(model, sim::TrueNoiseModel(p), held_out, dt, duration_s,
+                                         1.0, 1e300, "Full micro-iBB-like profile, 200 Hz");
+  const auto white = CompareWithHeldOut(model, sim::TrueNoiseModel(p), held_out, dt, duration_s,
+                                        1.0, 4.0 * 1.0001, "Same, white-noise region");
+  for (int a = 0; a < kNumAxes; ++a) {
+    const Check& c = checks[a];
+    std::printf("%s: used %+.3f at %.0f s (excess %+.3f); old file %+.3f at %.0f s (excess "
+                "%+.3f); truth %+.3f at %.0f s; sum log^2 used %.3f old %.3f\n",
+                AxisLabel(a), c.used.ratio_m1, c.used.tau_s, c.used.excess, c.old_file.ratio_m1,
+                c.old_file.tau_s, c.old_file.excess, c.truth.ratio_m1, c.truth.tau_s,
+                c.used_sum_log2, c.old_sum_log2);
+    EXPECT_LE(white[a].used.excess, 0.0) << AxisLabel(a) << " used " << white[a].used.ratio_m1
+                                         << " at " << white[a].used.tau_s << " s";
+  }
 }
 
 }  // namespace
