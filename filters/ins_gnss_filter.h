@@ -43,7 +43,7 @@ namespace bridgenav::filters {
 
 enum class BiasModel {
   kGaussMarkov,  // 1GMP with beta and sigma of the noise model (eq. 22)
-  kRandomWalk,   // constant mean, driving PSD: the model's random walk, else 2 beta sigma^2
+  kRandomWalk,   // constant mean, driving PSD 2 beta sigma^2 of the model's 1GMP
 };
 
 struct InsGnssFilterOptions {

@@ -517,10 +517,11 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
     // The Allan B, K and Q describe the same low-frequency power as the 1GMP
     // (and Q the short-tau end): informative only, never used terms.
     if (allan_ok) {
+      const AllanNoiseTerms& t = ax.allan_terms;
       InformativeNoiseTerms& info = m.informative;
-      if (ax.allan_terms.bias_instability > 0.0) info.bias_instability = ax.allan_terms.bias_instability;
-      if (ax.allan_terms.rate_random_walk > 0.0) info.random_walk = ax.allan_terms.rate_random_walk;
-      if (ax.allan_terms.quantization > 0.0) info.quantization = ax.allan_terms.quantization;
+      if (t.bias_instability > 0.0) info.bias_instability = t.bias_instability;
+      if (t.rate_random_walk > 0.0) info.random_walk = t.rate_random_walk;
+      if (t.quantization > 0.0) info.quantization = t.quantization;
       if (!info.empty()) info.source = "allan_fit";
     }
     (IsGyroAxis(a) ? model.gyro : model.accel)[SensorComponent(a)] = m;

@@ -152,14 +152,13 @@ TEST(InsGnssFilterTest, RandomWalkBiasPsdComesFromTheUsedGaussMarkovTerm) {
   InsGnssFilter f(o, x0, P0, &src);
   const double t_end = 20.0;
   ASSERT_TRUE(f.PropagateTo(t_end).value());
-  for (int i = 0; i < 3; ++i) {
-    for (const auto& [index, axis] : {std::pair<int, const AxisNoiseModel*>{kBg + i, &o.noise.gyro[i]},
-                                      std::pair<int, const AxisNoiseModel*>{kBa + i, &o.noise.accel[i]}}) {
-      const double q = 2.0 * axis->gm_beta_per_s * axis->gm_sigma * axis->gm_sigma;
-      const double grown = f.covariance()(index, index) - P0(index, index);
-      // Round-off: P0 (up to 0.09) x 1e-16 x 4000 steps, far below q T.
-      EXPECT_NEAR(grown, q * t_end, 1e-6 * q * t_end) << "state " << index;
-    }
+  for (int k = 0; k < 6; ++k) {
+    const int index = (k < 3 ? kBg : kBa) + k % 3;
+    const AxisNoiseModel& axis = (k < 3 ? o.noise.gyro : o.noise.accel)[k % 3];
+    const double q = 2.0 * axis.gm_beta_per_s * axis.gm_sigma * axis.gm_sigma;
+    const double grown = f.covariance()(index, index) - P0(index, index);
+    // Round-off: P0 (up to 0.09) x 1e-16 per step x 4000 steps, far below q T.
+    EXPECT_NEAR(grown, q * t_end, 1e-6 * q * t_end) << "state " << index;
   }
 }
 

@@ -1,0 +1,73 @@
+// RunConfig -> NavigationOptions: the noise model reaches the filter in the
+// body frame, mapped through the mounting as the IMU data is
+// (NoiseModelInBodyAxes, core/noise_model.h; the rule itself is tested in
+// tests/core/noise_model_test.cc).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/run_config.h"
+#include "core/sensor_setup.h"
+#include "core/units.h"
+#include "filters/navigation.h"
+
+namespace bridgenav::filters {
+namespace {
+
+// Distinct per axis, in the IMU's own axes.
+ImuNoiseModel SensorAxesModel() {
+  ImuNoiseModel m;
+  m.rate_hz = 200.0;
+  m.axes = NoiseModelAxes::kSensor;
+  for (int j = 0; j < 3; ++j) {
+    m.gyro[j].white_noise_density = 1e-4 * (1 + j);
+    m.gyro[j].gm_sigma = 1e-5 * (1 + j);
+    m.gyro[j].gm_beta_per_s = 1e-3 * (1 + j);
+    m.accel[j].white_noise_density = 1e-3 * (1 + j);
+    m.accel[j].gm_sigma = 1e-2 * (1 + j);
+    m.accel[j].gm_beta_per_s = 2e-3 * (1 + j);
+  }
+  return m;
+}
+
+RunConfig Config(double yaw_deg) {
+  RunConfig c;
+  c.filter.solution = Solution::kEkf;
+  c.sensor.mounting_rpy_deg = {0.0, 0.0, yaw_deg};
+  return c;
+}
+
+// IMU x axis along the vehicle's right, rotated by 90 deg of yaw: body x is
+// sensor y (up to sign) and so is its noise; z stays.
+TEST(NavigationOptionsTest, SensorAxesModelIsMappedThroughTheMounting) {
+  const ImuNoiseModel m = SensorAxesModel();
+  const auto o = NavigationOptionsFromConfig(Config(90.0), m);
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  const ImuNoiseModel& b = o->filter.noise;
+  EXPECT_EQ(b.axes, NoiseModelAxes::kBodyRfu);
+  for (const auto& [body, sensor] : {std::pair{0, 1}, std::pair{1, 0}, std::pair{2, 2}}) {
+    EXPECT_NEAR(b.gyro[body].white_noise_density, m.gyro[sensor].white_noise_density, 1e-16);
+    EXPECT_NEAR(b.gyro[body].gm_sigma, m.gyro[sensor].gm_sigma, 1e-17);
+    EXPECT_NEAR(b.accel[body].gm_beta_per_s, m.accel[sensor].gm_beta_per_s, 1e-15);
+  }
+  // Without a mounting rotation the model is the file's.
+  const auto same = NavigationOptionsFromConfig(Config(0.0), m);
+  ASSERT_TRUE(same.ok()) << same.status().message();
+  EXPECT_EQ(same->filter.noise.gyro[0].white_noise_density, m.gyro[0].white_noise_density);
+  EXPECT_EQ(same->filter.noise.accel[2].gm_sigma, m.accel[2].gm_sigma);
+}
+
+TEST(NavigationOptionsTest, BodyModelIsKeptAndUnrecordedAxesNeedIdentityMounting) {
+  ImuNoiseModel m = SensorAxesModel();
+  m.axes = NoiseModelAxes::kBodyRfu;
+  const auto body = NavigationOptionsFromConfig(Config(90.0), m);
+  ASSERT_TRUE(body.ok()) << body.status().message();
+  EXPECT_EQ(body->filter.noise.gyro[0].white_noise_density, m.gyro[0].white_noise_density);
+  m.axes = NoiseModelAxes::kUnrecorded;  // a version-1 file
+  EXPECT_TRUE(NavigationOptionsFromConfig(Config(0.0), m).ok());
+  const auto bad = NavigationOptionsFromConfig(Config(90.0), m);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), ::testing::HasSubstr("field 'axes'"));
+}
+
+}  // namespace
+}  // namespace bridgenav::filters
