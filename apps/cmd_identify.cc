@@ -39,7 +39,8 @@ DEFINE_string(allan_csv, "",
 DEFINE_string(model_method, "auto",
               "Method whose 1GMP goes into the noise model (--out): auto (ml if it ran and "
               "succeeded, else allan, burg, mcov, yw, acf_lsq, acf) or a method name; white "
-              "noise and Allan terms come from the Allan fit when it ran");
+              "noise from the Allan fit when it ran; the Allan B, K, Q are written as "
+              "informative only (never used by the filters)");
 DEFINE_int32(model_lod, 0, "LOD of --model_method when it is a denoised method (0 = first --lod)");
 DEFINE_string(imu_name, "imu", "IMU name recorded in the noise model");
 DEFINE_string(wavelet, "db4", "Wavelet of the LOD denoising (dbN, symN, haar)");

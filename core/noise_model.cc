@@ -173,6 +173,12 @@ Status ReadAxis(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
 // One axis of a version-1 file: every term flat; the Allan terms become
 // informative.
 Status ReadAxisVersion1(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
+  for (const char* section : {kUsedSection, kInformativeSection}) {
+    if (map.Has(section)) {
+      return map.Error(section, "a version-2 section in a version-1 file: set version: 2 "
+                                "and axes (docs/identification.md)");
+    }
+  }
   BRIDGENAV_RETURN_IF_ERROR(ReadUsedTerms(map, keys, a));
   BRIDGENAV_RETURN_IF_ERROR(ReadAllanTerms(map, keys, &a->informative));
   if (!a->informative.empty()) a->informative.source = "allan_fit";

@@ -330,8 +330,8 @@ Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& sample
 
 
 StatusOr<GnssData> ReadGnssCsv(const std::string& path) {
-  std::vector<std::string> known = {"t_gps_s", "lat_deg",  "lon_deg",
-                                    "h_m",     "num_sats", "quality"};
+  std::vector<std::string> known = {"t_gps_s", "lat_deg",  "lon_deg", "h_m",
+                                    "num_sats", "quality", "hdop"};
   for (const auto* group : {kGnssPosStd, kGnssVel, kGnssVelStd}) {
     for (int i = 0; i < 3; ++i) known.push_back(group[i]);
   }
@@ -372,6 +372,11 @@ StatusOr<GnssData> ReadGnssCsv(const std::string& path) {
       }
       s.quality = static_cast<int>(v);
     }
+    if (!csv.Field("hdop").empty()) {
+      BRIDGENAV_RETURN_IF_ERROR(
+          ParseDouble(csv.Field("hdop"), path, csv.line(), "hdop", &s.hdop));
+      if (!(s.hdop > 0.0)) return DataError(path, csv.line(), "hdop", "must be > 0");
+    }
     data.samples.push_back(s);
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
@@ -390,7 +395,11 @@ Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samp
   for (const auto* group : {kGnssPosStd, kGnssVel, kGnssVelStd}) {
     for (int i = 0; i < 3; ++i) o << ',' << group[i];
   }
-  o << ",num_sats,quality\n";
+  // The optional hdop column only when some sample has one (NMEA input), so
+  // that files without it stay as they were.
+  bool any_hdop = false;
+  for (const GnssSample& s : samples) any_hdop = any_hdop || std::isfinite(s.hdop);
+  o << ",num_sats,quality" << (any_hdop ? ",hdop" : "") << "\n";
   for (const GnssSample& s : samples) {
     o << FormatDouble(s.t) << ',' << FormatDouble(RadToDeg(s.lla[0])) << ','
       << FormatDouble(RadToDeg(s.lla[1])) << ',' << FormatDouble(s.lla[2]);
@@ -401,7 +410,9 @@ Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samp
       o << ',' << (s.has_velocity ? FormatDouble(s.vel_std[i]) : "");
     o << ',';
     if (s.num_satellites >= 0) o << s.num_satellites;
-    o << ',' << s.quality << '\n';
+    o << ',' << s.quality;
+    if (any_hdop) o << ',' << FormatDouble(s.hdop);
+    o << '\n';
   }
   return w.Commit();
 }

@@ -202,6 +202,18 @@ TEST(IoCsvGnssTest, RoundTripWithAndWithoutVelocity) {
   EXPECT_EQ(out->samples[1].v_n, in[1].v_n);
   EXPECT_EQ(out->samples[1].vel_std, in[1].vel_std);
   EXPECT_TRUE(out->samples[0].vel_std.array().isNaN().all());
+  // No HDOP anywhere: no hdop column (files stay as they were).
+  EXPECT_EQ(testing::ReadText(dir + "/g.csv").find("hdop"), std::string::npos);
+  EXPECT_TRUE(std::isnan(out->samples[0].hdop));
+  // HDOP (NMEA input) survives the round trip; a sample without one stays NaN.
+  in[0].hdop = 0.9;
+  in[2].hdop = 2.25;
+  ASSERT_TRUE(WriteGnssCsv(dir + "/h.csv", in).ok());
+  const auto with_hdop = ReadGnssCsv(dir + "/h.csv");
+  ASSERT_TRUE(with_hdop.ok()) << with_hdop.status().message();
+  EXPECT_EQ(with_hdop->samples[0].hdop, 0.9);
+  EXPECT_TRUE(std::isnan(with_hdop->samples[1].hdop));
+  EXPECT_EQ(with_hdop->samples[2].hdop, 2.25);
 }
 
 TEST(IoCsvGnssTest, MalformedInputs) {
@@ -222,6 +234,8 @@ TEST(IoCsvGnssTest, MalformedInputs) {
       {"t_gps_s,lat_deg,lon_deg,h_m,quality\n1,45,-73,30,3\n",
        ":2: field 'quality': must be"},
       {header + "10,45,-73,1601474,1,1,2\n", ":2: field 'h_m': height 1601474 m outside"},
+      {"t_gps_s,lat_deg,lon_deg,h_m,hdop\n1,45,-73,30,0\n", ":2: field 'hdop': must be > 0"},
+      {"t_gps_s,lat_deg,lon_deg,h_m,hdop\n1,45,-73,30,x\n", ":2: field 'hdop': not a number"},
   };
   int i = 0;
   for (const Case& c : cases) {

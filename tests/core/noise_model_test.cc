@@ -311,6 +311,14 @@ TEST(NoiseModelTest, VersionOneFileIsReadWithAllanTermsInformative) {
   // Version 1 with version-2 keys is an error, not a silent mix.
   WriteText(path, text + "axes: sensor\n");
   EXPECT_THAT(ReadNoiseModel(path).status().message(), HasSubstr("version 1 has no 'axes'"));
+  WriteText(path, ReplaceValue(ValidText(), "version", "1"));
+  EXPECT_THAT(ReadNoiseModel(path).status().message(), HasSubstr("version 1 has no 'axes'"));
+  std::string no_axes = ReplaceValue(ValidText(), "version", "1");
+  no_axes.erase(no_axes.find("axes: sensor"), no_axes.find('\n', no_axes.find("axes: sensor")) -
+                                                   no_axes.find("axes: sensor") + 1);
+  WriteText(path, no_axes);
+  EXPECT_THAT(ReadNoiseModel(path).status().message(),
+              HasSubstr("field 'gyro.x.used_by_filters': a version-2 section in a version-1 file"));
 }
 
 // ---- NoiseModelInBodyAxes ----------------------------------------------------
