@@ -19,7 +19,9 @@
 //   gnss:                      GNSS solution (.pos RTKLIB, .nmea NMEA, else CSV)
 //     file: ""                 path (required by `run`)
 //     position_std_source: fixed  fallback when the file gives no std: fixed
-//                              (position_std_m) | hdop (NMEA HDOP x uere_m)
+//                              (position_std_m) | hdop (NMEA HDOP: horizontal
+//                              error HDOP x uere_m, sigma_E = sigma_N = that /
+//                              sqrt(2); fixes without HDOP: position_std_m)
 //     position_std_m: 5        horizontal 1-sigma of the fixed fallback [m]
 //     uere_m: 3                user equivalent range error for hdop [m]
 //     vertical_std_ratio: 1.5  vertical sigma = ratio x horizontal sigma

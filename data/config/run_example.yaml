@@ -14,7 +14,7 @@ imu:
 
 gnss:
   file: ""                # .pos RTKLIB | .nmea NMEA 0183 | else project CSV (--gnss)
-  position_std_source: fixed  # when the file has no std: fixed | hdop (HDOP x uere_m)
+  position_std_source: fixed  # when the file has no std: fixed | hdop (horizontal HDOP x uere_m, docs/configuration.md)
   position_std_m: 5       # horizontal 1-sigma of the fixed fallback [m]
   uere_m: 3               # user equivalent range error for hdop [m]
   vertical_std_ratio: 1.5 # vertical sigma = ratio x horizontal sigma
