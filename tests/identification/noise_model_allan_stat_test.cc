@@ -142,10 +142,11 @@ PipelineOptions MlAndAllan() {
 
 // The model `identify` writes (default method ml), through the file.
 ImuNoiseModel IdentifyAndWrite(const std::array<std::vector<double>, kNumAxes>& series,
-                               double dt) {
+                               double dt, IdentMethod method = IdentMethod::kMl) {
   const auto r = IdentifyRateSeries(series, dt, MlAndAllan());
   EXPECT_TRUE(r.ok()) << r.status().message();
   NoiseModelChoice choice;
+  choice.gm_method = method;
   choice.imu_name = "held_out_check";
   const auto model = BuildNoiseModel(*r, choice);
   EXPECT_TRUE(model.ok()) << model.status().message();
@@ -191,6 +192,17 @@ TEST(NoiseModelAllan, UsedTermsMatchHeldOutAllanDeviationWithinStatistics) {
   }
   // The check sees a 33 % too large 1GMP sigma.
   EXPECT_GE(inflated_fails, 3);
+
+  // --model_method allan: the white noise and the 1GMP of the Allan fit.
+  const ImuNoiseModel allan =
+      IdentifyAndWrite(Simulate(p, duration_s, 20261218), dt, IdentMethod::kAllan);
+  const auto allan_checks = CompareWithHeldOut(allan, sim::TrueNoiseModel(p), held_out, dt,
+                                               duration_s, 1.0, 1e300, "Same, allan model");
+  for (int a = 0; a < kNumAxes; ++a) {
+    EXPECT_LE(allan_checks[a].used.excess, 0.0)
+        << AxisLabel(a) << " allan " << allan_checks[a].used.ratio_m1 << " at "
+        << allan_checks[a].used.tau_s << " s";
+  }
 }
 
 // The full micro-iBB-like profile at 200 Hz over 2 h (the paper's long
