@@ -504,7 +504,7 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
     // The white density: the Allan N when the fit found it (N [u sqrt(s)] =
     // white-noise density [u / sqrt(Hz)], allan_fit.h), fitted beside the
     // quantisation Q; the ML white density absorbs the quantisation's
-    // per-sample variance (accelerometer at 50 Hz: +13 % ADEV at 1 s,
+    // per-sample variance (accelerometer at 50 Hz: +17 % ADEV at 1 s,
     // tests/identification/noise_model_allan_stat_test.cc), which does not
     // integrate like white noise. Else ml, else the first-difference estimate.
     if (allan_ok && ax.allan_terms.white > 0.0) {
