@@ -371,6 +371,14 @@ StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
     }
   }
   BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(out, "noise model in body axes"));
+  if (!identity) {
+    LOG(INFO) << "noise model '" << model.imu_name
+              << "' mapped from sensor to body axes through the mounting (gyro white "
+              << out.gyro[0].white_noise_density << ", " << out.gyro[1].white_noise_density
+              << ", " << out.gyro[2].white_noise_density << " rad/s/sqrt(Hz); accel 1GMP sigma "
+              << out.accel[0].gm_sigma << ", " << out.accel[1].gm_sigma << ", "
+              << out.accel[2].gm_sigma << " m/s^2)";
+  }
   return out;
 }
 
