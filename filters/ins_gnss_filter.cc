@@ -17,22 +17,14 @@ ImuPropagatorOptions PropagatorOptions(const InsGnssFilterOptions& o) {
   return p;
 }
 
+// Both stochastic bias models take the bias PSD from the used 1GMP, q_b = 2
+// beta sigma^2: the random-walk solution keeps its short-term growth and drops
+// the decay (PropagatorOptions). The informative Allan random walk of the
+// noise model overlaps the 1GMP and is never used (core/noise_model.h).
+// kNone (random constants) has no bias process noise.
 NoisePsd BiasPsd(const InsGnssFilterOptions& o) {
   NoisePsd q = ContinuousNoisePsd(o.noise);
-  if (o.bias_model == BiasModel::kNone) {
-    q.segment<6>(kNoiseGyroBias).setZero();
-    return q;
-  }
-  if (o.bias_model == BiasModel::kRandomWalk) {
-    for (int s = 0; s < 2; ++s) {
-      for (int i = 0; i < 3; ++i) {
-        const AxisNoiseModel& a = s == 0 ? o.noise.gyro[i] : o.noise.accel[i];
-        if (a.random_walk) {
-          q((s == 0 ? kNoiseGyroBias : kNoiseAccelBias) + i) = *a.random_walk * *a.random_walk;
-        }
-      }
-    }
-  }
+  if (o.bias_model == BiasModel::kNone) q.segment<6>(kNoiseGyroBias).setZero();
   return q;
 }
 

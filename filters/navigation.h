@@ -58,9 +58,11 @@ struct NavigationSummary {
 void SetStdFromCovariance(const ErrorStateMatrix& P, TrajectoryPoint* point);
 
 // The options of a run configuration (core/run_config.h) with its noise
-// model. Solutions: fs = SOEKF + 1GMP bias states + FIS; soekf = SOEKF
-// without stochastic bias states (initial biases held); soekf-gm = SOEKF +
-// 1GMP; ekf = EKF + 1GMP; ekf-rw = EKF + random-walk biases (KF-GINS style).
+// model, mapped into body axes through the mounting as the IMU data is
+// (NoiseModelInBodyAxes, core/noise_model.h). Solutions: fs = SOEKF + 1GMP
+// bias states + FIS; soekf = SOEKF with random-constant biases; soekf-gm =
+// SOEKF + 1GMP; ekf = EKF + 1GMP; ekf-rw = EKF + random-walk biases (KF-GINS
+// style).
 StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& config,
                                                         const ImuNoiseModel& noise);
 
