@@ -15,7 +15,7 @@ noise:
   # idle-vibration figures are too optimistic for driving.
   process_noise_scale: 30
 filter:
-  solution: ekf-rw
+  solution: fs
 init:
   mode: static
   # The first fixes after the idle period are slow; 3 m/s would start the

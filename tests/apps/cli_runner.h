@@ -41,8 +41,11 @@ class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    temp_dir_ = std::make_unique<TempDir>(
-        "bridgenav_" + std::string(info->test_suite_name()) + "_" + info->name());
+    // Parameterised tests have '/' in their names: not in a directory name.
+    std::string name =
+        "bridgenav_" + std::string(info->test_suite_name()) + "_" + info->name();
+    for (char& c : name) c = c == '/' ? '_' : c;
+    temp_dir_ = std::make_unique<TempDir>(name);
     dir_ = temp_dir_->path();
   }
   void TearDown() override { temp_dir_.reset(); }

@@ -41,10 +41,13 @@ void ParseTable(const std::string& md, std::vector<double>* rmse, double* outsid
 // Target of issue 7: mean outage RMSE at most 9.5 m (the best causal public
 // anchor on this protocol, rtklibexplorer GNSS_IMU causal, is 9.52 m; KF-GINS
 // with the measured noise 17.3 m). Measured with the bundled configuration
-// (ekf-rw, process noise x30 chosen on this drive, docs/results.md): 7.39 m
-// mean, 1.12 m outside the outages. Limits: the target, and 2 m outside (the
-// degraded GNSS input itself has 2.79 m).
-TEST_F(Drive0708CliTest, ProtocolV1MeanOutageRmseBelowTarget) {
+// (process noise x30 chosen on this drive, docs/results.md): fs 7.68 m mean,
+// 1.22 m outside the outages; ekf-rw 7.39 m, 1.12 m. Limits: the target, and
+// 2 m outside (the degraded GNSS input itself has 2.79 m).
+class Drive0708SolutionTest : public Drive0708CliTest,
+                              public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(Drive0708SolutionTest, ProtocolV1MeanOutageRmseBelowTarget) {
   const std::string d = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
   if (!std::filesystem::exists(d + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
     GTEST_SKIP() << "shared data absent: " << d;
@@ -54,7 +57,7 @@ TEST_F(Drive0708CliTest, ProtocolV1MeanOutageRmseBelowTarget) {
                        " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
                        " --imu " + d + "/imu_1934.csv --gnss " + d +
                        "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + Path("nav.csv") +
-                       " --minloglevel=1");
+                       " --solution " + GetParam() + " --minloglevel=1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunCli("evaluate --solution " + Path("nav.csv") + " --reference " + d +
              "/gnss_1934_sf.pos --outages " + d +
@@ -70,5 +73,10 @@ TEST_F(Drive0708CliTest, ProtocolV1MeanOutageRmseBelowTarget) {
   EXPECT_GT(outside, 0.0);
   EXPECT_LT(outside, 2.0) << r.output;
 }
+
+INSTANTIATE_TEST_SUITE_P(Solutions, Drive0708SolutionTest, ::testing::Values("fs", "ekf-rw"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param == std::string("fs") ? "fs" : "ekf_rw");
+                         });
 
 }  // namespace
