@@ -78,6 +78,15 @@ DriveErrors RunDrive(const sim::Scenario& sc, Solution solution, uint64_t seed) 
   return e;
 }
 
+void Print(const char* drive, Solution m, const DriveErrors& e) {
+  std::printf("%s %s: RMS outside outages %.2f m, heading error at motion + 60 s %.2f deg, "
+              "%lld updates, %lld rejected, %lld resets\n",
+              drive, ToString(m), e.rms_outside_m, e.heading_err_deg,
+              static_cast<long long>(e.summary.filter.updates),
+              static_cast<long long>(e.summary.filter.rejected),
+              static_cast<long long>(e.summary.filter.resets));
+}
+
 // Outside the outages every solution follows GNSS of ~1.5 m (1GMP) + 0.7 m
 // (white) horizontal error per axis: RMS below 4 m (KF-GINS with the truth's
 // initial state: 3.44 m on this drive, issue 7), except soekf, whose biases
@@ -91,12 +100,7 @@ TEST(NavigationTest, FreewayDriveWithStaticAlignment) {
   for (Solution m : {Solution::kEkfRw, Solution::kEkf, Solution::kSoekfGm, Solution::kFs,
                      Solution::kSoekf}) {
     const DriveErrors e = RunDrive(sim::FreewayScenario(), m, 1);
-    std::printf("%s: RMS outside outages %.2f m, heading error at motion + 60 s %.2f deg, "
-                "%lld updates, %lld rejected, %lld resets\n",
-                ToString(m), e.rms_outside_m, e.heading_err_deg,
-                static_cast<long long>(e.summary.filter.updates),
-                static_cast<long long>(e.summary.filter.rejected),
-                static_cast<long long>(e.summary.filter.resets));
+    Print("freeway", m, e);
     if (m != Solution::kSoekf) {
       EXPECT_LT(e.rms_outside_m, 4.0) << ToString(m);
       EXPECT_LT(e.end_err_m, 10.0) << ToString(m);
@@ -114,12 +118,7 @@ TEST(NavigationTest, FreewayDriveWithStaticAlignment) {
 TEST(NavigationTest, DowntownDriveWithStaticAlignment) {
   for (Solution m : {Solution::kEkfRw, Solution::kFs}) {
     const DriveErrors e = RunDrive(sim::DowntownScenario(), m, 1);
-    std::printf("%s downtown: RMS outside outages %.2f m, heading error at motion + 60 s %.2f "
-                "deg, %lld updates, %lld rejected, %lld resets\n",
-                ToString(m), e.rms_outside_m, e.heading_err_deg,
-                static_cast<long long>(e.summary.filter.updates),
-                static_cast<long long>(e.summary.filter.rejected),
-                static_cast<long long>(e.summary.filter.resets));
+    Print("downtown", m, e);
     EXPECT_LT(e.heading_err_deg, 3.0) << ToString(m);
     EXPECT_LT(e.rms_outside_m, 4.0) << ToString(m);
   }
