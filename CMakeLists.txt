@@ -46,8 +46,9 @@ if(BRIDGENAV_BUILD_TESTS)
 endif()
 
 # One target per top-level folder; dependencies are one-way:
-# core <- identification, filters, evaluation, factors <- estimation <- apps.
-foreach(dir core sim identification filters evaluation factors estimation apps bench)
+# core <- identification, filters, evaluation, factors <- estimation <- apps;
+# sim, identification, filters, evaluation <- compare <- apps.
+foreach(dir core sim identification filters evaluation compare factors estimation apps bench)
   if(EXISTS "${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

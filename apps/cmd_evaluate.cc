@@ -18,14 +18,9 @@
 #include "evaluation/report.h"
 #include "sim/outages.h"
 
-DEFINE_string(
-    outages, "",
-    "GNSS outage schedule YAML (docs/simulator.md); relative windows count from the "
-    "first --gnss epoch, else from the first reference epoch");
 DEFINE_string(out_md, "", "Write the Markdown table to this file");
 DEFINE_string(out_json, "", "Write the report as JSON to this file");
 DEFINE_string(out_csv, "", "Write the report as CSV to this file");
-DEFINE_double(eval_rate_hz, 10.0, "Evaluation rate [Hz]; 0 = every solution epoch");
 
 namespace bridgenav::apps {
 namespace {
@@ -51,13 +46,11 @@ StatusOr<std::vector<TimeWindow>> Outages(double reference_start_t) {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
   }
   if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageS);  // none w/o GNSS
-  BRIDGENAV_ASSIGN_OR_RETURN(sim::OutageSchedule schedule,
+  BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
                              sim::LoadOutageSchedule(FLAGS_outages));
-  if (schedule.relative_to_first_epoch) {
-    const double t0 = gnss.samples.empty() ? reference_start_t : gnss.samples.front().t;
-    for (TimeWindow& w : schedule.windows) w.start += t0, w.end += t0;
-  }
-  return schedule.windows;
+  // Relative windows count from the first --gnss epoch, else the first reference epoch.
+  return sim::AbsoluteWindows(
+      schedule, gnss.samples.empty() ? reference_start_t : gnss.samples.front().t);
 }
 
 Status WriteIfRequested(const std::string& path, const std::string& content) {
@@ -112,7 +105,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "[--out_csv F] [--eval_rate_hz HZ]",
     "cmd_evaluate.cc",
     &RunEvaluate,
-    {"solution", "reference", "gnss", "lever_arm_m"}});
+    {"solution", "reference", "gnss", "lever_arm_m", "outages", "eval_rate_hz"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

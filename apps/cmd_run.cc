@@ -5,10 +5,12 @@
 // are common flags (apps/common_flags.cc), shared with `evaluate`.
 #include <gflags/gflags.h>
 
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
@@ -22,11 +24,8 @@
 #include "evaluation/metrics.h"
 #include "evaluation/report.h"
 #include "filters/navigation.h"
+#include "sim/outages.h"
 
-DEFINE_string(
-    run_config, "",
-    "Nested run-configuration YAML (docs/configuration.md); the flags below win "
-    "over it");
 DEFINE_bool(print_config, false,
             "Print the effective configuration as YAML to stdout and exit 0");
 DEFINE_string(imu_format, "", "IMU format: csv | kfgins | drive0708 [imu.format]");
@@ -42,6 +41,8 @@ DEFINE_string(debug_out, "", "Directory for debug outputs [output.debug_out]");
 
 namespace bridgenav::apps {
 namespace {
+
+constexpr double kMinOutageS = 5.0;  // shortest GNSS gap detected as an outage [s]
 
 // Defaults < --run_config < flat flags (from --config or the command line).
 StatusOr<RunConfig> EffectiveConfig() {
@@ -93,7 +94,22 @@ Status Run() {
   BRIDGENAV_ASSIGN_OR_RETURN(const ImuNoiseModel noise, ReadNoiseModel(config.noise.model_file));
   BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions options,
                              filters::NavigationOptionsFromConfig(config, noise));
-  BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
+  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
+  // Outage windows of the per-outage table: the schedule's (in GPS time, taken
+  // before its epochs are cut) and the record's own, detected in the GNSS input.
+  std::vector<TimeWindow> scheduled;
+  if (!config.gnss.outages_file.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
+                               sim::LoadOutageSchedule(config.gnss.outages_file));
+    scheduled = sim::AbsoluteWindows(schedule,
+                                     gnss.samples.empty() ? 0.0 : gnss.samples.front().t);
+    BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageReport cut, sim::ApplyOutages(schedule, &gnss));
+    std::printf("%s: %d GNSS epochs cut in %zu outage windows, %d kept\n",
+                config.gnss.outages_file.c_str(), cut.removed, schedule.windows.size(),
+                cut.kept);
+  }
+  const std::vector<TimeWindow> outages =
+      MergeOutages(scheduled, DetectOutages(gnss, kMinOutageS));
   Trajectory reference;
   if (!config.init.reference_file.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(reference, io::ReadTrajectoryAnyFormat(config.init.reference_file));
@@ -113,19 +129,20 @@ Status Run() {
           .WithContext(config.imu.file));
   BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
-  std::printf("%.1f s navigated, %lld GNSS updates, %lld rejected by the gate, %lld IMU gaps "
-              "bridged -> %s (%lld epochs)\n",
-              s.t_end - s.t_start, static_cast<long long>(s.filter.updates),
+  std::printf("%.1f s navigated, %lld GNSS epochs, %lld GNSS updates, %lld rejected by the "
+              "gate, %lld IMU gaps bridged -> %s (%lld epochs)\n",
+              s.t_end - s.t_start, static_cast<long long>(s.filter.gnss_epochs),
+              static_cast<long long>(s.filter.updates),
               static_cast<long long>(s.filter.rejected),
               static_cast<long long>(s.imu.gaps_bridged), config.output.file.c_str(),
               static_cast<long long>(writer.written()));
   if (!reference.empty()) {
-    // Per-outage errors against the reference, outages from the GNSS input.
+    // Per-outage errors against the reference.
     BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution, io::ReadTrajectoryCsv(config.output.file));
     BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::Alignment aligned,
                                evaluation::AlignToReference(solution, reference));
     BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::EvaluationReport report,
-                               evaluation::Evaluate(aligned, DetectOutages(gnss, 5.0)));
+                               evaluation::Evaluate(aligned, outages));
     std::cout << evaluation::MarkdownTable(report);
   }
   return Status::Ok();
@@ -138,10 +155,10 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "navigate one drive: online filter (EKF/SOEKF/FIS) with the outage smoother",
     "bridgenav run [--run_config run.yaml] --imu imu.csv --gnss gnss.pos --noise_model "
     "noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] "
-    "[--print_config]",
+    "[--outages schedule.yaml] [--reference ref.csv] [--print_config]",
     "cmd_run.cc",
     &RunRun,
-    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m"}});
+    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m", "outages", "run_config"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -14,7 +14,6 @@
 #include "core/units.h"
 #include "sim/simulation.h"
 
-DEFINE_string(scenario, "freeway", "Scenario: freeway | downtown | static");
 DEFINE_double(duration_s, 7200.0, "Duration of the static scenario [s]");
 DEFINE_double(static_heading_deg, 0.0, "Heading of the static scenario [deg, clockwise from north]");
 DEFINE_string(imu_profile, "", "IMU error profile YAML (default: built-in micro_ibb_like)");
@@ -72,7 +71,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "simulate IMU, GNSS and reference for the freeway/downtown/static scenarios",
     "bridgenav simulate --scenario freeway|downtown|static --seed N --out DIR "
     "[--imu_profile p.yaml] [--gnss_profile p.yaml] [--duration_s S] [--kfgins]",
-    "cmd_simulate.cc", &RunSimulate, {"out", "seed", "kfgins_gnss_columns"}});
+    "cmd_simulate.cc", &RunSimulate, {"out", "seed", "kfgins_gnss_columns", "scenario"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

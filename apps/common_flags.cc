@@ -22,6 +22,18 @@ DEFINE_string(solution, "",
 DEFINE_string(lever_arm_m, "",
               "Lever arm x,y,z in the body frame right,forward,up [m]; run: GNSS antenna from "
               "the IMU [sensor.lever_arm_m]; evaluate: reference point from the solution point");
+DEFINE_string(outages, "",
+              "GNSS outage schedule YAML (docs/simulator.md, the outages.yaml of simulate); "
+              "relative windows count from the first --gnss epoch (evaluate without --gnss: the "
+              "first reference epoch); run: its epochs are cut from the GNSS input and its "
+              "windows give the per-outage table [gnss.outages_file]; evaluate: the windows "
+              "of the per-outage metrics");
+DEFINE_string(run_config, "",
+              "Nested run-configuration YAML (docs/configuration.md); run: the flags win over "
+              "it; compare: the filter settings of every solution");
+DEFINE_double(eval_rate_hz, 10.0, "Evaluation rate [Hz]; 0 = every solution epoch");
+DEFINE_string(scenario, "freeway",
+              "Scenario: freeway | downtown | static (compare: freeway | downtown)");
 
 namespace bridgenav::apps {
 

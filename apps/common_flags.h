@@ -18,6 +18,10 @@ DECLARE_string(format);
 DECLARE_int32(kfgins_gnss_columns);
 DECLARE_string(solution);
 DECLARE_string(lever_arm_m);
+DECLARE_string(outages);
+DECLARE_string(run_config);
+DECLARE_double(eval_rate_hz);
+DECLARE_string(scenario);
 
 namespace bridgenav::apps {
 

@@ -27,4 +27,18 @@ std::vector<TimeWindow> DetectOutages(const GnssData& gnss, double min_duration_
   return out;
 }
 
+std::vector<TimeWindow> MergeOutages(const std::vector<TimeWindow>& scheduled,
+                                     const std::vector<TimeWindow>& detected) {
+  std::vector<TimeWindow> out = scheduled;
+  for (const TimeWindow& d : detected) {
+    const bool overlaps = std::any_of(scheduled.begin(), scheduled.end(), [&d](const TimeWindow& s) {
+      return d.start < s.end && s.start < d.end;
+    });
+    if (!overlaps) out.push_back(d);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const TimeWindow& a, const TimeWindow& b) { return a.start < b.start; });
+  return out;
+}
+
 }  // namespace bridgenav

@@ -32,6 +32,12 @@ bool IsValidFix(const GnssSample& s);
 // outage.
 std::vector<TimeWindow> DetectOutages(const GnssData& gnss, double min_duration_s);
 
+// The scheduled windows (cut on purpose, e.g. `run --outages`) and the
+// detected ones that overlap none of them (the record's own outages), in
+// increasing start time (ties: scheduled first).
+std::vector<TimeWindow> MergeOutages(const std::vector<TimeWindow>& scheduled,
+                                     const std::vector<TimeWindow>& detected);
+
 }  // namespace bridgenav
 
 #endif  // BRIDGENAV_CORE_OUTAGES_H_

@@ -130,6 +130,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("uere_m", c.gnss.uere_m);
   v("vertical_std_ratio", c.gnss.vertical_std_ratio);
   v("velocity_std_mps", c.gnss.velocity_std_mps);
+  v("outages_file", c.gnss.outages_file);
   v.Section("sensor");
   v("lever_arm_m", c.sensor.lever_arm_m);
   v("mounting_rpy_deg", c.sensor.mounting_rpy_deg);
@@ -438,12 +439,13 @@ std::string RunConfigToYaml(const RunConfig& config) {
   return std::string(out.c_str()) + "\n";
 }
 
-const std::array<const char*, 12>& FlatSettingNames() {
-  static const std::array<const char*, 12> kNames = {
+const std::array<const char*, 13>& FlatSettingNames() {
+  static const std::array<const char*, 13> kNames = {
       "imu",         "imu_format",     "gnss",
       "noise_model", "solution",       "init",
       "reference",   "lever_arm_m",    "mounting_rpy_deg",
-      "out",         "output_rate_hz", "debug_out"};
+      "out",         "output_rate_hz", "debug_out",
+      "outages"};
   return kNames;
 }
 
@@ -456,7 +458,8 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
       {"noise_model", &c.noise.model_file},
       {"reference", &c.init.reference_file},
       {"out", &c.output.file},
-      {"debug_out", &c.output.debug_out}};
+      {"debug_out", &c.output.debug_out},
+      {"outages", &c.gnss.outages_file}};
   for (const auto& [name, value] : flat) {
     std::optional<std::string> error;
     if (const auto it = strings.find(name); it != strings.end()) {
@@ -511,6 +514,9 @@ Status CheckRunInputs(const RunConfig& c) {
     BRIDGENAV_RETURN_IF_ERROR(CheckReadable(ImuTagFile(c.imu), "imu.tag_file"));
   }
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.gnss.file, "gnss.file"));
+  if (!c.gnss.outages_file.empty()) {
+    BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.gnss.outages_file, "gnss.outages_file"));
+  }
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.noise.model_file, "noise.model_file"));
   if (!c.init.reference_file.empty()) {
     BRIDGENAV_RETURN_IF_ERROR(

@@ -24,6 +24,9 @@
 //     uere_m: 3                user equivalent range error for hdop [m]
 //     vertical_std_ratio: 1.5  vertical sigma = ratio x horizontal sigma
 //     velocity_std_mps: 0.2    velocity 1-sigma fallback, per axis [m/s]
+//     outages_file: ""         outage schedule YAML (sim/outages.h, the simulator's
+//                              outages.yaml): its epochs are cut from the GNSS
+//                              input before the filter sees it; "" = none
 //   sensor:                    SensorSetup (core/sensor_setup.h)
 //     lever_arm_m: [0, 0, 0]   l_ba_b, IMU -> antenna, body right/forward/up [m]
 //     mounting_rpy_deg: [0, 0, 0]  C_bs from roll/pitch/yaw [deg]
@@ -116,6 +119,7 @@ struct RunConfig {
     double uere_m = 3.0;
     double vertical_std_ratio = 1.5;
     double velocity_std_mps = 0.2;
+    std::string outages_file;
   };
   struct Sensor {
     std::array<double, 3> lever_arm_m = {0.0, 0.0, 0.0};
@@ -206,18 +210,19 @@ std::string RunConfigToYaml(const RunConfig& config);
 //   init -> init.mode, reference -> init.reference_file,
 //   lever_arm_m "x,y,z" -> sensor.lever_arm_m,
 //   mounting_rpy_deg "r,p,y" -> sensor.mounting_rpy_deg, out -> output.file,
-//   output_rate_hz -> output.rate_hz, debug_out -> output.debug_out.
+//   output_rate_hz -> output.rate_hz, debug_out -> output.debug_out,
+//   outages -> gnss.outages_file.
 // Unknown names and unparsable values are errors naming the flag. Does not
 // call Validate.
 Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
                          RunConfig* config);
 
 // The flat names ApplyFlatSettings accepts, in the order above.
-const std::array<const char*, 12>& FlatSettingNames();
+const std::array<const char*, 13>& FlatSettingNames();
 
 // What `run` needs before it starts: imu.file, gnss.file, noise.model_file
-// and output.file set, and every input file named (imu, tag, gnss, noise
-// model, reference) readable. Does not read their contents.
+// and output.file set, and every input file named (imu, tag, gnss, outage
+// schedule, noise model, reference) readable. Does not read their contents.
 Status CheckRunInputs(const RunConfig& config);
 
 // The drive0708 time-tag file: imu.tag_file, or imu.file + ".tag" when empty.

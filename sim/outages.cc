@@ -18,6 +18,14 @@ Status OutageSchedule::Validate(const std::string& file) const {
   return Status::Ok();
 }
 
+std::vector<TimeWindow> AbsoluteWindows(const OutageSchedule& schedule, double first_epoch_t) {
+  std::vector<TimeWindow> windows = schedule.windows;
+  if (schedule.relative_to_first_epoch) {
+    for (TimeWindow& w : windows) w.start += first_epoch_t, w.end += first_epoch_t;
+  }
+  return windows;
+}
+
 StatusOr<OutageReport> ApplyOutages(const OutageSchedule& schedule, GnssData* gnss) {
   BRIDGENAV_RETURN_IF_ERROR(schedule.Validate());
   OutageReport report;

@@ -28,6 +28,11 @@ struct OutageReport {
   int kept = 0;
 };
 
+// The schedule's windows in GPS time: relative windows are shifted by
+// `first_epoch_t`, the first GNSS epoch of the record the schedule applies to
+// (before any epoch is cut); absolute windows are returned as they are.
+std::vector<TimeWindow> AbsoluteWindows(const OutageSchedule& schedule, double first_epoch_t);
+
 // Removes the scheduled epochs from *gnss in place.
 StatusOr<OutageReport> ApplyOutages(const OutageSchedule& schedule, GnssData* gnss);
 

@@ -19,6 +19,7 @@ gnss:
   uere_m: 3               # user equivalent range error for hdop [m]
   vertical_std_ratio: 1.5 # vertical sigma = ratio x horizontal sigma
   velocity_std_mps: 0.2   # velocity 1-sigma fallback per axis [m/s]
+  outages_file: ""        # outage schedule YAML (outages.yaml of simulate): cut before the filter (--outages)
 
 sensor:
   lever_arm_m: [0, 0, 0]        # IMU -> GNSS antenna, body right/forward/up [m] (--lever_arm_m)

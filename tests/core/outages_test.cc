@@ -49,3 +49,28 @@ TEST(OutagesTest, TooFewFixes) {
 
 }  // namespace
 }  // namespace bridgenav
+
+namespace bridgenav {
+namespace {
+
+TEST(MergeOutagesTest, ScheduledWindowsAndTheDetectedOnesOutsideThem) {
+  const std::vector<TimeWindow> scheduled = {{100.0, 130.0, "cut 2"}, {10.0, 40.0, "cut 1"}};
+  // 12-40: the gap the first cut left (overlaps it); 60-75: the record's own;
+  // 125-140: overlaps the second cut at its end; 200-210: the record's own.
+  const std::vector<TimeWindow> detected = {
+      {12.0, 40.0, ""}, {60.0, 75.0, ""}, {125.0, 140.0, ""}, {200.0, 210.0, ""}};
+  const std::vector<TimeWindow> merged = MergeOutages(scheduled, detected);
+  ASSERT_EQ(merged.size(), 4u);
+  EXPECT_EQ(merged[0].label, "cut 1");
+  EXPECT_EQ(merged[1].start, 60.0);
+  EXPECT_EQ(merged[1].end, 75.0);
+  EXPECT_EQ(merged[2].label, "cut 2");
+  EXPECT_EQ(merged[2].end, 130.0);
+  EXPECT_EQ(merged[3].start, 200.0);
+  // A window touching a scheduled one at its end does not overlap it.
+  EXPECT_EQ(MergeOutages({{10.0, 40.0, "a"}}, {{40.0, 50.0, ""}}).size(), 2u);
+  EXPECT_TRUE(MergeOutages({}, {}).empty());
+}
+
+}  // namespace
+}  // namespace bridgenav

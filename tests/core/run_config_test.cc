@@ -31,7 +31,7 @@ using ::testing::HasSubstr;
 RunConfig AllFieldsChanged() {
   RunConfig c;
   c.imu = {"imu data/a b.csv", ImuFormat::kDrive0708, 1.0 / 3.0 * 300.0, 2100, "x.tag"};
-  c.gnss = {"g.pos", GnssStdSource::kHdop, 0.1 + 0.2, 2.0 / 3.0, 1.7, 1e-300};
+  c.gnss = {"g.pos", GnssStdSource::kHdop, 0.1 + 0.2, 2.0 / 3.0, 1.7, 1e-300, "cut s.yaml"};
   c.sensor.lever_arm_m = {0.1, -0.2, 1.5e-17};
   c.sensor.mounting_rpy_deg = {180.0, -0.0, 359.99999999999994};
   c.sensor.imu_time_offset_s = -18.000000000000004;
@@ -214,7 +214,8 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
                                                    {"mounting_rpy_deg", "0, 180 ,-90"},
                                                    {"out", "t.csv"},
                                                    {"output_rate_hz", "10"},
-                                                   {"debug_out", "dbg"}};
+                                                   {"debug_out", "dbg"},
+                                                   {"outages", "cut.yaml"}};
   ASSERT_EQ(flat.size(), FlatSettingNames().size());
   ASSERT_TRUE(ApplyFlatSettings(flat, &*c).ok());
   EXPECT_EQ(c->imu.file, "imu.txt");
@@ -229,6 +230,7 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
   EXPECT_EQ(c->output.file, "t.csv");
   EXPECT_EQ(c->output.rate_hz, 10.0);
   EXPECT_EQ(c->output.debug_out, "dbg");
+  EXPECT_EQ(c->gnss.outages_file, "cut.yaml");
   EXPECT_EQ(c->smoother.t_pre_s, 30.0);  // untouched
 }
 
@@ -259,6 +261,11 @@ TEST(RunConfigTest, CheckRunInputsNamesMissingAndUnreadableFiles) {
   EXPECT_THAT(CheckRunInputs(c).message(),
               HasSubstr("field 'noise.model_file': cannot open"));
   c.noise.model_file = WriteText(dir, "nm.yaml", "x\n");
+  EXPECT_TRUE(CheckRunInputs(c).ok()) << CheckRunInputs(c).message();
+  c.gnss.outages_file = dir + "/no_schedule.yaml";
+  EXPECT_THAT(CheckRunInputs(c).message(),
+              HasSubstr("field 'gnss.outages_file': cannot open"));
+  c.gnss.outages_file = WriteText(dir, "schedule.yaml", "x\n");
   EXPECT_TRUE(CheckRunInputs(c).ok()) << CheckRunInputs(c).message();
   c.imu.format = ImuFormat::kKfGins;
   EXPECT_THAT(CheckRunInputs(c).message(), HasSubstr("field 'imu.gps_week'"));

@@ -1,0 +1,2 @@
+bridgenav_library(NAME bridgenav_compare DIR compare
+  DEPS bridgenav_sim bridgenav_identification bridgenav_filters bridgenav_evaluation)

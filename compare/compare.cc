@@ -1,0 +1,303 @@
+#include "compare/compare.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <thread>
+
+#include "core/imu_source.h"
+#include "core/io/readers.h"
+#include "core/outages.h"
+#include "core/sensor_setup.h"
+#include "filters/navigation.h"
+#include "sim/outages.h"
+#include "sim/random.h"
+#include "sim/simulation.h"
+#include "sim/truth.h"
+
+namespace bridgenav::compare {
+namespace {
+
+using identification::IdentMethod;
+
+constexpr double kMinOutageS = 5.0;  // shortest GNSS gap detected as an outage [s]
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Runs body(i) for i in [0, n) on `threads` threads (the calling thread
+// included); each i exactly once.
+template <typename Body>
+void ParallelFor(int n, int threads, const Body& body) {
+  std::atomic<int> next{0};
+  auto work = [&]() {
+    for (int i = next++; i < n; i = next++) body(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
+// One solution on the drive: navigation into memory, alignment, metrics.
+StatusOr<evaluation::EvaluationReport> NavigateAndEvaluate(const DriveData& drive,
+                                                           const RunConfig& config,
+                                                           const ImuNoiseModel& noise,
+                                                           const CompareOptions& options) {
+  BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions nav,
+                             filters::NavigationOptionsFromConfig(config, noise));
+  const SensorSetup sensor = MakeSensorSetup(config.sensor);
+  VectorImuSource raw(drive.imu);
+  MountedImuSource imu(&raw, sensor.C_bs, sensor.imu_time_offset_s);
+  Trajectory trajectory;
+  BRIDGENAV_RETURN_IF_ERROR(
+      filters::RunNavigation(nav, &imu, drive.gnss, &drive.reference,
+                             [&trajectory](const TrajectoryPoint& p) {
+                               trajectory.push_back(p);
+                               return Status::Ok();
+                             })
+          .status());
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const evaluation::Alignment alignment,
+      evaluation::AlignToReference(trajectory, drive.reference, options.alignment));
+  if (alignment.epochs.empty()) return Status::Error("no epoch inside the reference's time span");
+  return evaluation::Evaluate(alignment, drive.outages, options.metrics);
+}
+
+}  // namespace
+
+const std::vector<SolutionSpec>& AllSolutions() {
+  static const std::vector<SolutionSpec> kAll = [] {
+    std::vector<SolutionSpec> v;
+    auto identified = [&v](const std::string& id, const std::string& name, Solution s,
+                           IdentMethod m, int lod) {
+      v.push_back({id, name, s, NoiseSource::kIdentified, m, lod});
+    };
+    identified("soekf", kBaselineName, Solution::kSoekf, IdentMethod::kMl, 0);
+    for (const int lod : {2, 6}) {
+      identified("fs-acf" + std::to_string(lod), "FS(ACF" + std::to_string(lod) + ")",
+                 Solution::kFs, IdentMethod::kAcf, lod);
+    }
+    struct Ar {
+      IdentMethod method;
+      const char* token;  // id part
+      const char* label;  // name part
+    };
+    constexpr Ar kAr[] = {{IdentMethod::kModifiedCovariance, "mcov", "MCOV"},
+                          {IdentMethod::kYuleWalker, "yw", "YW"},
+                          {IdentMethod::kBurg, "burg", "BURG"}};
+    for (const Ar& a : kAr) {
+      for (const int lod : {2, 6, 8}) {
+        identified(std::string("fs-") + a.token + std::to_string(lod),
+                   std::string("FS(") + a.label + "-ARP" + std::to_string(lod) + ")",
+                   Solution::kFs, a.method, lod);
+      }
+    }
+    identified("fs-ml", "FS(ML)", Solution::kFs, IdentMethod::kMl, 0);
+    auto truth = [&v](const std::string& id, const std::string& name, Solution s) {
+      v.push_back({id, name, s, NoiseSource::kTrue, IdentMethod::kMl, 0});
+    };
+    truth("soekf-gm-true", "SOEKF-GM(true)", Solution::kSoekfGm);
+    truth("ekf-true", "EKF(true)", Solution::kEkf);
+    truth("ekf-rw-true", "EKF-RW(true)", Solution::kEkfRw);
+    truth("fs-true", "FS(true)", Solution::kFs);
+    return v;
+  }();
+  return kAll;
+}
+
+StatusOr<std::vector<SolutionSpec>> ParseSolutionList(const std::string& list,
+                                                      const std::string& field) {
+  const std::vector<SolutionSpec>& all = AllSolutions();
+  if (Lower(list) == "all") return all;
+  std::vector<bool> chosen(all.size(), false);
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    std::string token = list.substr(start, comma - start);
+    token.erase(0, token.find_first_not_of(" \t"));
+    token.erase(token.find_last_not_of(" \t") + 1);
+    start = comma + 1;
+    size_t k = 0;
+    while (k < all.size() && Lower(all[k].id) != Lower(token) &&
+           Lower(all[k].name) != Lower(token)) {
+      ++k;
+    }
+    if (k == all.size()) {
+      std::string known;
+      for (const SolutionSpec& s : all) known += (known.empty() ? "" : ", ") + s.id;
+      return identification::FieldError(
+          field, "unknown solution '" + token + "' (expected all or some of " + known + ")");
+    }
+    if (chosen[k]) return identification::FieldError(field, "'" + token + "' given twice");
+    chosen[k] = true;
+  }
+  std::vector<SolutionSpec> out;
+  for (size_t k = 0; k < all.size(); ++k) {
+    if (chosen[k]) out.push_back(all[k]);
+  }
+  return out;
+}
+
+bool NeedsIdentification(const std::vector<SolutionSpec>& solutions) {
+  return std::any_of(solutions.begin(), solutions.end(), [](const SolutionSpec& s) {
+    return s.noise == NoiseSource::kIdentified;
+  });
+}
+
+uint64_t StaticLogSeed(uint64_t seed) {
+  // A stream of its own: the static log must not replay the drive's noise.
+  return sim::SplitMix64(seed ^ 0x5374617469634c6fULL);  // "StaticLo"
+}
+
+DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed, bool with_static_log) {
+  DriveData d;
+  {
+    sim::SimulationResult r =
+        sim::RunSimulation(setup.scenario, setup.imu_profile, setup.gnss_profile, seed);
+    // The reference at 10 Hz, as `simulate` writes reference.csv.
+    const int decimation = std::max(1, static_cast<int>(std::lround(r.truth.imu_rate_hz / 10.0)));
+    d.reference = sim::TruthToTrajectory(r.truth, decimation);
+    d.imu = std::move(r.imu);
+    d.gnss = std::move(r.gnss.data.samples);
+  }
+  d.outages = setup.scenario.AbsoluteOutages();
+  d.true_noise = sim::TrueNoiseModel(setup.imu_profile);
+  if (with_static_log) {
+    d.static_imu = sim::SimulateStaticImuLog(setup.imu_profile, setup.static_duration_s, 0.0,
+                                             StaticLogSeed(seed));
+    d.static_dt_s = 1.0 / setup.imu_profile.sample_rate_hz;
+  }
+  return d;
+}
+
+StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
+  DriveData d;
+  for (const auto& [path, flag] : {std::pair{&f.imu, "imu"}, std::pair{&f.gnss, "gnss"},
+                                   std::pair{&f.reference, "reference"}}) {
+    if (path->empty()) return identification::FieldError(flag, "required with user data");
+  }
+  {
+    BRIDGENAV_ASSIGN_OR_RETURN(ImuData imu, io::ReadImuCsv(f.imu));
+    d.imu = std::move(imu.samples);
+  }
+  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(f.gnss));
+  BRIDGENAV_ASSIGN_OR_RETURN(d.reference, io::ReadTrajectoryAnyFormat(f.reference));
+  if (d.reference.size() < 2) return DataError(f.reference, 0, "reference", "fewer than two epochs");
+  std::vector<TimeWindow> scheduled;
+  if (!f.outages.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
+                               sim::LoadOutageSchedule(f.outages));
+    scheduled =
+        sim::AbsoluteWindows(schedule, gnss.samples.empty() ? 0.0 : gnss.samples.front().t);
+    BRIDGENAV_RETURN_IF_ERROR(sim::ApplyOutages(schedule, &gnss).status());
+  }
+  d.outages = MergeOutages(scheduled, DetectOutages(gnss, kMinOutageS));
+  d.gnss = std::move(gnss.samples);
+  if (!f.true_noise.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(d.true_noise, ReadNoiseModel(f.true_noise));
+  }
+  if (!f.static_imu.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(ImuData s, io::ReadImuCsv(f.static_imu));
+    if (s.samples.size() < 2 || !(s.stats.nominal_dt > 0.0)) {
+      return DataError(f.static_imu, 0, "static_imu", "fewer than two samples or no sample interval");
+    }
+    d.static_dt_s = s.stats.nominal_dt;
+    d.static_imu = std::move(s.samples);
+  }
+  return d;
+}
+
+RunConfig SimulationRunConfig(const RunConfig& base, const SimulationSetup& setup) {
+  RunConfig c = base;
+  for (int i = 0; i < 3; ++i) c.sensor.lever_arm_m[i] = setup.gnss_profile.lever_arm_b_m[i];
+  c.init.mode = InitMode::kStatic;
+  return c;
+}
+
+Status CompareOptions::Validate() const {
+  BRIDGENAV_RETURN_IF_ERROR(config.Validate());
+  BRIDGENAV_RETURN_IF_ERROR(identification.Validate());
+  BRIDGENAV_RETURN_IF_ERROR(alignment.Validate());
+  BRIDGENAV_RETURN_IF_ERROR(metrics.Validate());
+  if (threads < 1) return identification::FieldError("threads", "must be >= 1");
+  return Status::Ok();
+}
+
+StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
+                                     const std::vector<SolutionSpec>& solutions,
+                                     const CompareOptions& options) {
+  BRIDGENAV_RETURN_IF_ERROR(options.Validate());
+  const int n = static_cast<int>(solutions.size());
+  DriveResult result;
+  result.runs.resize(n);
+  result.noise_models.resize(n);
+  // 1. Identification, once for all identified solutions.
+  std::optional<identification::IdentificationResult> ident;
+  if (NeedsIdentification(solutions)) {
+    if (drive.static_imu.empty()) {
+      result.identification_error = "no static log for the identification";
+    } else {
+      ImuData record;
+      record.samples = drive.static_imu;
+      identification::PipelineOptions ident_options = options.identification;
+      ident_options.threads = options.threads;
+      StatusOr<identification::IdentificationResult> r =
+          identification::IdentifyImu(record, drive.static_dt_s, ident_options);
+      if (r.ok()) {
+        ident = std::move(r).value();
+      } else {
+        result.identification_error = "identification: " + r.status().message();
+      }
+    }
+  }
+  // 2. Each solution's noise model (or why it has none).
+  for (int i = 0; i < n; ++i) {
+    const SolutionSpec& s = solutions[i];
+    evaluation::SolutionRun& run = result.runs[i];
+    if (s.noise == NoiseSource::kTrue) {
+      if (drive.true_noise) {
+        result.noise_models[i] = *drive.true_noise;
+      } else {
+        run.error = "no true noise model (simulated drives have one; on user data give it)";
+      }
+      continue;
+    }
+    if (!ident) {
+      run.error = result.identification_error;
+      continue;
+    }
+    identification::NoiseModelChoice choice;
+    choice.gm_method = s.method;
+    choice.lod = s.lod;
+    StatusOr<ImuNoiseModel> model = identification::BuildNoiseModel(*ident, choice);
+    if (model.ok()) {
+      result.noise_models[i] = std::move(model).value();
+    } else {
+      run.error = "noise model: " + model.status().message();
+    }
+  }
+  // 3. Navigation and evaluation, solutions in parallel into their slots.
+  RunConfig config = options.config;
+  config.output.rate_hz = options.alignment.eval_rate_hz;
+  ParallelFor(n, options.threads, [&](int i) {
+    if (!result.noise_models[i]) return;
+    RunConfig c = config;
+    c.filter.solution = solutions[i].solution;
+    StatusOr<evaluation::EvaluationReport> report =
+        NavigateAndEvaluate(drive, c, *result.noise_models[i], options);
+    evaluation::SolutionRun& run = result.runs[i];
+    run.ok = report.ok();
+    if (report.ok()) {
+      run.report = std::move(report).value();
+    } else {
+      run.error = report.status().message();
+    }
+  });
+  return result;
+}
+
+}  // namespace bridgenav::compare

@@ -1,0 +1,145 @@
+// The paper's solution comparison (Figures 11 and 15) on one drive, the work
+// of `bridgenav compare` for one seed: identify the IMU's noise from a static
+// log with the pipeline of `bridgenav identify` (identification/pipeline.h,
+// the same options and noise-model mapping), run every requested solution
+// through filters::RunNavigation in-process, and evaluate each against the
+// reference per outage (evaluation/). The Monte Carlo aggregation over seeds
+// is evaluation/comparison.h. docs/evaluation.md, section 5.
+//
+// A solution that cannot run (its identification failed on an axis, the
+// filter is not in this build, the navigation returned an error) is a failed
+// SolutionRun with the message; the other solutions are unaffected.
+//
+// Deterministic: the same drive and options give the same numbers whatever
+// `threads` is (solutions run in parallel into fixed slots; the
+// identification pipeline is itself thread-count independent).
+#ifndef BRIDGENAV_COMPARE_COMPARE_H_
+#define BRIDGENAV_COMPARE_COMPARE_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/noise_model.h"
+#include "core/run_config.h"
+#include "core/status.h"
+#include "core/types.h"
+#include "evaluation/alignment.h"
+#include "evaluation/comparison.h"
+#include "evaluation/metrics.h"
+#include "identification/pipeline.h"
+#include "sim/gnss_model.h"
+#include "sim/imu_error_model.h"
+#include "sim/scenarios.h"
+
+namespace bridgenav::compare {
+
+// Where a solution's noise model comes from.
+enum class NoiseSource {
+  kIdentified,  // BuildNoiseModel(identification, {method, lod}) on the static log
+  kTrue,        // the drive's true (or user-given) noise model
+};
+
+struct SolutionSpec {
+  std::string id;    // --solutions token: "fs-burg6", "ekf-rw-true", ...
+  std::string name;  // table row: "FS(BURG-ARP6)", "EKF-RW(true)", ...
+  Solution solution = Solution::kFs;
+  NoiseSource noise = NoiseSource::kIdentified;
+  identification::IdentMethod method = identification::IdentMethod::kMl;
+  int lod = 0;  // LOD of a denoised method; 0 for ml
+};
+
+// Name of the baseline of the improvement columns (the paper's SOEKF).
+inline constexpr char kBaselineName[] = "SOEKF";
+
+// The paper's twelve (SOEKF, FS(ACF2), FS(ACF6), FS(MCOV-ARP2/6/8),
+// FS(YW-ARP2/6/8), FS(BURG-ARP2/6/8)), FS(ML), and the baselines with the true
+// noise model: SOEKF-GM(true), EKF(true), EKF-RW(true), FS(true); in table
+// order. SOEKF has no stochastic bias states; it reads only the white noise
+// of its model, the ML-identified one (every identified model has the same
+// white noise: BuildNoiseModel takes it from the Allan fit).
+const std::vector<SolutionSpec>& AllSolutions();
+
+// "all" or a comma-separated list of ids or names (case-insensitive);
+// unknown and duplicate entries are errors naming the field `field`. The
+// result keeps the table order of AllSolutions.
+StatusOr<std::vector<SolutionSpec>> ParseSolutionList(const std::string& list,
+                                                      const std::string& field = "solutions");
+
+// One drive with what the comparison needs.
+struct DriveData {
+  std::vector<ImuSample> imu;  // sensor frame; the config's mounting applies
+  std::vector<GnssSample> gnss;
+  Trajectory reference;
+  std::vector<TimeWindow> outages;  // GPS time
+  std::optional<ImuNoiseModel> true_noise;
+  // Static record for identification at static_dt_s; empty: the identified
+  // solutions fail ("no static log").
+  std::vector<ImuSample> static_imu;
+  double static_dt_s = 0.0;
+};
+
+// A simulated seed (sim/): the drive, the reference at 10 Hz, the scenario's
+// outages, the true noise model (sim::TrueNoiseModel, noise_model_true.yaml)
+// and, when `with_static_log`, a level static log of static_duration_s at the
+// scenario's start point with seed StaticLogSeed(seed) (its own error
+// realisation, not the drive's).
+struct SimulationSetup {
+  explicit SimulationSetup(sim::Scenario s) : scenario(std::move(s)) {}
+  sim::Scenario scenario;
+  sim::ImuErrorProfile imu_profile = sim::MicroIbbLikeProfile();
+  sim::GnssErrorProfile gnss_profile = sim::Ublox7LikeProfile();
+  double static_duration_s = 7200.0;
+};
+DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed, bool with_static_log);
+uint64_t StaticLogSeed(uint64_t seed);
+
+// A drive from files (user data): the IMU and the static record in the
+// project CSV, GNSS and reference in any format the readers know
+// (core/io/readers.h). Outages: the windows of the schedule `outages` when
+// given (its epochs are cut from the GNSS, as `run --outages` does) and the
+// GNSS's own gaps of at least 5 s (MergeOutages). `true_noise_file` ("" =
+// none) feeds the *-true baselines; `static_imu_file` ("" = none) the
+// identification. Reader errors name file, line and field.
+struct DriveFiles {
+  std::string imu, gnss, reference, static_imu, outages, true_noise;
+};
+StatusOr<DriveData> LoadDrive(const DriveFiles& files);
+
+// The run configuration for simulated drives: `base` with the GNSS
+// profile's lever arm and static initialisation (the scenarios start at
+// rest).
+RunConfig SimulationRunConfig(const RunConfig& base, const SimulationSetup& setup);
+
+struct CompareOptions {
+  // Every filter setting; filter.solution and noise.model_file are replaced
+  // per solution, output.rate_hz by the evaluation rate (trajectories are
+  // kept in memory at alignment.eval_rate_hz, IMU rate when 0).
+  RunConfig config;
+  identification::PipelineOptions identification;  // identify's defaults
+  evaluation::AlignmentOptions alignment;
+  evaluation::MetricsOptions metrics;
+  int threads = 1;  // solutions in parallel (and identification threads)
+  Status Validate() const;
+};
+
+struct DriveResult {
+  std::vector<evaluation::SolutionRun> runs;  // one per spec, in spec order
+  // The noise model each solution ran with (nullopt when it had none).
+  std::vector<std::optional<ImuNoiseModel>> noise_models;
+  std::string identification_error;  // non-empty when the pipeline failed
+};
+
+// Errors: invalid options only; everything else is a failed run.
+StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
+                                     const std::vector<SolutionSpec>& solutions,
+                                     const CompareOptions& options);
+
+// True when some solution needs the static log.
+bool NeedsIdentification(const std::vector<SolutionSpec>& solutions);
+
+}  // namespace bridgenav::compare
+
+#endif  // BRIDGENAV_COMPARE_COMPARE_H_
