@@ -75,15 +75,13 @@ Status Compare() {
     options.config = compare::SimulationRunConfig(options.config, *setup);
   }
   BRIDGENAV_RETURN_IF_ERROR(options.Validate());
-  io::StagedDirectory staged;  // every output appears together, or none
-  if (!FLAGS_out.empty()) BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
 
   std::vector<evaluation::SolutionRuns> runs(solutions.size());
   for (size_t k = 0; k < solutions.size(); ++k) runs[k].name = solutions[k].name;
   std::vector<int> seeds;
   const int n = user_data ? 1 : FLAGS_seeds;
   for (int i = 0; i < n; ++i) {
-    const int seed = user_data ? 0 : FLAGS_first_seed + i;
+    const int seed = FLAGS_first_seed + i;  // simulated scenarios only
     const auto t0 = std::chrono::steady_clock::now();
     compare::DriveData drive;
     if (user_data) {
@@ -98,20 +96,22 @@ Status Compare() {
     BRIDGENAV_ASSIGN_OR_RETURN(const compare::DriveResult r,
                                compare::CompareOnDrive(drive, solutions, options));
     for (size_t k = 0; k < solutions.size(); ++k) runs[k].runs.push_back(r.runs[k]);
-    seeds.push_back(seed);
+    if (!user_data) seeds.push_back(seed);
     std::fprintf(stderr, "bridgenav compare: %s %d/%d: data %.1f s, identify + %zu solutions %.1f s\n",
                  user_data ? "drive" : "seed", i + 1, n, t_data, solutions.size(),
                  Since(t0) - t_data);
   }
   BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::ComparisonSummary summary,
-                             evaluation::SummarizeComparison(runs, compare::kBaselineName));
+                             evaluation::SummarizeComparison(runs, compare::kBaselineName, seeds));
   const std::string what =
       user_data ? FLAGS_imu
                 : FLAGS_scenario + ", seeds " + std::to_string(FLAGS_first_seed) + "-" +
                       std::to_string(FLAGS_first_seed + n - 1);
   const std::string md = evaluation::ComparisonMarkdown(summary, what);
-  std::cout << md;
+  std::cout << md << std::flush;
   if (FLAGS_out.empty()) return Status::Ok();
+  io::StagedDirectory staged;  // every output appears together, or none
+  BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
   const std::string extra = "\"data\": " + evaluation::JsonString(what);
   BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(staged.Path("compare.md"), md));
   BRIDGENAV_RETURN_IF_ERROR(

@@ -68,7 +68,8 @@ double MeanOverOutages(const EvaluationReport& report, Metric metric) {
 }
 
 StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>& solutions,
-                                                const std::string& baseline) {
+                                                const std::string& baseline,
+                                                const std::vector<int>& seeds) {
   ComparisonSummary out;
   out.baseline = baseline;
   if (solutions.empty()) return out;
@@ -108,7 +109,12 @@ StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>&
       if (r.ok) {
         ok_reports.push_back(r.report);
       } else {
-        if (sum.failed++ == 0) sum.first_error = "seed index " + std::to_string(i) + ": " + r.error;
+        if (sum.failed++ == 0) {
+          sum.first_error = (static_cast<size_t>(i) < seeds.size()
+                                 ? "seed " + std::to_string(seeds[i])
+                                 : "run " + std::to_string(i + 1)) +
+                            ": " + r.error;
+        }
       }
     }
     if (!ok_reports.empty()) {

@@ -59,7 +59,7 @@ struct SolutionSummary {
   std::string name;
   int runs = 0;    // seeds
   int failed = 0;  // seeds without an evaluation
-  std::string first_error;  // "seed index i: message" of the first failure
+  std::string first_error;  // "seed S: message" ("run k: ..." without seeds) of the first failure
   std::vector<std::array<ComparisonCell, kComparisonMetrics.size()>> rows;
   // Every metric of every window over the successful runs (empty outages
   // and runs = 0 when every run failed).
@@ -80,9 +80,11 @@ struct ComparisonSummary {
 
 // Errors: solutions with different numbers of seeds, or successful runs
 // with different numbers of outages. `baseline` may name no solution (then
-// every improvement is NaN and baseline_found is false).
+// every improvement is NaN and baseline_found is false). `seeds` labels the
+// runs in messages (same length as the runs; empty: "run 1", "run 2", ...).
 StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>& solutions,
-                                                const std::string& baseline);
+                                                const std::string& baseline,
+                                                const std::vector<int>& seeds = {});
 
 // Markdown, rows = solutions, columns = outages ("#k (D s)"), the mean over
 // the outages and "outside": (1) horizontal RMSE and (2) maximum horizontal

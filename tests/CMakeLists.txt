@@ -24,3 +24,6 @@ if(TARGET bridgenav_filters)
   bridgenav_test_suite(NAME filters_tests DIR tests/filters
     DEPS bridgenav_filters bridgenav_sim Ceres::ceres)
 endif()
+if(TARGET bridgenav_compare)
+  bridgenav_test_suite(NAME compare_tests DIR tests/compare DEPS bridgenav_compare)
+endif()

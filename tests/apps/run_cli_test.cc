@@ -167,5 +167,67 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
   EXPECT_FALSE(std::filesystem::exists(Path("fs.csv")));
 }
 
+// --outages cuts the GNSS input before the filter: the fixes inside the
+// window are never offered to it (its GNSS epoch count drops by exactly the
+// cut count), the per-outage table starts with the scheduled window and
+// still lists the drive's own five outages; the same through --run_config
+// (gnss.outages_file) and a flat --config file.
+TEST_F(RunCliTest, OutageScheduleCutsTheGnssInputOnTheFly) {
+  CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " + Path("fw") +
+                         " --minloglevel=1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string inputs = " --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
+                             " --noise_model " + Path("fw/noise_model_true.yaml") +
+                             " --reference " + Path("fw/reference.csv") +
+                             " --solution ekf-rw --init static --output_rate_hz 10"
+                             " --minloglevel=1 --out " + Path("nav.csv");
+  // 1 Hz fixes from t0; the window [40, 70) s after the first epoch holds
+  // 30 of them, all open-sky fixes (the first outage starts at 80 s, its
+  // 4-5 satellite ramp at 72 s) after the static alignment and the heading
+  // from the course (35 s).
+  const std::string schedule = Write(
+      "cut.yaml", "relative_to_first_epoch: true\noutages:\n  - {start_s: 40, end_s: 70}\n");
+  auto epochs = [](const std::string& out, const char* what) {
+    const std::string key = std::string(" GNSS ") + what;
+    const size_t at = out.find(key);
+    if (at == std::string::npos) return -1L;
+    const size_t start = out.rfind(' ', at - 1) + 1;
+    return std::stol(out.substr(start, at - start));
+  };
+  const CliResult base = RunCli("run" + inputs);
+  ASSERT_EQ(base.exit_code, 0) << base.output;
+  EXPECT_THAT(base.output, HasSubstr("0 rejected by the gate"));
+  const long base_epochs = epochs(base.output, "epochs,");
+  const long base_updates = epochs(base.output, "updates");
+  EXPECT_GT(base_epochs, 300);
+  EXPECT_THAT(base.output, HasSubstr("| 1 | 80.0 | 30.0 |"));
+
+  const std::string run_config = Write("run.yaml", "gnss:\n  outages_file: " + schedule + "\n");
+  const std::string flat = Write("flat.yaml", "outages: " + schedule + "\n");
+  for (const std::string& how :
+       {" --outages " + schedule, " --run_config " + run_config, " --config " + flat}) {
+    const CliResult cut = RunCli("run" + inputs + how);
+    ASSERT_EQ(cut.exit_code, 0) << how << "\n" << cut.output;
+    EXPECT_THAT(cut.output, HasSubstr("30 GNSS epochs cut in 1 outage windows")) << how;
+    EXPECT_EQ(epochs(cut.output, "epochs,"), base_epochs - 30) << how;
+    EXPECT_EQ(epochs(cut.output, "updates"), base_updates - 30) << how;
+    // The scheduled window first, then the drive's own outages.
+    EXPECT_THAT(cut.output, HasSubstr("| 1 | 40.0 | 30.0 |")) << how;
+    EXPECT_THAT(cut.output, HasSubstr("| 2 | 80.0 | 30.0 |")) << how;
+    EXPECT_THAT(cut.output, HasSubstr("| 6 | 610.0 | 30.0 |")) << how;
+  }
+  // A bad schedule names file, line and field; no trajectory is written.
+  std::filesystem::remove(Path("nav.csv"));
+  const std::string bad = Write(
+      "bad.yaml", "relative_to_first_epoch: true\noutages:\n  - {start_s: 70, end_s: 40}\n");
+  const CliResult r = RunCli("run" + inputs + " --outages " + bad);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr(bad + ":3: field 'outages[0].end_s'"));
+  EXPECT_FALSE(std::filesystem::exists(Path("nav.csv")));
+  const CliResult missing = RunCli("run" + inputs + " --outages " + Path("none.yaml"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.output, HasSubstr("field 'gnss.outages_file': cannot open"));
+}
+
 }  // namespace
 }  // namespace bridgenav

@@ -88,7 +88,7 @@ TEST_F(SolutionComparisonTest, ValuesAreMeanAndTIntervalOverTheSuccessfulSeeds) 
 TEST_F(SolutionComparisonTest, ImprovementIsPairedBySeedAndSkipsFailedRuns) {
   const SolutionSummary& fs = summary_.solutions[1];
   EXPECT_EQ(fs.failed, 1);
-  EXPECT_EQ(fs.first_error, "seed index 2: diverged");
+  EXPECT_EQ(fs.first_error, "run 3: diverged");
   // Values over seeds 0 and 1 only: outage 1 RMSE 5, 6.
   EXPECT_EQ(fs.rows[0][0].value.n, 2);
   EXPECT_DOUBLE_EQ(fs.rows[0][0].value.mean, 5.5);
@@ -125,7 +125,7 @@ TEST_F(SolutionComparisonTest, MarkdownShowsIntervalsFailuresAndImprovement) {
   EXPECT_THAT(md, HasSubstr("Improvement of the horizontal RMSE over SOEKF"));
   EXPECT_THAT(md, HasSubstr("| SOEKF | baseline |"));
   EXPECT_THAT(md, HasSubstr("| FS(ML) (failed (1/3)) | +38% ["));
-  EXPECT_THAT(md, HasSubstr("- FS(ACF2): failed on 3 of 3 seeds; first: seed index 0: "
+  EXPECT_THAT(md, HasSubstr("- FS(ACF2): failed on 3 of 3 seeds; first: run 1: "
                             "needs the SOEKF"));
   EXPECT_THAT(md, HasSubstr("#1 10.0-40.0 s, #2 100.0-160.0 s"));
 }

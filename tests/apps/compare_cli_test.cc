@@ -1,0 +1,159 @@
+// End-to-end tests of `bridgenav compare`: the tables and files on the
+// simulated freeway, the same numbers as `run` + its per-outage table,
+// failed solutions reported (not a crash), identical outputs whatever the
+// thread count, user data, and flag errors without partial output.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+
+#include "tests/apps/cli_runner.h"
+
+namespace bridgenav {
+namespace {
+
+using testing::CliResult;
+using ::testing::HasSubstr;
+using testing::RunCli;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Field `column` (0-based) of the runs.csv row starting with `prefix`.
+std::string RunsField(const std::string& csv, const std::string& prefix, int column) {
+  std::istringstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) != 0) continue;
+    std::istringstream fields(line);
+    std::string f;
+    for (int i = 0; i <= column; ++i) std::getline(fields, f, ',');
+    return f;
+  }
+  return "";
+}
+
+// The rmse_h_m cell of row `row` ("1".."5", "outside") of run's table.
+double RunTableRmse(const std::string& output, const std::string& row) {
+  const size_t at = output.find("| " + row + " |");
+  if (at == std::string::npos) return -1.0;
+  std::istringstream cells(output.substr(at, output.find('\n', at) - at));
+  std::string cell;
+  for (int i = 0; i < 5; ++i) std::getline(cells, cell, '|');  // "", #, start, duration, rmse
+  return std::stod(cell);
+}
+
+class CompareCliTest : public testing::TempDirTest {
+ protected:
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+};
+
+// Freeway seed 1: EKF-RW(true) and EKF(true) run, the identified solutions
+// (SOEKF, FIS-SOEKF not in this build) are reported failed with the
+// message; EKF-RW(true) has exactly the numbers of `run` with the same
+// settings (lever arm of the simulated antenna, static alignment, 10 Hz).
+TEST_F(CompareCliTest, FreewaySeedMatchesRunAndReportsFailedSolutions) {
+  const CliResult c = RunCli(
+      "compare --scenario freeway --seeds 1 --solutions soekf,fs-burg6,ekf-true,ekf-rw-true "
+      "--static_duration_s 600 --threads 2 --minloglevel=2 --out " + Path("c"));
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_THAT(c.output, HasSubstr("## freeway, seeds 1-1"));
+  EXPECT_THAT(c.output, HasSubstr("| solution | #1 (30 s) | #2 (180 s) | #3 (60 s) | #4 (50 s) | "
+                                  "#5 (30 s) | mean of outages | outside |"));
+  EXPECT_THAT(c.output, HasSubstr("| SOEKF | failed (1/1) |"));
+  EXPECT_THAT(c.output, HasSubstr("- FS(BURG-ARP6): failed on 1 of 1 seeds; first: seed 1: "
+                                  "field 'filter.solution': 'fs' needs the SOEKF / FIS"));
+  EXPECT_THAT(c.output, HasSubstr("the baseline SOEKF failed on every seed"));
+  for (const char* f : {"compare.md", "summary.csv", "runs.csv", "compare.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(Path(std::string("c/") + f))) << f;
+  }
+  EXPECT_THAT(c.output, HasSubstr(ReadFile(Path("c/compare.md"))));  // as printed
+  const std::string runs = ReadFile(Path("c/runs.csv"));
+  EXPECT_THAT(runs, HasSubstr("\n1,SOEKF,failed,field 'filter.solution': 'soekf' needs"));
+
+  const CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " + Path("fw") +
+                               " --minloglevel=1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const CliResult r = RunCli(
+      "run --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") + " --noise_model " +
+      Path("fw/noise_model_true.yaml") + " --reference " + Path("fw/reference.csv") +
+      " --solution ekf-rw --init static --lever_arm_m 0,0.5,1.2 --output_rate_hz 10"
+      " --minloglevel=2 --out " + Path("nav.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const std::string row : {"1", "2", "3", "4", "5", "outside"}) {
+    const double from_run = RunTableRmse(r.output, row);
+    const std::string from_compare = RunsField(runs, "1,EKF-RW(true),ok,," + row + ",", 5);
+    ASSERT_FALSE(from_compare.empty()) << row;
+    // run prints mm; the same filter on the same data in memory.
+    EXPECT_NEAR(std::stod(from_compare), from_run, 0.0005 + 1e-9) << row;
+  }
+}
+
+// Two seeds: the tables carry t-intervals, and one or two threads give
+// byte-identical files.
+TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
+  const std::string args =
+      "compare --scenario freeway --seeds 2 --first_seed 3 --solutions fs-ml,ekf-true,ekf-rw-true "
+      "--static_duration_s 600 --minloglevel=2";
+  const CliResult one = RunCli(args + " --threads 1 --out " + Path("t1"));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const CliResult two = RunCli(args + " --threads 2 --out " + Path("t2"));
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  for (const char* f : {"compare.md", "summary.csv", "runs.csv", "compare.json"}) {
+    const std::string a = ReadFile(Path(std::string("t1/") + f));
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, ReadFile(Path(std::string("t2/") + f))) << f;
+  }
+  const std::string md = ReadFile(Path("t1/compare.md"));
+  EXPECT_THAT(md, HasSubstr("## freeway, seeds 3-4"));
+  EXPECT_THAT(md, HasSubstr("2 seeds; cells: mean [95% t-interval of the mean]"));
+  // Both EKF rows have an interval in the first outage's cell.
+  EXPECT_THAT(md, ::testing::ContainsRegex("\\| EKF-RW\\(true\\) \\| [0-9.]+ \\[[-0-9.]+, [0-9.]+\\] \\|"));
+  const std::string summary = ReadFile(Path("t1/summary.csv"));
+  EXPECT_THAT(summary, HasSubstr("\nEKF-RW(true),1,80,30,rmse_h_m,2,0,2,"));
+  EXPECT_THAT(summary, HasSubstr("\nFS(ML),1,80,30,rmse_h_m,2,2,0,"));
+}
+
+// User data: the files of a simulated drive through --imu/--gnss/--reference
+// with the true noise model; the identified solutions need --static_imu.
+TEST_F(CompareCliTest, RunsOnUserDataAndNamesBadInputs) {
+  const CliResult sim = RunCli("simulate --scenario freeway --seed 2 --out " + Path("fw") +
+                               " --minloglevel=1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string cfg = Write("run.yaml", "init:\n  mode: static\n");
+  const CliResult c = RunCli(
+      "compare --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
+      " --reference " + Path("fw/reference.csv") + " --true_noise_model " +
+      Path("fw/noise_model_true.yaml") + " --lever_arm_m 0,0.5,1.2 --run_config " + cfg +
+      " --solutions ekf-rw-true,fs-ml --minloglevel=2");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  // Outages detected in the GNSS input: the five windows of the scenario.
+  EXPECT_THAT(c.output, HasSubstr("#5 610.0-640.0 s"));
+  EXPECT_THAT(c.output, HasSubstr("- FS(ML): failed on 1 of 1 seeds; first: run 1: no "
+                                  "static log"));
+  EXPECT_THAT(c.output, ::testing::ContainsRegex("\\| EKF-RW\\(true\\) \\| [0-9]+\\.[0-9]+ \\|"));
+
+  CliResult bad = RunCli("compare --scenario freeway --solutions ekf,kalman --out " + Path("x"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("field 'solutions': unknown solution 'ekf'"));
+  EXPECT_FALSE(std::filesystem::exists(Path("x")));
+  bad = RunCli("compare --scenario static");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("field 'scenario': expected freeway or downtown"));
+  bad = RunCli("compare --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
+               " --reference " + Path("missing.csv") + " --solutions ekf-rw-true");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr(Path("missing.csv")));
+}
+
+}  // namespace
+}  // namespace bridgenav

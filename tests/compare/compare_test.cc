@@ -1,0 +1,205 @@
+#include "compare/compare.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/units.h"
+#include "sim/motion_profile.h"
+
+namespace bridgenav::compare {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A 3.3-minute drive shaped like the freeway start (30 s at rest for the
+// static alignment, on-ramp, cruise, a turn) with two outages, 20 s and
+// 30 s, so that the whole comparison runs in a few seconds.
+SimulationSetup ShortSetup() {
+  sim::Scenario s = sim::FreewayScenario();
+  sim::MotionProfileBuilder b(DegToRad(240.0));
+  b.Wait(30.0)
+      .Accelerate(15.0, 15.0)
+      .TurnRadius(DegToRad(40.0), 120.0)
+      .Accelerate(25.0, 15.0)
+      .Cruise(60.0)
+      .TurnRadius(DegToRad(-60.0), 300.0)
+      .Cruise(40.0)
+      .Stop(10.0);
+  s.name = "short";
+  s.profile = b.Build(s.profile.roll_per_lateral_accel());
+  s.outages = {{80.0, 100.0, "#1"}, {140.0, 170.0, "#2"}};
+  SimulationSetup setup(s);
+  setup.static_duration_s = 900.0;
+  return setup;
+}
+
+std::vector<SolutionSpec> Specs(const std::string& list) {
+  StatusOr<std::vector<SolutionSpec>> s = ParseSolutionList(list);
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return s.ok() ? *s : std::vector<SolutionSpec>{};
+}
+
+TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselines) {
+  std::vector<std::string> names;
+  for (const SolutionSpec& s : AllSolutions()) names.push_back(s.name);
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "SOEKF", "FS(ACF2)", "FS(ACF6)", "FS(MCOV-ARP2)", "FS(MCOV-ARP6)",
+                       "FS(MCOV-ARP8)", "FS(YW-ARP2)", "FS(YW-ARP6)", "FS(YW-ARP8)",
+                       "FS(BURG-ARP2)", "FS(BURG-ARP6)", "FS(BURG-ARP8)", "FS(ML)",
+                       "SOEKF-GM(true)", "EKF(true)", "EKF-RW(true)", "FS(true)"}));
+  const SolutionSpec& burg6 = AllSolutions()[10];
+  EXPECT_EQ(burg6.id, "fs-burg6");
+  EXPECT_EQ(burg6.solution, Solution::kFs);
+  EXPECT_EQ(burg6.method, identification::IdentMethod::kBurg);
+  EXPECT_EQ(burg6.lod, 6);
+  EXPECT_EQ(AllSolutions()[0].solution, Solution::kSoekf);
+  EXPECT_EQ(AllSolutions()[15].solution, Solution::kEkfRw);
+  EXPECT_EQ(AllSolutions()[15].noise, NoiseSource::kTrue);
+}
+
+TEST(SolutionListTest, ListsTakeIdsOrNamesInTableOrder) {
+  const std::vector<SolutionSpec> s = Specs("ekf-rw-true, fs(burg-arp6),SOEKF");
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0].name, "SOEKF");
+  EXPECT_EQ(s[1].name, "FS(BURG-ARP6)");
+  EXPECT_EQ(s[2].name, "EKF-RW(true)");
+  EXPECT_EQ(Specs("all").size(), 17u);
+  EXPECT_FALSE(NeedsIdentification(Specs("ekf-true,ekf-rw-true")));
+  EXPECT_TRUE(NeedsIdentification(Specs("ekf-true,soekf")));
+  EXPECT_THAT(ParseSolutionList("ekf-true,kalman").status().message(),
+              HasSubstr("field 'solutions': unknown solution 'kalman'"));
+  EXPECT_THAT(ParseSolutionList("ekf-true,EKF(true)").status().message(),
+              HasSubstr("given twice"));
+}
+
+class CompareOnDriveTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const SimulationSetup setup = ShortSetup();
+    drive_ = new DriveData(SimulateDrive(setup, 7, /*with_static_log=*/true));
+    options_ = new CompareOptions;
+    options_->config = SimulationRunConfig(RunConfig{}, setup);
+  }
+  static void TearDownTestSuite() {
+    delete drive_;
+    delete options_;
+  }
+  static DriveData* drive_;
+  static CompareOptions* options_;
+};
+DriveData* CompareOnDriveTest::drive_ = nullptr;
+CompareOptions* CompareOnDriveTest::options_ = nullptr;
+
+TEST_F(CompareOnDriveTest, SimulatedDriveCarriesWhatTheComparisonNeeds) {
+  EXPECT_EQ(drive_->outages.size(), 2u);
+  EXPECT_DOUBLE_EQ(drive_->outages[1].start - drive_->reference.front().state.t, 140.0);
+  ASSERT_TRUE(drive_->true_noise.has_value());
+  EXPECT_EQ(drive_->true_noise->gyro[0].method, "truth_moment_matched");
+  EXPECT_EQ(drive_->static_imu.size(), 180000u);  // 900 s at 200 Hz
+  EXPECT_DOUBLE_EQ(drive_->static_dt_s, 0.005);
+  // No fix inside an outage (satellites < 4 there).
+  for (const GnssSample& g : drive_->gnss) {
+    for (const TimeWindow& w : drive_->outages) EXPECT_FALSE(w.Contains(g.t)) << g.t;
+  }
+  EXPECT_EQ(SimulationRunConfig(RunConfig{}, ShortSetup()).sensor.lever_arm_m,
+            (std::array<double, 3>{0.0, 0.5, 1.2}));  // the u-blox-7-like antenna
+}
+
+TEST_F(CompareOnDriveTest, EkfBaselinesRunAndUnavailableFiltersFailWithTheirMessage) {
+  // Table order: SOEKF, FS(BURG-ARP6), FS(ML), EKF(true), EKF-RW(true).
+  const std::vector<SolutionSpec> specs = Specs("soekf,fs-ml,fs-burg6,ekf-true,ekf-rw-true");
+  StatusOr<DriveResult> r = CompareOnDrive(*drive_, specs, *options_);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->runs.size(), 5u);
+  EXPECT_TRUE(r->identification_error.empty()) << r->identification_error;
+  // The identified models exist (the identification ran, as `identify` does) ...
+  ASSERT_TRUE(r->noise_models[0].has_value());
+  EXPECT_EQ(r->noise_models[0]->gyro[0].method, "gm_white_ml");  // SOEKF: ML's white noise
+  ASSERT_TRUE(r->noise_models[1].has_value());
+  EXPECT_EQ(r->noise_models[1]->accel[2].method, "burg");
+  EXPECT_EQ(r->noise_models[1]->accel[2].lod, 6);
+  ASSERT_TRUE(r->noise_models[2].has_value());
+  EXPECT_EQ(r->noise_models[2]->gyro[1].method, "gm_white_ml");
+  // Every identified model has the same white noise (from the Allan fit).
+  EXPECT_EQ(r->noise_models[1]->gyro[2].white_noise_density,
+            r->noise_models[2]->gyro[2].white_noise_density);
+  // ... but SOEKF and FIS are not in this build: failed runs with the message.
+  for (int i : {0, 1, 2}) {
+    EXPECT_FALSE(r->runs[i].ok) << specs[i].name;
+    EXPECT_THAT(r->runs[i].error, HasSubstr("not in this build")) << specs[i].name;
+  }
+  // EKF-RW with the true noise: a 20 s and a 30 s outage on a MEMS IMU
+  // bridged to tens of metres (the freeway's 30 s outages: 7-13 m over
+  // seeds 1-5, docs/results.md), a few metres with GNSS (freeway 2.3-3.6 m).
+  for (int i : {3, 4}) {
+    ASSERT_TRUE(r->runs[i].ok) << specs[i].name << ": " << r->runs[i].error;
+    const evaluation::EvaluationReport& e = r->runs[i].report;
+    ASSERT_EQ(e.outages.size(), 2u);
+    for (const evaluation::WindowMetrics& w : e.outages) {
+      EXPECT_GT(w.epochs, 190);  // 10 Hz over 20 s and 30 s
+      EXPECT_GT(w[evaluation::kRmseH], 0.1) << specs[i].name;
+      EXPECT_LT(w[evaluation::kRmseH], 40.0) << specs[i].name;
+    }
+    EXPECT_LT(e.outside[evaluation::kRmseH], 5.0) << specs[i].name;
+  }
+}
+
+TEST_F(CompareOnDriveTest, ThreadsDoNotChangeTheNumbers) {
+  const std::vector<SolutionSpec> specs = Specs("fs-ml,ekf-true,ekf-rw-true");
+  CompareOptions one = *options_, two = *options_;
+  one.threads = 1;
+  two.threads = 2;
+  StatusOr<DriveResult> a = CompareOnDrive(*drive_, specs, one);
+  StatusOr<DriveResult> b = CompareOnDrive(*drive_, specs, two);
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (size_t i = 0; i < specs.size(); ++i) {
+    ASSERT_EQ(a->runs[i].ok, b->runs[i].ok);
+    EXPECT_EQ(a->runs[i].error, b->runs[i].error);
+    ASSERT_EQ(a->noise_models[i].has_value(), b->noise_models[i].has_value());
+    if (a->noise_models[i]) {
+      EXPECT_EQ(NoiseModelToYaml(*a->noise_models[i]), NoiseModelToYaml(*b->noise_models[i]));
+    }
+    if (!a->runs[i].ok) continue;
+    const auto& ra = a->runs[i].report;
+    const auto& rb = b->runs[i].report;
+    for (size_t k = 0; k < ra.outages.size(); ++k) {
+      EXPECT_EQ(ra.outages[k].values, rb.outages[k].values) << specs[i].name << " #" << k;
+    }
+    EXPECT_EQ(ra.outside.values[evaluation::kRmseH], rb.outside.values[evaluation::kRmseH]);
+  }
+}
+
+TEST_F(CompareOnDriveTest, WithoutStaticLogOrTrueModelTheDependentSolutionsFail) {
+  DriveData bare = *drive_;
+  bare.static_imu.clear();
+  bare.true_noise.reset();
+  StatusOr<DriveResult> r = CompareOnDrive(bare, Specs("fs-ml,ekf-true"), *options_);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->runs[0].ok);
+  EXPECT_THAT(r->runs[0].error, HasSubstr("no static log"));
+  EXPECT_FALSE(r->runs[1].ok);
+  EXPECT_THAT(r->runs[1].error, HasSubstr("no true noise model"));
+}
+
+TEST_F(CompareOnDriveTest, BadOptionsAreAnError) {
+  CompareOptions bad = *options_;
+  bad.threads = 0;
+  EXPECT_THAT(CompareOnDrive(*drive_, Specs("ekf-true"), bad).status().message(),
+              HasSubstr("threads"));
+}
+
+TEST(LoadDriveTest, MissingInputsNameTheFlagOrFile) {
+  EXPECT_THAT(LoadDrive({"", "g.csv", "r.csv", "", "", ""}).status().message(),
+              HasSubstr("field 'imu'"));
+  EXPECT_THAT(LoadDrive({"/nonexistent/imu.csv", "g.csv", "r.csv", "", "", ""})
+                  .status()
+                  .message(),
+              HasSubstr("/nonexistent/imu.csv"));
+}
+
+}  // namespace
+}  // namespace bridgenav::compare
