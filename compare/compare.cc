@@ -167,7 +167,7 @@ DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed, bool with_s
   d.outages = setup.scenario.AbsoluteOutages();
   d.true_noise = sim::TrueNoiseModel(setup.imu_profile);
   if (with_static_log) {
-    d.static_imu = sim::SimulateStaticImuLog(setup.imu_profile, setup.static_duration_s, 0.0,
+    d.static_imu.samples = sim::SimulateStaticImuLog(setup.imu_profile, setup.static_duration_s, 0.0,
                                              StaticLogSeed(seed));
     d.static_dt_s = 1.0 / setup.imu_profile.sample_rate_hz;
   }
@@ -201,12 +201,12 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
     BRIDGENAV_ASSIGN_OR_RETURN(d.true_noise, ReadNoiseModel(f.true_noise));
   }
   if (!f.static_imu.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(ImuData s, io::ReadImuCsv(f.static_imu));
-    if (s.samples.size() < 2 || !(s.stats.nominal_dt > 0.0)) {
-      return DataError(f.static_imu, 0, "static_imu", "fewer than two samples or no sample interval");
+    BRIDGENAV_ASSIGN_OR_RETURN(d.static_imu, io::ReadImuCsv(f.static_imu));
+    if (d.static_imu.samples.size() < 2 || !(d.static_imu.stats.nominal_dt > 0.0)) {
+      return DataError(f.static_imu, 0, "static_imu",
+                       "fewer than two samples or no sample interval");
     }
-    d.static_dt_s = s.stats.nominal_dt;
-    d.static_imu = std::move(s.samples);
+    d.static_dt_s = d.static_imu.stats.nominal_dt;
   }
   return d;
 }
@@ -238,15 +238,13 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
   // 1. Identification, once for all identified solutions.
   std::optional<identification::IdentificationResult> ident;
   if (NeedsIdentification(solutions)) {
-    if (drive.static_imu.empty()) {
+    if (drive.static_imu.samples.empty()) {
       result.identification_error = "no static log for the identification";
     } else {
-      ImuData record;
-      record.samples = drive.static_imu;
       identification::PipelineOptions ident_options = options.identification;
       ident_options.threads = options.threads;
       StatusOr<identification::IdentificationResult> r =
-          identification::IdentifyImu(record, drive.static_dt_s, ident_options);
+          identification::IdentifyImu(drive.static_imu, drive.static_dt_s, ident_options);
       if (r.ok()) {
         ident = std::move(r).value();
       } else {

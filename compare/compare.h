@@ -75,9 +75,9 @@ struct DriveData {
   Trajectory reference;
   std::vector<TimeWindow> outages;  // GPS time
   std::optional<ImuNoiseModel> true_noise;
-  // Static record for identification at static_dt_s; empty: the identified
-  // solutions fail ("no static log").
-  std::vector<ImuSample> static_imu;
+  // Static record for identification at static_dt_s; no samples: the
+  // identified solutions fail ("no static log").
+  ImuData static_imu;
   double static_dt_s = 0.0;
 };
 
@@ -100,9 +100,9 @@ uint64_t StaticLogSeed(uint64_t seed);
 // project CSV, GNSS and reference in any format the readers know
 // (core/io/readers.h). Outages: the windows of the schedule `outages` when
 // given (its epochs are cut from the GNSS, as `run --outages` does) and the
-// GNSS's own gaps of at least 5 s (MergeOutages). `true_noise_file` ("" =
-// none) feeds the *-true baselines; `static_imu_file` ("" = none) the
-// identification. Reader errors name file, line and field.
+// GNSS's own gaps of at least 5 s (MergeOutages). `true_noise` ("" = none)
+// feeds the *-true baselines; `static_imu` ("" = none) the identification,
+// at the record's nominal interval. Reader errors name file, line and field.
 struct DriveFiles {
   std::string imu, gnss, reference, static_imu, outages, true_noise;
 };

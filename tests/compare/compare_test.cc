@@ -99,7 +99,7 @@ TEST_F(CompareOnDriveTest, SimulatedDriveCarriesWhatTheComparisonNeeds) {
   EXPECT_DOUBLE_EQ(drive_->outages[1].start - drive_->reference.front().state.t, 140.0);
   ASSERT_TRUE(drive_->true_noise.has_value());
   EXPECT_EQ(drive_->true_noise->gyro[0].method, "truth_moment_matched");
-  EXPECT_EQ(drive_->static_imu.size(), 180000u);  // 900 s at 200 Hz
+  EXPECT_EQ(drive_->static_imu.samples.size(), 180000u);  // 900 s at 200 Hz
   EXPECT_DOUBLE_EQ(drive_->static_dt_s, 0.005);
   // No fix inside an outage (satellites < 4 there).
   for (const GnssSample& g : drive_->gnss) {
@@ -175,7 +175,7 @@ TEST_F(CompareOnDriveTest, ThreadsDoNotChangeTheNumbers) {
 
 TEST_F(CompareOnDriveTest, WithoutStaticLogOrTrueModelTheDependentSolutionsFail) {
   DriveData bare = *drive_;
-  bare.static_imu.clear();
+  bare.static_imu.samples.clear();
   bare.true_noise.reset();
   StatusOr<DriveResult> r = CompareOnDrive(bare, Specs("fs-ml,ekf-true"), *options_);
   ASSERT_TRUE(r.ok()) << r.status().message();
