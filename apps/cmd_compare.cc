@@ -3,6 +3,7 @@
 // work is compare/compare.h, the aggregation and the tables
 // evaluation/comparison.h (docs/evaluation.md, section 5).
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <chrono>
 #include <cstdio>
@@ -21,17 +22,26 @@
 #include "identification/heap_tuning.h"
 
 DEFINE_int32(seeds, 1, "Number of seeds (simulated scenarios)");
-DEFINE_int32(first_seed, 1, "First seed; the seeds are first_seed .. first_seed + seeds - 1");
-DEFINE_string(solutions, "all",
-              "Solutions: all, or a comma list of soekf, fs-acf2, fs-acf6, fs-mcov2/6/8, "
-              "fs-yw2/6/8, fs-burg2/6/8, fs-ml, soekf-gm-true, ekf-true, ekf-rw-true, fs-true "
-              "(or their table names, e.g. 'FS(BURG-ARP6)')");
-DEFINE_int32(threads, 2, "Worker threads (solutions in parallel; identification over axes)");
+DEFINE_int32(first_seed, 1,
+             "First seed; the seeds are first_seed .. first_seed + seeds - 1");
+DEFINE_string(
+    solutions, "all",
+    "Solutions: all, or a comma list of soekf, fs-acf2, fs-acf6, fs-mcov2/6/8, "
+    "fs-yw2/6/8, fs-burg2/6/8, fs-ml, soekf-gm-true, ekf-true, ekf-rw-true, fs-true "
+    "(or their table names, e.g. 'FS(BURG-ARP6)')");
+DEFINE_int32(threads, 2,
+             "Worker threads (solutions in parallel; identification over axes)");
 DEFINE_double(static_duration_s, 7200.0,
               "Length of the simulated static log for the identification [s]");
-DEFINE_string(static_imu, "", "User data: static IMU record (project CSV) for the identification");
-DEFINE_string(true_noise_model, "",
-              "User data: noise model for the *-true baselines (else they are reported failed)");
+DEFINE_string(static_imu, "",
+              "User data: static IMU record (project CSV) for the identification");
+DEFINE_string(
+    true_noise_model, "",
+    "User data: noise model for the *-true baselines (else they are reported failed)");
+
+DEFINE_string(interval, "t",
+              "95% interval in the Markdown tables: t (t-interval of the mean) | percentile "
+              "(2.5/97.5% of the seeds); CSV and JSON carry both");
 
 namespace bridgenav::apps {
 namespace {
@@ -41,17 +51,26 @@ double Since(std::chrono::steady_clock::time_point t0) {
 }
 
 Status Compare() {
-  identification::KeepFreedMemoryInHeap();  // as `identify` (identification/heap_tuning.h)
+  identification::KeepFreedMemoryInHeap();  // as `identify`
+                                            // (identification/heap_tuning.h)
   const bool user_data = !FLAGS_imu.empty();
   gflags::CommandLineFlagInfo scenario_flag;
   gflags::GetCommandLineFlagInfo("scenario", &scenario_flag);
   if (user_data && !scenario_flag.is_default) {
-    return Status::Error("--scenario and --imu exclude each other (simulated or user data)");
+    return Status::Error(
+        "--scenario and --imu exclude each other (simulated or user data)");
   }
   if (!user_data && FLAGS_scenario != "freeway" && FLAGS_scenario != "downtown") {
-    return identification::FieldError("scenario", "expected freeway or downtown, got '" +
-                                                      FLAGS_scenario + "'");
+    return identification::FieldError(
+        "scenario", "expected freeway or downtown, got '" + FLAGS_scenario + "'");
   }
+  if (FLAGS_interval != "t" && FLAGS_interval != "percentile") {
+    return identification::FieldError("interval", "expected t or percentile, got '" +
+                                                      FLAGS_interval + "'");
+  }
+  const evaluation::IntervalKind interval = FLAGS_interval == "t"
+                                                ? evaluation::IntervalKind::kTMean
+                                                : evaluation::IntervalKind::kPercentile;
   if (FLAGS_seeds < 1 || FLAGS_first_seed < 0) {
     return identification::FieldError("seeds", "need --seeds >= 1 and --first_seed >= 0");
   }
@@ -69,12 +88,19 @@ Status Compare() {
   options.threads = FLAGS_threads;
   std::optional<compare::SimulationSetup> setup;
   if (!user_data) {
-    BRIDGENAV_ASSIGN_OR_RETURN(sim::Scenario scenario, sim::ScenarioByName(FLAGS_scenario, 0, 0));
+    BRIDGENAV_ASSIGN_OR_RETURN(sim::Scenario scenario,
+                               sim::ScenarioByName(FLAGS_scenario, 0, 0));
     setup.emplace(std::move(scenario));
     setup->static_duration_s = FLAGS_static_duration_s;
     options.config = compare::SimulationRunConfig(options.config, *setup);
   }
   BRIDGENAV_RETURN_IF_ERROR(options.Validate());
+  LOG(INFO) << "solutions: " << FLAGS_solutions << "; effective run configuration:\n"
+            << RunConfigToYaml(options.config);
+  // Every output appears together after the last seed, or none (a bad --out
+  // fails here, before the work).
+  io::StagedDirectory staged;
+  if (!FLAGS_out.empty()) BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
 
   std::vector<evaluation::SolutionRuns> runs(solutions.size());
   for (size_t k = 0; k < solutions.size(); ++k) runs[k].name = solutions[k].name;
@@ -86,8 +112,9 @@ Status Compare() {
     compare::DriveData drive;
     if (user_data) {
       BRIDGENAV_ASSIGN_OR_RETURN(
-          drive, compare::LoadDrive({FLAGS_imu, FLAGS_gnss, FLAGS_reference, FLAGS_static_imu,
-                                     FLAGS_outages, FLAGS_true_noise_model}));
+          drive,
+          compare::LoadDrive({FLAGS_imu, FLAGS_gnss, FLAGS_reference, FLAGS_static_imu,
+                              FLAGS_outages, FLAGS_true_noise_model}));
     } else {
       drive = compare::SimulateDrive(*setup, static_cast<uint64_t>(seed),
                                      compare::NeedsIdentification(solutions));
@@ -97,47 +124,53 @@ Status Compare() {
                                compare::CompareOnDrive(drive, solutions, options));
     for (size_t k = 0; k < solutions.size(); ++k) runs[k].runs.push_back(r.runs[k]);
     if (!user_data) seeds.push_back(seed);
-    std::fprintf(stderr, "bridgenav compare: %s %d/%d: data %.1f s, identify + %zu solutions %.1f s\n",
-                 user_data ? "drive" : "seed", i + 1, n, t_data, solutions.size(),
-                 Since(t0) - t_data);
+    std::fprintf(
+        stderr,
+        "bridgenav compare: %s %d/%d: data %.1f s, identify + %zu solutions %.1f s\n",
+        user_data ? "drive" : "seed", i + 1, n, t_data, solutions.size(),
+        Since(t0) - t_data);
   }
-  BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::ComparisonSummary summary,
-                             evaluation::SummarizeComparison(runs, compare::kBaselineName, seeds));
-  const std::string what =
-      user_data ? FLAGS_imu
-                : FLAGS_scenario + ", seeds " + std::to_string(FLAGS_first_seed) + "-" +
-                      std::to_string(FLAGS_first_seed + n - 1);
-  const std::string md = evaluation::ComparisonMarkdown(summary, what);
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const evaluation::ComparisonSummary summary,
+      evaluation::SummarizeComparison(runs, compare::kBaselineName, seeds));
+  const std::string what = user_data ? FLAGS_imu
+                                     : FLAGS_scenario + ", seeds " +
+                                           std::to_string(FLAGS_first_seed) + "-" +
+                                           std::to_string(FLAGS_first_seed + n - 1);
+  const std::string md = evaluation::ComparisonMarkdown(summary, what, interval);
   std::cout << md << std::flush;
   if (FLAGS_out.empty()) return Status::Ok();
-  io::StagedDirectory staged;  // every output appears together, or none
-  BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
   const std::string extra = "\"data\": " + evaluation::JsonString(what);
   BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(staged.Path("compare.md"), md));
-  BRIDGENAV_RETURN_IF_ERROR(
-      io::WriteFileAtomically(staged.Path("summary.csv"), evaluation::ComparisonCsv(summary)));
+  BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(staged.Path("summary.csv"),
+                                                    evaluation::ComparisonCsv(summary)));
   BRIDGENAV_RETURN_IF_ERROR(
       io::WriteFileAtomically(staged.Path("runs.csv"), evaluation::RunsCsv(runs, seeds)));
   BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(
       staged.Path("compare.json"), evaluation::ComparisonJson(summary, extra)));
   BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
-  std::fprintf(stderr, "bridgenav compare: wrote compare.md, summary.csv, runs.csv, "
-                       "compare.json in %s\n", FLAGS_out.c_str());
+  std::fprintf(stderr,
+               "bridgenav compare: wrote compare.md, summary.csv, runs.csv, "
+               "compare.json in %s\n",
+               FLAGS_out.c_str());
   return Status::Ok();
 }
 
 int RunCompare() { return ExitCode("compare", Compare()); }
 
-BRIDGENAV_SUBCOMMAND(Subcommand{
-    "compare",
-    "the paper's twelve solutions and the baselines over seeds: per-outage tables with intervals",
-    "bridgenav compare --scenario freeway|downtown --seeds N [--first_seed S] [--solutions "
-    "list] [--out DIR] [--threads 2] [--run_config run.yaml] | --imu F --gnss F --reference F "
-    "--static_imu F [--outages S.yaml] [--true_noise_model nm.yaml] [--lever_arm_m x,y,z]",
-    "cmd_compare.cc",
-    &RunCompare,
-    {"out", "scenario", "run_config", "imu", "gnss", "reference", "outages", "lever_arm_m",
-     "eval_rate_hz"}});
+BRIDGENAV_SUBCOMMAND(Subcommand{"compare",
+                                "the paper's twelve solutions and the baselines over "
+                                "seeds: per-outage tables with intervals",
+                                "bridgenav compare --scenario freeway|downtown --seeds N "
+                                "[--first_seed S] [--solutions "
+                                "list] [--out DIR] [--threads 2] [--run_config run.yaml] "
+                                "| --imu F --gnss F --reference F "
+                                "--static_imu F [--outages S.yaml] [--true_noise_model "
+                                "nm.yaml] [--lever_arm_m x,y,z]",
+                                "cmd_compare.cc",
+                                &RunCompare,
+                                {"out", "scenario", "run_config", "imu", "gnss",
+                                 "reference", "outages", "lever_arm_m", "eval_rate_hz"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -43,10 +43,9 @@ void ParallelFor(int n, int threads, const Body& body) {
 }
 
 // One solution on the drive: navigation into memory, alignment, metrics.
-StatusOr<evaluation::EvaluationReport> NavigateAndEvaluate(const DriveData& drive,
-                                                           const RunConfig& config,
-                                                           const ImuNoiseModel& noise,
-                                                           const CompareOptions& options) {
+StatusOr<evaluation::EvaluationReport> NavigateAndEvaluate(
+    const DriveData& drive, const RunConfig& config, const ImuNoiseModel& noise,
+    const CompareOptions& options) {
   BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions nav,
                              filters::NavigationOptionsFromConfig(config, noise));
   const SensorSetup sensor = MakeSensorSetup(config.sensor);
@@ -63,7 +62,8 @@ StatusOr<evaluation::EvaluationReport> NavigateAndEvaluate(const DriveData& driv
   BRIDGENAV_ASSIGN_OR_RETURN(
       const evaluation::Alignment alignment,
       evaluation::AlignToReference(trajectory, drive.reference, options.alignment));
-  if (alignment.epochs.empty()) return Status::Error("no epoch inside the reference's time span");
+  if (alignment.epochs.empty())
+    return Status::Error("no epoch inside the reference's time span");
   return evaluation::Evaluate(alignment, drive.outages, options.metrics);
 }
 
@@ -130,9 +130,11 @@ StatusOr<std::vector<SolutionSpec>> ParseSolutionList(const std::string& list,
       std::string known;
       for (const SolutionSpec& s : all) known += (known.empty() ? "" : ", ") + s.id;
       return identification::FieldError(
-          field, "unknown solution '" + token + "' (expected all or some of " + known + ")");
+          field,
+          "unknown solution '" + token + "' (expected all or some of " + known + ")");
     }
-    if (chosen[k]) return identification::FieldError(field, "'" + token + "' given twice");
+    if (chosen[k])
+      return identification::FieldError(field, "'" + token + "' given twice");
     chosen[k] = true;
   }
   std::vector<SolutionSpec> out;
@@ -153,13 +155,15 @@ uint64_t StaticLogSeed(uint64_t seed) {
   return sim::SplitMix64(seed ^ 0x5374617469634c6fULL);  // "StaticLo"
 }
 
-DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed, bool with_static_log) {
+DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed,
+                        bool with_static_log) {
   DriveData d;
   {
     sim::SimulationResult r =
         sim::RunSimulation(setup.scenario, setup.imu_profile, setup.gnss_profile, seed);
     // The reference at 10 Hz, as `simulate` writes reference.csv.
-    const int decimation = std::max(1, static_cast<int>(std::lround(r.truth.imu_rate_hz / 10.0)));
+    const int decimation =
+        std::max(1, static_cast<int>(std::lround(r.truth.imu_rate_hz / 10.0)));
     d.reference = sim::TruthToTrajectory(r.truth, decimation);
     d.imu = std::move(r.imu);
     d.gnss = std::move(r.gnss.data.samples);
@@ -167,8 +171,8 @@ DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed, bool with_s
   d.outages = setup.scenario.AbsoluteOutages();
   d.true_noise = sim::TrueNoiseModel(setup.imu_profile);
   if (with_static_log) {
-    d.static_imu.samples = sim::SimulateStaticImuLog(setup.imu_profile, setup.static_duration_s, 0.0,
-                                             StaticLogSeed(seed));
+    d.static_imu.samples = sim::SimulateStaticImuLog(
+        setup.imu_profile, setup.static_duration_s, 0.0, StaticLogSeed(seed));
     d.static_dt_s = 1.0 / setup.imu_profile.sample_rate_hz;
   }
   return d;
@@ -186,13 +190,14 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
   }
   BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(f.gnss));
   BRIDGENAV_ASSIGN_OR_RETURN(d.reference, io::ReadTrajectoryAnyFormat(f.reference));
-  if (d.reference.size() < 2) return DataError(f.reference, 0, "reference", "fewer than two epochs");
+  if (d.reference.size() < 2)
+    return DataError(f.reference, 0, "reference", "fewer than two epochs");
   std::vector<TimeWindow> scheduled;
   if (!f.outages.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
                                sim::LoadOutageSchedule(f.outages));
-    scheduled =
-        sim::AbsoluteWindows(schedule, gnss.samples.empty() ? 0.0 : gnss.samples.front().t);
+    scheduled = sim::AbsoluteWindows(schedule,
+                                     gnss.samples.empty() ? 0.0 : gnss.samples.front().t);
     BRIDGENAV_RETURN_IF_ERROR(sim::ApplyOutages(schedule, &gnss).status());
   }
   d.outages = MergeOutages(scheduled, DetectOutages(gnss, kMinOutageS));
@@ -213,7 +218,8 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
 
 RunConfig SimulationRunConfig(const RunConfig& base, const SimulationSetup& setup) {
   RunConfig c = base;
-  for (int i = 0; i < 3; ++i) c.sensor.lever_arm_m[i] = setup.gnss_profile.lever_arm_b_m[i];
+  for (int i = 0; i < 3; ++i)
+    c.sensor.lever_arm_m[i] = setup.gnss_profile.lever_arm_b_m[i];
   c.init.mode = InitMode::kStatic;
   return c;
 }
@@ -260,7 +266,8 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
       if (drive.true_noise) {
         result.noise_models[i] = *drive.true_noise;
       } else {
-        run.error = "no true noise model (simulated drives have one; on user data give it)";
+        run.error =
+            "no true noise model (simulated drives have one; on user data give it)";
       }
       continue;
     }

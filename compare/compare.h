@@ -13,6 +13,9 @@
 // Deterministic: the same drive and options give the same numbers whatever
 // `threads` is (solutions run in parallel into fixed slots; the
 // identification pipeline is itself thread-count independent).
+// filters::RunNavigation is therefore called concurrently from several
+// threads, each call with its own options, IMU source and output: it must
+// keep no shared mutable state (true of the EKF today).
 #ifndef BRIDGENAV_COMPARE_COMPARE_H_
 #define BRIDGENAV_COMPARE_COMPARE_H_
 
@@ -65,8 +68,8 @@ const std::vector<SolutionSpec>& AllSolutions();
 // "all" or a comma-separated list of ids or names (case-insensitive);
 // unknown and duplicate entries are errors naming the field `field`. The
 // result keeps the table order of AllSolutions.
-StatusOr<std::vector<SolutionSpec>> ParseSolutionList(const std::string& list,
-                                                      const std::string& field = "solutions");
+StatusOr<std::vector<SolutionSpec>> ParseSolutionList(
+    const std::string& list, const std::string& field = "solutions");
 
 // One drive with what the comparison needs.
 struct DriveData {
@@ -93,7 +96,8 @@ struct SimulationSetup {
   sim::GnssErrorProfile gnss_profile = sim::Ublox7LikeProfile();
   double static_duration_s = 7200.0;
 };
-DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed, bool with_static_log);
+DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed,
+                        bool with_static_log);
 uint64_t StaticLogSeed(uint64_t seed);
 
 // A drive from files (user data): the IMU and the static record in the

@@ -49,7 +49,8 @@ std::string Cell(const Interval& iv, IntervalKind kind, std::string (*format)(do
   const double lo = kind == IntervalKind::kTMean ? iv.t_lo : iv.p_lo;
   const double hi = kind == IntervalKind::kTMean ? iv.t_hi : iv.p_hi;
   std::string out = format(iv.mean);
-  if (std::isfinite(lo) && std::isfinite(hi)) out += " [" + format(lo) + ", " + format(hi) + "]";
+  if (std::isfinite(lo) && std::isfinite(hi))
+    out += " [" + format(lo) + ", " + format(hi) + "]";
   return out;
 }
 
@@ -67,9 +68,9 @@ double MeanOverOutages(const EvaluationReport& report, Metric metric) {
   return sum / static_cast<double>(report.outages.size());
 }
 
-StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>& solutions,
-                                                const std::string& baseline,
-                                                const std::vector<int>& seeds) {
+StatusOr<ComparisonSummary> SummarizeComparison(
+    const std::vector<SolutionRuns>& solutions, const std::string& baseline,
+    const std::vector<int>& seeds) {
   ComparisonSummary out;
   out.baseline = baseline;
   if (solutions.empty()) return out;
@@ -78,9 +79,9 @@ StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>&
   const EvaluationReport* first_ok = nullptr;
   for (const SolutionRuns& s : solutions) {
     if (static_cast<int>(s.runs.size()) != out.seeds) {
-      return Status::Error("comparison: '" + s.name + "' has " + std::to_string(s.runs.size()) +
-                           " runs, '" + solutions.front().name + "' " +
-                           std::to_string(out.seeds));
+      return Status::Error("comparison: '" + s.name + "' has " +
+                           std::to_string(s.runs.size()) + " runs, '" +
+                           solutions.front().name + "' " + std::to_string(out.seeds));
     }
     if (s.name == baseline && !base) base = &s;
     for (const SolutionRun& r : s.runs) {
@@ -88,7 +89,8 @@ StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>&
       if (!first_ok) first_ok = &r.report;
       if (r.report.outages.size() != first_ok->outages.size()) {
         return Status::Error("comparison: '" + s.name + "' has a run with " +
-                             std::to_string(r.report.outages.size()) + " outages, another " +
+                             std::to_string(r.report.outages.size()) +
+                             " outages, another " +
                              std::to_string(first_ok->outages.size()));
       }
     }
@@ -110,10 +112,10 @@ StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>&
         ok_reports.push_back(r.report);
       } else {
         if (sum.failed++ == 0) {
-          sum.first_error = (static_cast<size_t>(i) < seeds.size()
-                                 ? "seed " + std::to_string(seeds[i])
-                                 : "run " + std::to_string(i + 1)) +
-                            ": " + r.error;
+          sum.first_error =
+              (static_cast<size_t>(i) < seeds.size() ? "seed " + std::to_string(seeds[i])
+                                                     : "run " + std::to_string(i + 1)) +
+              ": " + r.error;
         }
       }
     }
@@ -153,8 +155,8 @@ std::string ComparisonMarkdown(const ComparisonSummary& s, const std::string& ti
   const double t0 = s.reference_start_t;
   std::string header = "| solution |", rule = "|---|";
   for (size_t k = 0; k < s.outages.size(); ++k) {
-    header += " #" + std::to_string(k + 1) + " (" + io::FormatFixed(s.outages[k].duration(), 0) +
-              " s) |";
+    header += " #" + std::to_string(k + 1) + " (" +
+              io::FormatFixed(s.outages[k].duration(), 0) + " s) |";
     rule += "---:|";
   }
   header += " mean of outages | outside |\n";
@@ -186,7 +188,8 @@ std::string ComparisonMarkdown(const ComparisonSummary& s, const std::string& ti
     return t + "\n";
   };
   std::string out = "## " + title + "\n\n";
-  out += std::to_string(s.seeds) + (s.seeds == 1 ? " seed" : " seeds") + "; cells: mean [" + IntervalName(kind) +
+  out += std::to_string(s.seeds) + (s.seeds == 1 ? " seed" : " seeds") +
+         "; cells: mean [" + IntervalName(kind) +
          "] over the seeds where the solution ran. Outages";
   for (size_t k = 0; k < s.outages.size(); ++k) {
     out += (k ? ", #" : " #") + std::to_string(k + 1) + " " +
@@ -201,14 +204,16 @@ std::string ComparisonMarkdown(const ComparisonSummary& s, const std::string& ti
     if (x.name == s.baseline) base = &x;
   }
   if (base && failed_all(*base)) {
-    out += "No improvement table: the baseline " + s.baseline + " failed on every seed.\n\n";
+    out +=
+        "No improvement table: the baseline " + s.baseline + " failed on every seed.\n\n";
   } else if (base) {
     out += table("### Improvement of the horizontal RMSE over " + s.baseline +
                      " [%] (1 - RMSE / RMSE_" + s.baseline +
                      ", paired by seed; positive = lower error)",
                  0, true);
   } else if (!s.baseline.empty()) {
-    out += "No improvement table: the baseline " + s.baseline + " is not among the solutions.\n\n";
+    out += "No improvement table: the baseline " + s.baseline +
+           " is not among the solutions.\n\n";
   }
   std::string failures;
   for (const SolutionSummary& x : s.solutions) {
@@ -224,7 +229,8 @@ std::string ComparisonMarkdown(const ComparisonSummary& s, const std::string& ti
 std::string ComparisonCsv(const ComparisonSummary& s) {
   std::ostringstream o;
   o << "solution,window,start_s,duration_s,metric,runs,failed,n,mean,t_lo,t_hi,p_lo,p_hi,"
-       "improvement_n,improvement_mean,improvement_t_lo,improvement_t_hi,improvement_p_lo,"
+       "improvement_n,improvement_mean,improvement_t_lo,improvement_t_hi,improvement_p_"
+       "lo,"
        "improvement_p_hi,improvement_of_means\n";
   auto f = [](double v) { return io::FormatDouble(v); };
   for (const SolutionSummary& x : s.solutions) {
@@ -248,7 +254,8 @@ std::string ComparisonCsv(const ComparisonSummary& s) {
   return o.str();
 }
 
-std::string RunsCsv(const std::vector<SolutionRuns>& solutions, const std::vector<int>& seeds) {
+std::string RunsCsv(const std::vector<SolutionRuns>& solutions,
+                    const std::vector<int>& seeds) {
   constexpr Metric kColumns[] = {kRmseH, kMaxH, kEndH, kRmseV, kRmseHeading, kRecovery};
   std::ostringstream o;
   o << "seed,solution,status,error,window";
@@ -267,7 +274,8 @@ std::string RunsCsv(const std::vector<SolutionRuns>& solutions, const std::vecto
       const size_t n = r.report.outages.size();
       for (size_t row = 0; row < n + 2; ++row) {
         o << seed << "," << CsvField(s.name) << ",ok,,"
-          << (row < n ? std::to_string(row + 1) : (row == n ? "mean_outages" : "outside"));
+          << (row < n ? std::to_string(row + 1)
+                      : (row == n ? "mean_outages" : "outside"));
         for (const Metric m : kColumns) {
           o << "," << io::FormatDouble(RowValue(r.report, row, m) * MetricReportScale(m));
         }
@@ -282,33 +290,38 @@ std::string ComparisonJson(const ComparisonSummary& s, const std::string& extra)
   auto interval = [](const Interval& v) {
     return "{\"n\": " + std::to_string(v.n) + ", \"mean\": " + JsonNumber(v.mean) +
            ", \"t_lo\": " + JsonNumber(v.t_lo) + ", \"t_hi\": " + JsonNumber(v.t_hi) +
-           ", \"p_lo\": " + JsonNumber(v.p_lo) + ", \"p_hi\": " + JsonNumber(v.p_hi) + "}";
+           ", \"p_lo\": " + JsonNumber(v.p_lo) + ", \"p_hi\": " + JsonNumber(v.p_hi) +
+           "}";
   };
   std::ostringstream o;
   o << "{\n";
   if (!extra.empty()) o << "  " << extra << ",\n";
   o << "  \"seeds\": " << s.seeds << ",\n  \"baseline\": " << JsonString(s.baseline)
     << ",\n  \"baseline_found\": " << (s.baseline_found ? "true" : "false")
-    << ",\n  \"interval\": \"mean, t: 95% t-interval of the mean, p: 2.5/97.5% percentiles\""
+    << ",\n  \"interval\": \"mean, t: 95% t-interval of the mean, p: 2.5/97.5% "
+       "percentiles\""
     << ",\n  \"reference_start_gps_s\": " << JsonNumber(s.reference_start_t)
     << ",\n  \"outages\": [";
   for (size_t k = 0; k < s.outages.size(); ++k) {
-    o << (k ? ", " : "") << "{\"start_s\": " << JsonNumber(s.outages[k].start - s.reference_start_t)
+    o << (k ? ", " : "")
+      << "{\"start_s\": " << JsonNumber(s.outages[k].start - s.reference_start_t)
       << ", \"duration_s\": " << JsonNumber(s.outages[k].duration())
       << ", \"label\": " << JsonString(s.outages[k].label) << "}";
   }
   o << "],\n  \"solutions\": [";
   for (size_t j = 0; j < s.solutions.size(); ++j) {
     const SolutionSummary& x = s.solutions[j];
-    o << (j ? ",\n" : "\n") << "    {\"name\": " << JsonString(x.name) << ", \"runs\": " << x.runs
-      << ", \"failed\": " << x.failed << ", \"first_error\": " << JsonString(x.first_error)
-      << ",\n     \"windows\": [";
+    o << (j ? ",\n" : "\n") << "    {\"name\": " << JsonString(x.name)
+      << ", \"runs\": " << x.runs << ", \"failed\": " << x.failed
+      << ", \"first_error\": " << JsonString(x.first_error) << ",\n     \"windows\": [";
     for (size_t row = 0; row < x.rows.size(); ++row) {
-      o << (row ? ",\n       " : "\n       ") << "{\"window\": " << JsonString(RowName(s, row));
+      o << (row ? ",\n       " : "\n       ")
+        << "{\"window\": " << JsonString(RowName(s, row));
       for (size_t k = 0; k < kComparisonMetrics.size(); ++k) {
         const ComparisonCell& c = x.rows[row][k];
-        o << ", " << JsonString(MetricName(kComparisonMetrics[k])) << ": {\"value\": "
-          << interval(c.value) << ", \"improvement\": " << interval(c.improvement)
+        o << ", " << JsonString(MetricName(kComparisonMetrics[k]))
+          << ": {\"value\": " << interval(c.value)
+          << ", \"improvement\": " << interval(c.improvement)
           << ", \"improvement_of_means\": " << JsonNumber(c.improvement_of_means) << "}";
       }
       o << "}";

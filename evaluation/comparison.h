@@ -59,7 +59,8 @@ struct SolutionSummary {
   std::string name;
   int runs = 0;    // seeds
   int failed = 0;  // seeds without an evaluation
-  std::string first_error;  // "seed S: message" ("run k: ..." without seeds) of the first failure
+  std::string
+      first_error;  // "seed S: message" ("run k: ..." without seeds) of the first failure
   std::vector<std::array<ComparisonCell, kComparisonMetrics.size()>> rows;
   // Every metric of every window over the successful runs (empty outages
   // and runs = 0 when every run failed).
@@ -70,8 +71,8 @@ struct ComparisonSummary {
   int seeds = 0;
   std::string baseline;  // name of the baseline solution ("" = none)
   bool baseline_found = false;
-  std::vector<TimeWindow> outages;  // GPS time, of the first successful run
-  double reference_start_t = kNaN;  // of the first successful run
+  std::vector<TimeWindow> outages;         // GPS time, of the first successful run
+  double reference_start_t = kNaN;         // of the first successful run
   std::vector<SolutionSummary> solutions;  // input order
   // Row index of the mean over the outages and of the outside row.
   size_t mean_row() const { return outages.size(); }
@@ -82,9 +83,9 @@ struct ComparisonSummary {
 // with different numbers of outages. `baseline` may name no solution (then
 // every improvement is NaN and baseline_found is false). `seeds` labels the
 // runs in messages (same length as the runs; empty: "run 1", "run 2", ...).
-StatusOr<ComparisonSummary> SummarizeComparison(const std::vector<SolutionRuns>& solutions,
-                                                const std::string& baseline,
-                                                const std::vector<int>& seeds = {});
+StatusOr<ComparisonSummary> SummarizeComparison(
+    const std::vector<SolutionRuns>& solutions, const std::string& baseline,
+    const std::vector<int>& seeds = {});
 
 // Markdown, rows = solutions, columns = outages ("#k (D s)"), the mean over
 // the outages and "outside": (1) horizontal RMSE and (2) maximum horizontal
@@ -109,7 +110,8 @@ std::string ComparisonCsv(const ComparisonSummary& summary);
 // rmse_heading_deg,recovery_s; status ok (a row per outage, mean_outages and
 // outside) or failed (one row, the message in error). `seeds` labels the
 // runs (same length as each solution's runs).
-std::string RunsCsv(const std::vector<SolutionRuns>& solutions, const std::vector<int>& seeds);
+std::string RunsCsv(const std::vector<SolutionRuns>& solutions,
+                    const std::vector<int>& seeds);
 
 // The summary as one JSON object: seeds, baseline, outages (start_s,
 // duration_s, label), solutions with runs, failed, first_error and per row
@@ -117,7 +119,8 @@ std::string RunsCsv(const std::vector<SolutionRuns>& solutions, const std::vecto
 // improvement {...}, improvement_of_means}. `extra` is inserted verbatim as
 // further members of the top-level object (e.g. "\"scenario\": \"freeway\""),
 // or empty.
-std::string ComparisonJson(const ComparisonSummary& summary, const std::string& extra = "");
+std::string ComparisonJson(const ComparisonSummary& summary,
+                           const std::string& extra = "");
 
 }  // namespace bridgenav::evaluation
 

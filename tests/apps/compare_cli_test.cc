@@ -22,7 +22,8 @@ using testing::RunCli;
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return std::string(std::istreambuf_iterator<char>(in),
+                     std::istreambuf_iterator<char>());
 }
 
 // Field `column` (0-based) of the runs.csv row starting with `prefix`.
@@ -45,7 +46,8 @@ double RunTableRmse(const std::string& output, const std::string& row) {
   if (at == std::string::npos) return -1.0;
   std::istringstream cells(output.substr(at, output.find('\n', at) - at));
   std::string cell;
-  for (int i = 0; i < 5; ++i) std::getline(cells, cell, '|');  // "", #, start, duration, rmse
+  for (int i = 0; i < 5; ++i)
+    std::getline(cells, cell, '|');  // "", #, start, duration, rmse
   return std::stod(cell);
 }
 
@@ -63,15 +65,19 @@ class CompareCliTest : public testing::TempDirTest {
 // settings (lever arm of the simulated antenna, static alignment, 10 Hz).
 TEST_F(CompareCliTest, FreewaySeedMatchesRunAndReportsFailedSolutions) {
   const CliResult c = RunCli(
-      "compare --scenario freeway --seeds 1 --solutions soekf,fs-burg6,ekf-true,ekf-rw-true "
-      "--static_duration_s 600 --threads 2 --minloglevel=2 --out " + Path("c"));
+      "compare --scenario freeway --seeds 1 --solutions "
+      "soekf,fs-burg6,ekf-true,ekf-rw-true "
+      "--static_duration_s 600 --threads 2 --minloglevel=2 --out " +
+      Path("c"));
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_THAT(c.output, HasSubstr("## freeway, seeds 1-1"));
-  EXPECT_THAT(c.output, HasSubstr("| solution | #1 (30 s) | #2 (180 s) | #3 (60 s) | #4 (50 s) | "
-                                  "#5 (30 s) | mean of outages | outside |"));
+  EXPECT_THAT(c.output,
+              HasSubstr("| solution | #1 (30 s) | #2 (180 s) | #3 (60 s) | #4 (50 s) | "
+                        "#5 (30 s) | mean of outages | outside |"));
   EXPECT_THAT(c.output, HasSubstr("| SOEKF | failed (1/1) |"));
-  EXPECT_THAT(c.output, HasSubstr("- FS(BURG-ARP6): failed on 1 of 1 seeds; first: seed 1: "
-                                  "field 'filter.solution': 'fs' needs the SOEKF / FIS"));
+  EXPECT_THAT(c.output,
+              HasSubstr("- FS(BURG-ARP6): failed on 1 of 1 seeds; first: seed 1: "
+                        "field 'filter.solution': 'fs' needs the SOEKF / FIS"));
   EXPECT_THAT(c.output, HasSubstr("the baseline SOEKF failed on every seed"));
   for (const char* f : {"compare.md", "summary.csv", "runs.csv", "compare.json"}) {
     EXPECT_TRUE(std::filesystem::exists(Path(std::string("c/") + f))) << f;
@@ -80,18 +86,21 @@ TEST_F(CompareCliTest, FreewaySeedMatchesRunAndReportsFailedSolutions) {
   const std::string runs = ReadFile(Path("c/runs.csv"));
   EXPECT_THAT(runs, HasSubstr("\n1,SOEKF,failed,field 'filter.solution': 'soekf' needs"));
 
-  const CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " + Path("fw") +
-                               " --minloglevel=1");
+  const CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " +
+                               Path("fw") + " --minloglevel=1");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   const CliResult r = RunCli(
-      "run --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") + " --noise_model " +
-      Path("fw/noise_model_true.yaml") + " --reference " + Path("fw/reference.csv") +
+      "run --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
+      " --noise_model " + Path("fw/noise_model_true.yaml") + " --reference " +
+      Path("fw/reference.csv") +
       " --solution ekf-rw --init static --lever_arm_m 0,0.5,1.2 --output_rate_hz 10"
-      " --minloglevel=2 --out " + Path("nav.csv"));
+      " --minloglevel=2 --out " +
+      Path("nav.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const std::string row : {"1", "2", "3", "4", "5", "outside"}) {
     const double from_run = RunTableRmse(r.output, row);
-    const std::string from_compare = RunsField(runs, "1,EKF-RW(true),ok,," + row + ",", 5);
+    const std::string from_compare =
+        RunsField(runs, "1,EKF-RW(true),ok,," + row + ",", 5);
     ASSERT_FALSE(from_compare.empty()) << row;
     // run prints mm; the same filter on the same data in memory.
     EXPECT_NEAR(std::stod(from_compare), from_run, 0.0005 + 1e-9) << row;
@@ -102,7 +111,8 @@ TEST_F(CompareCliTest, FreewaySeedMatchesRunAndReportsFailedSolutions) {
 // byte-identical files.
 TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
   const std::string args =
-      "compare --scenario freeway --seeds 2 --first_seed 3 --solutions fs-ml,ekf-true,ekf-rw-true "
+      "compare --scenario freeway --seeds 2 --first_seed 3 --solutions "
+      "fs-ml,ekf-true,ekf-rw-true "
       "--static_duration_s 600 --minloglevel=2";
   const CliResult one = RunCli(args + " --threads 1 --out " + Path("t1"));
   ASSERT_EQ(one.exit_code, 0) << one.output;
@@ -117,7 +127,12 @@ TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
   EXPECT_THAT(md, HasSubstr("## freeway, seeds 3-4"));
   EXPECT_THAT(md, HasSubstr("2 seeds; cells: mean [95% t-interval of the mean]"));
   // Both EKF rows have an interval in the first outage's cell.
-  EXPECT_THAT(md, ::testing::ContainsRegex("\\| EKF-RW\\(true\\) \\| [0-9.]+ \\[[-0-9.]+, [0-9.]+\\] \\|"));
+  EXPECT_THAT(md, ::testing::ContainsRegex(
+                      "\\| EKF-RW\\(true\\) \\| [0-9.]+ \\[[-0-9.]+, [0-9.]+\\] \\|"));
+  // The same runs with the percentile interval in the tables.
+  const CliResult p = RunCli(args + " --interval percentile");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_THAT(p.output, HasSubstr("2 seeds; cells: mean [2.5% / 97.5% percentiles of the seeds]"));
   const std::string summary = ReadFile(Path("t1/summary.csv"));
   EXPECT_THAT(summary, HasSubstr("\nEKF-RW(true),1,80,30,rmse_h_m,2,0,2,"));
   EXPECT_THAT(summary, HasSubstr("\nFS(ML),1,80,30,rmse_h_m,2,2,0,"));
@@ -126,23 +141,25 @@ TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
 // User data: the files of a simulated drive through --imu/--gnss/--reference
 // with the true noise model; the identified solutions need --static_imu.
 TEST_F(CompareCliTest, RunsOnUserDataAndNamesBadInputs) {
-  const CliResult sim = RunCli("simulate --scenario freeway --seed 2 --out " + Path("fw") +
-                               " --minloglevel=1");
+  const CliResult sim = RunCli("simulate --scenario freeway --seed 2 --out " +
+                               Path("fw") + " --minloglevel=1");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   const std::string cfg = Write("run.yaml", "init:\n  mode: static\n");
-  const CliResult c = RunCli(
-      "compare --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
-      " --reference " + Path("fw/reference.csv") + " --true_noise_model " +
-      Path("fw/noise_model_true.yaml") + " --lever_arm_m 0,0.5,1.2 --run_config " + cfg +
-      " --solutions ekf-rw-true,fs-ml --minloglevel=2");
+  const CliResult c =
+      RunCli("compare --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
+             " --reference " + Path("fw/reference.csv") + " --true_noise_model " +
+             Path("fw/noise_model_true.yaml") + " --lever_arm_m 0,0.5,1.2 --run_config " +
+             cfg + " --solutions ekf-rw-true,fs-ml --minloglevel=2");
   ASSERT_EQ(c.exit_code, 0) << c.output;
   // Outages detected in the GNSS input: the five windows of the scenario.
   EXPECT_THAT(c.output, HasSubstr("#5 610.0-640.0 s"));
   EXPECT_THAT(c.output, HasSubstr("- FS(ML): failed on 1 of 1 seeds; first: run 1: no "
                                   "static log"));
-  EXPECT_THAT(c.output, ::testing::ContainsRegex("\\| EKF-RW\\(true\\) \\| [0-9]+\\.[0-9]+ \\|"));
+  EXPECT_THAT(c.output,
+              ::testing::ContainsRegex("\\| EKF-RW\\(true\\) \\| [0-9]+\\.[0-9]+ \\|"));
 
-  CliResult bad = RunCli("compare --scenario freeway --solutions ekf,kalman --out " + Path("x"));
+  CliResult bad =
+      RunCli("compare --scenario freeway --solutions ekf,kalman --out " + Path("x"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("field 'solutions': unknown solution 'ekf'"));
   EXPECT_FALSE(std::filesystem::exists(Path("x")));

@@ -111,14 +111,16 @@ TEST_F(CompareOnDriveTest, SimulatedDriveCarriesWhatTheComparisonNeeds) {
 
 TEST_F(CompareOnDriveTest, EkfBaselinesRunAndUnavailableFiltersFailWithTheirMessage) {
   // Table order: SOEKF, FS(BURG-ARP6), FS(ML), EKF(true), EKF-RW(true).
-  const std::vector<SolutionSpec> specs = Specs("soekf,fs-ml,fs-burg6,ekf-true,ekf-rw-true");
+  const std::vector<SolutionSpec> specs =
+      Specs("soekf,fs-ml,fs-burg6,ekf-true,ekf-rw-true");
   StatusOr<DriveResult> r = CompareOnDrive(*drive_, specs, *options_);
   ASSERT_TRUE(r.ok()) << r.status().message();
   ASSERT_EQ(r->runs.size(), 5u);
   EXPECT_TRUE(r->identification_error.empty()) << r->identification_error;
   // The identified models exist (the identification ran, as `identify` does) ...
   ASSERT_TRUE(r->noise_models[0].has_value());
-  EXPECT_EQ(r->noise_models[0]->gyro[0].method, "gm_white_ml");  // SOEKF: ML's white noise
+  EXPECT_EQ(r->noise_models[0]->gyro[0].method,
+            "gm_white_ml");  // SOEKF: ML's white noise
   ASSERT_TRUE(r->noise_models[1].has_value());
   EXPECT_EQ(r->noise_models[1]->accel[2].method, "burg");
   EXPECT_EQ(r->noise_models[1]->accel[2].lod, 6);
@@ -161,7 +163,8 @@ TEST_F(CompareOnDriveTest, ThreadsDoNotChangeTheNumbers) {
     EXPECT_EQ(a->runs[i].error, b->runs[i].error);
     ASSERT_EQ(a->noise_models[i].has_value(), b->noise_models[i].has_value());
     if (a->noise_models[i]) {
-      EXPECT_EQ(NoiseModelToYaml(*a->noise_models[i]), NoiseModelToYaml(*b->noise_models[i]));
+      EXPECT_EQ(NoiseModelToYaml(*a->noise_models[i]),
+                NoiseModelToYaml(*b->noise_models[i]));
     }
     if (!a->runs[i].ok) continue;
     const auto& ra = a->runs[i].report;
@@ -169,7 +172,8 @@ TEST_F(CompareOnDriveTest, ThreadsDoNotChangeTheNumbers) {
     for (size_t k = 0; k < ra.outages.size(); ++k) {
       EXPECT_EQ(ra.outages[k].values, rb.outages[k].values) << specs[i].name << " #" << k;
     }
-    EXPECT_EQ(ra.outside.values[evaluation::kRmseH], rb.outside.values[evaluation::kRmseH]);
+    EXPECT_EQ(ra.outside.values[evaluation::kRmseH],
+              rb.outside.values[evaluation::kRmseH]);
   }
 }
 

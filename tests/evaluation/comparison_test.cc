@@ -49,8 +49,9 @@ class SolutionComparisonTest : public ::testing::Test {
     // Three seeds. Baseline "SOEKF": outage RMSE 10, 8, 12 / 20, 16, 40.
     runs_ = {{"SOEKF", {OkRun(10, 20, 2), OkRun(8, 16, 2), OkRun(12, 40, 4)}},
              {"FS(ML)", {OkRun(5, 10, 1), OkRun(6, 12, 1), Failed("diverged")}},
-             {"FS(ACF2)", {Failed("needs the SOEKF"), Failed("needs the SOEKF"),
-                           Failed("needs the SOEKF")}}};
+             {"FS(ACF2)",
+              {Failed("needs the SOEKF"), Failed("needs the SOEKF"),
+               Failed("needs the SOEKF")}}};
     StatusOr<ComparisonSummary> s = SummarizeComparison(runs_, "SOEKF");
     ASSERT_TRUE(s.ok()) << s.status().message();
     summary_ = *s;
@@ -75,7 +76,8 @@ TEST_F(SolutionComparisonTest, ValuesAreMeanAndTIntervalOverTheSuccessfulSeeds) 
   // Max of outage 2: 40, 32, 80.
   EXPECT_DOUBLE_EQ(base.rows[1][1].value.mean, (40.0 + 32.0 + 80.0) / 3.0);
   // Mean of outages per seed: 15, 12, 26.
-  EXPECT_DOUBLE_EQ(base.rows[summary_.mean_row()][0].value.mean, (15.0 + 12.0 + 26.0) / 3.0);
+  EXPECT_DOUBLE_EQ(base.rows[summary_.mean_row()][0].value.mean,
+                   (15.0 + 12.0 + 26.0) / 3.0);
   // Outside RMSE 2, 2, 4; its max 6, 6, 12.
   EXPECT_DOUBLE_EQ(base.rows[summary_.outside_row()][0].value.mean, 8.0 / 3.0);
   EXPECT_DOUBLE_EQ(base.rows[summary_.outside_row()][1].value.mean, 8.0);
@@ -117,7 +119,8 @@ TEST_F(SolutionComparisonTest, SolutionThatFailedEverywhereHasNoNumbers) {
 
 TEST_F(SolutionComparisonTest, MarkdownShowsIntervalsFailuresAndImprovement) {
   const std::string md = ComparisonMarkdown(summary_, "test");
-  EXPECT_THAT(md, HasSubstr("| solution | #1 (30 s) | #2 (60 s) | mean of outages | outside |"));
+  EXPECT_THAT(
+      md, HasSubstr("| solution | #1 (30 s) | #2 (60 s) | mean of outages | outside |"));
   // SOEKF outage 1: 10.00 [5.03, 14.97] (10 -+ 4.3027 * 2 / sqrt(3) = 4.968).
   EXPECT_THAT(md, HasSubstr("| SOEKF | 10.00 [5.03, 14.97] |"));
   EXPECT_THAT(md, HasSubstr("| FS(ML) (failed (1/3)) | 5.50 ["));
@@ -147,8 +150,10 @@ TEST_F(SolutionComparisonTest, CsvAndJsonCarryTheSameNumbers) {
 }
 
 TEST(ComparisonErrorsTest, MismatchedSeedsOrOutagesAreErrors) {
-  std::vector<SolutionRuns> runs = {{"a", {OkRun(1, 2, 3)}}, {"b", {OkRun(1, 2, 3), OkRun(1, 2, 3)}}};
-  EXPECT_THAT(SummarizeComparison(runs, "a").status().message(), HasSubstr("'b' has 2 runs"));
+  std::vector<SolutionRuns> runs = {{"a", {OkRun(1, 2, 3)}},
+                                    {"b", {OkRun(1, 2, 3), OkRun(1, 2, 3)}}};
+  EXPECT_THAT(SummarizeComparison(runs, "a").status().message(),
+              HasSubstr("'b' has 2 runs"));
   SolutionRun fewer = OkRun(1, 2, 3);
   fewer.report.outages.pop_back();
   runs = {{"a", {OkRun(1, 2, 3)}}, {"b", {fewer}}};
@@ -175,7 +180,8 @@ TEST(ComparisonErrorsTest, BaselineFailedEverywhereGivesANoteInsteadOfTheTable) 
   EXPECT_THAT(md, HasSubstr("the baseline SOEKF failed on every seed"));
   EXPECT_THAT(md, Not(HasSubstr("### Improvement")));
   EXPECT_THAT(md, HasSubstr("1 seed; cells"));
-  EXPECT_THAT(md, HasSubstr("| a | 1.00 | 2.00 | 1.50 | 3.00 |"));  // no interval with one seed
+  EXPECT_THAT(
+      md, HasSubstr("| a | 1.00 | 2.00 | 1.50 | 3.00 |"));  // no interval with one seed
 }
 
 TEST(MeanOverOutagesTest, NanWhenAnyOutageIsUndefined) {

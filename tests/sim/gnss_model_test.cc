@@ -208,6 +208,22 @@ TEST(Outages, RelativeAndAbsoluteInjectionWithCounts) {
   EXPECT_FALSE(ApplyOutages(bad, &b).ok());
 }
 
+TEST(Outages, AbsoluteWindowsShiftOnlyRelativeSchedules) {
+  OutageSchedule rel;
+  rel.windows = {{10.0, 20.0, "x"}, {90.0, 200.0, "tail"}};
+  const std::vector<TimeWindow> r = AbsoluteWindows(rel, 1000.0);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].start, 1010.0);
+  EXPECT_EQ(r[0].end, 1020.0);
+  EXPECT_EQ(r[0].label, "x");
+  EXPECT_EQ(r[1].end, 1200.0);
+  OutageSchedule abs = rel;
+  abs.relative_to_first_epoch = false;
+  const std::vector<TimeWindow> a = AbsoluteWindows(abs, 1000.0);
+  EXPECT_EQ(a[0].start, 10.0);
+  EXPECT_EQ(a[1].end, 200.0);
+}
+
 TEST(Outages, ScheduleFileRoundTripAndStrictErrors) {
   const TempDir temp_dir("bridgenav_sim");
   OutageSchedule s;
