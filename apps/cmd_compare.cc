@@ -39,9 +39,10 @@ DEFINE_string(
     true_noise_model, "",
     "User data: noise model for the *-true baselines (else they are reported failed)");
 
-DEFINE_string(interval, "t",
-              "95% interval in the Markdown tables: t (t-interval of the mean) | percentile "
-              "(2.5/97.5% of the seeds); CSV and JSON carry both");
+DEFINE_string(
+    interval, "t",
+    "95% interval in the Markdown tables: t (t-interval of the mean) | percentile "
+    "(2.5/97.5% of the seeds); CSV and JSON carry both");
 
 namespace bridgenav::apps {
 namespace {
@@ -65,8 +66,8 @@ Status Compare() {
         "scenario", "expected freeway or downtown, got '" + FLAGS_scenario + "'");
   }
   if (FLAGS_interval != "t" && FLAGS_interval != "percentile") {
-    return identification::FieldError("interval", "expected t or percentile, got '" +
-                                                      FLAGS_interval + "'");
+    return identification::FieldError(
+        "interval", "expected t or percentile, got '" + FLAGS_interval + "'");
   }
   const evaluation::IntervalKind interval = FLAGS_interval == "t"
                                                 ? evaluation::IntervalKind::kTMean
@@ -105,6 +106,7 @@ Status Compare() {
   std::vector<evaluation::SolutionRuns> runs(solutions.size());
   for (size_t k = 0; k < solutions.size(); ++k) runs[k].name = solutions[k].name;
   std::vector<int> seeds;
+  std::vector<std::vector<std::optional<ImuNoiseModel>>> models;  // per seed
   const int n = user_data ? 1 : FLAGS_seeds;
   for (int i = 0; i < n; ++i) {
     const int seed = FLAGS_first_seed + i;  // simulated scenarios only
@@ -123,6 +125,7 @@ Status Compare() {
     BRIDGENAV_ASSIGN_OR_RETURN(const compare::DriveResult r,
                                compare::CompareOnDrive(drive, solutions, options));
     for (size_t k = 0; k < solutions.size(); ++k) runs[k].runs.push_back(r.runs[k]);
+    models.push_back(r.noise_models);
     if (!user_data) seeds.push_back(seed);
     std::fprintf(
         stderr,
@@ -148,10 +151,13 @@ Status Compare() {
       io::WriteFileAtomically(staged.Path("runs.csv"), evaluation::RunsCsv(runs, seeds)));
   BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(
       staged.Path("compare.json"), evaluation::ComparisonJson(summary, extra)));
+  BRIDGENAV_RETURN_IF_ERROR(
+      io::WriteFileAtomically(staged.Path("noise_models.csv"),
+                              compare::NoiseModelsCsv(solutions, seeds, models)));
   BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
   std::fprintf(stderr,
                "bridgenav compare: wrote compare.md, summary.csv, runs.csv, "
-               "compare.json in %s\n",
+               "compare.json, noise_models.csv in %s\n",
                FLAGS_out.c_str());
   return Status::Ok();
 }

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "core/imu_source.h"
@@ -140,6 +141,35 @@ StatusOr<std::vector<SolutionSpec>> ParseSolutionList(const std::string& list,
   std::vector<SolutionSpec> out;
   for (size_t k = 0; k < all.size(); ++k) {
     if (chosen[k]) out.push_back(all[k]);
+  }
+  return out;
+}
+
+std::string NoiseModelsCsv(
+    const std::vector<SolutionSpec>& solutions, const std::vector<int>& seeds,
+    const std::vector<std::vector<std::optional<ImuNoiseModel>>>& models) {
+  std::string out =
+      "seed,solution,sensor,axis,white_noise_density,gm_sigma,gm_beta_per_s,method,lod\n";
+  char buf[96];
+  auto number = [&buf](double v) {
+    std::snprintf(buf, sizeof(buf), "%.17g", v);
+    return std::string(buf);
+  };
+  for (size_t i = 0; i < models.size(); ++i) {
+    const std::string seed = i < seeds.size() ? std::to_string(seeds[i]) : "";
+    for (size_t k = 0; k < solutions.size() && k < models[i].size(); ++k) {
+      if (!models[i][k]) continue;
+      for (const auto& [sensor, axes] : {std::pair{"gyro", &models[i][k]->gyro},
+                                         std::pair{"accel", &models[i][k]->accel}}) {
+        for (int a = 0; a < 3; ++a) {
+          const AxisNoiseModel& m = (*axes)[a];
+          out += seed + "," + solutions[k].id + "," + sensor + "," + "xyz"[a] + "," +
+                 number(m.white_noise_density) + "," + number(m.gm_sigma) + "," +
+                 number(m.gm_beta_per_s) + "," + m.method + "," + std::to_string(m.lod) +
+                 "\n";
+        }
+      }
+    }
   }
   return out;
 }

@@ -141,6 +141,15 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
                                      const std::vector<SolutionSpec>& solutions,
                                      const CompareOptions& options);
 
+// The noise models the solutions ran with, one row per seed, solution with a
+// model and sensor axis: "seed,solution,sensor,axis,white_noise_density,
+// gm_sigma,gm_beta_per_s,method,lod" (SI as core/noise_model.h: gyro rad/s,
+// accel m/s^2; densities per sqrt(Hz); numbers %.17g, so they read back bit
+// for bit). `models[i]` are seed `seeds[i]`'s DriveResult::noise_models.
+std::string NoiseModelsCsv(
+    const std::vector<SolutionSpec>& solutions, const std::vector<int>& seeds,
+    const std::vector<std::vector<std::optional<ImuNoiseModel>>>& models);
+
 // True when some solution needs the static log.
 bool NeedsIdentification(const std::vector<SolutionSpec>& solutions);
 

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/noise_model.h"
 #include "tests/apps/cli_runner.h"
 
 namespace bridgenav {
@@ -79,7 +80,8 @@ TEST_F(CompareCliTest, FreewaySeedMatchesRunAndReportsFailedSolutions) {
               HasSubstr("- FS(BURG-ARP6): failed on 1 of 1 seeds; first: seed 1: "
                         "field 'filter.solution': 'fs' needs the SOEKF / FIS"));
   EXPECT_THAT(c.output, HasSubstr("the baseline SOEKF failed on every seed"));
-  for (const char* f : {"compare.md", "summary.csv", "runs.csv", "compare.json"}) {
+  for (const char* f :
+       {"compare.md", "summary.csv", "runs.csv", "compare.json", "noise_models.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(Path(std::string("c/") + f))) << f;
   }
   EXPECT_THAT(c.output, HasSubstr(ReadFile(Path("c/compare.md"))));  // as printed
@@ -118,7 +120,8 @@ TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
   ASSERT_EQ(one.exit_code, 0) << one.output;
   const CliResult two = RunCli(args + " --threads 2 --out " + Path("t2"));
   ASSERT_EQ(two.exit_code, 0) << two.output;
-  for (const char* f : {"compare.md", "summary.csv", "runs.csv", "compare.json"}) {
+  for (const char* f :
+       {"compare.md", "summary.csv", "runs.csv", "compare.json", "noise_models.csv"}) {
     const std::string a = ReadFile(Path(std::string("t1/") + f));
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, ReadFile(Path(std::string("t2/") + f))) << f;
@@ -132,7 +135,8 @@ TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
   // The same runs with the percentile interval in the tables.
   const CliResult p = RunCli(args + " --interval percentile");
   ASSERT_EQ(p.exit_code, 0) << p.output;
-  EXPECT_THAT(p.output, HasSubstr("2 seeds; cells: mean [2.5% / 97.5% percentiles of the seeds]"));
+  EXPECT_THAT(p.output,
+              HasSubstr("2 seeds; cells: mean [2.5% / 97.5% percentiles of the seeds]"));
   const std::string summary = ReadFile(Path("t1/summary.csv"));
   EXPECT_THAT(summary, HasSubstr("\nEKF-RW(true),1,80,30,rmse_h_m,2,0,2,"));
   EXPECT_THAT(summary, HasSubstr("\nFS(ML),1,80,30,rmse_h_m,2,2,0,"));
@@ -170,6 +174,59 @@ TEST_F(CompareCliTest, RunsOnUserDataAndNamesBadInputs) {
                " --reference " + Path("missing.csv") + " --solutions ekf-rw-true");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr(Path("missing.csv")));
+}
+
+// The identified noise models are exactly those of `bridgenav identify` on
+// the same static record with the same method and LOD (one implementation):
+// compare's noise_models.csv against identify's noise-model file, bit for bit.
+TEST_F(CompareCliTest, IdentifiedModelsAreThoseOfIdentify) {
+  CliResult r = RunCli("simulate --scenario freeway --seed 4 --out " + Path("fw") +
+                       " --minloglevel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunCli("simulate --scenario static --duration_s 900 --seed 9 --out " + Path("st") +
+             " --minloglevel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunCli("compare --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
+             " --reference " + Path("fw/reference.csv") + " --static_imu " +
+             Path("st/imu.csv") +
+             " --solutions soekf,fs-acf2,fs-burg6,fs-ml --minloglevel=2" + " --out " +
+             Path("c"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = ReadFile(Path("c/noise_models.csv"));
+  struct Case {
+    const char* id;
+    const char* identify_flags;
+  };
+  for (const Case& c : {Case{"soekf", "--model_method ml"},
+                        Case{"fs-acf2", "--model_method acf --model_lod 2"},
+                        Case{"fs-burg6", "--model_method burg --model_lod 6"},
+                        Case{"fs-ml", "--model_method ml"}}) {
+    const std::string nm = Path(std::string(c.id) + ".yaml");
+    const CliResult id = RunCli("identify --imu " + Path("st/imu.csv") + " " +
+                                c.identify_flags + " --out " + nm + " --allan_csv none");
+    ASSERT_EQ(id.exit_code, 0) << id.output;
+    const StatusOr<ImuNoiseModel> model = ReadNoiseModel(nm);
+    ASSERT_TRUE(model.ok()) << model.status().message();
+    for (int sensor = 0; sensor < 2; ++sensor) {
+      for (int a = 0; a < 3; ++a) {
+        const AxisNoiseModel& m = sensor == 0 ? model->gyro[a] : model->accel[a];
+        const std::string prefix = std::string(",") + c.id + "," +
+                                   (sensor == 0 ? "gyro," : "accel,") + "xyz"[a] + ",";
+        const size_t at = csv.find(prefix);
+        ASSERT_NE(at, std::string::npos) << prefix << "\n" << csv;
+        std::istringstream fields(csv.substr(at + prefix.size()));
+        std::string white, sigma, beta, method;
+        std::getline(fields, white, ',');
+        std::getline(fields, sigma, ',');
+        std::getline(fields, beta, ',');
+        std::getline(fields, method, ',');
+        EXPECT_EQ(std::stod(white), m.white_noise_density) << prefix;
+        EXPECT_EQ(std::stod(sigma), m.gm_sigma) << prefix;
+        EXPECT_EQ(std::stod(beta), m.gm_beta_per_s) << prefix;
+        EXPECT_EQ(method, m.method) << prefix;
+      }
+    }
+  }
 }
 
 }  // namespace
