@@ -25,7 +25,6 @@ DEFINE_string(out_csv, "", "Write the report as CSV to this file");
 namespace bridgenav::apps {
 namespace {
 
-constexpr double kMinOutageS = 5.0;  // shortest GNSS gap detected as an outage [s]
 
 Status ParseLeverArm(const std::string& text, Eigen::Vector3d* l_b) {
   std::vector<std::string_view> fields;
@@ -45,7 +44,7 @@ StatusOr<std::vector<TimeWindow>> Outages(double reference_start_t) {
   if (!FLAGS_gnss.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
   }
-  if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageS);  // none w/o GNSS
+  if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageDurationS);  // none w/o GNSS
   BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
                              sim::LoadOutageSchedule(FLAGS_outages));
   // Relative windows count from the first --gnss epoch, else the first reference epoch.

@@ -42,8 +42,6 @@ DEFINE_string(debug_out, "", "Directory for debug outputs [output.debug_out]");
 namespace bridgenav::apps {
 namespace {
 
-constexpr double kMinOutageS = 5.0;  // shortest GNSS gap detected as an outage [s]
-
 // Defaults < --run_config < flat flags (from --config or the command line).
 StatusOr<RunConfig> EffectiveConfig() {
   RunConfig config;
@@ -95,21 +93,16 @@ Status Run() {
   BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions options,
                              filters::NavigationOptionsFromConfig(config, noise));
   BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
-  // Outage windows of the per-outage table: the schedule's (in GPS time, taken
-  // before its epochs are cut) and the record's own, detected in the GNSS input.
-  std::vector<TimeWindow> scheduled;
-  if (!config.gnss.outages_file.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
-                               sim::LoadOutageSchedule(config.gnss.outages_file));
-    scheduled = sim::AbsoluteWindows(schedule,
-                                     gnss.samples.empty() ? 0.0 : gnss.samples.front().t);
-    BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageReport cut, sim::ApplyOutages(schedule, &gnss));
+  // The schedule's epochs cut before the filter sees them; the per-outage
+  // table's windows: the schedule's and the record's own.
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const sim::CutOutages cut,
+      sim::CutScheduledOutages(config.gnss.outages_file, kMinOutageDurationS, &gnss));
+  if (cut.cut) {
     std::printf("%s: %d GNSS epochs cut in %zu outage windows, %d kept\n",
-                config.gnss.outages_file.c_str(), cut.removed, schedule.windows.size(),
-                cut.kept);
+                config.gnss.outages_file.c_str(), cut.report.removed, cut.scheduled,
+                cut.report.kept);
   }
-  const std::vector<TimeWindow> outages =
-      MergeOutages(scheduled, DetectOutages(gnss, kMinOutageS));
   Trajectory reference;
   if (!config.init.reference_file.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(reference, io::ReadTrajectoryAnyFormat(config.init.reference_file));
@@ -142,7 +135,7 @@ Status Run() {
     BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::Alignment aligned,
                                evaluation::AlignToReference(solution, reference));
     BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::EvaluationReport report,
-                               evaluation::Evaluate(aligned, outages));
+                               evaluation::Evaluate(aligned, cut.outages));
     std::cout << evaluation::MarkdownTable(report);
   }
   return Status::Ok();

@@ -22,8 +22,6 @@ namespace {
 
 using identification::IdentMethod;
 
-constexpr double kMinOutageS = 5.0;  // shortest GNSS gap detected as an outage [s]
-
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -222,15 +220,10 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
   BRIDGENAV_ASSIGN_OR_RETURN(d.reference, io::ReadTrajectoryAnyFormat(f.reference));
   if (d.reference.size() < 2)
     return DataError(f.reference, 0, "reference", "fewer than two epochs");
-  std::vector<TimeWindow> scheduled;
-  if (!f.outages.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
-                               sim::LoadOutageSchedule(f.outages));
-    scheduled = sim::AbsoluteWindows(schedule,
-                                     gnss.samples.empty() ? 0.0 : gnss.samples.front().t);
-    BRIDGENAV_RETURN_IF_ERROR(sim::ApplyOutages(schedule, &gnss).status());
-  }
-  d.outages = MergeOutages(scheduled, DetectOutages(gnss, kMinOutageS));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      sim::CutOutages cut,
+      sim::CutScheduledOutages(f.outages, kMinOutageDurationS, &gnss));
+  d.outages = std::move(cut.outages);
   d.gnss = std::move(gnss.samples);
   if (!f.true_noise.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(d.true_noise, ReadNoiseModel(f.true_noise));

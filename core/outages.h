@@ -26,6 +26,10 @@ struct TimeWindow {
 // satellites is known, at least 4 satellites were used.
 bool IsValidFix(const GnssSample& s);
 
+// The shortest GNSS gap the commands detect as an outage (run, evaluate,
+// compare) [s].
+inline constexpr double kMinOutageDurationS = 5.0;
+
 // Outages of at least `min_duration_s`: from the first missing epoch (last
 // valid fix + nominal interval, the median spacing of valid fixes) to the
 // next valid fix. A gap shorter than min_duration_s is a drop-out, not an

@@ -53,6 +53,23 @@ StatusOr<OutageReport> ApplyOutages(const OutageSchedule& schedule, GnssData* gn
   return report;
 }
 
+StatusOr<CutOutages> CutScheduledOutages(const std::string& schedule_file,
+                                         double min_outage_s, GnssData* gnss) {
+  CutOutages out;
+  std::vector<TimeWindow> scheduled;
+  if (!schedule_file.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(const OutageSchedule schedule, LoadOutageSchedule(schedule_file));
+    // Relative windows count from the first epoch of the record before the cut.
+    scheduled =
+        AbsoluteWindows(schedule, gnss->samples.empty() ? 0.0 : gnss->samples.front().t);
+    BRIDGENAV_ASSIGN_OR_RETURN(out.report, ApplyOutages(schedule, gnss));
+    out.cut = true;
+    out.scheduled = schedule.windows.size();
+  }
+  out.outages = MergeOutages(scheduled, DetectOutages(*gnss, min_outage_s));
+  return out;
+}
+
 StatusOr<OutageSchedule> LoadOutageSchedule(const std::string& path) {
   BRIDGENAV_ASSIGN_OR_RETURN(io::YamlMap m, io::LoadYamlMap(path));
   OutageSchedule schedule;

@@ -36,6 +36,20 @@ std::vector<TimeWindow> AbsoluteWindows(const OutageSchedule& schedule, double f
 // Removes the scheduled epochs from *gnss in place.
 StatusOr<OutageReport> ApplyOutages(const OutageSchedule& schedule, GnssData* gnss);
 
+// The GNSS input of a run with an optional outage schedule file (`run
+// --outages`, `compare --outages`): the schedule's epochs are removed from
+// *gnss ("" = no schedule), and the outage windows in GPS time are the
+// schedule's plus the record's own gaps of at least min_outage_s outside them
+// (MergeOutages). Errors of the schedule file name file, line and key.
+struct CutOutages {
+  std::vector<TimeWindow> outages;
+  bool cut = false;      // a schedule was applied
+  size_t scheduled = 0;  // its windows
+  OutageReport report;   // what it removed
+};
+StatusOr<CutOutages> CutScheduledOutages(const std::string& schedule_file,
+                                         double min_outage_s, GnssData* gnss);
+
 // YAML:
 //   relative_to_first_epoch: true      # optional, default true
 //   outages:

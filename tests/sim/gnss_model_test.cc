@@ -224,6 +224,51 @@ TEST(Outages, AbsoluteWindowsShiftOnlyRelativeSchedules) {
   EXPECT_EQ(a[1].end, 200.0);
 }
 
+// 1 Hz fixes at t = 1000..1299 with the record's own gap at 1200..1229; the
+// schedule cuts [50, 80) s after the first epoch: 30 epochs removed, the
+// windows are the scheduled one and the record's gap [1200, 1230).
+TEST(Outages, CutScheduledOutagesCutsAndKeepsTheRecordsOwnOutages) {
+  const TempDir temp_dir("bridgenav_sim_cut");
+  GnssData d;
+  for (int k = 0; k < 300; ++k) {
+    if (k >= 200 && k < 230) continue;
+    GnssSample s;
+    s.t = 1000.0 + k;
+    s.num_satellites = 8;
+    d.samples.push_back(s);
+  }
+  GnssData cut = d;
+  const StatusOr<CutOutages> r = CutScheduledOutages(
+      TempFile(temp_dir, "cut.yaml", "outages:\n  - {start_s: 50, end_s: 80, label: cut}\n"),
+      5.0, &cut);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->cut);
+  EXPECT_EQ(r->scheduled, 1u);
+  EXPECT_EQ(r->report.removed, 30);
+  EXPECT_EQ(cut.samples.size(), d.samples.size() - 30);
+  ASSERT_EQ(r->outages.size(), 2u);
+  EXPECT_EQ(r->outages[0].start, 1050.0);
+  EXPECT_EQ(r->outages[0].end, 1080.0);
+  EXPECT_EQ(r->outages[0].label, "cut");
+  EXPECT_EQ(r->outages[1].start, 1200.0);
+  EXPECT_EQ(r->outages[1].end, 1230.0);
+  // No schedule: nothing cut, the record's own outage only.
+  GnssData same = d;
+  const StatusOr<CutOutages> none = CutScheduledOutages("", 5.0, &same);
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->cut);
+  EXPECT_EQ(same.samples.size(), d.samples.size());
+  ASSERT_EQ(none->outages.size(), 1u);
+  EXPECT_EQ(none->outages[0].start, 1200.0);
+  // A bad file names itself and leaves the record alone.
+  GnssData kept = d;
+  const std::string bad = TempFile(temp_dir, "bad.yaml", "outages:\n  - {start_s: 5}\n");
+  const StatusOr<CutOutages> e = CutScheduledOutages(bad, 5.0, &kept);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.status().message().find("bad.yaml:2"), std::string::npos) << e.status().message();
+  EXPECT_EQ(kept.samples.size(), d.samples.size());
+}
+
 TEST(Outages, ScheduleFileRoundTripAndStrictErrors) {
   const TempDir temp_dir("bridgenav_sim");
   OutageSchedule s;
