@@ -1,5 +1,6 @@
 #include "evaluation/comparison.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -215,14 +216,26 @@ std::string ComparisonMarkdown(const ComparisonSummary& s, const std::string& ti
     out += "No improvement table: the baseline " + s.baseline +
            " is not among the solutions.\n\n";
   }
-  std::string failures;
+  // One line per distinct (count, first message), naming every solution
+  // that shares it, in table order.
+  std::vector<std::pair<std::string, std::string>> failures;  // (names, rest)
   for (const SolutionSummary& x : s.solutions) {
-    if (x.failed > 0) {
-      failures += "- " + x.name + ": failed on " + std::to_string(x.failed) + " of " +
-                  std::to_string(x.runs) + " seeds; first: " + x.first_error + "\n";
+    if (x.failed == 0) continue;
+    const std::string rest = ": failed on " + std::to_string(x.failed) + " of " +
+                             std::to_string(x.runs) + " seeds; first: " + x.first_error;
+    auto same = std::find_if(failures.begin(), failures.end(),
+                             [&rest](const auto& f) { return f.second == rest; });
+    if (same == failures.end()) {
+      failures.emplace_back(x.name, rest);
+    } else {
+      same->first += ", " + x.name;
     }
   }
-  if (!failures.empty()) out += "Failed runs (not averaged):\n\n" + failures + "\n";
+  if (!failures.empty()) {
+    out += "Failed runs (not averaged):\n\n";
+    for (const auto& [names, rest] : failures) out += "- " + names + rest + "\n";
+    out += "\n";
+  }
   return out;
 }
 

@@ -51,6 +51,9 @@ class SolutionComparisonTest : public ::testing::Test {
              {"FS(ML)", {OkRun(5, 10, 1), OkRun(6, 12, 1), Failed("diverged")}},
              {"FS(ACF2)",
               {Failed("needs the SOEKF"), Failed("needs the SOEKF"),
+               Failed("needs the SOEKF")}},
+             {"FS(ACF6)",
+              {Failed("needs the SOEKF"), Failed("needs the SOEKF"),
                Failed("needs the SOEKF")}}};
     StatusOr<ComparisonSummary> s = SummarizeComparison(runs_, "SOEKF");
     ASSERT_TRUE(s.ok()) << s.status().message();
@@ -128,8 +131,10 @@ TEST_F(SolutionComparisonTest, MarkdownShowsIntervalsFailuresAndImprovement) {
   EXPECT_THAT(md, HasSubstr("Improvement of the horizontal RMSE over SOEKF"));
   EXPECT_THAT(md, HasSubstr("| SOEKF | baseline |"));
   EXPECT_THAT(md, HasSubstr("| FS(ML) (failed (1/3)) | +38% ["));
-  EXPECT_THAT(md, HasSubstr("- FS(ACF2): failed on 3 of 3 seeds; first: run 1: "
-                            "needs the SOEKF"));
+  // Solutions that failed alike share one line.
+  EXPECT_THAT(md, HasSubstr("- FS(ACF2), FS(ACF6): failed on 3 of 3 seeds; first: run 1: "
+                            "needs the SOEKF\n"));
+  EXPECT_THAT(md, HasSubstr("- FS(ML): failed on 1 of 3 seeds; first: run 3: diverged\n"));
   EXPECT_THAT(md, HasSubstr("#1 10.0-40.0 s, #2 100.0-160.0 s"));
 }
 
