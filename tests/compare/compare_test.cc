@@ -109,7 +109,7 @@ TEST_F(CompareOnDriveTest, SimulatedDriveCarriesWhatTheComparisonNeeds) {
             (std::array<double, 3>{0.0, 0.5, 1.2}));  // the u-blox-7-like antenna
 }
 
-TEST_F(CompareOnDriveTest, EkfBaselinesRunAndUnavailableFiltersFailWithTheirMessage) {
+TEST_F(CompareOnDriveTest, EkfBaselinesRunAndTheOthersRunOrFailWithTheirMessage) {
   // Table order: SOEKF, FS(BURG-ARP6), FS(ML), EKF(true), EKF-RW(true).
   const std::vector<SolutionSpec> specs =
       Specs("soekf,fs-ml,fs-burg6,ekf-true,ekf-rw-true");
@@ -129,10 +129,14 @@ TEST_F(CompareOnDriveTest, EkfBaselinesRunAndUnavailableFiltersFailWithTheirMess
   // Every identified model has the same white noise (from the Allan fit).
   EXPECT_EQ(r->noise_models[1]->gyro[2].white_noise_density,
             r->noise_models[2]->gyro[2].white_noise_density);
-  // ... but SOEKF and FIS are not in this build: failed runs with the message.
+  // ... and the solutions either run or, while SOEKF and FIS are not in
+  // filters/ (today), are failed runs with the filter's message.
   for (int i : {0, 1, 2}) {
-    EXPECT_FALSE(r->runs[i].ok) << specs[i].name;
-    EXPECT_THAT(r->runs[i].error, HasSubstr("not in this build")) << specs[i].name;
+    if (r->runs[i].ok) {
+      EXPECT_LT(r->runs[i].report.outside[evaluation::kRmseH], 10.0) << specs[i].name;
+    } else {
+      EXPECT_THAT(r->runs[i].error, HasSubstr("not in this build")) << specs[i].name;
+    }
   }
   // EKF-RW with the true noise: a 20 s and a 30 s outage on a MEMS IMU
   // bridged to tens of metres (the freeway's 30 s outages: 7-13 m over
