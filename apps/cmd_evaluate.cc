@@ -18,19 +18,13 @@
 #include "evaluation/report.h"
 #include "sim/outages.h"
 
-DEFINE_string(
-    outages, "",
-    "GNSS outage schedule YAML (docs/simulator.md); relative windows count from the "
-    "first --gnss epoch, else from the first reference epoch");
 DEFINE_string(out_md, "", "Write the Markdown table to this file");
 DEFINE_string(out_json, "", "Write the report as JSON to this file");
 DEFINE_string(out_csv, "", "Write the report as CSV to this file");
-DEFINE_double(eval_rate_hz, 10.0, "Evaluation rate [Hz]; 0 = every solution epoch");
 
 namespace bridgenav::apps {
 namespace {
 
-constexpr double kMinOutageS = 5.0;  // shortest GNSS gap detected as an outage [s]
 
 Status ParseLeverArm(const std::string& text, Eigen::Vector3d* l_b) {
   std::vector<std::string_view> fields;
@@ -50,14 +44,12 @@ StatusOr<std::vector<TimeWindow>> Outages(double reference_start_t) {
   if (!FLAGS_gnss.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
   }
-  if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageS);  // none w/o GNSS
-  BRIDGENAV_ASSIGN_OR_RETURN(sim::OutageSchedule schedule,
+  if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageDurationS);  // none w/o GNSS
+  BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
                              sim::LoadOutageSchedule(FLAGS_outages));
-  if (schedule.relative_to_first_epoch) {
-    const double t0 = gnss.samples.empty() ? reference_start_t : gnss.samples.front().t;
-    for (TimeWindow& w : schedule.windows) w.start += t0, w.end += t0;
-  }
-  return schedule.windows;
+  // Relative windows count from the first --gnss epoch, else the first reference epoch.
+  return sim::AbsoluteWindows(
+      schedule, gnss.samples.empty() ? reference_start_t : gnss.samples.front().t);
 }
 
 Status WriteIfRequested(const std::string& path, const std::string& content) {
@@ -112,7 +104,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "[--out_csv F] [--eval_rate_hz HZ]",
     "cmd_evaluate.cc",
     &RunEvaluate,
-    {"solution", "reference", "gnss", "lever_arm_m"}});
+    {"solution", "reference", "gnss", "lever_arm_m", "outages", "eval_rate_hz"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-
 #include <iostream>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
@@ -27,11 +27,8 @@
 #include "evaluation/metrics.h"
 #include "evaluation/report.h"
 #include "filters/navigation.h"
+#include "sim/outages.h"
 
-DEFINE_string(
-    run_config, "",
-    "Nested run-configuration YAML (docs/configuration.md); the flags below win "
-    "over it");
 DEFINE_bool(print_config, false,
             "Print the effective configuration as YAML to stdout and exit 0");
 DEFINE_string(imu_format, "", "IMU format: csv | kfgins | drive0708 [imu.format]");
@@ -141,7 +138,17 @@ Status Run() {
     BRIDGENAV_RETURN_IF_ERROR(debug.Open(config.output.debug_out));
     options.on_gnss_epoch = [&debug](const filters::GnssEpochRecord& r) { return debug.Append(r); };
   }
-  BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
+  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
+  // The schedule's epochs cut before the filter sees them; the per-outage
+  // table's windows: the schedule's and the record's own.
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const sim::CutOutages cut,
+      sim::CutScheduledOutages(config.gnss.outages_file, kMinOutageDurationS, &gnss));
+  if (cut.cut) {
+    std::printf("%s: %d GNSS epochs cut in %zu outage windows, %d kept\n",
+                config.gnss.outages_file.c_str(), cut.report.removed, cut.scheduled,
+                cut.report.kept);
+  }
   Trajectory reference;
   if (!config.init.reference_file.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(reference, io::ReadTrajectoryAnyFormat(config.init.reference_file));
@@ -162,19 +169,20 @@ Status Run() {
   BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
   if (!config.output.debug_out.empty()) BRIDGENAV_RETURN_IF_ERROR(debug.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
-  std::printf("%.1f s navigated, %lld GNSS updates, %lld rejected by the gate, %lld IMU gaps "
-              "bridged -> %s (%lld epochs)\n",
-              s.t_end - s.t_start, static_cast<long long>(s.filter.updates),
+  std::printf("%.1f s navigated, %lld GNSS epochs, %lld GNSS updates, %lld rejected by the "
+              "gate, %lld IMU gaps bridged -> %s (%lld epochs)\n",
+              s.t_end - s.t_start, static_cast<long long>(s.filter.gnss_epochs),
+              static_cast<long long>(s.filter.updates),
               static_cast<long long>(s.filter.rejected),
               static_cast<long long>(s.imu.gaps_bridged), config.output.file.c_str(),
               static_cast<long long>(writer.written()));
   if (!reference.empty()) {
-    // Per-outage errors against the reference, outages from the GNSS input.
+    // Per-outage errors against the reference.
     BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution, io::ReadTrajectoryCsv(config.output.file));
     BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::Alignment aligned,
                                evaluation::AlignToReference(solution, reference));
     BRIDGENAV_ASSIGN_OR_RETURN(const evaluation::EvaluationReport report,
-                               evaluation::Evaluate(aligned, DetectOutages(gnss, 5.0)));
+                               evaluation::Evaluate(aligned, cut.outages));
     std::cout << evaluation::MarkdownTable(report);
   }
   return Status::Ok();
@@ -187,10 +195,10 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "navigate one drive: online filter (EKF/SOEKF/FIS) with the outage smoother",
     "bridgenav run [--run_config run.yaml] --imu imu.csv --gnss gnss.pos --noise_model "
     "noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] "
-    "[--print_config]",
+    "[--outages schedule.yaml] [--reference ref.csv] [--print_config]",
     "cmd_run.cc",
     &RunRun,
-    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m"}});
+    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m", "outages", "run_config"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

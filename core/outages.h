@@ -26,11 +26,21 @@ struct TimeWindow {
 // satellites is known, at least 4 satellites were used.
 bool IsValidFix(const GnssSample& s);
 
+// The shortest GNSS gap the commands detect as an outage (run, evaluate,
+// compare) [s].
+inline constexpr double kMinOutageDurationS = 5.0;
+
 // Outages of at least `min_duration_s`: from the first missing epoch (last
 // valid fix + nominal interval, the median spacing of valid fixes) to the
 // next valid fix. A gap shorter than min_duration_s is a drop-out, not an
 // outage.
 std::vector<TimeWindow> DetectOutages(const GnssData& gnss, double min_duration_s);
+
+// The scheduled windows (cut on purpose, e.g. `run --outages`) and the
+// detected ones that overlap none of them (the record's own outages), in
+// increasing start time (ties: scheduled first).
+std::vector<TimeWindow> MergeOutages(const std::vector<TimeWindow>& scheduled,
+                                     const std::vector<TimeWindow>& detected);
 
 }  // namespace bridgenav
 

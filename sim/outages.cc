@@ -18,6 +18,14 @@ Status OutageSchedule::Validate(const std::string& file) const {
   return Status::Ok();
 }
 
+std::vector<TimeWindow> AbsoluteWindows(const OutageSchedule& schedule, double first_epoch_t) {
+  std::vector<TimeWindow> windows = schedule.windows;
+  if (schedule.relative_to_first_epoch) {
+    for (TimeWindow& w : windows) w.start += first_epoch_t, w.end += first_epoch_t;
+  }
+  return windows;
+}
+
 StatusOr<OutageReport> ApplyOutages(const OutageSchedule& schedule, GnssData* gnss) {
   BRIDGENAV_RETURN_IF_ERROR(schedule.Validate());
   OutageReport report;
@@ -43,6 +51,23 @@ StatusOr<OutageReport> ApplyOutages(const OutageSchedule& schedule, GnssData* gn
   report.kept = static_cast<int>(kept.size());
   gnss->samples = std::move(kept);
   return report;
+}
+
+StatusOr<CutOutages> CutScheduledOutages(const std::string& schedule_file,
+                                         double min_outage_s, GnssData* gnss) {
+  CutOutages out;
+  std::vector<TimeWindow> scheduled;
+  if (!schedule_file.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(const OutageSchedule schedule, LoadOutageSchedule(schedule_file));
+    // Relative windows count from the first epoch of the record before the cut.
+    scheduled =
+        AbsoluteWindows(schedule, gnss->samples.empty() ? 0.0 : gnss->samples.front().t);
+    BRIDGENAV_ASSIGN_OR_RETURN(out.report, ApplyOutages(schedule, gnss));
+    out.cut = true;
+    out.scheduled = schedule.windows.size();
+  }
+  out.outages = MergeOutages(scheduled, DetectOutages(*gnss, min_outage_s));
+  return out;
 }
 
 StatusOr<OutageSchedule> LoadOutageSchedule(const std::string& path) {
