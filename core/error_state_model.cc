@@ -101,13 +101,55 @@ BiasDecay BiasDecayFromModel(const ImuNoiseModel& model) {
 
 void DiscretizeErrorState(const ErrorStateModel& model, const NoisePsd& qc, double dt,
                           ErrorStateMatrix* Phi, ErrorStateMatrix* Qd) {
-  const ErrorStateMatrix Fdt = model.F * dt;
+  // F = [[A, B], [0, D]] (navigation x, biases b, D = -diag(beta)): the
+  // navigation block to second order, the bias block and its coupling exact
+  // in beta dt (see the header).
+  constexpr int kNav = kBg;
+  const Eigen::Matrix<double, kNav, kNav> A = model.F.topLeftCorner<kNav, kNav>();
+  const Eigen::Matrix<double, kNav, 6> B = model.F.topRightCorner<kNav, 6>();
+  const Eigen::Matrix<double, kNav, kNav> Adt = A * dt;
+  const Eigen::Matrix<double, kNav, 6> AB = A * B;
   Phi->setIdentity();
-  *Phi += Fdt;
-  Phi->noalias() += 0.5 * Fdt * Fdt;
+  Phi->topLeftCorner<kNav, kNav>() += Adt + 0.5 * Adt * Adt;
+  // Per bias j (x = beta dt): phi1, phi2 for Phi; for Qd the integrals over
+  // the interval of phi1(u)^2 (psi2), phi1(u) e^(-beta u) (psi1) and
+  // e^(-2 beta u) (var), u the time since the noise entered.
+  Eigen::Matrix<double, 6, 1> psi1, psi2, var;
+  for (int j = 0; j < 6; ++j) {
+    const double beta = -model.F(kNav + j, kNav + j);
+    const double x = beta * dt;
+    double phi1, phi2;
+    if (std::abs(x) < 1e-3) {  // series: the closed forms cancel digits
+      phi1 = dt * (1.0 - x / 2.0 + x * x / 6.0);
+      phi2 = dt * dt * (0.5 - x / 6.0 + x * x / 24.0);
+      psi1[j] = dt * dt * (0.5 - x / 2.0 + 7.0 * x * x / 24.0);
+      psi2[j] = dt * dt * dt * (1.0 / 3.0 - x / 4.0 + 7.0 * x * x / 60.0);
+      var[j] = dt * (1.0 - x + 2.0 * x * x / 3.0);
+    } else {
+      const double e1 = std::exp(-x), e2 = std::exp(-2.0 * x);
+      phi1 = (1.0 - e1) / beta;
+      phi2 = (x - 1.0 + e1) / (beta * beta);
+      var[j] = (1.0 - e2) / (2.0 * beta);
+      psi1[j] = (phi1 - var[j]) / beta;
+      psi2[j] = (dt - 2.0 * phi1 + var[j]) / (beta * beta);
+    }
+    Phi->block<kNav, 1>(0, kNav + j) = B.col(j) * phi1 + AB.col(j) * phi2;
+    (*Phi)(kNav + j, kNav + j) = std::exp(-x);
+  }
   if (Qd != nullptr) {
-    const ErrorStateMatrix GQG = model.G * qc.asDiagonal() * model.G.transpose();
+    // White gyro / accel noise: trapezoidal rule.
+    const Eigen::Matrix<double, kErrorStateDim, 6> Gw = model.G.leftCols<6>();
+    const ErrorStateMatrix GQG = Gw * qc.head<6>().asDiagonal() * Gw.transpose();
     *Qd = 0.5 * dt * ((*Phi) * GQG * Phi->transpose() + GQG);
+    // Bias driving noise (G_b = I), exact in beta dt; its path through A
+    // (third order in dt) is left out.
+    for (int j = 0; j < 6; ++j) {
+      const double q = qc(kNoiseGyroBias + j);
+      Qd->topLeftCorner<kNav, kNav>() += (q * psi2[j]) * B.col(j) * B.col(j).transpose();
+      Qd->block<kNav, 1>(0, kNav + j) += (q * psi1[j]) * B.col(j);
+      Qd->block<1, kNav>(kNav + j, 0) += (q * psi1[j]) * B.col(j).transpose();
+      (*Qd)(kNav + j, kNav + j) += q * var[j];
+    }
     *Qd = 0.5 * (*Qd + Qd->transpose()).eval();
   }
 }

@@ -47,10 +47,24 @@
 // tests/core/error_state_model_test.cc checks every block against automatic
 // differentiation (ceres::Jet) of NavStep through the boxplus of nav_state.h.
 //
-// DISCRETISATION over an interval dt (the only place it is done):
-//   Phi = I + F dt + (F dt)^2 / 2,
-//   Qd  = (Phi G Qc G^T Phi^T + G Qc G^T) dt / 2   (trapezoidal rule),
-// with Qc = diag(N_g^2, N_a^2, q_bg, q_ba): N the white-noise densities
+// DISCRETISATION over an interval dt (the only place it is done). F is
+// block upper triangular, F = [[A, B], [0, D]] with the navigation states x
+// = [dr dv psi], the biases b and D = -diag(beta):
+//   Phi_xx = I + A dt + (A dt)^2 / 2,
+//   Phi_xb = B diag(phi1) + A B diag(phi2),  Phi_bb = diag(e^(-beta dt)),
+//   phi1 = (1 - e^(-beta dt)) / beta,  phi2 = (beta dt - 1 + e^(-beta dt)) / beta^2
+// (the integrals of e^(-beta s) and (dt - s) e^(-beta s) over the interval;
+// dt and dt^2 / 2 as beta -> 0, which is I + F dt + (F dt)^2 / 2 again).
+// Exact in beta dt, so a short correlation time (the ACF of a 2-level
+// denoised record gives beta ~ 70 1/s, beta dt = 7 at 0.1 s) stays stable:
+// the Taylor form had a bias diagonal of 1 - 7 + 24.5 and the filter blew up.
+//   Qd  = (Phi G_w Qw G_w^T Phi^T + G_w Qw G_w^T) dt / 2 for the white gyro and
+// accelerometer noise (trapezoidal rule), plus the bias driving noise q_b
+// exactly in beta dt: q_b int_0^dt of phi1(u)^2 B B^T (navigation block),
+// phi1(u) e^(-beta u) B (cross) and e^(-2 beta u) (bias: q_b (1 - e^(-2 beta
+// dt)) / (2 beta)), phi1(u) = (1 - e^(-beta u)) / beta; for beta dt >> 1 this
+// is the white-noise equivalent 2 sigma^2 / beta of the 1GMP.
+// Qc = diag(N_g^2, N_a^2, q_bg, q_ba): N the white-noise densities
 // (ARW in rad/s/sqrt(Hz), VRW in m/s^2/sqrt(Hz)) and q_b = 2 beta sigma^2 for
 // a 1GMP bias (its stationary variance is sigma^2; core/noise_discretization.h
 // gives the exact scalar form) or the random-walk PSD when beta = 0.

@@ -150,6 +150,8 @@ void VisitSchema(Config& c, Visitor& v) {
   v("covariance_interval_s", c.filter.covariance_interval_s);
   v("divergence_nis_threshold", c.filter.divergence_nis_threshold);
   v("divergence_count", c.filter.divergence_count);
+  v("divergence_count_after_gap", c.filter.divergence_count_after_gap);
+  v("divergence_gap_s", c.filter.divergence_gap_s);
   v.Section("fis");
   v("window_epochs", c.fis.window_epochs);
   v("rule_file", c.fis.rule_file);
@@ -364,6 +366,8 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.NonNegative(c.filter.covariance_interval_s, "filter", "covariance_interval_s");
   k.Positive(c.filter.divergence_nis_threshold, "filter", "divergence_nis_threshold");
   k.AtLeast(c.filter.divergence_count, 1, "filter", "divergence_count");
+  k.AtLeast(c.filter.divergence_count_after_gap, 1, "filter", "divergence_count_after_gap");
+  k.Positive(c.filter.divergence_gap_s, "filter", "divergence_gap_s");
   k.AtLeast(c.fis.window_epochs, 2, "fis", "window_epochs");
   k.Require(!c.fis.rule_file.empty(), "fis", "rule_file", "must not be empty");
   k.ScaleBounds(c.fis.mu_min, c.fis.mu_max, "fis", "mu_min", "mu_max");

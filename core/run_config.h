@@ -51,6 +51,9 @@
 //     covariance_interval_s: 0.1 covariance propagation step [s]; 0 = every IMU sample
 //     divergence_nis_threshold: 100  NIS above which an epoch counts as divergent (> 0)
 //     divergence_count: 10     consecutive divergent epochs that reset the filter (>= 1)
+//     divergence_count_after_gap: 2  the same when no update was accepted for
+//                              divergence_gap_s (after an outage; >= 1)
+//     divergence_gap_s: 10     [s] (> 0)
 //   fis:                       FIS adaptation (used by solution fs)
 //     window_epochs: 20        D, innovation window (>= 2)
 //     rule_file: data/fis/fis_soekf.fll  fuzzylite FLL rule base
@@ -144,6 +147,8 @@ struct RunConfig {
     double covariance_interval_s = 0.1;
     double divergence_nis_threshold = 100.0;
     int divergence_count = 10;
+    int divergence_count_after_gap = 2;
+    double divergence_gap_s = 10.0;
   };
   struct Fis {
     int window_epochs = 20;

@@ -1,6 +1,7 @@
 #include "filters/ins_gnss_filter.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <glog/logging.h>
@@ -72,8 +73,9 @@ Status InsGnssFilterOptions::Validate() const {
   }
   if (!(covariance_interval_s >= 0.0)) return Status::Error("covariance interval: must be >= 0");
   if (!(process_noise_scale > 0.0)) return Status::Error("process noise scale: must be > 0");
-  if (!(divergence_nis_threshold > 0.0) || divergence_count < 1) {
-    return Status::Error("divergence: threshold must be > 0 and count >= 1");
+  if (!(divergence_nis_threshold > 0.0) || divergence_count < 1 ||
+      divergence_count_after_gap < 1 || !(divergence_gap_s > 0.0)) {
+    return Status::Error("divergence: threshold and gap must be > 0 and counts >= 1");
   }
   return Status::Ok();
 }
@@ -197,10 +199,28 @@ void InsGnssFilter::FlushCovariance() {
   interval_dvel_.setZero();
 }
 
+Status InsGnssFilter::CheckFinite() const {
+  const NavState<double>& x = propagator_.state();
+  if (P_.allFinite() && x.lla.allFinite() && x.v_n.allFinite() && x.q_nb.coeffs().allFinite() &&
+      x.bg.allFinite() && x.ba.allFinite()) {
+    return Status::Ok();
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof(buf),
+                "filter: the state or its covariance is no longer finite at t = %.3f s (GPS) "
+                "after %lld covariance steps; check the noise model",
+                x.t, static_cast<long long>(stats_.covariance_steps));
+  return Status::Error(buf);
+}
+
 StatusOr<bool> InsGnssFilter::StepUntil(double t) {
   const double before = propagator_.state().t;
+  const int64_t steps = stats_.covariance_steps;
   BRIDGENAV_ASSIGN_OR_RETURN(const bool more, propagator_.StepUntil(t));
   if (more && propagator_.state().t > before) AccumulateStep();
+  // After every covariance step (and the updates before it): cheap, and a
+  // non-finite number never reaches the output.
+  if (stats_.covariance_steps != steps) BRIDGENAV_RETURN_IF_ERROR(CheckFinite());
   return more;
 }
 
@@ -246,9 +266,12 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   } else {
     consecutive_divergent_ = 0;
   }
-  if (consecutive_divergent_ >= options_.divergence_count) {
+  const bool after_gap = g.t - t_last_accepted_ > options_.divergence_gap_s;
+  if (consecutive_divergent_ >=
+      (after_gap ? options_.divergence_count_after_gap : options_.divergence_count)) {
     ResetFromFix(g, m);
     consecutive_divergent_ = 0;
+    t_last_accepted_ = g.t;
     report.reset = true;
     return report;
   }
@@ -266,6 +289,7 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
   interval_start_ = propagator_.state();
   report.accepted = true;
+  t_last_accepted_ = g.t;
   ++stats_.updates;
   stats_.max_accepted_nis = std::max(stats_.max_accepted_nis, report.nis);
   return report;

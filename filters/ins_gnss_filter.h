@@ -40,7 +40,12 @@
 // exceeds divergence_nis_threshold; after divergence_count consecutive
 // divergent epochs the filter re-initialises position and velocity from the
 // GNSS fix (attitude and biases kept), with their covariance set from R and
-// their cross-covariances cleared, counts it and logs it.
+// their cross-covariances cleared, counts it and logs it. When no update was
+// accepted for divergence_gap_s (the first fixes after an outage)
+// divergence_count_after_gap (2) epochs suffice: on the simulated freeway,
+// seed 19, the 180 s outage ends 6 km off and the 10 rejected fixes before
+// the reset made the RMS outside outages 1075 m (478 m with 3, 335 m with 2;
+// two, so that one outlier after an outage does not move the solution).
 #ifndef BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 #define BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 
@@ -86,6 +91,10 @@ struct InsGnssFilterOptions {
   double process_noise_scale = 1.0;   // Qc multiplier (eta starts here)
   double divergence_nis_threshold = 100.0;
   int divergence_count = 10;
+  // After divergence_gap_s without an accepted update (an outage), fewer
+  // consecutive divergent epochs declare divergence.
+  int divergence_count_after_gap = 2;
+  double divergence_gap_s = 10.0;
   Status Validate() const;
 };
 
@@ -116,7 +125,8 @@ class InsGnssFilter {
                 const ErrorStateMatrix& P0, ImuSource* imu);
 
   // One IMU step that does not pass t (state and covariance); false at the
-  // end of the IMU data. See ImuPropagator::StepUntil.
+  // end of the IMU data. See ImuPropagator::StepUntil. An error when the
+  // state or P stops being finite (checked at every covariance step).
   StatusOr<bool> StepUntil(double t);
   StatusOr<bool> PropagateTo(double t);
 
@@ -142,6 +152,7 @@ class InsGnssFilter {
   Eigen::Vector3d CurrentBodyRate() const;
   void FlushCovariance();
   void UpdateTotalCovariance();
+  Status CheckFinite() const;
 
   // Removes the turn-on bias estimate c from the IMU increments.
   class OffsetSource final : public ImuSource {
@@ -173,6 +184,7 @@ class InsGnssFilter {
   OffsetSource offset_source_;
   ImuPropagator propagator_;
   int consecutive_divergent_ = 0;
+  double t_last_accepted_ = -1e300;  // last accepted update (or reset)
   AugStateMatrix P_;
   ErrorStateMatrix P15_;  // T P_ T^T
   NoisePsd qc_;

@@ -63,6 +63,8 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.filter.process_noise_scale = c.noise.process_noise_scale;
   o.filter.divergence_nis_threshold = c.filter.divergence_nis_threshold;
   o.filter.divergence_count = c.filter.divergence_count;
+  o.filter.divergence_count_after_gap = c.filter.divergence_count_after_gap;
+  o.filter.divergence_gap_s = c.filter.divergence_gap_s;
   BRIDGENAV_RETURN_IF_ERROR(o.filter.Validate());
   switch (c.init.mode) {
     case InitMode::kAuto: o.init.method = InitMethod::kAuto; break;

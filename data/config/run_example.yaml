@@ -42,6 +42,8 @@ filter:
   covariance_interval_s: 0.1    # covariance propagation interval [s]; 0 = every IMU sample (10x slower, build/bench/filter_bench)
   divergence_nis_threshold: 100 # NIS above which an epoch counts as divergent
   divergence_count: 10          # consecutive divergent epochs before a reset
+  divergence_count_after_gap: 2 # the same after divergence_gap_s without an accepted update
+  divergence_gap_s: 10          # [s]
 
 fis:
   window_epochs: 20       # D, innovation window [epochs] (>= 2)

@@ -6,6 +6,7 @@
 #include "core/error_state_model.h"
 
 #include <ceres/jet.h>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <gtest/gtest.h>
 
 #include "core/noise_discretization.h"
@@ -207,6 +208,50 @@ TEST(ErrorStateModelTest, DiscretisedNoiseMatchesScalarForms) {
   EXPECT_NEAR(att_trace, 3.0 * 25e-8 * 0.01, 1e-3 * 7.5e-9);
   EXPECT_TRUE(Qd.isApprox(Qd.transpose(), 0.0));
   EXPECT_GT(Qd.ldlt().vectorD().minCoeff(), -1e-25);  // positive semi-definite
+}
+
+// A short correlation time (the ACF of a 2-level denoised record: beta ~ 70
+// 1/s, beta dt = 7 at the 0.1 s covariance interval) against the matrix
+// exponential (Van Loan: expm([[-F, G Q G^T], [0, F^T]] dt) holds Phi^-1 Qd
+// and Phi^T). The bias blocks and their first coupling (v <- ba, psi <- bg)
+// are exact in beta dt; the second-order Taylor form had a bias diagonal of
+// 1 - 7 + 24.5 = 18.5 and was unstable.
+TEST(ErrorStateModelTest, StiffGaussMarkovDiscretisationMatchesTheMatrixExponential) {
+  for (const double beta : {1e-3, 0.5, 74.0}) {
+    StepCase s = MakeStepCase(45.5, 0.1);
+    s.decay.gyro_beta_per_s.setConstant(beta);
+    s.decay.accel_beta_per_s.setConstant(beta);
+    const ErrorStateModel m = LinearizeErrorState(s.x, Eigen::Vector3d(1.5, 2.0, 9.9), s.decay);
+    NoisePsd qc;
+    qc << Eigen::Vector3d::Constant(2.7e-7), Eigen::Vector3d::Constant(4.7e-6),
+        Eigen::Vector3d::Constant(2.0 * beta * 1.4e-5), Eigen::Vector3d::Constant(2.0 * beta * 3e-4);
+    const double dt = 0.1;
+    ErrorStateMatrix Phi, Qd;
+    DiscretizeErrorState(m, qc, dt, &Phi, &Qd);
+    constexpr int n = kErrorStateDim;
+    Eigen::Matrix<double, 2 * n, 2 * n> M = Eigen::Matrix<double, 2 * n, 2 * n>::Zero();
+    M.topLeftCorner<n, n>() = -m.F * dt;
+    M.topRightCorner<n, n>() = m.G * qc.asDiagonal() * m.G.transpose() * dt;
+    M.bottomRightCorner<n, n>() = m.F.transpose() * dt;
+    const Eigen::Matrix<double, 2 * n, 2 * n> E = M.exp();
+    const ErrorStateMatrix Phi_ref = E.bottomRightCorner<n, n>().transpose();
+    const ErrorStateMatrix Qd_ref = Phi_ref * E.topRightCorner<n, n>();
+    auto rel = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+      return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+    };
+    // Bias diagonal and the couplings the filter relies on.
+    EXPECT_LT(rel(Phi.bottomRightCorner<6, 6>(), Phi_ref.bottomRightCorner<6, 6>()), 1e-12) << beta;
+    EXPECT_LT(rel(Phi.block<3, 3>(kVel, kBa), Phi_ref.block<3, 3>(kVel, kBa)), 2e-3) << beta;
+    EXPECT_LT(rel(Phi.block<3, 3>(kAtt, kBg), Phi_ref.block<3, 3>(kAtt, kBg)), 2e-3) << beta;
+    EXPECT_LT(rel(Qd.bottomRightCorner<6, 6>(), Qd_ref.bottomRightCorner<6, 6>()), 1e-6) << beta;
+    EXPECT_LT(rel(Qd.block<3, 3>(kVel, kBa), Qd_ref.block<3, 3>(kVel, kBa)), 5e-3) << beta;
+    EXPECT_LT(rel(Qd.block<3, 3>(kAtt, kBg), Qd_ref.block<3, 3>(kAtt, kBg)), 5e-3) << beta;
+    // Velocity and attitude noise: white noise plus the bias noise that
+    // reached them (for beta dt >> 1 the white-noise equivalent 2 sigma^2 / beta).
+    EXPECT_LT(rel(Qd.block<3, 3>(kVel, kVel), Qd_ref.block<3, 3>(kVel, kVel)), 0.05) << beta;
+    EXPECT_LT(rel(Qd.block<3, 3>(kAtt, kAtt), Qd_ref.block<3, 3>(kAtt, kAtt)), 0.05) << beta;
+    EXPECT_LT(Phi.cwiseAbs().maxCoeff(), 20.0);  // stable
+  }
 }
 
 }  // namespace

@@ -129,13 +129,26 @@ TEST(NavigationTest, DowntownDriveWithStaticAlignment) {
 // rejected epochs the filter re-initialises position and velocity from the
 // fix, counts it, marks the output epoch `filter-reset`, and then follows the
 // shifted fixes.
-TEST(NavigationTest, DivergenceIsDetectedReinitialisedAndMarked) {
+struct DivergenceRun {
+  NavigationSummary summary;
+  std::vector<TrajectoryPoint> resets;
+  double last_err = 0.0;
+};
+
+// From t_jump on every fix is 200 m north of the truth; fixes in
+// [t_jump - gap_s, t_jump) are removed (an outage before the jump).
+DivergenceRun RunWithJump(double jump_after_s, double gap_s) {
   sim::Scenario sc = sim::FreewayScenario();
   sc.outages.clear();
   const sim::SimulationResult r = sim::RunSimulation(sc, sim::ZeroImuErrorProfile(),
                                                      sim::ZeroGnssErrorProfile(), 3);
   std::vector<GnssSample> gnss = r.gnss.data.samples;
-  const double t_jump = gnss.front().t + 300.0;
+  const double t_jump = gnss.front().t + jump_after_s;
+  std::vector<GnssSample> kept;
+  for (const GnssSample& g : gnss) {
+    if (g.t < t_jump - gap_s || g.t >= t_jump) kept.push_back(g);
+  }
+  gnss = kept;
   for (GnssSample& g : gnss) {
     if (g.t >= t_jump) g.lla = OffsetLla(g.lla, Eigen::Vector3d(0.0, 200.0, 0.0));
     g.pos_std = Eigen::Vector3d(0.5, 0.5, 1.0);
@@ -145,10 +158,11 @@ TEST(NavigationTest, DivergenceIsDetectedReinitialisedAndMarked) {
   NavigationOptions o = SolutionOptions(Solution::kEkf, sim::TrueNoiseModel(sim::MicroIbbLikeProfile()));
   o.init.method = InitMethod::kReference;
   o.output_interval_s = 1.0;
-  std::vector<TrajectoryPoint> resets;
-  double last_err = 0.0;
+  DivergenceRun out;
+  std::vector<TrajectoryPoint>& resets = out.resets;
+  double& last_err = out.last_err;
   VectorImuSource src(r.imu);
-  const NavigationSummary sum =
+  out.summary =
       RunNavigation(o, &src, gnss, &reference, [&](const TrajectoryPoint& p) {
         if (p.source == SolutionSource::kFilterReset) resets.push_back(p);
         const Eigen::Vector3d shifted =
@@ -156,11 +170,28 @@ TEST(NavigationTest, DivergenceIsDetectedReinitialisedAndMarked) {
         last_err = EnuDifference(shifted, p.state.lla).head<2>().norm();
         return Status::Ok();
       }).value();
-  EXPECT_EQ(sum.filter.resets, 1);
-  EXPECT_EQ(sum.filter.rejected, 9);  // the 10th divergent epoch resets instead
-  ASSERT_EQ(resets.size(), 1u);
-  EXPECT_NEAR(resets[0].state.t, t_jump + 9.0, 1e-6);
-  EXPECT_LT(last_err, 1.0);  // on the shifted fixes at the end
+  return out;
+}
+
+TEST(NavigationTest, DivergenceIsDetectedReinitialisedAndMarked) {
+  const DivergenceRun d = RunWithJump(300.0, 0.0);
+  EXPECT_EQ(d.summary.filter.resets, 1);
+  EXPECT_EQ(d.summary.filter.rejected, 9);  // the 10th divergent epoch resets instead
+  ASSERT_EQ(d.resets.size(), 1u);
+  EXPECT_NEAR(d.resets[0].state.t - d.summary.t_start, 300.0 + 9.0, 1.0);
+  EXPECT_LT(d.last_err, 1.0);  // on the shifted fixes at the end
+}
+
+// After an outage (no update accepted for divergence_gap_s = 10 s) two
+// divergent epochs reset: the first fix after the 30 s gap is rejected, the
+// second resets.
+TEST(NavigationTest, AfterAnOutageTwoDivergentEpochsReset) {
+  const DivergenceRun d = RunWithJump(300.0, 30.0);
+  EXPECT_EQ(d.summary.filter.resets, 1);
+  EXPECT_EQ(d.summary.filter.rejected, 1);
+  ASSERT_EQ(d.resets.size(), 1u);
+  EXPECT_NEAR(d.resets[0].state.t - d.summary.t_start, 300.0 + 1.0, 1.0);
+  EXPECT_LT(d.last_err, 1.0);
 }
 
 }  // namespace
