@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The main job on the bundled default data: installs the packages, builds
 # bridgenav, simulates the paper-shaped `freeway` drive (data/profiles/*.yaml:
-# micro-iBB-like IMU, u-blox-7-like GNSS, five outages) and runs free-inertial
-# navigation from the true initial state, printing the horizontal drift at the
-# outage times: first with the ideal IMU (proves simulator and mechanization
-# agree), then with the simulated MEMS IMU (shows why aiding and stochastic
-# modelling are needed), then the GPS/INS filter with its per-outage errors.
+# micro-iBB-like IMU, u-blox-7-like GNSS, five outages), checks simulator and
+# mechanization against each other (free-inertial with the ideal IMU), runs
+# the hybrid FIS-SOEKF (`fs`) with the true noise model and prints its
+# per-outage errors against the reference, and finally `bridgenav compare`
+# for one seed: a simulated 2-hour static log, identification by every
+# method, and `fs` with each identified 1GMP beside the SOEKF and EKF
+# baselines (the paper's Figure 11 for one drive).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh bridgenav
@@ -19,12 +21,14 @@ echo
 echo "== ideal IMU (zero error): drift must stay at round-off level"
 "$BIN" freeins --imu "$OUT/imu_ideal.csv" --reference "$OUT/reference.csv" --gnss "$OUT/gnss.csv" --minloglevel=1
 echo
-echo "== micro-iBB-like MEMS IMU (turn-on bias up to 0.5 deg/s, no aiding, no bias estimation)"
-"$BIN" freeins --imu "$OUT/imu.csv" --reference "$OUT/reference.csv" --gnss "$OUT/gnss.csv" --minloglevel=1
-echo
-echo "== GPS/INS filter (ekf-rw, static alignment) on the same MEMS IMU with the simulated GNSS"
+echo "== hybrid FIS-SOEKF (fs, static alignment, true noise model) on the simulated MEMS IMU and GNSS"
 "$BIN" run --imu "$OUT/imu.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
-  --solution ekf-rw --init static --reference "$OUT/reference.csv" --out "$OUT/nav_ekf_rw.csv" \
-  --minloglevel=1
+  --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
+  --out "$OUT/nav_fs.csv" --minloglevel=2
 echo
-echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml)"
+echo "== bridgenav compare, seed $SEED: static log -> identification -> fs per method, and the baselines"
+"$BIN" compare --scenario freeway --seeds 1 --first_seed "$SEED" \
+  --solutions soekf,fs-acf6,fs-burg6,fs-ml,fs-true,soekf-gm-true,ekf-true,ekf-rw-true \
+  --out "$OUT/compare" --minloglevel=2
+echo
+echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml, nav_fs.csv, compare/)"
