@@ -132,10 +132,10 @@ StatusOr<ComparisonSummary> SummarizeComparison(
         double sum_a = 0.0, sum_b = 0.0;
         for (int i = 0; i < out.seeds; ++i) {
           if (!s.runs[i].ok) continue;
-          const double a = RowValue(s.runs[i].report, row, m);
+          const double a = RowValue(s.runs[i].report, row, m) * MetricReportScale(m);
           values.push_back(a);
           if (!base || !base->runs[i].ok) continue;
-          const double b = RowValue(base->runs[i].report, row, m);
+          const double b = RowValue(base->runs[i].report, row, m) * MetricReportScale(m);
           if (!std::isfinite(a) || !std::isfinite(b) || !(b > 0.0)) continue;
           improvements.push_back(1.0 - a / b);
           sum_a += a;

@@ -37,8 +37,11 @@ struct SolutionRuns {
 // NaN when there is no outage or any outage's value is NaN.
 double MeanOverOutages(const EvaluationReport& report, Metric metric);
 
-// The two metrics of the comparison tables.
-constexpr std::array<Metric, 2> kComparisonMetrics = {kRmseH, kMaxH};
+// The metrics aggregated over the seeds (CSV and JSON carry all of them, in
+// the report units of MetricName: heading in degrees); the Markdown tables
+// show the first two, the horizontal RMSE and maximum.
+constexpr std::array<Metric, 6> kComparisonMetrics = {kRmseH, kMaxH,        kEndH,
+                                                      kRmseV, kRmseHeading, kRecovery};
 
 // One table cell: a metric of one window over the successful runs, and the
 // improvement over the baseline.

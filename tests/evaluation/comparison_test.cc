@@ -154,6 +154,31 @@ TEST_F(SolutionComparisonTest, CsvAndJsonCarryTheSameNumbers) {
   EXPECT_THAT(json, Not(HasSubstr("nan")));
 }
 
+// Every error metric is aggregated in the report units (heading in degrees):
+// the heading RMSE of outage 1 is 0.01, 0.02, 0.03 rad over three seeds.
+TEST(ComparisonMetricsTest, HeadingAndRecoveryAreAggregatedInReportUnits) {
+  std::vector<SolutionRun> runs = {OkRun(10, 20, 2), OkRun(8, 16, 2), OkRun(12, 40, 4)};
+  for (int i = 0; i < 3; ++i) {
+    runs[i].report.outages[0].values[kRmseHeading] = 0.01 * (i + 1);
+    runs[i].report.outages[0].values[kRecovery] = 2.0 * (i + 1);
+  }
+  StatusOr<ComparisonSummary> s = SummarizeComparison({{"SOEKF", runs}}, "SOEKF");
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  size_t heading = 0, recovery = 0;
+  for (size_t k = 0; k < kComparisonMetrics.size(); ++k) {
+    if (kComparisonMetrics[k] == kRmseHeading) heading = k;
+    if (kComparisonMetrics[k] == kRecovery) recovery = k;
+  }
+  ASSERT_GT(heading, 0u);
+  ASSERT_GT(recovery, 0u);
+  const ComparisonCell& h = s->solutions[0].rows[0][heading];
+  EXPECT_EQ(h.value.n, 3);
+  EXPECT_NEAR(h.value.mean, 0.02 * 180.0 / M_PI, 1e-12);
+  EXPECT_NEAR(s->solutions[0].rows[0][recovery].value.mean, 4.0, 1e-12);
+  const std::string csv = ComparisonCsv(*s);
+  EXPECT_NE(csv.find("SOEKF,1,10,30,rmse_heading_deg,3,0,3,"), std::string::npos) << csv;
+}
+
 TEST(ComparisonErrorsTest, MismatchedSeedsOrOutagesAreErrors) {
   std::vector<SolutionRuns> runs = {{"a", {OkRun(1, 2, 3)}},
                                     {"b", {OkRun(1, 2, 3), OkRun(1, 2, 3)}}};
