@@ -10,23 +10,16 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/nmea_text.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::Nmea;
 using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
 using testing::WriteText;
-
-// Appends "*HH" (XOR of the characters after '$').
-std::string Nmea(const std::string& body) {
-  unsigned char x = 0;
-  for (char c : body) x ^= static_cast<unsigned char>(c);
-  char buf[8];
-  std::snprintf(buf, sizeof(buf), "*%02X", x);
-  return "$" + body + buf + "\r\n";
-}
 
 TEST(IoNmeaTest, ClassicSentencesWithPublishedChecksums) {
   const TempDir temp_dir("bridgenav_io");

@@ -14,10 +14,13 @@
 #include "core/units.h"
 #include "filters/chi_square.h"
 #include "filters/navigation.h"
+#include "tests/test_util/nmea_text.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::filters {
 namespace {
+
+using ::bridgenav::testing::Nmea;
 
 // A valid noise model for NavigationOptionsFromConfig (its values do not
 // matter for R).
@@ -93,15 +96,6 @@ TEST(GnssMeasurementTest, ReportedStdWinsOverFallback) {
   EXPECT_DOUBLE_EQ(m.R(0, 0), 0.64);
   EXPECT_DOUBLE_EQ(m.R(1, 1), 9.0);  // NaN -> fallback
   EXPECT_DOUBLE_EQ(m.R(2, 2), 4.0);
-}
-
-// "$body*HH\r\n" with the NMEA checksum (XOR of the characters after '$').
-std::string Nmea(const std::string& body) {
-  unsigned char x = 0;
-  for (char c : body) x ^= static_cast<unsigned char>(c);
-  char buf[8];
-  std::snprintf(buf, sizeof(buf), "*%02X", x);
-  return "$" + body + buf + "\r\n";
 }
 
 // NMEA without GST, through the reader and the run configuration

@@ -34,27 +34,11 @@
 #include "identification/allan_fit.h"
 #include "identification/pipeline.h"
 #include "sim/imu_error_model.h"
+#include "tests/identification/static_record.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::identification {
 namespace {
-
-// Error-free static record corrupted by the profile, as six rate series in
-// axis order (gyro first); the mean (turn-on bias, gravity) does not enter
-// the Allan variance.
-std::array<std::vector<double>, kNumAxes> Simulate(const sim::ImuErrorProfile& profile,
-                                                   double duration_s, uint64_t seed) {
-  const double dt = 1.0 / profile.sample_rate_hz;
-  const int64_t n = static_cast<int64_t>(std::llround(duration_s / dt));
-  std::vector<ImuSample> ideal(n);
-  for (int64_t k = 0; k < n; ++k) {
-    ideal[k].t = (k + 1) * dt;
-    ideal[k].dt = dt;
-  }
-  ImuData data;
-  data.samples = sim::ImuErrorModel(profile).Corrupt(ideal, seed);
-  return RateSeriesFromImu(data);
-}
 
 const AxisNoiseModel& Axis(const ImuNoiseModel& m, int a) {
   return (IsGyroAxis(a) ? m.gyro : m.accel)[SensorComponent(a)];
@@ -171,8 +155,8 @@ TEST(NoiseModelAllan, UsedTermsMatchHeldOutAllanDeviationWithinStatistics) {
   p.accel.gm_tc_s = Eigen::Vector3d(150.0, 300.0, 250.0);
   ASSERT_TRUE(p.Validate().ok());
   const double dt = 1.0 / p.sample_rate_hz, duration_s = 4.0 * 3600.0;
-  const ImuNoiseModel model = IdentifyAndWrite(Simulate(p, duration_s, 20261218), dt);
-  const auto held_out = Simulate(p, duration_s, 20261219);
+  const ImuNoiseModel model = IdentifyAndWrite(SimulateStaticRates(p, duration_s, 20261218), dt);
+  const auto held_out = SimulateStaticRates(p, duration_s, 20261219);
   const auto checks = CompareWithHeldOut(model, sim::TrueNoiseModel(p), held_out, dt, duration_s,
                                          1.0, 1e300, "White + 1GMP profile, 50 Hz");
   int inflated_fails = 0;
@@ -195,7 +179,7 @@ TEST(NoiseModelAllan, UsedTermsMatchHeldOutAllanDeviationWithinStatistics) {
 
   // --model_method allan: the white noise and the 1GMP of the Allan fit.
   const ImuNoiseModel allan =
-      IdentifyAndWrite(Simulate(p, duration_s, 20261218), dt, IdentMethod::kAllan);
+      IdentifyAndWrite(SimulateStaticRates(p, duration_s, 20261218), dt, IdentMethod::kAllan);
   const auto allan_checks = CompareWithHeldOut(allan, sim::TrueNoiseModel(p), held_out, dt,
                                                duration_s, 1.0, 1e300, "Same, allan model");
   for (int a = 0; a < kNumAxes; ++a) {
@@ -217,8 +201,8 @@ TEST(NoiseModelAllan, UsedTermsMatchHeldOutAllanDeviationWithinStatistics) {
 TEST(NoiseModelAllan, FullMicroIbbLikeProfileTable) {
   const sim::ImuErrorProfile p = sim::MicroIbbLikeProfile();
   const double dt = 1.0 / p.sample_rate_hz, duration_s = 7200.0;
-  const ImuNoiseModel model = IdentifyAndWrite(Simulate(p, duration_s, 31), dt);
-  const auto held_out = Simulate(p, duration_s, 32);
+  const ImuNoiseModel model = IdentifyAndWrite(SimulateStaticRates(p, duration_s, 31), dt);
+  const auto held_out = SimulateStaticRates(p, duration_s, 32);
   const auto checks = CompareWithHeldOut(model, sim::TrueNoiseModel(p), held_out, dt, duration_s,
                                          1.0, 1e300, "Full micro-iBB-like profile, 200 Hz");
   const auto white = CompareWithHeldOut(model, sim::TrueNoiseModel(p), held_out, dt, duration_s,

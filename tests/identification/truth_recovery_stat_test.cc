@@ -19,6 +19,7 @@
 #include "core/types.h"
 #include "identification/pipeline.h"
 #include "sim/imu_error_model.h"
+#include "tests/identification/static_record.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -29,22 +30,6 @@ struct TrueAxis {
   double sigma = 0.0;  // 1GMP steady-state std [u]
   double tc_s = 0.0;
 };
-
-// Error-free static record (zero increments: only the sensor errors remain;
-// the pipeline removes the mean, so gravity and earth rate do not matter)
-// corrupted by the profile, as six rate series in axis order (gyro first).
-std::array<std::vector<double>, kNumAxes> Simulate(const sim::ImuErrorProfile& profile,
-                                                   double duration_s, uint64_t seed) {
-  const int64_t n = static_cast<int64_t>(std::llround(duration_s / kDt));
-  std::vector<ImuSample> ideal(n);
-  for (int64_t k = 0; k < n; ++k) {
-    ideal[k].t = (k + 1) * kDt;
-    ideal[k].dt = kDt;
-  }
-  ImuData data;
-  data.samples = sim::ImuErrorModel(profile).Corrupt(ideal, seed);
-  return RateSeriesFromImu(data);
-}
 
 std::array<TrueAxis, kNumAxes> Truth(const sim::ImuErrorProfile& p) {
   std::array<TrueAxis, kNumAxes> t;
@@ -115,7 +100,7 @@ TEST(TruthRecovery, WhitePlusGaussMarkovSoundVariantWithinThreeSe) {
   p.accel.gm_tc_s = Eigen::Vector3d(45.0, 60.0, 72.0);
   ASSERT_TRUE(p.Validate().ok());
   const double duration_s = 7200.0;
-  const auto series = Simulate(p, duration_s, 20261213);
+  const auto series = SimulateStaticRates(p, duration_s, 20261213);
   auto r = IdentifyRateSeries(series, kDt, AllMethods());
   ASSERT_TRUE(r.ok()) << r.status().message();
   const auto truth = Truth(p);
@@ -175,7 +160,7 @@ TEST(TruthRecovery, WhitePlusGaussMarkovSoundVariantWithinThreeSe) {
 TEST(TruthRecovery, FullMicroIbbLikeProfileTable) {
   const sim::ImuErrorProfile p = sim::MicroIbbLikeProfile();
   const double duration_s = 7200.0;
-  const auto series = Simulate(p, duration_s, 7);
+  const auto series = SimulateStaticRates(p, duration_s, 7);
   auto r = IdentifyRateSeries(series, kDt, AllMethods());
   ASSERT_TRUE(r.ok()) << r.status().message();
   const auto truth = Truth(p);
