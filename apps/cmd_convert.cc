@@ -23,16 +23,25 @@ namespace {
 
 StatusOr<ImuData> ReadImu() {
   const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
-  if (format == "csv") return io::ReadImuCsv(FLAGS_imu);
+  if (format == "csv") return io::ReadImuCsv(FLAGS_imu, FlagInputLog());
   if (format == "kfgins") {
     if (FLAGS_gps_week < 0) return Status::Error("--format kfgins needs --gps_week");
-    return io::ReadKfGinsImu(FLAGS_imu, FLAGS_gps_week);
+    return io::ReadKfGinsImu(FLAGS_imu, FLAGS_gps_week, FlagInputLog());
   }
   if (format == "drive0708") {
     return io::ReadDrive0708Imu(FLAGS_imu, FLAGS_tag.empty() ? FLAGS_imu + ".tag" : FLAGS_tag,
-                                io::DefaultDrive0708Options());
+                                io::DefaultDrive0708Options(), FlagInputLog());
   }
   return Status::Error("--format '" + format + "': expected csv, kfgins or drive0708");
+}
+
+// "; 3 damaged input lines skipped (2 wrong CRC, 1 ...)" for the summary
+// line of `path`, "" when nothing was skipped.
+std::string SkippedNote(const std::string& path) {
+  const io::InputLog& log = *FlagInputLog();
+  if (log.Total(path) == 0) return "";
+  return "; " + std::to_string(log.Total(path)) + " damaged input line(s) skipped (" +
+         log.Causes(path) + ")";
 }
 
 // Points of a GNSS record as a (position-only) trajectory, for KML.
@@ -63,10 +72,10 @@ Status Convert() {
     BRIDGENAV_ASSIGN_OR_RETURN(imu, ReadImu());
   }
   if (!FLAGS_gnss.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
   }
   if (!FLAGS_reference.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(ref, io::ReadTrajectoryAnyFormat(FLAGS_reference));
+    BRIDGENAV_ASSIGN_OR_RETURN(ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   }
   // All outputs appear together or not at all (staged, then moved into --out).
   io::StagedDirectory staged;
@@ -75,20 +84,22 @@ Status Convert() {
   if (!FLAGS_imu.empty()) {
     const ImuSequenceStats& st = imu.stats;
     std::printf("imu: %zu samples %s .. %s, nominal dt %.6f s; %lld duplicates, %lld out of "
-                "order dropped, %lld gaps, %lld repeated values, %lld partial lines\n",
+                "order dropped, %lld gaps, %lld repeated values, %lld partial lines%s\n",
                 imu.samples.size(), FormatGpst(imu.samples.front().t).c_str(),
                 FormatGpst(imu.samples.back().t).c_str(), st.nominal_dt,
                 static_cast<long long>(st.duplicates_dropped),
                 static_cast<long long>(st.out_of_order_dropped),
                 static_cast<long long>(st.gaps), static_cast<long long>(st.repeated_values),
-                static_cast<long long>(st.partial_lines_skipped));
+                static_cast<long long>(st.partial_lines_skipped),
+                SkippedNote(FLAGS_imu).c_str());
     BRIDGENAV_RETURN_IF_ERROR(io::WriteImuCsv(out + "imu.csv", imu.samples));
     if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsImu(out + "imu.txt", imu.samples));
   }
   if (!FLAGS_gnss.empty()) {
-    std::printf("gnss: %zu epochs %s .. %s\n", gnss.samples.size(),
+    std::printf("gnss: %zu epochs %s .. %s%s\n", gnss.samples.size(),
                 gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.front().t).c_str(),
-                gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str());
+                gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str(),
+                SkippedNote(FLAGS_gnss).c_str());
     BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(out + "gnss.csv", gnss.samples));
     if (FLAGS_to_kfgins) {
       BRIDGENAV_RETURN_IF_ERROR(
@@ -99,8 +110,9 @@ Status Convert() {
     }
   }
   if (!FLAGS_reference.empty()) {
-    std::printf("reference: %zu epochs%s\n", ref.size(),
-                !ref.empty() && !ref.front().has_attitude ? " (no attitude)" : "");
+    std::printf("reference: %zu epochs%s%s\n", ref.size(),
+                !ref.empty() && !ref.front().has_attitude ? " (no attitude)" : "",
+                SkippedNote(FLAGS_reference).c_str());
     BRIDGENAV_RETURN_IF_ERROR(io::WriteTrajectoryCsv(out + "reference.csv", ref));
     if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsTruth(out + "truth.nav", ref));
     if (FLAGS_to_kml) BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "reference.kml", ref, "reference"));
@@ -118,7 +130,8 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "bridgenav convert [--imu F --format csv|kfgins|drive0708 [--tag F.tag] [--gps_week W]] "
     "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR [--to_kfgins] [--to_kml]",
     "cmd_convert.cc", &RunConvert,
-    {"imu", "format", "gnss", "reference", "out", "kfgins_gnss_columns"}});
+    {"imu", "format", "gnss", "reference", "out", "kfgins_gnss_columns",
+     "strict_input"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

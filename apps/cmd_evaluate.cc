@@ -48,7 +48,7 @@ Status ParseLeverArm(const std::string& text, Eigen::Vector3d* l_b) {
 StatusOr<std::vector<TimeWindow>> Outages(double reference_start_t) {
   GnssData gnss;
   if (!FLAGS_gnss.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
   }
   if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageS);  // none w/o GNSS
   BRIDGENAV_ASSIGN_OR_RETURN(sim::OutageSchedule schedule,
@@ -75,9 +75,9 @@ Status Evaluate() {
   }
   BRIDGENAV_RETURN_IF_ERROR(options.Validate().WithContext("--eval_rate_hz"));
   BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution,
-                             io::ReadTrajectoryAnyFormat(FLAGS_solution));
+                             io::ReadTrajectoryAnyFormat(FLAGS_solution, FlagInputLog()));
   BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory reference,
-                             io::ReadTrajectoryAnyFormat(FLAGS_reference));
+                             io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   if (reference.empty()) return Status::Error(FLAGS_reference + ": no epochs");
   BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<TimeWindow> outages,
                              Outages(reference.front().state.t));
@@ -112,7 +112,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "[--out_csv F] [--eval_rate_hz HZ]",
     "cmd_evaluate.cc",
     &RunEvaluate,
-    {"solution", "reference", "gnss", "lever_arm_m"}});
+    {"solution", "reference", "gnss", "lever_arm_m", "strict_input"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -34,11 +34,11 @@ Status FreeIns() {
   if (!(FLAGS_freeins_output_rate_hz >= 0.0)) {
     return Status::Error("--freeins_output_rate_hz: must be >= 0");
   }
-  BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory ref, io::ReadTrajectoryAnyFormat(FLAGS_reference));
+  BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   if (ref.empty()) return Status::Error(FLAGS_reference + ": no epochs");
   std::vector<TimeWindow> outages;
   if (!FLAGS_gnss.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+    BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
     outages = DetectOutages(gnss, FLAGS_freeins_min_outage_s);
   }
   // Start at the first reference epoch the IMU covers (the first IMU sample
@@ -46,8 +46,9 @@ Status FreeIns() {
   // initial state.
   ImuSample first_sample;
   {
+    io::InputLog peek_log(FLAGS_strict_input);  // the real read below reports the skips
     BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> peek,
-                               io::OpenImuCsvStream(FLAGS_imu));
+                               io::OpenImuCsvStream(FLAGS_imu, &peek_log));
     BRIDGENAV_ASSIGN_OR_RETURN(const bool any, peek->Next(&first_sample));
     if (!any) return Status::Error(FLAGS_imu + ": no IMU samples");
   }
@@ -74,7 +75,7 @@ Status FreeIns() {
   }
   LOG(INFO) << "free-inertial from " << FormatGpst(t0) << " on " << FLAGS_imu;
   BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> imu,
-                             io::OpenImuCsvStream(FLAGS_imu));
+                             io::OpenImuCsvStream(FLAGS_imu, FlagInputLog()));
   auto on_state = [&](const NavState<double>& x) -> Status {
     sampler.Add(x);
     if (FLAGS_out.empty()) return Status::Ok();
@@ -137,7 +138,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "free-inertial navigation from the reference's initial state; drift at outages",
     "bridgenav freeins --imu imu.csv --reference reference.csv [--gnss gnss.csv] [--out traj.csv]"
     " [--freeins_output_rate_hz HZ]",
-    "cmd_freeins.cc", &RunFreeIns, {"imu", "gnss", "reference", "out"}});
+    "cmd_freeins.cc", &RunFreeIns, {"imu", "gnss", "reference", "out", "strict_input"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -103,7 +103,7 @@ StatusOr<io::ImuColumnsOptions> ColumnsFromFlags() {
 
 StatusOr<ImuData> ReadRecord() {
   const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
-  if (format == "csv") return io::ReadImuCsv(FLAGS_imu);
+  if (format == "csv") return io::ReadImuCsv(FLAGS_imu, FlagInputLog());
   io::ImuColumnsOptions opt;
   if (format == "columns") {
     BRIDGENAV_ASSIGN_OR_RETURN(opt, ColumnsFromFlags());
@@ -121,7 +121,7 @@ StatusOr<ImuData> ReadRecord() {
   opt.rate_hz = FLAGS_rate > 0.0 ? FLAGS_rate : 0.0;
   const Status valid = opt.Validate();
   if (!valid.ok()) return FieldError("format", valid.message());
-  return io::ReadImuColumnsCsv(FLAGS_imu, opt);
+  return io::ReadImuColumnsCsv(FLAGS_imu, opt, FlagInputLog());
 }
 
 StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
@@ -248,7 +248,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "bridgenav identify --imu FILE [--format csv|columns|adis16405] --rate HZ --lod 2,6,8 "
     "--methods acf,yw,burg,mcov,allan,ml --out noise_model.yaml --table table2.md "
     "[--allan_csv allan.csv]",
-    "cmd_identify.cc", &RunIdentify, {"imu", "format", "out"}});
+    "cmd_identify.cc", &RunIdentify, {"imu", "format", "out", "strict_input"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -23,7 +23,26 @@ DEFINE_string(lever_arm_m, "",
               "Lever arm x,y,z in the body frame right,forward,up [m]; run: GNSS antenna from "
               "the IMU [sensor.lever_arm_m]; evaluate: reference point from the solution point");
 
+DEFINE_bool(strict_input, false,
+            "Treat skipped input (a wrong checksum or CRC, a truncated last line, line noise, "
+            "dropped duplicate or out-of-order IMU rows) as an error instead of a warning");
+
 namespace bridgenav::apps {
+
+io::InputLog* FlagInputLog() {
+  static io::InputLog* const log = [] {
+    auto* l = new io::InputLog(FLAGS_strict_input);
+    l->set_listener([](const std::string& m) { std::cerr << "warning: " << m << "\n"; });
+    return l;
+  }();
+  return log;
+}
+
+void PrintInputSummary() {
+  for (const std::string& line : FlagInputLog()->Summary()) {
+    std::cerr << "warning: " << line << "\n";
+  }
+}
 
 int Fail(const char* subcommand, const Status& status) {
   std::cerr << "bridgenav " << subcommand << ": " << status.message() << "\n";

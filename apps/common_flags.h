@@ -6,6 +6,7 @@
 
 #include <gflags/gflags.h>
 
+#include "core/io/input_log.h"
 #include "core/status.h"
 
 DECLARE_string(out);
@@ -18,8 +19,18 @@ DECLARE_string(format);
 DECLARE_int32(kfgins_gnss_columns);
 DECLARE_string(solution);
 DECLARE_string(lever_arm_m);
+DECLARE_bool(strict_input);
 
 namespace bridgenav::apps {
+
+// The log every reader of the subcommand reports skipped input to: strict
+// under --strict_input (a skip is an error); otherwise each of the first few
+// skips per file and cause is printed to stderr as it happens,
+// "warning: file:line: ...", and PrintInputSummary() prints the totals.
+io::InputLog* FlagInputLog();
+// "warning: <file>: skipped N line(s): ..." per file with skips (stderr);
+// main() calls it after the subcommand.
+void PrintInputSummary();
 
 // Reports a failed subcommand: prints "bridgenav <subcommand>: <message>"
 // to stderr and returns 1, the exit code of a subcommand that failed on its

@@ -166,5 +166,7 @@ int main(int argc, char** argv) {
     }
   }
   google::InitGoogleLogging(argv[0]);
-  return it->run();
+  const int rc = it->run();
+  bridgenav::apps::PrintInputSummary();
+  return rc;
 }

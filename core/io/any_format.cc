@@ -20,21 +20,21 @@ std::string BaseName(const std::string& path) {
 
 }  // namespace
 
-StatusOr<GnssData> ReadGnssAnyFormat(const std::string& path) {
+StatusOr<GnssData> ReadGnssAnyFormat(const std::string& path, InputLog* log) {
   const std::string p = BaseName(path);
-  if (EndsWith(p, ".pos")) return ReadRtklibPos(path);
-  if (EndsWith(p, ".nmea") || EndsWith(p, ".nma")) return ReadNmea(path);
-  return ReadGnssCsv(path);
+  if (EndsWith(p, ".pos")) return ReadRtklibPos(path, log);
+  if (EndsWith(p, ".nmea") || EndsWith(p, ".nma")) return ReadNmea(path, -1.0, log);
+  return ReadGnssCsv(path, log);
 }
 
-StatusOr<Trajectory> ReadTrajectoryAnyFormat(const std::string& path) {
+StatusOr<Trajectory> ReadTrajectoryAnyFormat(const std::string& path, InputLog* log) {
   const std::string p = BaseName(path);
-  if (EndsWith(p, ".pos")) return ReadRtklibPosAsTrajectory(path);
-  if (EndsWith(p, ".nav")) return ReadKfGinsTruth(path);
+  if (EndsWith(p, ".pos")) return ReadRtklibPosAsTrajectory(path, log);
+  if (EndsWith(p, ".nav")) return ReadKfGinsTruth(path, log);
   if (EndsWith(p, ".asc") || EndsWith(p, ".log") || EndsWith(p, ".gps")) {
-    return ReadNovatelInspva(path);
+    return ReadNovatelInspva(path, nullptr, log);
   }
-  return ReadTrajectoryCsv(path);
+  return ReadTrajectoryCsv(path, log);
 }
 
 }  // namespace bridgenav::io

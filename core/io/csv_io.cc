@@ -26,8 +26,10 @@ class HeaderedCsv {
   // Opens the file and reads the header. `known` lists every accepted column
   // name; an unknown name is an error (a typo must not silently drop data),
   // `required` must all be present.
+  // A truncated last line is reported to `log` (may be null).
   Status Open(const std::string& path, const std::vector<std::string>& known,
-              const std::vector<std::string>& required) {
+              const std::vector<std::string>& required, InputLog* log) {
+    log_ = log;
     BRIDGENAV_RETURN_IF_ERROR(reader_.Open(path));
     std::string line;
     while (reader_.Next(&line)) {
@@ -62,10 +64,17 @@ class HeaderedCsv {
     return DataError(path, 0, "", "no header line (file empty or only comments)");
   }
 
-  // Next data row; false at end (check status()).
+  // Next data row; false at end (check *status). A data line that ends the
+  // file without a newline is skipped and reported (kTruncatedLastLine): cut
+  // inside its last field it would still parse ("0.0012" as "0.").
   bool Next(Status* status) {
     while (reader_.Next(&line_)) {
       if (IsBlankOrComment(line_)) continue;
+      if (!reader_.last_line_terminated()) {
+        skipped_truncated_ = true;
+        *status = SkipTruncatedLastLine(log_, path(), line(), line_);
+        return false;
+      }
       SplitDelimited(line_, ',', &fields_);
       if (static_cast<int>(fields_.size()) != num_columns_) {
         *status = DataError(path(), line(), "",
@@ -123,8 +132,11 @@ class HeaderedCsv {
   }
   const std::string& path() const { return reader_.path(); }
   int line() const { return reader_.line_number(); }
+  bool skipped_truncated_line() const { return skipped_truncated_; }
 
  private:
+  InputLog* log_ = nullptr;
+  bool skipped_truncated_ = false;
   LineReader reader_;
   std::map<std::string, int> index_;
   int num_columns_ = 0;
@@ -180,12 +192,12 @@ namespace {
 // readers share it).
 class ImuCsvRows {
  public:
-  Status Open(const std::string& path) {
+  Status Open(const std::string& path, InputLog* log) {
     path_ = path;
     std::vector<std::string> known = {kImuIncTime, "dt_s"};
     for (const auto& c : kImuIncColumns) known.push_back(c);
     for (const auto& c : kImuRateColumns) known.push_back(c);
-    BRIDGENAV_RETURN_IF_ERROR(csv_.Open(path, known, {kImuIncTime}));
+    BRIDGENAV_RETURN_IF_ERROR(csv_.Open(path, known, {kImuIncTime}, log));
     bool has_inc = true, has_rate = true;
     for (const auto& c : kImuIncColumns) has_inc = has_inc && csv_.Has(c);
     for (const auto& c : kImuRateColumns) has_rate = has_rate && csv_.Has(c);
@@ -216,6 +228,7 @@ class ImuCsvRows {
 
   ImuRowKind kind() const { return kind_; }
   int64_t rows_read() const { return rows_read_; }
+  int64_t partial_lines_skipped() const { return csv_.skipped_truncated_line() ? 1 : 0; }
   const std::string& path() const { return path_; }
 
  private:
@@ -246,8 +259,8 @@ class ImuCsvStream final : public ImuSource {
  public:
   static constexpr size_t kLookahead = 201;
 
-  Status Open(const std::string& path) {
-    BRIDGENAV_RETURN_IF_ERROR(rows_.Open(path));
+  Status Open(const std::string& path, InputLog* log) {
+    BRIDGENAV_RETURN_IF_ERROR(rows_.Open(path, log));
     Status st;
     RawImuRow r;
     while (lookahead_.size() < kLookahead && rows_.Next(&r, &st)) lookahead_.push_back(r);
@@ -257,7 +270,7 @@ class ImuCsvStream final : public ImuSource {
       return DataError(path, 0, "",
                        "fewer than two IMU samples with increasing time: no sampling interval");
     }
-    sequencer_ = std::make_unique<ImuSequencer>(rows_.kind(), path, nominal, &stats_);
+    sequencer_ = std::make_unique<ImuSequencer>(rows_.kind(), path, nominal, &stats_, log);
     return Status::Ok();
   }
 
@@ -288,9 +301,9 @@ class ImuCsvStream final : public ImuSource {
 
 }  // namespace
 
-StatusOr<ImuData> ReadImuCsv(const std::string& path) {
+StatusOr<ImuData> ReadImuCsv(const std::string& path, InputLog* log) {
   ImuCsvRows reader;
-  BRIDGENAV_RETURN_IF_ERROR(reader.Open(path));
+  BRIDGENAV_RETURN_IF_ERROR(reader.Open(path, log));
   std::vector<RawImuRow> rows;
   RawImuRow r;
   Status st;
@@ -298,12 +311,14 @@ StatusOr<ImuData> ReadImuCsv(const std::string& path) {
   BRIDGENAV_RETURN_IF_ERROR(st);
   ImuSequenceStats stats;
   stats.rows_read = reader.rows_read();
-  return BuildImuSequence(rows, reader.kind(), path, stats);
+  stats.partial_lines_skipped = reader.partial_lines_skipped();
+  return BuildImuSequence(rows, reader.kind(), path, stats, log);
 }
 
-StatusOr<std::unique_ptr<ImuSource>> OpenImuCsvStream(const std::string& path) {
+StatusOr<std::unique_ptr<ImuSource>> OpenImuCsvStream(const std::string& path,
+                                                      InputLog* log) {
   auto stream = std::make_unique<ImuCsvStream>();
-  BRIDGENAV_RETURN_IF_ERROR(stream->Open(path));
+  BRIDGENAV_RETURN_IF_ERROR(stream->Open(path, log));
   return std::unique_ptr<ImuSource>(std::move(stream));
 }
 
@@ -329,7 +344,7 @@ Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& sample
 // ---- GNSS -----------------------------------------------------------------------
 
 
-StatusOr<GnssData> ReadGnssCsv(const std::string& path) {
+StatusOr<GnssData> ReadGnssCsv(const std::string& path, InputLog* log) {
   std::vector<std::string> known = {"t_gps_s", "lat_deg",  "lon_deg",
                                     "h_m",     "num_sats", "quality"};
   for (const auto* group : {kGnssPosStd, kGnssVel, kGnssVelStd}) {
@@ -337,7 +352,7 @@ StatusOr<GnssData> ReadGnssCsv(const std::string& path) {
   }
   HeaderedCsv csv;
   BRIDGENAV_RETURN_IF_ERROR(
-      csv.Open(path, known, {"t_gps_s", "lat_deg", "lon_deg", "h_m"}));
+      csv.Open(path, known, {"t_gps_s", "lat_deg", "lon_deg", "h_m"}, log));
   GnssData data;
   Status st;
   while (csv.Next(&st)) {
@@ -408,14 +423,14 @@ Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samp
 
 // ---- Trajectory -------------------------------------------------------------------
 
-StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path) {
+StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path, InputLog* log) {
   std::vector<std::string> known = {"t_gps_s", "lat_deg", "lon_deg", "h_m", "source"};
   for (const auto* group : {kGnssVel, kAtt, kGnssPosStd, kGnssVelStd, kAttStd}) {
     for (int i = 0; i < 3; ++i) known.push_back(group[i]);
   }
   HeaderedCsv csv;
   BRIDGENAV_RETURN_IF_ERROR(
-      csv.Open(path, known, {"t_gps_s", "lat_deg", "lon_deg", "h_m"}));
+      csv.Open(path, known, {"t_gps_s", "lat_deg", "lon_deg", "h_m"}, log));
   Trajectory traj;
   Status st;
   while (csv.Next(&st)) {

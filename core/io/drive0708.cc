@@ -100,7 +100,7 @@ Drive0708Options DefaultDrive0708Options() {
 
 StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
                                    const std::string& tag_path,
-                                   const Drive0708Options& options) {
+                                   const Drive0708Options& options, InputLog* log) {
   BRIDGENAV_ASSIGN_OR_RETURN(const TimeTag tag, ReadTimeTag(tag_path));
 
   // f_b(RFU) = C_rfu_frd * C_bs * f_s, with C_bs = Euler_to_CTM of the summed
@@ -110,7 +110,12 @@ StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
                                       options.mount_euler[2]);
   static const char* kNames[] = {"ax_g", "ay_g", "az_g", "gx_dps", "gy_dps", "gz_dps"};
 
-  TextRows rows("#", /*also_commas=*/true);
+  // A last line without a newline (the logger stopped mid-line) is skipped
+  // and reported by TextRows, even when what is left of it parses: cut inside
+  // the counter, "5486" would end the record 50 s early.
+  InputLog local;
+  InputLog& skips = LogOr(log, &local);
+  TextRows rows("#", /*also_commas=*/true, &skips);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(csv_path));
   std::vector<RawImuRow> raw;
   ImuSequenceStats stats;
@@ -118,6 +123,8 @@ StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
   // A malformed line is tolerated only as the first or the last line of the
   // file (the logger starts/stops mid-line); anywhere else it is an error.
   Status pending;  // error of the previous line, fatal unless it was the last
+  int pending_line = 0;
+  std::string pending_text;
   bool first_line = true;
   while (rows.Next(&st)) {
     if (!pending.ok()) return pending;
@@ -132,8 +139,13 @@ StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
     if (!row_status.ok()) {
       if (is_first) {
         ++stats.partial_lines_skipped;
+        BRIDGENAV_RETURN_IF_ERROR(skips.Skip(csv_path, rows.line(), "",
+                                             "malformed first line (logger started mid-line)",
+                                             Excerpt(rows.text())));
       } else {
         pending = row_status;  // fatal unless no further line follows
+        pending_line = rows.line();
+        pending_text = rows.text();
       }
       continue;
     }
@@ -146,7 +158,13 @@ StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
     ++stats.rows_read;
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
-  if (!pending.ok()) ++stats.partial_lines_skipped;  // the bad line was the last one
+  if (rows.skipped_truncated_line()) ++stats.partial_lines_skipped;
+  if (!pending.ok()) {  // the bad line was the last one
+    ++stats.partial_lines_skipped;
+    BRIDGENAV_RETURN_IF_ERROR(skips.Skip(csv_path, pending_line, "",
+                                         "malformed last line (logger stopped mid-line)",
+                                         Excerpt(pending_text)));
+  }
   if (raw.size() < 2) {
     return DataError(csv_path, 0, "", "fewer than two IMU rows");
   }
@@ -162,7 +180,7 @@ StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
   for (RawImuRow& r : raw) {
     r.t = tag.start_gps + (r.t - c0) * scale + options.logging_delay_s;
   }
-  return BuildImuSequence(raw, ImuRowKind::kRate, csv_path, stats);
+  return BuildImuSequence(raw, ImuRowKind::kRate, csv_path, stats, &skips);
 }
 
 }  // namespace bridgenav::io

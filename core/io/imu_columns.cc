@@ -62,8 +62,8 @@ StatusOr<ImuColumnsOptions> ImuColumnsPreset(const std::string& name) {
   return Status::Error("unknown IMU column preset '" + name + "' (adis16405)");
 }
 
-StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path,
-                                    const ImuColumnsOptions& opt) {
+StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path, const ImuColumnsOptions& opt,
+                                    InputLog* log) {
   BRIDGENAV_RETURN_IF_ERROR(opt.Validate().WithContext(path + ": IMU column options"));
   LineReader reader;
   BRIDGENAV_RETURN_IF_ERROR(reader.Open(path));
@@ -121,8 +121,13 @@ StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path,
   int64_t k = 0;
   while (reader.Next(&line)) {
     if (IsBlankOrComment(line)) continue;
-    split(line);
     const int ln = reader.line_number();
+    if (!reader.last_line_terminated()) {
+      BRIDGENAV_RETURN_IF_ERROR(SkipTruncatedLastLine(log, path, ln, line));
+      ++stats.partial_lines_skipped;
+      break;
+    }
+    split(line);
     if (num_fields < 0) {
       num_fields = static_cast<int>(fields.size());
       if (num_fields < needed) {
@@ -157,7 +162,7 @@ StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path,
   }
   BRIDGENAV_RETURN_IF_ERROR(reader.status());
   stats.rows_read = k;
-  return BuildImuSequence(rows, ImuRowKind::kRate, path, stats);
+  return BuildImuSequence(rows, ImuRowKind::kRate, path, stats, log);
 }
 
 }  // namespace bridgenav::io

@@ -31,8 +31,12 @@ double NominalImuInterval(const std::vector<RawImuRow>& rows) {
 }
 
 ImuSequencer::ImuSequencer(ImuRowKind kind, std::string path, double nominal_dt,
-                           ImuSequenceStats* stats)
-    : kind_(kind), path_(std::move(path)), nominal_dt_(nominal_dt), stats_(stats) {
+                           ImuSequenceStats* stats, InputLog* log)
+    : kind_(kind),
+      path_(std::move(path)),
+      nominal_dt_(nominal_dt),
+      stats_(stats),
+      log_(log != nullptr ? log : &local_log_) {
   CHECK_GT(nominal_dt, 0.0);
   stats_->nominal_dt = nominal_dt;
 }
@@ -44,10 +48,16 @@ StatusOr<bool> ImuSequencer::Add(const RawImuRow& r, ImuSample* s) {
   if (has_prev_) {
     if (r.t == prev_.t) {
       ++stats_->duplicates_dropped;
+      BRIDGENAV_RETURN_IF_ERROR(log_->Skip(path_, r.line, "time",
+                                           "IMU row with the time of the previous row dropped",
+                                           "t = " + FormatDouble(r.t) + " s"));
       return false;
     }
     if (r.t < prev_.t) {
       ++stats_->out_of_order_dropped;
+      BRIDGENAV_RETURN_IF_ERROR(log_->Skip(
+          path_, r.line, "time", "IMU row before the previous row dropped",
+          "t = " + FormatDouble(r.t) + " s < " + FormatDouble(prev_.t) + " s"));
       return false;
     }
     t_diff = r.t - prev_.t;
@@ -97,7 +107,8 @@ StatusOr<bool> ImuSequencer::Add(const RawImuRow& r, ImuSample* s) {
 }
 
 StatusOr<ImuData> BuildImuSequence(const std::vector<RawImuRow>& rows, ImuRowKind kind,
-                                   const std::string& path, ImuSequenceStats stats) {
+                                   const std::string& path, ImuSequenceStats stats,
+                                   InputLog* log) {
   const double nominal = NominalImuInterval(rows);
   if (!(nominal > 0.0)) {
     return DataError(path, 0, "",
@@ -106,7 +117,7 @@ StatusOr<ImuData> BuildImuSequence(const std::vector<RawImuRow>& rows, ImuRowKin
   ImuData out;
   out.samples.reserve(rows.size());
   stats.kept = 0;
-  ImuSequencer sequencer(kind, path, nominal, &stats);
+  ImuSequencer sequencer(kind, path, nominal, &stats, log);
   ImuSample s;
   for (const RawImuRow& r : rows) {
     BRIDGENAV_ASSIGN_OR_RETURN(const bool produced, sequencer.Add(r, &s));

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/input_log.h"
 #include "core/status.h"
 #include "core/types.h"
 
@@ -50,11 +51,15 @@ constexpr double kMaxSpecificForce = 2000.0;  // [m/s^2]
 
 // The policy applied row by row (file order), for batch and streaming
 // readers alike. nominal_dt > 0 is the median sampling interval (batch: of
-// the whole record; stream: of a look-ahead window).
+// the whole record; stream: of a look-ahead window). Dropped rows
+// (duplicates, out of order) are also reported to `log` (may be null; under
+// strict a drop is an error); the log must outlive the sequencer.
 class ImuSequencer {
  public:
   ImuSequencer(ImuRowKind kind, std::string path, double nominal_dt,
-               ImuSequenceStats* stats);
+               ImuSequenceStats* stats, InputLog* log = nullptr);
+  ImuSequencer(const ImuSequencer&) = delete;  // log_ may point at local_log_
+  ImuSequencer& operator=(const ImuSequencer&) = delete;
   // Returns true and fills *sample when the row yields a sample, false when
   // the policy drops it, or a data error naming the row's line.
   StatusOr<bool> Add(const RawImuRow& row, ImuSample* sample);
@@ -64,6 +69,8 @@ class ImuSequencer {
   std::string path_;
   double nominal_dt_;
   ImuSequenceStats* stats_;
+  InputLog local_log_;
+  InputLog* log_;
   bool has_prev_ = false;
   RawImuRow prev_;
 };
@@ -77,7 +84,8 @@ double NominalImuInterval(const std::vector<RawImuRow>& rows);
 // reader already filled (rows_read, partial_lines_skipped); the rest is
 // filled here. Fails with fewer than two usable samples (no nominal dt).
 StatusOr<ImuData> BuildImuSequence(const std::vector<RawImuRow>& rows, ImuRowKind kind,
-                                   const std::string& path, ImuSequenceStats stats);
+                                   const std::string& path, ImuSequenceStats stats,
+                                   InputLog* log = nullptr);
 
 }  // namespace bridgenav::io
 

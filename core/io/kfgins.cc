@@ -30,8 +30,8 @@ double SecondsOfWeek(double t_gps, int week) { return t_gps - week * kSecondsPer
 
 // ---- IMU ------------------------------------------------------------------------
 
-StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week) {
-  TextRows rows("#%", /*also_commas=*/true);
+StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week, InputLog* log) {
+  TextRows rows("#%", /*also_commas=*/true, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   static const char* kNames[] = {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad",
                                  "dvel_x_mps",   "dvel_y_mps",   "dvel_z_mps"};
@@ -58,7 +58,8 @@ StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week) {
     ++stats.rows_read;
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
-  return BuildImuSequence(raw, ImuRowKind::kIncrement, path, stats);
+  stats.partial_lines_skipped = rows.skipped_truncated_line() ? 1 : 0;
+  return BuildImuSequence(raw, ImuRowKind::kIncrement, path, stats, log);
 }
 
 Status WriteKfGinsImu(const std::string& path, const std::vector<ImuSample>& samples) {
@@ -81,8 +82,8 @@ Status WriteKfGinsImu(const std::string& path, const std::vector<ImuSample>& sam
 
 // ---- GNSS -----------------------------------------------------------------------
 
-StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week) {
-  TextRows rows("#%", /*also_commas=*/true);
+StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week, InputLog* log) {
+  TextRows rows("#%", /*also_commas=*/true, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   GnssData data;
   Status st;
@@ -186,8 +187,8 @@ Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& s
 
 // ---- truth.nav ------------------------------------------------------------------
 
-StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path) {
-  TextRows rows("#%", /*also_commas=*/true);
+StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path, InputLog* log) {
+  TextRows rows("#%", /*also_commas=*/true, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   Trajectory traj;
   Status st;

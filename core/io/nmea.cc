@@ -4,8 +4,6 @@
 // lines are skipped and counted; a sentence with a valid checksum but an
 // unparseable field is an error with file:line:field. UTC times are placed on
 // the GPS time line with the leap-second table.
-#include <glog/logging.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -178,8 +176,10 @@ int QualityFromGga(int q) {
 
 StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
                                                 double date_hint_gps,
-                                                NmeaReadStats* stats_out) {
+                                                NmeaReadStats* stats_out, InputLog* log_in) {
   NmeaReadStats stats;
+  InputLog local;
+  InputLog& log = LogOr(log_in, &local);
   LineReader reader;
   BRIDGENAV_RETURN_IF_ERROR(reader.Open(path));
   std::vector<Pending> epochs;
@@ -199,11 +199,15 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     if (t.empty()) continue;
     if (t.front() != '$') {
       ++stats.non_nmea_lines;
+      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, reader.line_number(), "",
+                                         "not an NMEA sentence (no '$')", Excerpt(t)));
       continue;
     }
     std::string_view body;
     if (!VerifyChecksum(t, &body)) {
       ++stats.bad_checksum;
+      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, reader.line_number(), "checksum",
+                                         "wrong or missing checksum", Excerpt(t)));
       continue;
     }
     const Sentence s(body, path, reader.line_number());
@@ -425,18 +429,14 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     if (!e.has_fix) ++stats.epochs_without_fix;
     out.push_back(e);
   }
-  if (stats.bad_checksum > 0) {
-    LOG(WARNING) << path << ": skipped " << stats.bad_checksum
-                 << " NMEA line(s) with a wrong or missing checksum";
-  }
   if (stats_out != nullptr) *stats_out = stats;
   return out;
 }
 
-StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps) {
+StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps, InputLog* log) {
   NmeaReadStats stats;
   BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<NmeaEpoch> epochs,
-                             ReadNmeaEpochs(path, date_hint_gps, &stats));
+                             ReadNmeaEpochs(path, date_hint_gps, &stats, log));
   GnssData data;
   for (const NmeaEpoch& e : epochs) {
     if (e.has_fix) data.samples.push_back(e.sample);

@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/io/input_log.h"
 #include "core/io/readers.h"
 #include "core/io/text_util.h"
 #include "core/rotation.h"
@@ -45,9 +46,13 @@ uint32_t NovatelCrc32(std::string_view data) {
   return crc;
 }
 
-bool VerifyCrc(std::string_view line, std::string_view* content) {
+enum class CrcCheck { kOk, kMissing, kWrong };
+
+// A record ends in '*' and 8 hex digits; without them it was cut mid-line
+// (or the CRC is missing).
+CrcCheck VerifyCrc(std::string_view line, std::string_view* content) {
   const size_t star = line.rfind('*');
-  if (star == std::string_view::npos || star + 9 != line.size()) return false;
+  if (star == std::string_view::npos || star + 9 != line.size()) return CrcCheck::kMissing;
   uint32_t expected = 0;
   for (size_t i = star + 1; i < line.size(); ++i) {
     const char c = line[i];
@@ -55,11 +60,21 @@ bool VerifyCrc(std::string_view line, std::string_view* content) {
     if (c >= '0' && c <= '9') v = c - '0';
     if (c >= 'a' && c <= 'f') v = c - 'a' + 10;
     if (c >= 'A' && c <= 'F') v = c - 'A' + 10;
-    if (v < 0) return false;
+    if (v < 0) return CrcCheck::kMissing;
     expected = (expected << 4) | static_cast<uint32_t>(v);
   }
   *content = line.substr(1, star - 1);
-  return NovatelCrc32(*content) == expected;
+  return NovatelCrc32(*content) == expected ? CrcCheck::kOk : CrcCheck::kWrong;
+}
+
+// A log name as NovAtel prints it (upper-case letters, digits, '_'); a
+// '#'/'%' line without one is line noise, not another log.
+bool IsLogName(std::string_view name) {
+  if (name.empty() || name.size() > 32) return false;
+  for (char c : name) {
+    if (!((c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  }
+  return true;
 }
 
 // INS status strings with a usable navigation solution.
@@ -139,8 +154,10 @@ Status ParsePva(const Fields& f, size_t i, bool with_undulation, const std::stri
 }  // namespace
 
 StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
-                                       NovatelReadStats* stats_out) {
+                                       NovatelReadStats* stats_out, InputLog* log_in) {
   NovatelReadStats stats;
+  InputLog local;
+  InputLog& log = LogOr(log_in, &local);
   LineReader reader;
   BRIDGENAV_RETURN_IF_ERROR(reader.Open(path));
   std::vector<Record> plain, extended;
@@ -153,15 +170,32 @@ StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
     const bool short_header = t.front() == '%';
     const size_t semi = t.find(';');
     const std::string_view name = t.substr(1, t.find_first_of(",;") - 1);
+    if ((!long_header && !short_header) || !IsLogName(name)) {
+      // Line noise between records, console output, binary data.
+      ++stats.non_novatel_lines;
+      BRIDGENAV_RETURN_IF_ERROR(
+          log.Skip(path, ln, "", "not a NovAtel ASCII log line", Excerpt(t)));
+      continue;
+    }
     const bool wanted = (long_header && (name == "INSPVAA" || name == "INSPVAXA")) ||
                         (short_header && name == "INSPVASA");
-    if (!wanted || semi == std::string_view::npos) {
-      ++stats.other_lines;
+    if (!wanted) {
+      ++stats.other_logs;
       continue;
     }
     std::string_view content;
-    if (!VerifyCrc(t, &content)) {
+    const CrcCheck crc = semi == std::string_view::npos ? CrcCheck::kMissing
+                                                        : VerifyCrc(t, &content);
+    if (crc == CrcCheck::kMissing) {
+      ++stats.truncated;
+      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, ln, std::string(name) + " crc",
+                                         "record without '*' and CRC (cut mid-line?)"));
+      continue;
+    }
+    if (crc == CrcCheck::kWrong) {
       ++stats.bad_crc;
+      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, ln, std::string(name) + " crc", "wrong CRC",
+                                         std::string(t.substr(t.rfind('*')))));
       continue;
     }
     const std::string log(name);
@@ -258,14 +292,12 @@ StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
   if (traj.empty()) {
     return DataError(path, 0, "",
                      "no usable INSPVAA/INSPVASA/INSPVAXA record (" +
-                         std::to_string(stats.bad_crc) + " bad CRC, " +
+                         std::to_string(stats.bad_crc) + " wrong CRC, " +
+                         std::to_string(stats.truncated) + " without CRC, " +
+                         std::to_string(stats.non_novatel_lines) + " non-NovAtel lines, " +
                          std::to_string(stats.not_navigating) + " not navigating)");
   }
   return traj;
-}
-
-StatusOr<Trajectory> ReadNovatelInspva(const std::string& path) {
-  return ReadNovatelInspva(path, nullptr);
 }
 
 }  // namespace bridgenav::io

@@ -2,7 +2,10 @@
 // its input (column count, numbers, NaN, monotonic time, positive standard
 // deviations) and reports the first problem as "file:line: field 'x': what".
 // Frames and units are converted to conventions.h at the reader. The formats
-// are specified in docs/formats.md.
+// are specified in docs/formats.md. Damaged input that a reader skips (bad
+// checksum, truncated last line, line noise, dropped IMU rows) is reported
+// to the optional `log` (core/io/input_log.h); under a strict log it is an
+// error.
 #ifndef BRIDGENAV_CORE_IO_READERS_H_
 #define BRIDGENAV_CORE_IO_READERS_H_
 
@@ -14,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "core/imu_source.h"
+#include "core/io/input_log.h"
 #include "core/status.h"
 #include "core/types.h"
 
@@ -22,17 +26,18 @@ namespace bridgenav::io {
 // ---- The project's own CSV formats (docs/formats.md) -----------------------
 // IMU: increment form (t_gps_s, dt_s, dtheta_*_rad, dvel_*_mps) or rate form
 // (t_gps_s, gyro_*_radps, acc_*_mps2), recognised from the header.
-StatusOr<ImuData> ReadImuCsv(const std::string& path);
+StatusOr<ImuData> ReadImuCsv(const std::string& path, InputLog* log = nullptr);
 Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& samples);
 // The same file as a pull-style source (core/imu_source.h): rows are read and
 // sequenced one at a time, the nominal dt from the first 201 rows, so memory
-// does not grow with the record.
-StatusOr<std::unique_ptr<ImuSource>> OpenImuCsvStream(const std::string& path);
+// does not grow with the record. `log` must outlive the source.
+StatusOr<std::unique_ptr<ImuSource>> OpenImuCsvStream(const std::string& path,
+                                                      InputLog* log = nullptr);
 
-StatusOr<GnssData> ReadGnssCsv(const std::string& path);
+StatusOr<GnssData> ReadGnssCsv(const std::string& path, InputLog* log = nullptr);
 Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samples);
 
-StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path);
+StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path, InputLog* log = nullptr);
 Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory);
 // The same file written point by point (a filter's output need not be held
 // in memory), atomically: nothing appears at `path` before Commit(), and a
@@ -56,12 +61,14 @@ class TrajectoryCsvWriter {
 };
 
 // ---- RTKLIB, NMEA, NovAtel ---------------------------------------------------
-StatusOr<GnssData> ReadRtklibPos(const std::string& path);
+StatusOr<GnssData> ReadRtklibPos(const std::string& path, InputLog* log = nullptr);
 // Position/velocity reference from a .pos file (no attitude).
-StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path);
+StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path,
+                                               InputLog* log = nullptr);
 // NMEA 0183 (GGA, RMC, VTG, GSA, GSV). UTC is converted to GPS time with the
 // leap-second table; the date comes from RMC (or `date_hint_gps` if none).
-StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps = -1.0);
+StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps = -1.0,
+                            InputLog* log = nullptr);
 
 // What ReadNmeaEpochs did with the lines of the file.
 struct NmeaReadStats {
@@ -97,36 +104,44 @@ struct NmeaEpoch {
 // The full epoch list behind ReadNmea (also epochs without a fix, for
 // satellite-count time series). `stats` may be null.
 StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path, double date_hint_gps,
-                                                NmeaReadStats* stats);
-// NovAtel SPAN ASCII INSPVAA and INSPVAXA logs (other logs are skipped).
-StatusOr<Trajectory> ReadNovatelInspva(const std::string& path);
-
+                                                NmeaReadStats* stats,
+                                                InputLog* log = nullptr);
+// What ReadNovatelInspva did with the lines of the file. Damaged lines
+// (bad_crc, truncated, non_novatel_lines) are also reported to the InputLog.
 struct NovatelReadStats {
   int64_t records_used = 0;
-  int64_t bad_crc = 0;             // '#'/'%' lines with a wrong or missing CRC: skipped
+  int64_t bad_crc = 0;             // INSPVA(X)A records with a wrong CRC: skipped
+  int64_t truncated = 0;           // INSPVA(X)A records without '*' + CRC (cut mid-line): skipped
+  int64_t non_novatel_lines = 0;   // lines not starting with '#'/'%' (noise, console): skipped
   int64_t not_navigating = 0;      // INS status without a solution (aligning...): skipped
   int64_t unknown_time = 0;        // header time status UNKNOWN: skipped
   int64_t duplicates_merged = 0;   // same time as another record (INSPVAX wins)
-  int64_t other_lines = 0;         // other logs and non-NovAtel lines: skipped
+  int64_t other_logs = 0;          // other logs (BESTPOSA, ...): skipped
 };
-// As above, also reporting what was skipped. `stats` may be null.
-StatusOr<Trajectory> ReadNovatelInspva(const std::string& path, NovatelReadStats* stats);
+// NovAtel SPAN ASCII INSPVAA, INSPVASA and INSPVAXA logs (other logs are
+// skipped). `stats` and `log` may be null.
+StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
+                                       NovatelReadStats* stats = nullptr,
+                                       InputLog* log = nullptr);
 
 // GNSS solutions by file name (case-insensitive, optionally `.gz`): `.pos`
 // RTKLIB, `.nmea`/`.nma` NMEA 0183, anything else the project CSV.
-StatusOr<GnssData> ReadGnssAnyFormat(const std::string& path);
+StatusOr<GnssData> ReadGnssAnyFormat(const std::string& path, InputLog* log = nullptr);
 // Reference trajectories by file name: `.pos` RTKLIB (no attitude), `.nav`
 // KF-GINS truth.nav, `.asc`/`.log`/`.gps` NovAtel SPAN INSPVA(X)A, anything
 // else the project trajectory CSV.
-StatusOr<Trajectory> ReadTrajectoryAnyFormat(const std::string& path);
+StatusOr<Trajectory> ReadTrajectoryAnyFormat(const std::string& path,
+                                             InputLog* log = nullptr);
 
 // ---- KF-GINS / OB_GINS text formats ----------------------------------------
 // IMU: "sow dtheta_x dtheta_y dtheta_z dvel_x dvel_y dvel_z" (FRD, rad, m/s).
 // `gps_week` places seconds-of-week on the absolute GPS time line.
-StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week);
+StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week,
+                                InputLog* log = nullptr);
 Status WriteKfGinsImu(const std::string& path, const std::vector<ImuSample>& samples);
 // GNSS: "sow lat_deg lon_deg h_m std_n std_e std_d" (+ optional velocity).
-StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week);
+StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week,
+                                  InputLog* log = nullptr);
 // KF-GINS's own column order (src/fileio/gnssfileloader.h): 7 columns
 // `sow lat lon h std_n std_e std_d`, or 13 columns `sow lat lon h vn ve vd
 // std_n std_e std_d std_vn std_ve std_vd`. columns = 7, 13, or 0 (auto: 13
@@ -134,7 +149,7 @@ StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week);
 Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& samples,
                        int columns = 0);
 // truth.nav: "week sow lat lon h vn ve vd roll pitch yaw" (deg, NED/FRD).
-StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path);
+StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path, InputLog* log = nullptr);
 Status WriteKfGinsTruth(const std::string& path, const Trajectory& trajectory);
 
 // ---- drive_0708 (rtklibexplorer GNSS_IMU) -------------------------------------
@@ -146,7 +161,7 @@ struct Drive0708Options {
 };
 Drive0708Options DefaultDrive0708Options();
 StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path, const std::string& tag_path,
-                                   const Drive0708Options& options);
+                                   const Drive0708Options& options, InputLog* log = nullptr);
 
 // ---- Generic IMU column CSV (static records for `bridgenav identify`) -------
 struct ImuColumnsOptions {
@@ -177,7 +192,8 @@ struct ImuColumnsOptions {
 };
 // Reads an IMU record in arbitrary column layout, gzip transparent (".gz").
 // Rows are rates; increments follow the IMU sequence policy.
-StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path, const ImuColumnsOptions& opt);
+StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path, const ImuColumnsOptions& opt,
+                                    InputLog* log = nullptr);
 // Named column layouts of known records, for `--format NAME` (rate_hz is
 // left 0: the caller sets it, or a time column). Error for an unknown name.
 //   "adis16405"  the ADIS16405 static record (adis16405_static/, README of

@@ -74,7 +74,7 @@ struct PosEpoch {
 };
 
 // Reads the whole file into epochs.
-StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
+StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog* log) {
   LineReader probe;
   PosLayout layout;
   // First pass over the '%' header: find the column-name line.
@@ -102,7 +102,7 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
   }
   BRIDGENAV_RETURN_IF_ERROR(probe.status());
 
-  TextRows rows("%#");
+  TextRows rows("%#", /*also_commas=*/false, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   const int n_pos = layout.format == PosFormat::kLlhDms ? 7 : 3;  // d m s d m s h
   std::vector<PosEpoch> out;
@@ -263,8 +263,8 @@ Eigen::Vector3d SqrtDiagonal(const Eigen::Matrix3d& cov) {
 
 }  // namespace
 
-StatusOr<GnssData> ReadRtklibPos(const std::string& path) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path));
+StatusOr<GnssData> ReadRtklibPos(const std::string& path, InputLog* log) {
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path, log));
   GnssData data;
   data.samples.reserve(epochs.size());
   for (const PosEpoch& e : epochs) {
@@ -282,8 +282,8 @@ StatusOr<GnssData> ReadRtklibPos(const std::string& path) {
   return data;
 }
 
-StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path));
+StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path, InputLog* log) {
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path, log));
   Trajectory traj;
   traj.reserve(epochs.size());
   for (const PosEpoch& e : epochs) {

@@ -161,10 +161,31 @@ Status ParsePositive(std::string_view text, const std::string& file, int line,
   return Status::Ok();
 }
 
+Status SkipTruncatedLastLine(InputLog* log, const std::string& file, int line,
+                             std::string_view text) {
+  InputLog local;
+  return LogOr(log, &local).Skip(file, line, "", kTruncatedLastLine, Excerpt(Trim(text)));
+}
+
+std::string Excerpt(std::string_view t) {
+  constexpr size_t kMax = 40;
+  std::string out;
+  for (size_t i = 0; i < t.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(t[i]);
+    out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+  }
+  return "'" + out + (t.size() > kMax ? "...'" : "'");
+}
+
 bool TextRows::Next(Status* status) {
   while (reader_.Next(&line_)) {
     const std::string_view t = Trim(line_);
     if (t.empty() || comment_chars_.find(t.front()) != std::string::npos) continue;
+    if (!reader_.last_line_terminated()) {
+      skipped_truncated_ = true;
+      *status = SkipTruncatedLastLine(log_, path(), line(), line_);
+      return false;
+    }
     SplitWhitespace(line_, &fields_, also_commas_);
     return true;
   }

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/io/input_log.h"
 #include "core/status.h"
 #include "core/time.h"
 #include "core/types.h"
@@ -71,16 +72,35 @@ Status ParseInt(std::string_view text, const std::string& file, int line,
 Status ParsePositive(std::string_view text, const std::string& file, int line,
                      std::string_view field, double* out);
 
+// The InputLog cause of a data line that ends the file without a newline:
+// the file was cut (formats without a checksum cannot tell a complete line
+// from a truncated one, docs/formats.md "Skipped input").
+inline constexpr const char* kTruncatedLastLine =
+    "last line without a newline (truncated file?)";
+// Reports an unterminated last data line of `file` to `log` (an error under
+// strict). `text` is the line, shown in the message.
+Status SkipTruncatedLastLine(InputLog* log, const std::string& file, int line,
+                             std::string_view text);
+// Printable excerpt of a line for messages: at most 40 characters, bytes
+// outside printable ASCII shown as '?', quoted.
+std::string Excerpt(std::string_view text);
+
 // Data rows of a text file whose fields are separated by blanks (and
 // optionally commas); blank lines and lines starting with one of
-// `comment_chars` are skipped. Field accessors report file:line:field.
+// `comment_chars` are skipped, and so is a last data line without a newline
+// (reported to the log, kTruncatedLastLine). Field accessors report
+// file:line:field.
 class TextRows {
  public:
-  explicit TextRows(std::string comment_chars = "#", bool also_commas = false)
-      : comment_chars_(std::move(comment_chars)), also_commas_(also_commas) {}
+  explicit TextRows(std::string comment_chars = "#", bool also_commas = false,
+                    InputLog* log = nullptr)
+      : comment_chars_(std::move(comment_chars)), also_commas_(also_commas), log_(log) {}
   Status Open(const std::string& path) { return reader_.Open(path); }
-  // Next data row; false at end of file (then *status is the read status).
+  // Next data row; false at end of file (then *status is the read status,
+  // or the strict log's error for a truncated last line).
   bool Next(Status* status);
+  // True once a truncated last line was skipped.
+  bool skipped_truncated_line() const { return skipped_truncated_; }
   // Error unless the row has one of the `allowed` field counts.
   Status ExpectColumns(std::initializer_list<int> allowed, const std::string& what) const;
   Status Double(int i, std::string_view name, double* out) const {
@@ -99,6 +119,8 @@ class TextRows {
  private:
   std::string comment_chars_;
   bool also_commas_;
+  InputLog* log_;
+  bool skipped_truncated_ = false;
   LineReader reader_;
   std::string line_;
   std::vector<std::string_view> fields_;

@@ -109,7 +109,8 @@ TEST(IoNovatelTest, AttitudeMeaningAndMergeWithInspvax) {
   EXPECT_EQ(stats.bad_crc, 1);
   EXPECT_EQ(stats.not_navigating, 1);
   EXPECT_EQ(stats.duplicates_merged, 1);
-  EXPECT_EQ(stats.other_lines, 2);
+  EXPECT_EQ(stats.other_logs, 1);         // BESTPOSA
+  EXPECT_EQ(stats.non_novatel_lines, 1);  // "<OK"
   ASSERT_EQ(traj->size(), 3u);
   // Pitch 10 deg nose up, azimuth 30 deg east of north: the forward axis
   // (RFU y) in ENU is (sin 30 cos 10, cos 30 cos 10, sin 10).
@@ -154,6 +155,49 @@ TEST(IoNovatelTest, MalformedInputs) {
   // Nothing usable.
   const std::string p4 = WriteText(dir, "f.asc", "hello\n");
   EXPECT_THAT(ReadNovatelInspva(p4).status().message(), HasSubstr("no usable INSPVAA"));
+}
+
+// Issue 10, defect 2: a wrong CRC, a record cut mid-line and line noise
+// between records were dropped without a word. Each is counted by cause,
+// reported with its line, and an error under a strict log.
+TEST(IoNovatelTest, DamagedRecordsAreCountedByCauseWithTheirLine) {
+  const TempDir temp_dir("bridgenav_io");
+  std::string text;
+  for (int k = 0; k < 3; ++k) text += Inspva(100.0 + k, 0.0, 0.0, 0.0);  // lines 1-3
+  std::string bad = Inspva(103.0, 0.0, 0.0, 0.0);
+  bad[60] = bad[60] == '1' ? '2' : '1';
+  text += bad;                                             // line 4: wrong CRC
+  text += Inspva(104.0, 0.0, 0.0, 0.0).substr(0, 70) + "\r\n";  // line 5: cut mid-line
+  text += "\x01\x7f garbage 123\r\n";                      // line 6: noise
+  text += Inspva(105.0, 0.0, 0.0, 0.0);                    // line 7
+  const std::string path = WriteText(temp_dir.path(), "damaged.asc", text);
+
+  NovatelReadStats stats;
+  InputLog log;
+  const auto traj = ReadNovatelInspva(path, &stats, &log);
+  ASSERT_TRUE(traj.ok()) << traj.status().message();
+  EXPECT_EQ(traj->size(), 4u);
+  EXPECT_EQ(stats.bad_crc, 1);
+  EXPECT_EQ(stats.truncated, 1);
+  EXPECT_EQ(stats.non_novatel_lines, 1);
+  EXPECT_EQ(log.Count(path, "wrong CRC"), 1);
+  EXPECT_EQ(log.Count(path, "record without '*' and CRC (cut mid-line?)"), 1);
+  EXPECT_EQ(log.Count(path, "not a NovAtel ASCII log line"), 1);
+  EXPECT_EQ(log.Total(path), 3);
+  ASSERT_EQ(log.shown().size(), 3u);
+  EXPECT_THAT(log.shown()[0], HasSubstr(path + ":4: field 'INSPVAA crc': wrong CRC: *"));
+  EXPECT_THAT(log.shown()[1], HasSubstr(path + ":5: field 'INSPVAA crc': record without"));
+  EXPECT_THAT(log.shown()[2],
+              HasSubstr(path + ":6: not a NovAtel ASCII log line: '?? garbage 123'"));
+  ASSERT_EQ(log.Summary().size(), 1u);
+  EXPECT_THAT(log.Summary()[0], HasSubstr(path + ": skipped 3 line(s): 1 wrong CRC, 1 record"));
+
+  InputLog strict(/*strict=*/true);
+  const auto refused = ReadNovatelInspva(path, nullptr, &strict);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(refused.status().message(),
+              HasSubstr(path + ":4: field 'INSPVAA crc': wrong CRC: *"));
+  EXPECT_THAT(refused.status().message(), HasSubstr("--strict_input"));
 }
 
 }  // namespace
