@@ -168,7 +168,7 @@ Status SkipTruncatedLastLine(InputLog* log, const std::string& file, int line,
 }
 
 std::string Excerpt(std::string_view t) {
-  constexpr size_t kMax = 40;
+  constexpr size_t kMax = 60;
   std::string out;
   for (size_t i = 0; i < t.size() && i < kMax; ++i) {
     const unsigned char c = static_cast<unsigned char>(t[i]);

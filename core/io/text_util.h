@@ -81,7 +81,7 @@ inline constexpr const char* kTruncatedLastLine =
 // strict). `text` is the line, shown in the message.
 Status SkipTruncatedLastLine(InputLog* log, const std::string& file, int line,
                              std::string_view text);
-// Printable excerpt of a line for messages: at most 40 characters, bytes
+// Printable excerpt of a line for messages: at most 60 characters, bytes
 // outside printable ASCII shown as '?', quoted.
 std::string Excerpt(std::string_view text);
 

@@ -88,4 +88,29 @@ TEST_F(RobustInputCliTest, NovatelDropsAreWarnedCountedAndRefusedWhenStrict) {
   EXPECT_FALSE(fs::exists(Path("strict")));
 }
 
+// Defect 3 on the real file: a copy of imu_1934.csv without its last 3
+// bytes ("810496\n" -> "8104") aborted with "counter does not advance".
+TEST_F(RobustInputCliTest, TruncatedDrive0708CopyLosesOnlyItsLastLine) {
+  const std::string d = BRIDGENAV_SHARED_DATA_DIR "/drive_0708/";
+  if (!fs::exists(d + "imu_1934.csv")) GTEST_SKIP() << "drive_0708 absent: " << d;
+  std::ifstream in(d + "imu_1934.csv", std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(text.size(), 3u);
+  const std::string csv = Write("imu.csv", text.substr(0, text.size() - 3));
+  fs::copy_file(d + "imu_1934.csv.tag", Path("imu.csv.tag"));
+  const CliResult r =
+      RunCli("convert --imu " + csv + " --format drive0708 --out " + Path("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("imu: 54859 samples"));
+  EXPECT_THAT(r.output, HasSubstr("1 partial lines"));
+  EXPECT_THAT(r.output,
+              HasSubstr("warning: " + csv + ":54860: last line without a newline (truncated "
+                        "file?): '0.108,0.022,1.010,-0.229,0.465,0.099,8104'"));
+  const CliResult strict = RunCli("convert --strict_input --imu " + csv +
+                                  " --format drive0708 --out " + Path("strict"));
+  EXPECT_EQ(strict.exit_code, 1) << strict.output;
+  EXPECT_THAT(strict.output, HasSubstr(csv + ":54860: last line without a newline"));
+  EXPECT_FALSE(fs::exists(Path("strict")));
+}
+
 }  // namespace

@@ -225,6 +225,34 @@ TEST(Drive0708SyntheticTest, PartialLinesMappingAndMounting) {
               1e-9);
 }
 
+// Issue 10, defect 3: a copy cut inside the last counter ("1040" -> "10")
+// still has 7 numbers on its last line; the read aborted with "counter does
+// not advance over the file". The unterminated last line is skipped instead.
+TEST(Drive0708SyntheticTest, LastLineCutInsideTheCounterIsSkipped) {
+  const ::bridgenav::testing::TempDir temp_dir("bridgenav_io");
+  const std::string& dir = temp_dir.path();
+  const std::string tag = WriteTag(dir, 1752003261u, 0.5, {100, 2000});
+  const std::string csv = testing::WriteText(dir, "imu.csv",
+                                             "0,0,1,0,0,10,1000\n"
+                                             "0,0,1,0,0,10,1010\n"
+                                             "0,0,1,0,0,10,1020\n"
+                                             "0,0,1,0,0,10,1030\n"
+                                             "0,0,1,0,0,10,10");
+  InputLog log;
+  const auto imu = ReadDrive0708Imu(csv, tag, DefaultDrive0708Options(), &log);
+  ASSERT_TRUE(imu.ok()) << imu.status().message();
+  EXPECT_EQ(imu->samples.size(), 4u);
+  EXPECT_EQ(imu->stats.partial_lines_skipped, 1);
+  ASSERT_EQ(log.shown().size(), 1u);
+  EXPECT_THAT(log.shown()[0],
+              ::testing::HasSubstr(csv + ":5: last line without a newline (truncated file?)"));
+  // The counter 1000..1030 (not 1000..10) is mapped onto the tag's 2.0 s span.
+  EXPECT_NEAR(imu->samples.back().t - imu->samples.front().t, 2.0, 1e-6);
+  InputLog strict(true);
+  EXPECT_THAT(ReadDrive0708Imu(csv, tag, DefaultDrive0708Options(), &strict).status().message(),
+              ::testing::HasSubstr(csv + ":5: last line without a newline"));
+}
+
 TEST(Drive0708SyntheticTest, MalformedInputs) {
   const ::bridgenav::testing::TempDir temp_dir("bridgenav_io");
   const std::string& dir = temp_dir.path();
