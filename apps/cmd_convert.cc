@@ -13,27 +13,11 @@
 #include "core/io/readers.h"
 #include "core/time.h"
 
-DEFINE_string(tag, "", "drive0708 IMU: RTKLIB .tag time-tag file (default: <imu>.tag)");
-DEFINE_int32(gps_week, -1, "kfgins IMU input: GPS week of its seconds-of-week time stamps");
 DEFINE_bool(to_kfgins, false, "Also write KF-GINS imu.txt, gnss.txt, truth.nav");
 DEFINE_bool(to_kml, false, "Also write reference.kml (and gnss.kml) for viewing");
 
 namespace bridgenav::apps {
 namespace {
-
-StatusOr<ImuData> ReadImu() {
-  const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
-  if (format == "csv") return io::ReadImuCsv(FLAGS_imu, FlagInputLog());
-  if (format == "kfgins") {
-    if (FLAGS_gps_week < 0) return Status::Error("--format kfgins needs --gps_week");
-    return io::ReadKfGinsImu(FLAGS_imu, FLAGS_gps_week, FlagInputLog());
-  }
-  if (format == "drive0708") {
-    return io::ReadDrive0708Imu(FLAGS_imu, FLAGS_tag.empty() ? FLAGS_imu + ".tag" : FLAGS_tag,
-                                io::DefaultDrive0708Options(), FlagInputLog());
-  }
-  return Status::Error("--format '" + format + "': expected csv, kfgins or drive0708");
-}
 
 // "; 3 damaged input lines skipped (2 wrong CRC, 1 ...)" for the summary
 // line of `path`, "" when nothing was skipped.
@@ -69,7 +53,7 @@ Status Convert() {
   GnssData gnss;
   Trajectory ref;
   if (!FLAGS_imu.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(imu, ReadImu());
+    BRIDGENAV_ASSIGN_OR_RETURN(imu, ReadImuFromFlags());
   }
   if (!FLAGS_gnss.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
@@ -127,11 +111,11 @@ int RunConvert() { return ExitCode("convert", Convert()); }
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "convert",
     "convert IMU/GNSS/reference files of any supported format to the project CSV (+KF-GINS, KML)",
-    "bridgenav convert [--imu F --format csv|kfgins|drive0708 [--tag F.tag] [--gps_week W]] "
+    "bridgenav convert [--imu F --format csv|kfgins|drive0708|columns [--tag F.tag] "
+    "[--gps_week W] [--columns_* ... --imu_time_tag end|start --imu_axes y,x,-z]] "
     "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR [--to_kfgins] [--to_kml]",
     "cmd_convert.cc", &RunConvert,
-    {"imu", "format", "gnss", "reference", "out", "kfgins_gnss_columns",
-     "strict_input"}});
+    {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out", "kfgins_gnss_columns"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

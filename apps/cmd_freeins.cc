@@ -27,6 +27,25 @@ DEFINE_double(freeins_output_rate_hz, 0.0,
 namespace bridgenav::apps {
 namespace {
 
+// `first` (already read from `rest` to find the start), then the rest.
+class FirstAgainImuSource final : public ImuSource {
+ public:
+  FirstAgainImuSource(const ImuSample& first, ImuSource* rest) : first_(first), rest_(rest) {}
+  StatusOr<bool> Next(ImuSample* sample) override {
+    if (!first_done_) {
+      first_done_ = true;
+      *sample = first_;
+      return true;
+    }
+    return rest_->Next(sample);
+  }
+
+ private:
+  ImuSample first_;
+  ImuSource* rest_;
+  bool first_done_ = false;
+};
+
 Status FreeIns() {
   if (FLAGS_imu.empty() || FLAGS_reference.empty()) {
     return Status::Error("--imu and --reference are required");
@@ -44,14 +63,11 @@ Status FreeIns() {
   // Start at the first reference epoch the IMU covers (the first IMU sample
   // integrates over (t - dt, t]), so no interpolation error enters the
   // initial state.
+  ImuData held;  // formats other than the project CSV are read whole
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> source, OpenImuFromFlags(&held));
   ImuSample first_sample;
-  {
-    io::InputLog peek_log(FLAGS_strict_input);  // the real read below reports the skips
-    BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> peek,
-                               io::OpenImuCsvStream(FLAGS_imu, &peek_log));
-    BRIDGENAV_ASSIGN_OR_RETURN(const bool any, peek->Next(&first_sample));
-    if (!any) return Status::Error(FLAGS_imu + ": no IMU samples");
-  }
+  BRIDGENAV_ASSIGN_OR_RETURN(const bool any, source->Next(&first_sample));
+  if (!any) return Status::Error(FLAGS_imu + ": no IMU samples");
   const double imu_start = first_sample.t - first_sample.dt;
   const auto first = std::find_if(ref.begin(), ref.end(), [&](const TrajectoryPoint& p) {
     return p.state.t >= imu_start - 1e-6;
@@ -74,8 +90,7 @@ Status FreeIns() {
     BRIDGENAV_RETURN_IF_ERROR(writer.Open(FLAGS_out, interval));
   }
   LOG(INFO) << "free-inertial from " << FormatGpst(t0) << " on " << FLAGS_imu;
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> imu,
-                             io::OpenImuCsvStream(FLAGS_imu, FlagInputLog()));
+  FirstAgainImuSource imu(first_sample, source.get());
   auto on_state = [&](const NavState<double>& x) -> Status {
     sampler.Add(x);
     if (FLAGS_out.empty()) return Status::Ok();
@@ -85,7 +100,7 @@ Status FreeIns() {
     return writer.Append(p);
   };
   BRIDGENAV_ASSIGN_OR_RETURN(const ImuPropagatorStats stats,
-                             PropagateFreeInertial(first->state, imu.get(), on_state)
+                             PropagateFreeInertial(first->state, &imu, on_state)
                                  .WithContext(FLAGS_imu));
   if (!sampler.last()) return Status::Error("the IMU ends before the reference starts");
 
@@ -136,9 +151,9 @@ int RunFreeIns() { return ExitCode("freeins", FreeIns()); }
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "freeins",
     "free-inertial navigation from the reference's initial state; drift at outages",
-    "bridgenav freeins --imu imu.csv --reference reference.csv [--gnss gnss.csv] [--out traj.csv]"
+    "bridgenav freeins --imu imu.csv [--format F ...] --reference reference.csv [--gnss gnss.csv] [--out traj.csv]"
     " [--freeins_output_rate_hz HZ]",
-    "cmd_freeins.cc", &RunFreeIns, {"imu", "gnss", "reference", "out", "strict_input"}});
+    "cmd_freeins.cc", &RunFreeIns, {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

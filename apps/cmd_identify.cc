@@ -24,9 +24,6 @@
 #include "identification/heap_tuning.h"
 #include "identification/pipeline.h"
 
-DEFINE_double(rate, 0.0,
-              "Sample rate of the IMU record [Hz]; required for --format columns/adis16405 "
-              "(no time column), checked against the time stamps for --format csv");
 DEFINE_string(lod, "2,6,8", "Wavelet levels of decomposition for the denoised methods");
 DEFINE_string(methods, "acf,yw,burg,mcov,allan,ml",
               "Identification methods: acf, acf_lsq, yw, burg, mcov (paper's recipe on the "
@@ -47,82 +44,11 @@ DEFINE_string(wavelet_mode, "symmetric", "Wavelet boundary mode: symmetric | per
 DEFINE_string(allan_convention, "allantools", "Allan convention: allantools | matlab | smac_mo");
 DEFINE_int32(allan_per_decade, 10, "Allan tau points per decade (0 = octave spacing)");
 DEFINE_int32(identify_threads, 2, "Worker threads (over axes)");
-DEFINE_string(columns_gyro, "0,1,2", "--format columns: 0-based gyro x,y,z columns");
-DEFINE_string(columns_acc, "3,4,5", "--format columns: 0-based accelerometer x,y,z columns");
-DEFINE_string(columns_gyro_unit, "dps", "--format columns: gyro unit dps | rad_per_s");
-DEFINE_string(columns_acc_unit, "g", "--format columns: accelerometer unit g | mps2");
-DEFINE_int32(columns_header_lines, 1, "--format columns: lines before the data");
-DEFINE_int32(columns_time, -1, "--format columns: 0-based time column [s], -1 = none (use --rate)");
 
 namespace bridgenav::apps {
 namespace {
 
 using identification::FieldError;
-
-Status ParseThreeInts(const std::string& flag, const std::string& text, int out[3]) {
-  std::istringstream in(text);
-  std::string item;
-  int i = 0;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const long v = std::strtol(item.c_str(), &end, 10);
-    if (i >= 3 || item.empty() || *end != '\0' || v < 0) {
-      return FieldError(flag, "expected three non-negative column indices, got '" + text + "'");
-    }
-    out[i++] = static_cast<int>(v);
-  }
-  if (i != 3) return FieldError(flag, "expected three column indices, got '" + text + "'");
-  return Status::Ok();
-}
-
-// --format columns: the layout of the --columns_* flags.
-StatusOr<io::ImuColumnsOptions> ColumnsFromFlags() {
-  io::ImuColumnsOptions opt;
-  BRIDGENAV_RETURN_IF_ERROR(
-      ParseThreeInts("columns_gyro", FLAGS_columns_gyro, opt.gyro_columns));
-  BRIDGENAV_RETURN_IF_ERROR(
-      ParseThreeInts("columns_acc", FLAGS_columns_acc, opt.acc_columns));
-  if (FLAGS_columns_gyro_unit == "dps") {
-    opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kDegPerS;
-  } else if (FLAGS_columns_gyro_unit == "rad_per_s") {
-    opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kRadPerS;
-  } else {
-    return FieldError("columns_gyro_unit", "expected dps or rad_per_s");
-  }
-  if (FLAGS_columns_acc_unit == "g") {
-    opt.acc_unit = io::ImuColumnsOptions::AccUnit::kG;
-  } else if (FLAGS_columns_acc_unit == "mps2") {
-    opt.acc_unit = io::ImuColumnsOptions::AccUnit::kMps2;
-  } else {
-    return FieldError("columns_acc_unit", "expected g or mps2");
-  }
-  opt.header_lines = FLAGS_columns_header_lines;
-  opt.time_column = FLAGS_columns_time;
-  return opt;
-}
-
-StatusOr<ImuData> ReadRecord() {
-  const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
-  if (format == "csv") return io::ReadImuCsv(FLAGS_imu, FlagInputLog());
-  io::ImuColumnsOptions opt;
-  if (format == "columns") {
-    BRIDGENAV_ASSIGN_OR_RETURN(opt, ColumnsFromFlags());
-  } else {
-    StatusOr<io::ImuColumnsOptions> preset = io::ImuColumnsPreset(format);
-    if (!preset.ok()) {
-      return FieldError("format", "unknown IMU format '" + format +
-                                      "' for identify (csv | columns | " + "adis16405)");
-    }
-    opt = *preset;
-  }
-  if (opt.time_column < 0 && !(FLAGS_rate > 0.0)) {
-    return FieldError("rate", "--rate HZ is required when the file has no time column");
-  }
-  opt.rate_hz = FLAGS_rate > 0.0 ? FLAGS_rate : 0.0;
-  const Status valid = opt.Validate();
-  if (!valid.ok()) return FieldError("format", valid.message());
-  return io::ReadImuColumnsCsv(FLAGS_imu, opt, FlagInputLog());
-}
 
 StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
   identification::PipelineOptions options;
@@ -146,10 +72,6 @@ Status Identify() {
   // Process-wide allocator setting for the pipeline's large scratch vectors;
   // what it measured: identification/heap_tuning.h.
   identification::KeepFreedMemoryInHeap();
-  if (FLAGS_imu.empty()) return FieldError("imu", "--imu FILE is required");
-  if (FLAGS_rate < 0.0 || !std::isfinite(FLAGS_rate)) {
-    return FieldError("rate", "must be a positive rate in Hz");
-  }
   BRIDGENAV_ASSIGN_OR_RETURN(identification::PipelineOptions options,
                              PipelineOptionsFromFlags());
   identification::NoiseModelChoice choice;
@@ -162,20 +84,11 @@ Status Identify() {
         identification::ParseIdentMethod(FLAGS_model_method).WithContext("--model_method"));
   }
 
-  BRIDGENAV_ASSIGN_OR_RETURN(const ImuData imu, ReadRecord());
+  BRIDGENAV_ASSIGN_OR_RETURN(const ImuData imu, ReadImuFromFlags());
   if (imu.samples.size() < 2)
     return DataError(FLAGS_imu, 0, "imu", "fewer than two samples");
-  double dt_s = imu.stats.nominal_dt;
-  if (FLAGS_rate > 0.0) {
-    const double dt_flag = 1.0 / FLAGS_rate;
-    if (dt_s > 0.0 && std::abs(dt_s - dt_flag) > 0.01 * dt_flag) {
-      char buf[160];
-      std::snprintf(buf, sizeof(buf), "--rate %.6g Hz disagrees with the record's %.6g Hz",
-                    FLAGS_rate, 1.0 / dt_s);
-      return DataError(FLAGS_imu, 0, "rate", buf);
-    }
-    dt_s = dt_flag;
-  }
+  // --rate, when given, agrees with the time stamps (ReadImuFromFlags).
+  double dt_s = FLAGS_rate > 0.0 ? 1.0 / FLAGS_rate : imu.stats.nominal_dt;
   if (!(dt_s > 0.0)) return DataError(FLAGS_imu, 0, "rate", "no sample interval");
   if (imu.stats.gaps > 0) {
     std::cerr << "bridgenav identify: warning: " << imu.stats.gaps
@@ -248,7 +161,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "bridgenav identify --imu FILE [--format csv|columns|adis16405] --rate HZ --lod 2,6,8 "
     "--methods acf,yw,burg,mcov,allan,ml --out noise_model.yaml --table table2.md "
     "[--allan_csv allan.csv]",
-    "cmd_identify.cc", &RunIdentify, {"imu", "format", "out", "strict_input"}});
+    "cmd_identify.cc", &RunIdentify, {BRIDGENAV_IMU_INPUT_FLAGS, "out"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

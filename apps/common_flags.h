@@ -6,8 +6,12 @@
 
 #include <gflags/gflags.h>
 
+#include <memory>
+
+#include "core/imu_source.h"
 #include "core/io/input_log.h"
 #include "core/status.h"
+#include "core/types.h"
 
 DECLARE_string(out);
 DECLARE_string(config);
@@ -20,6 +24,20 @@ DECLARE_int32(kfgins_gnss_columns);
 DECLARE_string(solution);
 DECLARE_string(lever_arm_m);
 DECLARE_bool(strict_input);
+// IMU input (ReadImuFromFlags).
+DECLARE_string(tag);
+DECLARE_int32(gps_week);
+DECLARE_double(rate);
+DECLARE_string(columns_gyro);
+DECLARE_string(columns_acc);
+DECLARE_string(columns_gyro_unit);
+DECLARE_string(columns_acc_unit);
+DECLARE_int32(columns_header_lines);
+DECLARE_int32(columns_time);
+DECLARE_double(columns_time_unit_s);
+DECLARE_string(columns_delimiter);
+DECLARE_string(imu_time_tag);
+DECLARE_string(imu_axes);
 
 namespace bridgenav::apps {
 
@@ -28,6 +46,24 @@ namespace bridgenav::apps {
 // skips per file and cause is printed to stderr as it happens,
 // "warning: file:line: ...", and PrintInputSummary() prints the totals.
 io::InputLog* FlagInputLog();
+// The common flag names of IMU input: a subcommand that reads --imu lists
+// these in Subcommand::common_flags (kImuInputFlags).
+#define BRIDGENAV_IMU_INPUT_FLAGS                                                    \
+  "imu", "format", "tag", "gps_week", "rate", "columns_gyro", "columns_acc",         \
+      "columns_gyro_unit", "columns_acc_unit", "columns_header_lines", "columns_time", \
+      "columns_time_unit_s", "columns_delimiter", "imu_time_tag", "imu_axes", "strict_input"
+
+// Reads --imu in --format csv (default) | kfgins (--gps_week) | drive0708
+// (--tag) | columns (--columns_*, --rate or --columns_time, --gps_week,
+// --imu_time_tag, --imu_axes) | adis16405, reporting skips to FlagInputLog().
+// --rate with time stamps in the file is checked against them (1 %); errors
+// name the flag as the field.
+StatusOr<ImuData> ReadImuFromFlags();
+// The same as a pull-style source: the project CSV streams (memory does not
+// grow with the record); the other formats are read whole into *held, which
+// must outlive the source.
+StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held);
+
 // "warning: <file>: skipped N line(s): ..." per file with skips (stderr);
 // main() calls it after the subcommand.
 void PrintInputSummary();

@@ -1,6 +1,6 @@
-// Generic IMU column CSV: any column layout, units and mounting, gzip
-// transparent (used by `bridgenav identify` on static records such as the
-// ADIS16405 file).
+// Generic IMU column CSV: any column layout, units, time convention and axis
+// mapping, gzip transparent (`--format columns` of every IMU-reading
+// subcommand; the ADIS16405 static record).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -10,6 +10,7 @@
 #include "core/io/imu_sequence.h"
 #include "core/io/readers.h"
 #include "core/io/text_util.h"
+#include "core/time.h"
 #include "core/units.h"
 
 namespace bridgenav::io {
@@ -20,6 +21,10 @@ Status ImuColumnsOptions::Validate() const {
     return Status::Error("give either a time column or rate_hz > 0 (exactly one)");
   }
   if (has_time && !(time_unit_s > 0.0)) return Status::Error("time_unit_s must be > 0");
+  if (gps_week < -1 || gps_week > 9999) return Status::Error("gps_week must be -1 or 0..9999");
+  if (gps_week >= 0 && !has_time) {
+    return Status::Error("gps_week needs a time column (seconds of week)");
+  }
   bool uses_names = !time_column_name.empty();
   for (int i = 0; i < 3; ++i) {
     if (gyro_columns[i] < 0 && gyro_column_names[i].empty()) {
@@ -44,6 +49,37 @@ Status ImuColumnsOptions::Validate() const {
   if (!(orth < 1e-6) || !(C_bs.determinant() > 0.0)) {
     return Status::Error("C_bs must be a rotation matrix (orthonormal, det +1)");
   }
+  return Status::Ok();
+}
+
+Status ParseImuAxes(const std::string& text, Eigen::Matrix3d* C_bs) {
+  std::vector<std::string_view> items;
+  SplitDelimited(text, ',', &items);
+  const std::string usage =
+      "expected three signed sensor axes for body x,y,z (right, forward, up), e.g. y,x,-z "
+      "for a forward-right-down sensor; got '" + text + "'";
+  if (items.size() != 3) return Status::Error(usage);
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    std::string_view a = items[i];
+    double sign = 1.0;
+    if (!a.empty() && (a.front() == '-' || a.front() == '+')) {
+      sign = a.front() == '-' ? -1.0 : 1.0;
+      a.remove_prefix(1);
+    }
+    if (a.size() != 1 || a[0] < 'x' || a[0] > 'z') return Status::Error(usage);
+    const int j = a[0] - 'x';
+    if (C.col(j).any()) {
+      return Status::Error("sensor axis " + std::string(a) + " used twice in '" + text + "'");
+    }
+    C(i, j) = sign;
+  }
+  if (!(C.determinant() > 0.0)) {
+    return Status::Error("'" + text +
+                         "' is a mirror image (determinant -1), not a rotation: flip the "
+                         "sign of one axis");
+  }
+  *C_bs = C;
   return Status::Ok();
 }
 
@@ -152,6 +188,15 @@ StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path, const ImuColumnsOpt
       double t;
       BRIDGENAV_RETURN_IF_ERROR(ParseDouble(fields[time_col], path, ln, "time", &t));
       r.t = t * opt.time_unit_s;
+      if (opt.gps_week >= 0) {
+        if (r.t < 0.0 || r.t >= 2.0 * kSecondsPerWeek) {
+          return DataError(path, ln, "time",
+                           "seconds of week " + FormatDouble(r.t) +
+                               " outside [0, 1209600) s (is the column GPS seconds of "
+                               "week?)");
+        }
+        r.t = GpsSecondsFromWeek(opt.gps_week, r.t);
+      }
     } else {
       r.t = opt.t0_s + static_cast<double>(k) / opt.rate_hz;
     }
@@ -162,6 +207,12 @@ StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path, const ImuColumnsOpt
   }
   BRIDGENAV_RETURN_IF_ERROR(reader.status());
   stats.rows_read = k;
+  if (opt.time_tag == ImuColumnsOptions::TimeTag::kStart) {
+    // A start-tagged sample covers [t, t + dt): its end is one nominal
+    // interval later (also after a gap, where t_{k+1} - t_k is not its dt).
+    const double nominal = NominalImuInterval(rows);
+    for (RawImuRow& r : rows) r.t += nominal;
+  }
   return BuildImuSequence(rows, ImuRowKind::kRate, path, stats, log);
 }
 

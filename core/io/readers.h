@@ -163,15 +163,23 @@ Drive0708Options DefaultDrive0708Options();
 StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path, const std::string& tag_path,
                                    const Drive0708Options& options, InputLog* log = nullptr);
 
-// ---- Generic IMU column CSV (static records for `bridgenav identify`) -------
+// ---- Generic IMU column CSV (`--format columns` of every IMU subcommand) ----
 struct ImuColumnsOptions {
   enum class GyroUnit { kDegPerS, kRadPerS };
   enum class AccUnit { kG, kMps2 };
+  // Which instant of the sampling interval the time stamp names: its end
+  // (the project's convention, t covers (t - dt, t]) or its start (then
+  // every time stamp is moved forward by the nominal interval).
+  enum class TimeTag { kEnd, kStart };
   // Column of the time stamp [s]; -1: no time column, row k is at
   // t0_s + k / rate_hz.
   int time_column = -1;
   std::string time_column_name;  // alternative to time_column (needs a header line)
   double time_unit_s = 1.0;      // seconds per unit of the time column (1e-3 for ms)
+  // -1: the time column is GPS seconds since 1980-01-06; >= 0: it is seconds
+  // of this GPS week.
+  int gps_week = -1;
+  TimeTag time_tag = TimeTag::kEnd;
   double rate_hz = 0.0;          // used when there is no time column
   double t0_s = 0.0;
   // Columns of gyro x, y, z and acc x, y, z: by 0-based index or by header
@@ -190,6 +198,12 @@ struct ImuColumnsOptions {
   // OK, or an error saying what is wrong (no file context: callers add it).
   Status Validate() const;
 };
+// Parses an axis mapping "y,x,-z": for each body axis x, y, z (RFU: right,
+// forward, up) the sensor axis (x, y or z) and sign it equals; "y,x,-z" maps
+// a forward-right-down sensor into RFU. Sets *C_bs (w_b = C_bs * w_s); an
+// error unless every sensor axis is used once and the result is a rotation
+// (det +1, a mirror mapping such as "x,y,-z" is refused).
+Status ParseImuAxes(const std::string& text, Eigen::Matrix3d* C_bs);
 // Reads an IMU record in arbitrary column layout, gzip transparent (".gz").
 // Rows are rates; increments follow the IMU sequence policy.
 StatusOr<ImuData> ReadImuColumnsCsv(const std::string& path, const ImuColumnsOptions& opt,

@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -111,6 +114,63 @@ TEST_F(RobustInputCliTest, TruncatedDrive0708CopyLosesOnlyItsLastLine) {
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
   EXPECT_THAT(strict.output, HasSubstr(csv + ":54860: last line without a newline"));
   EXPECT_FALSE(fs::exists(Path("strict")));
+}
+
+// Defect 5: a generic column file (GPS seconds of week, rad/s, m/s^2, a
+// forward-right-down sensor, time at the start of each interval) needed a
+// hand-written script; now convert and freeins take it with flags.
+TEST_F(RobustInputCliTest, ConvertAndFreeinsReadAnFrdColumnFileWithSecondsOfWeek) {
+  std::string text = "# sow,gx,gy,gz [rad/s],ax,ay,az [m/s^2], FRD\n";
+  for (int k = 0; k < 400; ++k) {
+    char row[160];
+    std::snprintf(row, sizeof(row), "%.3f,0.01,0.02,0.03,0.5,0.25,-9.8\n", 345600.0 + 0.005 * k);
+    text += row;
+  }
+  const std::string csv = Write("frd.csv", text);
+  const std::string flags = " --imu " + csv +
+                            " --format columns --columns_time 0 --columns_gyro 1,2,3 "
+                            "--columns_acc 4,5,6 --columns_gyro_unit rad_per_s "
+                            "--columns_acc_unit mps2 --gps_week 2370 --imu_time_tag start "
+                            "--imu_axes y,x,-z";
+  const CliResult r = RunCli("convert" + flags + " --out " + Path("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Week 2370, 345600.005 s (start 345600 + one 5 ms interval) = 2025/06/12 00:00:00.005.
+  EXPECT_THAT(r.output, HasSubstr("imu: 400 samples 2025/06/12 00:00:00.005"));
+  std::ifstream in(Path("out") + "/imu.csv");
+  std::string line, first_row;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#' && line[0] != 't') {
+      first_row = line;
+      break;
+    }
+  }
+  // t = GPS seconds of week 2370 + 345600.005; RFU increments over 5 ms:
+  // dtheta = (0.02, 0.01, -0.03) * 0.005, dvel = (0.25, 0.5, 9.8) * 0.005 (dt from
+  // absolute GPS time stamps, which resolve 0.24 us: relative tolerance 1e-4).
+  EXPECT_EQ(first_row.substr(0, 14), "1433721600.005") << first_row;
+  std::vector<double> v;
+  std::stringstream fields(first_row);
+  for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+  ASSERT_EQ(v.size(), 8u) << first_row;
+  const double expected[8] = {0, 0.005, 1e-4, 5e-5, -1.5e-4, 1.25e-3, 2.5e-3, 0.049};
+  for (int i = 1; i < 8; ++i) EXPECT_NEAR(v[i], expected[i], 1e-4 * std::abs(expected[i])) << i;
+
+  // A mirror mapping is refused, naming the flag; so is --imu_axes on the project CSV.
+  CliResult bad = RunCli("convert" + flags + " --imu_axes x,y,-z --out " + Path("bad"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("field 'imu_axes': 'x,y,-z' is a mirror image"));
+  EXPECT_FALSE(fs::exists(Path("bad")));
+  bad = RunCli("convert --imu " + Path("out") + "/imu.csv --imu_axes y,x,-z --out " + Path("b2"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("field 'imu_axes': applies to --format columns only"));
+
+  // freeins on the same flags: the IMU is read by the same code.
+  const std::string ref =
+      Write("ref.csv",
+            "t_gps_s,lat_deg,lon_deg,h_m,ve_mps,vn_mps,vu_mps,roll_deg,pitch_deg,heading_deg\n"
+            "1433721600.005,45,-73,10,0,0,0,0,0,0\n1433721602,45,-73,10,0,0,0,0,0,0\n");
+  const CliResult f = RunCli("freeins" + flags + " --reference " + ref);
+  EXPECT_EQ(f.exit_code, 0) << f.output;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "core/conventions.h"
 #include "core/io/readers.h"
 #include "core/rotation.h"
+#include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
 #include "tests/test_util/temp_dir.h"
@@ -166,6 +167,64 @@ TEST(IoImuColumnsTest, Adis16405StaticRecord) {
   double sum_z = 0.0;
   for (const ImuSample& x : imu->samples) sum_z += x.specific_force().z();
   EXPECT_NEAR(sum_z / imu->samples.size() / kStandardGravity, -1.017, 1e-3);
+}
+
+// Issue 10, defect 5: an axis mapping instead of a hand-written script.
+TEST(IoImuColumnsTest, AxisMappingFrdToRfuAndItsErrors) {
+  Eigen::Matrix3d C;
+  ASSERT_TRUE(ParseImuAxes("y,x,-z", &C).ok());
+  // The same matrix as the conventions' FRD -> RFU rotation.
+  EXPECT_TRUE(C.isApprox(RfuFromFrd())) << C;
+  EXPECT_EQ(C * Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(2, 1, -3));
+  ASSERT_TRUE(ParseImuAxes("+x, y, z", &C).ok());
+  EXPECT_TRUE(C.isIdentity());
+  EXPECT_THAT(ParseImuAxes("x,y,-z", &C).message(), HasSubstr("mirror image"));
+  EXPECT_THAT(ParseImuAxes("x,x,z", &C).message(), HasSubstr("sensor axis x used twice"));
+  EXPECT_THAT(ParseImuAxes("x,y", &C).message(), HasSubstr("e.g. y,x,-z"));
+  EXPECT_THAT(ParseImuAxes("x,y,w", &C).message(), HasSubstr("got 'x,y,w'"));
+}
+
+// GPS seconds of week, a start-of-interval time tag, rad/s and m/s^2 in FRD.
+TEST(IoImuColumnsTest, SecondsOfWeekStartTagAndFrdAxes) {
+  const TempDir temp_dir("bridgenav_io");
+  std::string text = "t_s,wx,wy,wz,fx,fy,fz\n";
+  for (int k = 0; k < 5; ++k) {
+    text += std::to_string(345600 + 0.01 * k) + ",0.1,0.2,0.3,0.5,0.25,-9.8\n";
+  }
+  const std::string path = WriteText(temp_dir.path(), "frd.csv", text);
+  ImuColumnsOptions opt;
+  opt.header_lines = 1;
+  opt.time_column_name = "t_s";
+  const std::string gyro[3] = {"wx", "wy", "wz"}, acc[3] = {"fx", "fy", "fz"};
+  for (int i = 0; i < 3; ++i) {
+    opt.gyro_column_names[i] = gyro[i];
+    opt.acc_column_names[i] = acc[i];
+  }
+  opt.gps_week = 2370;
+  opt.time_tag = ImuColumnsOptions::TimeTag::kStart;
+  ASSERT_TRUE(ParseImuAxes("y,x,-z", &opt.C_bs).ok());
+  const auto imu = ReadImuColumnsCsv(path, opt);
+  ASSERT_TRUE(imu.ok()) << imu.status().message();
+  ASSERT_EQ(imu->samples.size(), 5u);
+  // Start-tagged: the first sample ends one interval after its stamp.
+  EXPECT_NEAR(imu->samples[0].t, GpsSecondsFromWeek(2370, 345600.01), 1e-6);
+  EXPECT_NEAR(imu->samples[0].dt, 0.01, 1e-6);  // GPS seconds near 1.4e9 resolve 0.24 us
+  const ImuSample& s = imu->samples[2];
+  EXPECT_NEAR(s.gyro_rate().x(), 0.2, 1e-9);  // right = FRD y
+  EXPECT_NEAR(s.gyro_rate().y(), 0.1, 1e-9);  // forward = FRD x
+  EXPECT_NEAR(s.gyro_rate().z(), -0.3, 1e-9);  // up = -FRD z
+  EXPECT_NEAR(s.specific_force().x(), 0.25, 1e-9);
+  EXPECT_NEAR(s.specific_force().y(), 0.5, 1e-9);
+  EXPECT_NEAR(s.specific_force().z(), 9.8, 1e-9);
+  // Seconds of week beyond two weeks: not seconds of week.
+  opt.gps_week = 2370;
+  const std::string abs_path = WriteText(temp_dir.path(), "abs.csv",
+                                         "t_s,wx,wy,wz,fx,fy,fz\n1.4e9,0,0,0,0,0,9.8\n");
+  EXPECT_THAT(ReadImuColumnsCsv(abs_path, opt).status().message(),
+              HasSubstr(abs_path + ":2: field 'time': seconds of week 1.4e+09 outside"));
+  opt.time_column_name.clear();
+  opt.rate_hz = 100;
+  EXPECT_THAT(opt.Validate().message(), HasSubstr("gps_week needs a time column"));
 }
 
 TEST(IoKmlTest, LineStringAndEscaping) {
