@@ -5,8 +5,11 @@
 // (core/io/readers.h); this file parses the flags, reads the record, calls the
 // library and writes the outputs atomically (all outputs are prepared before
 // any is committed).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <utility>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -20,6 +23,7 @@
 #include "apps/subcommand.h"
 #include "core/io/atomic_file.h"
 #include "core/io/readers.h"
+#include "core/io/text_util.h"
 #include "core/noise_model.h"
 #include "identification/heap_tuning.h"
 #include "identification/pipeline.h"
@@ -49,6 +53,100 @@ namespace bridgenav::apps {
 namespace {
 
 using identification::FieldError;
+
+// The record's sampling rate [Hz]: the mean interval over the record,
+// rounded to the nearest integer rate when it is that rate to within the
+// time-stamp resolution (an absolute GPS time of 1.4e9 s resolves 0.24 us,
+// printed stamps typically 1 us), so that 200 Hz does not print as
+// 199.99999981373549 Hz; a real clock error (tens of ppm) stays visible.
+double RecordRateHz(const ImuData& imu) {
+  const std::vector<ImuSample>& s = imu.samples;
+  const double span = s.back().t - s.front().t;
+  const double n = static_cast<double>(s.size() - 1);
+  if (!(span > 0.0)) return 1.0 / imu.stats.nominal_dt;
+  const double t_abs = std::max(std::abs(s.front().t), std::abs(s.back().t));
+  const double resolution =
+      std::max(1e-6, 2.0 * (std::nextafter(t_abs, 2.0 * t_abs + 1.0) - t_abs));
+  const double rate = n / span;
+  const double rounded = std::round(rate);
+  // span = n / rate_true +- 2 resolutions (two stamps).
+  if (rounded >= 1.0 && std::abs(span - n / rounded) <= 2.0 * resolution) return rounded;
+  return rate;
+}
+
+// What the record can tell about each axis' 1GMP in the noise model, as
+// warnings ("" entries are not returned). Limits:
+//  - at least 10 correlation times in the record (beta T >= 10): the
+//    asymptotic standard error of an AR(1) pole phi from n samples is
+//    sqrt((1 - phi^2) / n) (Brockwell & Davis 1991, sec. 8.2), which for
+//    phi = exp(-beta dt) gives a relative error of beta of sqrt(2 / (beta T));
+//    10 correlation times still leave 45 %;
+//  - a correlation time longer than one sample (beta dt < 1), else the 1GMP
+//    cannot be told from white noise;
+//  - the ML maximum inside its search range [0.2 / T, 5 / (m dt)]
+//    (gm_white_ml.h) and the Allan Tc above its lower bound (PipelineOptions).
+std::vector<std::string> GmWarnings(const identification::IdentificationResult& result,
+                                    const ImuNoiseModel& model) {
+  std::vector<std::string> out;
+  const double T = static_cast<double>(result.n_samples) * result.dt_s;
+  for (int a = 0; a < identification::kNumAxes; ++a) {
+    const AxisNoiseModel& m = (identification::IsGyroAxis(a) ? model.gyro : model.accel)
+        [identification::SensorComponent(a)];
+    const std::string label = std::string(identification::AxisLabel(a)) + " 1GMP (" +
+                              m.method + ")";
+    if (!(m.gm_sigma > 0.0)) {
+      out.push_back(label + ": no correlated term found; the model has none on this axis");
+      continue;
+    }
+    const double beta = m.gm_beta_per_s;
+    char buf[320];
+    if (beta * T < 10.0) {
+      std::snprintf(buf, sizeof(buf),
+                    "%s: the %.6g s record holds only %.3g correlation times (Tc %.6g s); "
+                    "beta is uncertain by about %.0f %% (sqrt(2 / (beta T)), AR(1) "
+                    "asymptotics); use a record of at least 10 Tc = %.6g s",
+                    label.c_str(), T, beta * T, 1.0 / beta, 100.0 * std::sqrt(2.0 / (beta * T)),
+                    10.0 / beta);
+      out.push_back(buf);
+    }
+    if (beta * result.dt_s > 1.0) {
+      std::snprintf(buf, sizeof(buf),
+                    "%s: Tc %.3g s is shorter than the sample interval %.3g s (beta dt = %.3g): "
+                    "the process cannot be told from white noise",
+                    label.c_str(), 1.0 / beta, result.dt_s, beta * result.dt_s);
+      out.push_back(buf);
+    }
+    const identification::AxisIdentification& ax = result.axes[a];
+    if (m.method == "gm_white_ml" && ax.has_ml && ax.ml.beta_at_range_edge) {
+      std::snprintf(buf, sizeof(buf),
+                    "%s: beta %.6g 1/s is at the edge of the ML search range [0.2 / T, "
+                    "5 / (m dt)] = [%.3g, %.3g] 1/s: no interior maximum",
+                    label.c_str(), beta, 0.2 / T, 5.0 / ax.ml.block_dt_s);
+      out.push_back(buf);
+    }
+    const double tc_min = result.options.allan_fit.gm_tc_min_s;
+    if (m.method == "allan" && tc_min > 0.0 && std::abs(1.0 / beta - tc_min) <= 1e-6 * tc_min) {
+      std::snprintf(buf, sizeof(buf),
+                    "%s: Tc sits at the lower bound %.3g s of the Allan fit: no interior "
+                    "optimum",
+                    label.c_str(), tc_min);
+      out.push_back(buf);
+    }
+  }
+  return out;
+}
+
+// Output files are checked before hours of computation: their directory
+// must exist.
+Status CheckOutputDirectory(const std::string& flag, const std::string& path) {
+  if (path.empty() || path == "none") return Status::Ok();
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+    return FieldError(flag, "directory '" + dir.string() + "' of '" + path + "' does not exist");
+  }
+  return Status::Ok();
+}
 
 StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
   identification::PipelineOptions options;
@@ -84,18 +182,39 @@ Status Identify() {
         identification::ParseIdentMethod(FLAGS_model_method).WithContext("--model_method"));
   }
 
+  for (const auto& [flag, path] :
+       {std::pair<const char*, const std::string&>{"out", FLAGS_out}, {"table", FLAGS_table},
+        {"table_csv", FLAGS_table_csv}, {"allan_csv", FLAGS_allan_csv}}) {
+    BRIDGENAV_RETURN_IF_ERROR(CheckOutputDirectory(flag, path));
+  }
+
   BRIDGENAV_ASSIGN_OR_RETURN(const ImuData imu, ReadImuFromFlags());
   if (imu.samples.size() < 2)
     return DataError(FLAGS_imu, 0, "imu", "fewer than two samples");
-  // --rate, when given, agrees with the time stamps (ReadImuFromFlags).
-  double dt_s = FLAGS_rate > 0.0 ? 1.0 / FLAGS_rate : imu.stats.nominal_dt;
-  if (!(dt_s > 0.0)) return DataError(FLAGS_imu, 0, "rate", "no sample interval");
-  if (imu.stats.gaps > 0) {
-    std::cerr << "bridgenav identify: warning: " << imu.stats.gaps
-              << " gaps in the record; the series is treated as uniform\n";
+  const ImuSequenceStats& st = imu.stats;
+  // Identification needs one sampling rate: many gaps are a rate change
+  // (200 Hz, then 100 Hz), not drop-outs.
+  if (st.gaps > std::max<int64_t>(10, static_cast<int64_t>(imu.samples.size()) / 1000)) {
+    return DataError(FLAGS_imu, st.first_gap_line, "time",
+                     "the sampling interval changes here (" + std::to_string(st.gaps) +
+                         " of " + std::to_string(imu.samples.size()) +
+                         " intervals longer than 1.5 x the median " +
+                         io::FormatDouble(st.nominal_dt) +
+                         " s): identification needs a record at one rate");
   }
-  std::cerr << "bridgenav identify: " << imu.samples.size() << " samples at "
-            << 1.0 / dt_s << " Hz (" << imu.samples.size() * dt_s << " s)\n";
+  // --rate, when given, agrees with the time stamps (ReadImuFromFlags).
+  const double rate_hz = FLAGS_rate > 0.0 ? FLAGS_rate : RecordRateHz(imu);
+  const double dt_s = 1.0 / rate_hz;
+  if (!(dt_s > 0.0)) return DataError(FLAGS_imu, 0, "rate", "no sample interval");
+  if (st.gaps > 0) {
+    std::cerr << "warning: " << FLAGS_imu << ":" << st.first_gap_line << ": " << st.gaps
+              << " gap(s) in the record (first here); the series is treated as uniform\n";
+  }
+  std::cerr << "bridgenav identify: " << imu.samples.size() << " samples at " << rate_hz
+            << " Hz (" << imu.samples.size() * dt_s << " s); " << st.rows_read
+            << " rows read, " << st.duplicates_dropped << " duplicate and "
+            << st.out_of_order_dropped << " out-of-order rows dropped, "
+            << st.partial_lines_skipped << " partial lines skipped\n";
   options.progress = [](const std::string& stage, double fraction) {
     std::fprintf(stderr, "bridgenav identify: [%3.0f%%] %s\n", 100.0 * fraction, stage.c_str());
   };
@@ -130,7 +249,13 @@ Status Identify() {
     }
     BRIDGENAV_ASSIGN_OR_RETURN(const ImuNoiseModel model,
                                identification::BuildNoiseModel(result, choice));
-    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_out, NoiseModelToYaml(model)));
+    // The warnings go to stderr and, as comments, into the model file.
+    std::string marks;
+    for (const std::string& w : GmWarnings(result, model)) {
+      std::cerr << "warning: identify: " << w << "\n";
+      marks += "# warning: " + w + "\n";
+    }
+    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_out, marks + NoiseModelToYaml(model)));
   }
   if (!FLAGS_table.empty())
     BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_table, table + allan_terms));

@@ -37,6 +37,7 @@ struct ImuSequenceStats {
   int64_t out_of_order_dropped = 0;  // time stamp before the previous one
   int64_t partial_lines_skipped = 0; // truncated first/last line
   int64_t gaps = 0;               // dt > 1.5 x nominal (drop-outs), kept
+  int first_gap_line = 0;         // source line of the first gap (0: none)
   int64_t repeated_values = 0;    // sensor values equal to the previous row
   double nominal_dt = 0.0;        // median dt [s]
 };

@@ -473,6 +473,19 @@ StatusOr<IdentificationResult> IdentifyImu(const ImuData& imu, double dt_s,
   return IdentifyRateSeries(RateSeriesFromImu(imu), dt_s, options);
 }
 
+namespace {
+
+// The Allan fit succeeded on the axis but found no correlated term: the curve
+// is explained by white noise, bias instability, random walk and
+// quantisation. That is a result (the model gets no 1GMP on the axis), not a
+// failure of the method.
+bool AllanFitWithoutGm(const AxisIdentification& ax, const MethodEstimate* e) {
+  return e != nullptr && e->method == IdentMethod::kAllan && !e->ok && ax.has_allan &&
+         ax.allan_error.empty();
+}
+
+}  // namespace
+
 StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
                                         const NoiseModelChoice& choice) {
   ImuNoiseModel model;
@@ -489,14 +502,15 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
                                                             : std::string()) +
                            " was not run");
     }
-    if (!e->ok) {
+    const bool no_gm = AllanFitWithoutGm(ax, e);
+    if (!e->ok && !no_gm) {
       return FieldError("model_method",
                        std::string(AxisLabel(a)) + ": " + IdentMethodName(choice.gm_method) +
                            " found no 1GMP: " + e->error);
     }
     AxisNoiseModel m;
-    m.gm_sigma = std::sqrt(e->sigma2);
-    m.gm_beta_per_s = e->beta_per_s;
+    m.gm_sigma = no_gm ? 0.0 : std::sqrt(e->sigma2);  // sigma 0 = no correlated term
+    m.gm_beta_per_s = no_gm ? 0.0 : e->beta_per_s;
     m.method = choice.gm_method == IdentMethod::kMl ? "gm_white_ml" : IdentMethodName(e->method);
     m.lod = lod;
     const bool allan_ok = ax.has_allan && ax.allan_error.empty();
@@ -530,6 +544,14 @@ StatusOr<IdentMethod> DefaultNoiseModelMethod(const IdentificationResult& result
     }
     if (all_ok) return m;
   }
+  // Second choice: an Allan fit on every axis, some without a correlated term
+  // (issue 10: `--methods allan --out` failed when one axis had none).
+  bool allan_fits = true;
+  for (int a = 0; a < kNumAxes && allan_fits; ++a) {
+    const MethodEstimate* e = result.Find(a, IdentMethod::kAllan, 0);
+    allan_fits = e != nullptr && (e->ok || AllanFitWithoutGm(result.axes[a], e));
+  }
+  if (allan_fits) return IdentMethod::kAllan;
   return FieldError("model_method",
                    "no method found a 1GMP on every axis (LOD " + std::to_string(lod) + ")");
 }

@@ -181,13 +181,16 @@ struct NoiseModelChoice {
   int lod = 0;  // for LOD methods
   std::string imu_name = "imu";
 };
-// Errors: the chosen method/LOD was not run, or failed on some axis.
+// Errors: the chosen method/LOD was not run, or failed on some axis. An
+// Allan fit that succeeded without a correlated term gives that axis no
+// 1GMP (gm_sigma = gm_beta = 0).
 StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
                                         const NoiseModelChoice& choice);
 
 // The 1GMP source used when the user does not choose one: ml if it ran and
 // found a 1GMP on every axis, else the first of allan, burg, mcov, yw,
-// acf_lsq, acf that did (LOD methods at `lod`). Error if none did.
+// acf_lsq, acf that did (LOD methods at `lod`), else allan when its fit
+// succeeded on every axis (some without a 1GMP). Error if none did.
 StatusOr<IdentMethod> DefaultNoiseModelMethod(const IdentificationResult& result, int lod);
 
 // Table 2 in the paper's layout: one Markdown table per LOD (and one for the

@@ -71,7 +71,7 @@ StatusOr<bool> ImuSequencer::Add(const RawImuRow& r, ImuSample* s) {
     }
     gap = t_diff > kImuGapFactor * nominal_dt_ ||
           (own_dt && t_diff > r.dt + ImuIntervalTolerance(r.dt));
-    if (gap) ++stats_->gaps;
+    if (gap && stats_->gaps++ == 0) stats_->first_gap_line = r.line;
     if (r.gyro == prev_.gyro && r.acc == prev_.acc) ++stats_->repeated_values;
   }
   // A row's own interval wins over the time-stamp difference, which carries
