@@ -15,6 +15,7 @@
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
 #include "core/geodesy.h"
+#include "core/imu_propagator.h"
 #include "core/io/readers.h"
 #include "core/outages.h"
 #include "core/time.h"
@@ -111,17 +112,37 @@ Status FreeIns() {
     const auto r = InterpolateTrajectory(ref, nav->t, 0.05);
     return r.ok() ? EnuDifference(r->lla, nav->lla).head<2>().norm() : kNaN;
   };
+  // Drift over each outage alone: free-inertial again from the reference
+  // state at the outage start (the columns above accumulate since t0). One
+  // more pass over the IMU per outage; a quiet log, the skips were reported.
+  std::vector<double> outage_drift(outages.size(), kNaN);
+  for (size_t i = 0; i < outages.size(); ++i) {
+    const auto start = InterpolateTrajectory(ref, outages[i].start, 0.0);
+    const auto end = InterpolateTrajectory(ref, outages[i].end, 0.0);
+    if (!start.ok() || !end.ok() || outages[i].start < t0) continue;
+    io::InputLog quiet(FLAGS_strict_input);
+    BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> again,
+                               OpenImuFromFlags(&held, &quiet));
+    ImuPropagator propagator(*start, again.get());
+    BRIDGENAV_ASSIGN_OR_RETURN(const bool reached,
+                               propagator.PropagateTo(outages[i].end).WithContext(FLAGS_imu));
+    if (reached) {
+      outage_drift[i] = EnuDifference(end->lla, propagator.state().lla).head<2>().norm();
+    }
+  }
   if (stats.gaps_bridged > 0) {
     std::printf("IMU gaps bridged at the last rate: %lld (%.3f s in all)\n",
                 static_cast<long long>(stats.gaps_bridged), stats.bridged_s);
   }
   std::printf("free-inertial navigation from the true initial state at %s\n",
               FormatGpst(t0).c_str());
-  std::printf("%-8s %12s %12s %14s %14s\n", "outage", "start_s", "end_s", "drift_start_m",
-              "drift_end_m");
+  // drift_start_m, drift_end_m: since t0; outage_drift_m: at the outage end,
+  // free-inertial from the reference state at the outage start.
+  std::printf("%-8s %12s %12s %14s %14s %15s\n", "outage", "start_s", "end_s", "drift_start_m",
+              "drift_end_m", "outage_drift_m");
   for (size_t i = 0; i < outages.size(); ++i) {
-    std::printf("%-8zu %12.1f %12.1f %14.6f %14.6f\n", i + 1, outages[i].start - t0,
-                outages[i].end - t0, drift(2 * i), drift(2 * i + 1));
+    std::printf("%-8zu %12.1f %12.1f %14.6f %14.6f %15.6f\n", i + 1, outages[i].start - t0,
+                outages[i].end - t0, drift(2 * i), drift(2 * i + 1), outage_drift[i]);
   }
   std::printf("%-8s %12s %12s %14s\n", "elapsed", "t_s", "", "drift_m");
   for (size_t k = 0; k < 3; ++k) {

@@ -207,11 +207,14 @@ StatusOr<ImuData> ReadImuFromFlags() {
   return imu;
 }
 
-StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held) {
+StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held, io::InputLog* log) {
   if (FLAGS_format.empty() || FLAGS_format == "csv") {
     if (FLAGS_imu.empty()) return FlagError("imu", "--imu FILE is required");
     BRIDGENAV_RETURN_IF_ERROR(CheckColumnsOnlyFlags("csv"));
-    return io::OpenImuCsvStream(FLAGS_imu, FlagInputLog());
+    return io::OpenImuCsvStream(FLAGS_imu, log != nullptr ? log : FlagInputLog());
+  }
+  if (!held->samples.empty()) {  // read before: replay
+    return std::unique_ptr<ImuSource>(std::make_unique<VectorImuSource>(held->samples));
   }
   BRIDGENAV_ASSIGN_OR_RETURN(*held, ReadImuFromFlags());
   return std::unique_ptr<ImuSource>(std::make_unique<VectorImuSource>(held->samples));

@@ -62,7 +62,10 @@ StatusOr<ImuData> ReadImuFromFlags();
 // The same as a pull-style source: the project CSV streams (memory does not
 // grow with the record); the other formats are read whole into *held, which
 // must outlive the source.
-StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held);
+// Skips go to `log` (FlagInputLog() when null; a second pass over the same
+// file passes a quiet log so as not to warn twice).
+StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held,
+                                                      io::InputLog* log = nullptr);
 
 // "warning: <file>: skipped N line(s): ..." per file with skips (stderr);
 // main() calls it after the subcommand.

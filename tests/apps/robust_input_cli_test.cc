@@ -173,4 +173,104 @@ TEST_F(RobustInputCliTest, ConvertAndFreeinsReadAnFrdColumnFileWithSecondsOfWeek
   EXPECT_EQ(f.exit_code, 0) << f.output;
 }
 
+// Keeps the data lines of a CSV whose t_gps_s (first field) is in [t_min, t_max].
+std::string FilterByTime(const std::string& text, double t_min, double t_max) {
+  std::stringstream in(text);
+  std::string out, line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 't') {
+      out += line + "\n";
+      continue;
+    }
+    const double t = std::stod(line.substr(0, line.find(',')));
+    if (t >= t_min && t <= t_max) out += line + "\n";
+  }
+  return out;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The freeins line that starts with `first_word`, split on blanks.
+std::vector<std::string> TableRow(const std::string& output, const std::string& first_word) {
+  std::stringstream in(output);
+  for (std::string line; std::getline(in, line);) {
+    std::stringstream words(line);
+    std::vector<std::string> w;
+    for (std::string x; words >> x;) w.push_back(x);
+    if (!w.empty() && w[0] == first_word) return w;
+  }
+  return {};
+}
+
+// Defect 7: the outage columns were the drift accumulated since the start;
+// the drift over each outage alone (free-inertial from the reference state
+// at the outage start) is now printed too, and equals a freeins run whose
+// reference starts at the outage start. The end row is at the last common
+// epoch when the reference ends a fraction of a sample before the IMU.
+TEST_F(RobustInputCliTest, FreeinsDriftOverEachOutageFromTheReferenceAtItsStart) {
+  const CliResult sim = RunCli("simulate --scenario static --seed 5 --duration_s 30 --out " +
+                               Path("sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string imu = Path("sim") + "/imu.csv";
+  const std::string ref_text = Slurp(Path("sim") + "/reference.csv");
+  const std::string gnss_text = Slurp(Path("sim") + "/gnss.csv");
+  // The static scenario starts at a whole GPS second t0 (first reference epoch).
+  double t0 = 0.0;
+  {
+    std::stringstream in(ref_text);
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line[0] != '#' && line[0] != 't') {
+        t0 = std::stod(line.substr(0, line.find(',')));
+        break;
+      }
+    }
+  }
+  // GNSS outage: no fixes in (t0 + 10, t0 + 20): outage [t0 + 11, t0 + 20].
+  std::string gnss_cut;
+  {
+    std::stringstream a(FilterByTime(gnss_text, 0.0, t0 + 10.0)),
+        b(FilterByTime(gnss_text, t0 + 20.0, 1e12));
+    for (std::string l; std::getline(a, l);) gnss_cut += l + "\n";
+    for (std::string l; std::getline(b, l);) {
+      if (!l.empty() && l[0] != '#' && l[0] != 't') gnss_cut += l + "\n";
+    }
+  }
+  const std::string gnss = Write("gnss_cut.csv", gnss_cut);
+  // The reference ends 2 ms (less than one 5 ms IMU sample) before the IMU:
+  // its last epoch (t0 + 30, static) moved to t0 + 29.998.
+  std::string ref_text_cut = FilterByTime(ref_text, 0.0, t0 + 29.95);
+  const std::string last = FilterByTime(ref_text, t0 + 29.99, t0 + 30.01);
+  const std::string last_row = last.substr(last.find("\n", last.find("t_gps_s")) + 1);
+  char t_end[32];
+  std::snprintf(t_end, sizeof(t_end), "%.3f", t0 + 29.998);
+  ref_text_cut += t_end + last_row.substr(last_row.find(','));
+  const std::string ref = Write("ref.csv", ref_text_cut);
+  const CliResult r = RunCli("freeins --imu " + imu + " --reference " + ref + " --gnss " + gnss);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("outage_drift_m"));
+  const std::vector<std::string> row = TableRow(r.output, "1");
+  ASSERT_EQ(row.size(), 6u) << r.output;
+  EXPECT_EQ(row[1], "11.0");
+  EXPECT_EQ(row[2], "20.0");
+  const double cumulative_end = std::stod(row[4]), over_outage = std::stod(row[5]);
+  EXPECT_GT(cumulative_end, over_outage) << r.output;  // 20 s of drift against 9 s
+  EXPECT_GT(over_outage, 0.0);
+  const std::vector<std::string> end = TableRow(r.output, "end");
+  ASSERT_EQ(end.size(), 3u) << r.output;
+  EXPECT_EQ(end[1], "30.0");  // 29.998 s
+  EXPECT_THAT(end[2], Not(HasSubstr("nan")));
+
+  // Independent: freeins from the reference at the outage start to its end.
+  const std::string ref_outage = Write("ref_outage.csv", FilterByTime(ref_text, t0 + 11.0, t0 + 20.0));
+  const CliResult alone = RunCli("freeins --imu " + imu + " --reference " + ref_outage);
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const std::vector<std::string> alone_end = TableRow(alone.output, "end");
+  ASSERT_EQ(alone_end.size(), 3u) << alone.output;
+  EXPECT_EQ(alone_end[1], "9.0");
+  EXPECT_NEAR(std::stod(alone_end[2]), over_outage, 1e-6) << alone.output << r.output;
+}
+
 }  // namespace
