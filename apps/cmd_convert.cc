@@ -61,7 +61,8 @@ Status Convert() {
   if (!FLAGS_reference.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   }
-  // All outputs appear together or not at all (staged, then moved into --out).
+  // All outputs appear together or not at all (staged, then moved into --out;
+  // errors name the final paths, and a failed run leaves no new directory).
   io::StagedDirectory staged;
   BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
   const std::string out = staged.staging_dir() + "/";
@@ -76,32 +77,32 @@ Status Convert() {
                 static_cast<long long>(st.gaps), static_cast<long long>(st.repeated_values),
                 static_cast<long long>(st.partial_lines_skipped),
                 SkippedNote(FLAGS_imu).c_str());
-    BRIDGENAV_RETURN_IF_ERROR(io::WriteImuCsv(out + "imu.csv", imu.samples));
-    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsImu(out + "imu.txt", imu.samples));
+    BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteImuCsv(out + "imu.csv", imu.samples)));
+    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKfGinsImu(out + "imu.txt", imu.samples)));
   }
   if (!FLAGS_gnss.empty()) {
     std::printf("gnss: %zu epochs %s .. %s%s\n", gnss.samples.size(),
                 gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.front().t).c_str(),
                 gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str(),
                 SkippedNote(FLAGS_gnss).c_str());
-    BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(out + "gnss.csv", gnss.samples));
+    BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteGnssCsv(out + "gnss.csv", gnss.samples)));
     if (FLAGS_to_kfgins) {
-      BRIDGENAV_RETURN_IF_ERROR(
-          io::WriteKfGinsGnss(out + "gnss.txt", gnss.samples, FLAGS_kfgins_gnss_columns));
+      BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(
+          io::WriteKfGinsGnss(out + "gnss.txt", gnss.samples, FLAGS_kfgins_gnss_columns)));
     }
     if (FLAGS_to_kml) {
-      BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss"));
+      BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss")));
     }
   }
   if (!FLAGS_reference.empty()) {
     std::printf("reference: %zu epochs%s%s\n", ref.size(),
                 !ref.empty() && !ref.front().has_attitude ? " (no attitude)" : "",
                 SkippedNote(FLAGS_reference).c_str());
-    BRIDGENAV_RETURN_IF_ERROR(io::WriteTrajectoryCsv(out + "reference.csv", ref));
-    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsTruth(out + "truth.nav", ref));
-    if (FLAGS_to_kml) BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "reference.kml", ref, "reference"));
+    BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteTrajectoryCsv(out + "reference.csv", ref)));
+    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKfGinsTruth(out + "truth.nav", ref)));
+    if (FLAGS_to_kml) BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKml(out + "reference.kml", ref, "reference")));
   }
-  BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
+  BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(staged.CommitAll()));
   std::printf("written to %s\n", FLAGS_out.c_str());
   return Status::Ok();
 }

@@ -58,9 +58,29 @@ StagedDirectory::~StagedDirectory() {
   if (!open_) return;
   std::error_code ec;
   std::filesystem::remove_all(staging_, ec);
+  // Innermost first; `remove` refuses a directory that is not empty.
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) {
+    std::filesystem::remove(*it, ec);
+  }
+}
+
+Status StagedDirectory::InTarget(const Status& status) const {
+  if (status.ok() || staging_.empty()) return status;
+  std::string m = status.message();
+  for (size_t pos = m.find(staging_); pos != std::string::npos; pos = m.find(staging_, pos)) {
+    m.replace(pos, staging_.size(), dir_);
+    pos += dir_.size();
+  }
+  return Status::Error(m);
 }
 
 Status StagedDirectory::Open(const std::string& dir) {
+  created_.clear();
+  for (std::filesystem::path p = std::filesystem::absolute(dir).lexically_normal();
+       !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+    created_.insert(created_.begin(), p.string());
+    if (p == p.parent_path()) break;
+  }
   BRIDGENAV_RETURN_IF_ERROR(MakeDirectories(dir));
   dir_ = dir;
   staging_ = dir + "/.staging." + std::to_string(::getpid());

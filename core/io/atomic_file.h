@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/status.h"
 
@@ -49,8 +50,14 @@ class StagedDirectory {
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
 
-  // Creates `dir` (and parents) and the staging directory inside it.
+  // Creates `dir` (and parents) and the staging directory inside it. The
+  // directories it created are removed again (when empty) if the object is
+  // destroyed before CommitAll(): a failed run leaves no empty directory.
   Status Open(const std::string& dir);
+  // `status` with the staging directory in its message replaced by the
+  // target directory: users see where the file would have gone, not a
+  // temporary path.
+  Status InTarget(const Status& status) const;
   // Where to write file `name` before CommitAll().
   std::string Path(const std::string& name) const { return staging_ + "/" + name; }
   const std::string& staging_dir() const { return staging_; }
@@ -61,6 +68,7 @@ class StagedDirectory {
  private:
   std::string dir_;
   std::string staging_;
+  std::vector<std::string> created_;  // directories Open() created, outermost first
   bool open_ = false;
 };
 

@@ -45,6 +45,39 @@ bool VerifyChecksum(std::string_view line, std::string_view* body) {
   return true;
 }
 
+// The names of the fields of each sentence (NMEA 0183 v4.10; u-blox 7
+// receiver description), index 1 = the first field after the address, for
+// messages such as "field 'GGA altitude'" instead of "GGA field 9".
+std::string FieldName(const std::string& type, size_t i) {
+  static const std::map<std::string, std::vector<const char*>> kNames = {
+      {"GGA",
+       {"", "utc_time", "latitude", "lat_hemisphere", "longitude", "lon_hemisphere",
+        "fix_quality", "satellites_used", "hdop", "altitude", "altitude_unit",
+        "geoid_separation", "separation_unit", "dgps_age", "dgps_station"}},
+      {"RMC",
+       {"", "utc_time", "status", "latitude", "lat_hemisphere", "longitude", "lon_hemisphere",
+        "speed_knots", "course_deg", "date", "magnetic_variation", "variation_hemisphere",
+        "mode"}},
+      {"VTG",
+       {"", "course_true_deg", "course_true_flag", "course_magnetic_deg",
+        "course_magnetic_flag", "speed_knots", "speed_knots_unit", "speed_kmh",
+        "speed_kmh_unit", "mode"}},
+      {"GSA",
+       {"", "selection_mode", "fix_type", "prn_1", "prn_2", "prn_3", "prn_4", "prn_5",
+        "prn_6", "prn_7", "prn_8", "prn_9", "prn_10", "prn_11", "prn_12", "pdop", "hdop",
+        "vdop", "system_id"}},
+      {"GSV", {"", "message_count", "message_number", "satellites_in_view"}},
+      {"GST",
+       {"", "utc_time", "range_rms", "semi_major_std", "semi_minor_std", "orientation_deg",
+        "latitude_std", "longitude_std", "altitude_std"}},
+  };
+  const auto it = kNames.find(type);
+  if (it != kNames.end() && i < it->second.size() && it->second[i][0] != '\0') {
+    return type + " " + it->second[i];
+  }
+  return type + " field " + std::to_string(i);  // GSV satellite blocks, unknown types
+}
+
 // Field parsers: empty fields are "absent" (return false in *present).
 class Sentence {
  public:
@@ -60,7 +93,7 @@ class Sentence {
   std::string_view field(size_t i) const {
     return i < f_.size() ? f_[i] : std::string_view();
   }
-  std::string Name(size_t i) const { return type_ + " field " + std::to_string(i); }
+  std::string Name(size_t i) const { return FieldName(type_, i); }
 
   Status Require(size_t n) const {
     if (f_.size() < n) {

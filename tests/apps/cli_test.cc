@@ -120,7 +120,11 @@ TEST_F(CliTest, ConvertDrive0708AllOrNothing) {
   const CliResult bad = RunCli("convert " + in + " --to_kfgins --out " + Path("k"));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("truth.nav needs both"), std::string::npos) << bad.output;
-  EXPECT_TRUE(fs::is_empty(Path("k"))) << "partial output left in " << Path("k");
+  // Issue 10, defect 8: the message names the final path, not the staging
+  // directory, and no (empty) output directory is left.
+  EXPECT_NE(bad.output.find(Path("k") + "/truth.nav"), std::string::npos) << bad.output;
+  EXPECT_EQ(bad.output.find(".staging"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(Path("k"))) << "output directory left: " << Path("k");
 }
 
 // The main job of scripts/demo.sh: simulate the freeway drive and run

@@ -173,6 +173,26 @@ TEST_F(RobustInputCliTest, ConvertAndFreeinsReadAnFrdColumnFileWithSecondsOfWeek
   EXPECT_EQ(f.exit_code, 0) << f.output;
 }
 
+// Defect 8 without the shared data: a reference without attitude cannot
+// become truth.nav; the message names out/truth.nav (not the staging
+// directory) and neither the files nor the new directory are left.
+TEST_F(RobustInputCliTest, FailedConvertNamesTheFinalPathAndLeavesNoDirectory) {
+  const std::string ref = Write("ref.csv",
+                                "t_gps_s,lat_deg,lon_deg,h_m\n100,45,-73,10\n101,45,-73,10\n");
+  const std::string out = Path("new/deeper");
+  const CliResult r = RunCli("convert --reference " + ref + " --to_kfgins --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(out + "/truth.nav"));
+  EXPECT_THAT(r.output, Not(HasSubstr(".staging")));
+  EXPECT_FALSE(fs::exists(Path("new")));
+  // An existing directory is kept, and stays as it was.
+  fs::create_directories(Path("kept"));
+  const CliResult again = RunCli("convert --reference " + ref + " --to_kfgins --out " + Path("kept"));
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_TRUE(fs::is_directory(Path("kept")));
+  EXPECT_TRUE(fs::is_empty(Path("kept")));
+}
+
 // Keeps the data lines of a CSV whose t_gps_s (first field) is in [t_min, t_max].
 std::string FilterByTime(const std::string& text, double t_min, double t_max) {
   std::stringstream in(text);

@@ -51,6 +51,19 @@ TEST(AtomicFileTest, StagedDirectoryCommitsAllOrNothing) {
     // Not committed yet: only the hidden staging directory exists.
     EXPECT_FALSE(fs::exists(dir + "/one.csv"));
   }  // an error path: destroyed without CommitAll()
+  // The directory Open() created goes too (issue 10, defect 8: an empty
+  // output directory was left behind).
+  EXPECT_FALSE(fs::exists(dir));
+  {  // A directory that existed before is kept, empty.
+    fs::create_directories(dir);
+    StagedDirectory staged;
+    ASSERT_TRUE(staged.Open(dir).ok());
+    ASSERT_TRUE(WriteFileAtomically(staged.Path("one.csv"), "1\n").ok());
+    // Messages name the target directory, not the staging one.
+    const Status st = staged.InTarget(Status::Error(staged.Path("one.csv") + ": full"));
+    EXPECT_EQ(st.message(), dir + "/one.csv: full");
+  }
+  EXPECT_TRUE(fs::is_directory(dir));
   EXPECT_EQ(CountEntries(dir), 0);
 
   StagedDirectory staged;
