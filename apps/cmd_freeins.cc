@@ -90,7 +90,7 @@ Status FreeIns() {
         FLAGS_freeins_output_rate_hz > 0.0 ? 1.0 / FLAGS_freeins_output_rate_hz : 0.0;
     BRIDGENAV_RETURN_IF_ERROR(writer.Open(FLAGS_out, interval));
   }
-  LOG(INFO) << "free-inertial from " << FormatGpst(t0) << " on " << FLAGS_imu;
+  VLOG(1) << "free-inertial from " << FormatGpst(t0) << " on " << FLAGS_imu;
   FirstAgainImuSource imu(first_sample, source.get());
   auto on_state = [&](const NavState<double>& x) -> Status {
     sampler.Add(x);

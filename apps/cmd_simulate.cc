@@ -41,8 +41,8 @@ Status Simulate() {
   if (!FLAGS_gnss_profile.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss_profile, sim::LoadGnssErrorProfile(FLAGS_gnss_profile));
   }
-  LOG(INFO) << "effective IMU profile:\n" << sim::ImuErrorProfileToYaml(imu_profile);
-  LOG(INFO) << "effective GNSS profile:\n" << sim::GnssErrorProfileToYaml(gnss_profile);
+  VLOG(1) << "effective IMU profile:\n" << sim::ImuErrorProfileToYaml(imu_profile);
+  VLOG(1) << "effective GNSS profile:\n" << sim::GnssErrorProfileToYaml(gnss_profile);
   const uint64_t seed = static_cast<uint64_t>(FLAGS_seed);
   const sim::SimulationResult result =
       sim::RunSimulation(scenario, imu_profile, gnss_profile, seed);

@@ -25,7 +25,7 @@ SimulationResult RunSimulation(const Scenario& scenario, const ImuErrorProfile& 
   truth_options.t0_gps_s = scenario.t0_gps_s;
   truth_options.start_lla = scenario.start_lla;
   r.truth = GenerateTruth(scenario.profile, truth_options);
-  LOG(INFO) << "truth: " << scenario.name << ", " << r.truth.ideal_imu.size() << " IMU samples, "
+  VLOG(1) << "truth: " << scenario.name << ", " << r.truth.ideal_imu.size() << " IMU samples, "
             << scenario.profile.duration_s() << " s, " << scenario.profile.distance_m() << " m";
 
   const ImuErrorModel imu_model(imu_profile);
@@ -36,7 +36,7 @@ SimulationResult RunSimulation(const Scenario& scenario, const ImuErrorProfile& 
   const std::vector<int> sats =
       SimulateSatelliteCounts(epochs, scenario.AbsoluteOutages(), scenario.satellites, seed);
   r.gnss = SimulateGnss(r.truth, gnss_profile, epochs, sats, seed);
-  LOG(INFO) << "gnss: " << r.gnss.data.samples.size() << " fixes, " << r.gnss.no_fix_epochs
+  VLOG(1) << "gnss: " << r.gnss.data.samples.size() << " fixes, " << r.gnss.no_fix_epochs
             << " epochs without fix, " << r.gnss.outlier_epochs << " outlier epochs";
   return r;
 }

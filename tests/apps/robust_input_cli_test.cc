@@ -193,6 +193,52 @@ TEST_F(RobustInputCliTest, FailedConvertNamesTheFinalPathAndLeavesNoDirectory) {
   EXPECT_TRUE(fs::is_empty(Path("kept")));
 }
 
+std::string NmeaSentence(const std::string& body) {
+  unsigned char x = 0;
+  for (char c : body) x ^= static_cast<unsigned char>(c);
+  char buf[8];
+  std::snprintf(buf, sizeof(buf), "*%02X", x);
+  return "$" + body + buf + "\r\n";
+}
+
+// Defect 9: warnings looked like "W20261218 04:26:54.552709 24431 nmea.cc:429]
+// gnss.nmea: skipped 1 NMEA line(s) ..." (no line, the tool's source file).
+// Now "warning: file:line: ...", the first 3 per cause and then a total; a
+// non-NMEA line is counted too. glog stays for --v diagnostics.
+TEST_F(RobustInputCliTest, WarningsNameTheInputLineNotTheSourceFile) {
+  std::string text;
+  for (int k = 0; k < 12; ++k) {
+    char t[16];
+    std::snprintf(t, sizeof(t), "1010%02d.00", k);
+    text += NmeaSentence(std::string("GPRMC,") + t + ",A,4530.0000,N,07330.0000,W,0.1,,080725,,,A");
+    std::string gga = NmeaSentence(std::string("GPGGA,") + t +
+                                   ",4530.0000,N,07330.0000,W,1,07,1.1,20.0,M,-30.0,M,,");
+    if (k >= 2 && k < 7) gga[gga.size() - 4] ^= 1;  // 5 wrong checksums (lines 6, 8, ...)
+    text += gga;
+  }
+  text += "u-center console line\r\n";  // line 25
+  const std::string nmea = Write("gnss.nmea", text);
+  const CliResult r = RunCli("convert --gnss " + nmea + " --out " + Path("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ":6: field 'checksum': wrong or missing "
+                                  "checksum: '$GPGGA,101002.00"));
+  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ":10: field 'checksum'"));
+  EXPECT_THAT(r.output, Not(HasSubstr(nmea + ":12: field 'checksum'")));  // only the first 3
+  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ":25: not an NMEA sentence (no '$'): "
+                                  "'u-center console line'"));
+  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ": skipped 6 line(s): 5 wrong or missing "
+                                  "checksum, 1 not an NMEA sentence (no '$')"));
+  EXPECT_THAT(r.output, HasSubstr("gnss: 7 epochs"));
+  EXPECT_THAT(r.output, Not(HasSubstr("nmea.cc")));
+  EXPECT_THAT(r.output, Not(HasSubstr("] ")));  // no glog prefix "W2026... file.cc:N] "
+  // The simulator's progress lines are --v diagnostics now.
+  const CliResult sim =
+      RunCli("simulate --scenario static --duration_s 2 --out " + Path("sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_THAT(sim.output, Not(HasSubstr("simulation.cc")));
+  EXPECT_THAT(sim.output, Not(HasSubstr("cmd_simulate.cc")));
+}
+
 // Keeps the data lines of a CSV whose t_gps_s (first field) is in [t_min, t_max].
 std::string FilterByTime(const std::string& text, double t_min, double t_max) {
   std::stringstream in(text);
