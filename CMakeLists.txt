@@ -15,10 +15,24 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(BRIDGENAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BRIDGENAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(BRIDGENAV_WERROR "Treat warnings as errors" OFF)
+# libFuzzer targets of every parser (fuzz/, docs/reliability.md): needs clang;
+# core and sim are built with ASan + UBSan, nothing else is built.
+option(BRIDGENAV_FUZZ "Build only the libFuzzer targets (clang, ASan, UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-declarations)
 if(BRIDGENAV_WERROR)
   add_compile_options(-Werror)
+endif()
+if(BRIDGENAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BRIDGENAV_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++-14 (scripts/fuzz.sh does)")
+  endif()
+  set(BRIDGENAV_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=fuzzer-no-link ${BRIDGENAV_SANITIZERS} -fno-omit-frame-pointer -g)
+  add_link_options(${BRIDGENAV_SANITIZERS})
+  set(BRIDGENAV_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(BRIDGENAV_BUILD_BENCH OFF CACHE BOOL "" FORCE)
 endif()
 
 # Every dependency is a Debian 12 package installed by scripts/setup.sh.
@@ -47,7 +61,11 @@ endif()
 
 # One target per top-level folder; dependencies are one-way:
 # core <- identification, filters, evaluation, factors <- estimation <- apps.
-foreach(dir core sim identification filters evaluation factors estimation apps bench)
+set(BRIDGENAV_DIRS core sim identification filters evaluation factors estimation apps bench)
+if(BRIDGENAV_FUZZ)
+  set(BRIDGENAV_DIRS core sim fuzz)
+endif()
+foreach(dir ${BRIDGENAV_DIRS})
   if(EXISTS "${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

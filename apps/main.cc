@@ -64,12 +64,12 @@ void PrintSubcommandHelp(const Subcommand& cmd) {
 // the command line win over the file. Unknown keys, keys of other
 // subcommands and invalid values are errors naming file, line and key.
 bridgenav::Status ApplyConfigFile(const std::string& path, const Subcommand& cmd) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const bridgenav::io::YamlMap loaded,
-                             bridgenav::io::LoadYamlMap(path));
-  const YAML::Node& root = loaded.node();
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const int line = kv.first.Mark().line + 1;
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<bridgenav::io::FlatYamlSetting> settings,
+                             bridgenav::io::ReadFlatYamlSettings(path));
+  for (const bridgenav::io::FlatYamlSetting& s : settings) {
+    const std::string& key = s.key;
+    const int line = s.line;
+    const std::string& value = s.value;
     gflags::CommandLineFlagInfo info;
     if (key == "config" || !gflags::GetCommandLineFlagInfo(key.c_str(), &info) ||
         info.filename.find("apps/") == std::string::npos || !FlagBelongsTo(info, cmd)) {
@@ -78,17 +78,6 @@ bridgenav::Status ApplyConfigFile(const std::string& path, const Subcommand& cmd
                                       "'; see bridgenav " + cmd.name + " --help)");
     }
     if (!info.is_default) continue;  // the command line wins
-    std::string value;
-    if (kv.second.IsScalar()) {
-      value = kv.second.Scalar();
-    } else if (kv.second.IsSequence()) {
-      for (const auto& item : kv.second) {
-        if (!item.IsScalar()) return bridgenav::DataError(path, line, key, "nested value");
-        value += (value.empty() ? "" : ",") + item.Scalar();
-      }
-    } else {
-      return bridgenav::DataError(path, line, key, "expected a scalar or a sequence");
-    }
     if (gflags::SetCommandLineOption(key.c_str(), value.c_str()).empty()) {
       return bridgenav::DataError(path, line, key,
                                   "invalid value '" + value + "' for a " + info.type + " flag");

@@ -199,8 +199,8 @@ StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path, InputLog* log) {
     NavState<double>& s = p.state;
     double week, sow, lat_deg, lon_deg;
     BRIDGENAV_RETURN_IF_ERROR(rows.Double(0, "week", &week));
-    if (week < 0 || week != std::floor(week)) {
-      return DataError(path, rows.line(), "week", "must be a non-negative integer");
+    if (week < 0 || week > 9999 || week != std::floor(week)) {
+      return DataError(path, rows.line(), "week", "must be an integer in [0, 9999]");
     }
     BRIDGENAV_RETURN_IF_ERROR(rows.Double(1, "sow_s", &sow));
     s.t = GpsSecondsFromWeek(static_cast<int>(week), sow);

@@ -113,6 +113,7 @@ class Sentence {
     BRIDGENAV_RETURN_IF_ERROR(Double(i, &v, present));
     if (*present) {
       if (v != std::floor(v)) return Error(i, "must be an integer");
+      if (std::abs(v) > 1e6) return Error(i, "integer out of range");
       *out = static_cast<int>(v);
     }
     return Status::Ok();
@@ -124,6 +125,10 @@ class Sentence {
     const std::string_view t = field(i);
     double v = 0;
     BRIDGENAV_RETURN_IF_ERROR(ParseDouble(t, path_, line_, Name(i), &v));
+    // Range first: casting 1e19 to int is undefined (found by fuzz_nmea).
+    if (!(v >= 0.0 && v < 240000.0)) {
+      return Error(i, "UTC time must be hhmmss[.ss], got '" + std::string(t) + "'");
+    }
     const int hh = static_cast<int>(v / 10000), mm = static_cast<int>(v / 100) % 100;
     const double ss = v - hh * 10000 - mm * 100;
     if (t.size() < 6 || hh > 23 || mm > 59 || !(ss >= 0 && ss < 61)) {

@@ -208,7 +208,8 @@ StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
       double week, sow;
       BRIDGENAV_RETURN_IF_ERROR(f.Double(i, "week", &week));
       BRIDGENAV_RETURN_IF_ERROR(f.Double(i + 1, "seconds", &sow));
-      if (week < 0 || week != std::floor(week) || sow < 0 || sow >= kSecondsPerWeek) {
+      if (week < 0 || week > 9999 || week != std::floor(week) || sow < 0 ||
+          sow >= kSecondsPerWeek) {
         return DataError(path, ln, log + " week",
                          "GPS week/seconds out of range: " + std::string(f[i]) + " " +
                              std::string(f[i + 1]));

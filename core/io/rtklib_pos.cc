@@ -140,7 +140,8 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog*
       double week, sow;
       BRIDGENAV_RETURN_IF_ERROR(rows.Double(0, "week", &week));
       BRIDGENAV_RETURN_IF_ERROR(rows.Double(1, "sow_s", &sow));
-      if (week < 0 || week != std::floor(week) || sow < 0 || sow >= kSecondsPerWeek + 1) {
+      if (week < 0 || week > 9999 || week != std::floor(week) || sow < 0 ||
+          sow >= kSecondsPerWeek + 1) {
         return DataError(path, rows.line(), "week", "week/seconds-of-week out of range");
       }
       if (layout.time_system != TimeSystem::kGpst) {
@@ -187,8 +188,8 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog*
     if (q != std::floor(q) || q < 0 || q > 7) {
       return DataError(path, rows.line(), "Q", "solution status must be an integer 0..7");
     }
-    if (ns != std::floor(ns) || ns < 0) {
-      return DataError(path, rows.line(), "ns", "must be a non-negative integer");
+    if (ns != std::floor(ns) || ns < 0 || ns > 1000) {
+      return DataError(path, rows.line(), "ns", "must be an integer in [0, 1000]");
     }
     e.q = static_cast<int>(q);
     e.ns = static_cast<int>(ns);

@@ -95,7 +95,12 @@ StatusOr<YamlMap> YamlMap::Child(const std::string& key) {
 Status YamlMap::CheckNoUnknownKeys() const {
   if (!node_.IsMap()) return Status::Ok();
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    // A sequence or mapping used as a key ("[a]: 1") is no key of ours (and
+    // as<std::string>() would throw: found by fuzz_run_config).
+    if (!kv.first.IsScalar()) {
+      return DataError(file_, kv.first.Mark().line + 1, context_, "a key must be a plain name");
+    }
+    const std::string key = kv.first.Scalar();
     if (!consumed_.count(key)) {
       return DataError(file_, kv.first.Mark().line + 1, Qualified(key), "unknown key");
     }
@@ -118,5 +123,29 @@ BRIDGENAV_YAML_INSTANTIATE(int)
 BRIDGENAV_YAML_INSTANTIATE(bool)
 BRIDGENAV_YAML_INSTANTIATE(std::string)
 #undef BRIDGENAV_YAML_INSTANTIATE
+
+StatusOr<std::vector<FlatYamlSetting>> ReadFlatYamlSettings(const std::string& path) {
+  BRIDGENAV_ASSIGN_OR_RETURN(const YamlMap loaded, LoadYamlMap(path));
+  std::vector<FlatYamlSetting> out;
+  for (const auto& kv : loaded.node()) {
+    const int line = kv.first.Mark().line + 1;
+    if (!kv.first.IsScalar()) return DataError(path, line, "", "a key must be a plain name");
+    FlatYamlSetting s;
+    s.key = kv.first.Scalar();
+    s.line = line;
+    if (kv.second.IsScalar()) {
+      s.value = kv.second.Scalar();
+    } else if (kv.second.IsSequence()) {
+      for (const auto& item : kv.second) {
+        if (!item.IsScalar()) return DataError(path, line, s.key, "nested value");
+        s.value += (s.value.empty() ? "" : ",") + item.Scalar();
+      }
+    } else {
+      return DataError(path, line, s.key, "expected a scalar or a sequence");
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
 
 }  // namespace bridgenav::io

@@ -55,6 +55,17 @@ class YamlMap {
 // noise models): the usual entry point for strict reading.
 StatusOr<YamlMap> LoadYamlMap(const std::string& path);
 
+// One key of a flat settings file (the subcommands' --config): its value is
+// a scalar, or a sequence of scalars joined with commas.
+struct FlatYamlSetting {
+  std::string key;
+  int line = 0;  // 1-based line of the key
+  std::string value;
+};
+// Reads a YAML mapping of scalars and sequences of scalars, in file order.
+// Errors name file, line and key (a non-scalar key, a nested value).
+StatusOr<std::vector<FlatYamlSetting>> ReadFlatYamlSettings(const std::string& path);
+
 }  // namespace bridgenav::io
 
 #endif  // BRIDGENAV_CORE_IO_YAML_UTIL_H_
