@@ -17,6 +17,7 @@ BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
 JOBS=${JOBS:-$(nproc)}
 mkdir -p "$BUILD_DIR"
 if [ -z "${FUZZ_NO_BUILD:-}" ]; then
+bash scripts/setup.sh > /dev/null
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DBRIDGENAV_FUZZ=ON > "$BUILD_DIR/configure.log" || { cat "$BUILD_DIR/configure.log"; exit 1; }
 cmake --build "$BUILD_DIR" -j "$JOBS" > "$BUILD_DIR/build.log" || { tail -50 "$BUILD_DIR/build.log"; exit 1; }

@@ -8,6 +8,7 @@ PACKAGES=(
   libgflags-dev libgoogle-glog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libgeographiclib-dev libfuzzylite-dev libyaml-cpp-dev zlib1g-dev
+  clang-14 libclang-rt-14-dev bc  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

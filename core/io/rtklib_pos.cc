@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/geodesy.h"
 #include "core/io/readers.h"
 #include "core/io/text_util.h"
@@ -215,6 +217,27 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog*
       (*cov)(0, 1) = (*cov)(1, 0) = CovFromSignedSqrt(s[3]);
       (*cov)(1, 2) = (*cov)(2, 1) = CovFromSignedSqrt(s[4]);
       (*cov)(2, 0) = (*cov)(0, 2) = CovFromSignedSqrt(s[5]);
+      // The six numbers must form a covariance: positive semi-definite up to
+      // the rounding of the printed values (relative 1e-3). Otherwise the
+      // rotated ENU diagonal can be 0 or negative, i.e. a "standard
+      // deviation" of 0 (found by fuzz_rtklib_pos: sdxy 8.5 with sdx 1.1, sdy 1.2).
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(*cov);
+      const Eigen::Vector3d lambda = eig.eigenvalues();  // increasing
+      if (!(lambda[0] >= -1e-3 * lambda[2])) {
+        return DataError(path, rows.line(), names[3],
+                         std::string("the deviations ") + names[0] + ", " + names[1] + ", " +
+                             names[2] + " and covariances " + names[3] + ", " + names[4] +
+                             ", " + names[5] + " do not form a covariance matrix (smallest "
+                             "eigenvalue " + FormatDouble(lambda[0]) + ")");
+      }
+      return Status::Ok();
+    };
+    // Standard deviations from a rotated covariance: each must stay > 0.
+    auto check_rotated = [&](const Eigen::Matrix3d& cov_enu, const char* name) -> Status {
+      if (!(cov_enu.diagonal().minCoeff() > 0.0)) {
+        return DataError(path, rows.line(), name,
+                         "covariance has a zero variance in E, N or U (singular)");
+      }
       return Status::Ok();
     };
     static const char* const kLlhStd[6] = {"sdn_m",  "sde_m",  "sdu_m",
@@ -235,6 +258,7 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog*
     Eigen::Matrix3d cov;
     BRIDGENAV_RETURN_IF_ERROR(read_cov(i, ecef ? kXyzStd : kLlhStd, &cov, nullptr));
     e.cov_enu = C_enu_file * cov * C_enu_file.transpose();
+    BRIDGENAV_RETURN_IF_ERROR(check_rotated(e.cov_enu, ecef ? "sdx_m" : "sdn_m"));
     i += 6 + 2;  // age, ratio: not used
     if (static_cast<int>(rows.size()) == base + 9) {
       Eigen::Vector3d v;
@@ -249,6 +273,7 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog*
       if (e.has_velocity) {
         e.v_enu = C_enu_file * v;
         e.vcov_enu = C_enu_file * cov * C_enu_file.transpose();
+        BRIDGENAV_RETURN_IF_ERROR(check_rotated(e.vcov_enu, ecef ? "sdvx_mps" : "sdvn_mps"));
       }
     }
     out.push_back(e);

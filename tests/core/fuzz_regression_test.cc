@@ -39,5 +39,17 @@ TEST(FuzzRegressionTest, RunConfigWithASequenceAsKey) {
   EXPECT_THAT(config.status().message(), HasSubstr("a key must be a plain name"));
 }
 
+// fuzz_rtklib_pos (fuzz invariant, no sanitizer): sdxy 8.5 with sdx 1.1 and
+// sdy 1.2 is no covariance; rotated into ENU it gave a standard deviation of
+// exactly 0, silently.
+TEST(FuzzRegressionTest, RtklibCovarianceThatIsNotPositiveDefinite) {
+  const std::string path = Input("rtklib_pos_covariance_not_positive.pos");
+  const auto gnss = io::ReadRtklibPos(path);
+  ASSERT_FALSE(gnss.ok());
+  EXPECT_THAT(gnss.status().message(),
+              HasSubstr(path + ":2: field 'sdxy_m': the deviations sdx_m, sdy_m, sdz_m and "
+                               "covariances sdxy_m, sdyz_m, sdzx_m do not form a covariance"));
+}
+
 }  // namespace
 }  // namespace bridgenav
