@@ -34,6 +34,13 @@ class HeaderedCsv {
     std::string line;
     while (reader_.Next(&line)) {
       if (IsBlankOrComment(line)) continue;
+      for (const char c : line) {
+        const unsigned char u = static_cast<unsigned char>(c);
+        if ((u < 0x20 && c != '\t' && c != '\r') || u >= 0x7f) {
+          return DataError(path, reader_.line_number(), "",
+                           "header line is not text (binary data?): " + Excerpt(line));
+        }
+      }
       std::vector<std::string_view> names;
       SplitDelimited(line, ',', &names);
       header_line_ = reader_.line_number();

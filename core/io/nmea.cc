@@ -175,6 +175,7 @@ struct Date {
 
 // Epoch under construction.
 struct Pending {
+  int line = 0;       // line of the epoch's first sentence
   double tod = -1.0;  // UTC seconds of day
   Date date;          // from RMC of this epoch
   NmeaEpoch e;
@@ -228,6 +229,7 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     if (epochs.empty() || epochs.back().tod != tod) {
       epochs.emplace_back();
       epochs.back().tod = tod;
+      epochs.back().line = reader.line_number();
     }
     return &epochs.back();
   };
@@ -445,7 +447,7 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     e.sample.t = GpsSecondsFromUtcCalendar(
         {p.date.y, p.date.m, p.date.d, hh, mm, p.tod - hh * 3600.0 - mm * 60.0});
     if (!out.empty() && !(e.sample.t > out.back().sample.t)) {
-      return DataError(path, 0, "time",
+      return DataError(path, p.line, "time",
                        "epoch at " + FormatGpst(e.sample.t) +
                            " GPST is not after the previous " +
                            FormatGpst(out.back().sample.t) + " (time must increase)");

@@ -25,6 +25,8 @@ Status LineReader::Open(const std::string& path) {
     return status_;
   }
   gzbuffer(static_cast<gzFile>(gz_), 1 << 17);
+  buffer_.resize(1 << 16);
+  pos_ = end_ = 0;
   return Status::Ok();
 }
 
@@ -32,31 +34,43 @@ bool LineReader::Next(std::string* line) {
   line->clear();
   if (gz_ == nullptr || !status_.ok()) return false;
   gzFile f = static_cast<gzFile>(gz_);
-  char buf[4096];
   bool got_any = false;
   while (true) {
-    if (gzgets(f, buf, sizeof(buf)) == nullptr) {
+    if (pos_ == end_) {
+      const int n = gzread(f, buffer_.data(), static_cast<unsigned>(buffer_.size()));
       int err = Z_OK;
       const char* msg = gzerror(f, &err);
-      if (err != Z_OK && err != Z_BUF_ERROR) {
+      // Z_BUF_ERROR: a truncated gzip stream; what was read is the last,
+      // unterminated line.
+      if (n < 0 || (err != Z_OK && err != Z_BUF_ERROR)) {
         status_ = Status::Error(path_ + ":" + std::to_string(line_number_ + 1) +
                                 ": read error: " + msg);
         return false;
       }
-      // Z_BUF_ERROR: a truncated gzip stream; what was read is the last,
-      // unterminated line.
-      if (!got_any) return false;
-      terminated_ = false;
-      break;
+      if (n == 0) {
+        if (!got_any) return false;
+        terminated_ = false;
+        break;
+      }
+      pos_ = 0;
+      end_ = static_cast<size_t>(n);
     }
     got_any = true;
-    const size_t n = std::strlen(buf);
-    if (n > 0 && buf[n - 1] == '\n') {
-      line->append(buf, n - 1);
+    const char* start = buffer_.data() + pos_;
+    const char* nl = static_cast<const char*>(std::memchr(start, '\n', end_ - pos_));
+    const size_t take = nl != nullptr ? static_cast<size_t>(nl - start) : end_ - pos_;
+    line->append(start, take);
+    pos_ += take + (nl != nullptr ? 1 : 0);
+    if (line->size() > kMaxLineBytes) {
+      status_ = Status::Error(path_ + ":" + std::to_string(line_number_ + 1) +
+                              ": line longer than " + std::to_string(kMaxLineBytes) +
+                              " bytes (not a text file?)");
+      return false;
+    }
+    if (nl != nullptr) {
       terminated_ = true;
       break;
     }
-    line->append(buf, n);
   }
   if (!line->empty() && line->back() == '\r') line->pop_back();
   ++line_number_;

@@ -21,9 +21,13 @@ namespace bridgenav::io {
 // Reads a text file line by line. Files compressed with gzip are
 // decompressed on the fly (zlib gzopen reads plain files unchanged), so
 // "x.csv" and "x.csv.gz" are read the same way. Line endings "\n" and
-// "\r\n" are accepted; the terminator is not returned.
+// "\r\n" are accepted; the terminator is not returned. Lines are returned
+// whole, NUL bytes included (binary noise must not end a line early), and a
+// line longer than kMaxLineBytes is a read error (not a text file).
 class LineReader {
  public:
+  static constexpr size_t kMaxLineBytes = 1 << 20;
+
   LineReader() = default;
   ~LineReader();
   LineReader(const LineReader&) = delete;
@@ -43,6 +47,8 @@ class LineReader {
 
  private:
   void* gz_ = nullptr;  // gzFile
+  std::vector<char> buffer_;  // decompressed bytes not yet returned: [pos_, end_)
+  size_t pos_ = 0, end_ = 0;
   std::string path_;
   int line_number_ = 0;
   bool terminated_ = true;

@@ -1,0 +1,2 @@
+name: x
+gyro_bias_typo_dph: 3

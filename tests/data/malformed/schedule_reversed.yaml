@@ -1,0 +1,2 @@
+outages:
+  - {start_s: 150, end_s: 120}
