@@ -59,7 +59,8 @@ Status Convert() {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
   }
   if (!FLAGS_reference.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
+    BRIDGENAV_ASSIGN_OR_RETURN(
+        ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   }
   // All outputs appear together or not at all (staged, then moved into --out;
   // errors name the final paths, and a failed run leaves no new directory).
@@ -68,39 +69,49 @@ Status Convert() {
   const std::string out = staged.staging_dir() + "/";
   if (!FLAGS_imu.empty()) {
     const ImuSequenceStats& st = imu.stats;
-    std::printf("imu: %zu samples %s .. %s, nominal dt %.6f s; %lld duplicates, %lld out of "
-                "order dropped, %lld gaps, %lld repeated values, %lld partial lines%s\n",
-                imu.samples.size(), FormatGpst(imu.samples.front().t).c_str(),
-                FormatGpst(imu.samples.back().t).c_str(), st.nominal_dt,
-                static_cast<long long>(st.duplicates_dropped),
-                static_cast<long long>(st.out_of_order_dropped),
-                static_cast<long long>(st.gaps), static_cast<long long>(st.repeated_values),
-                static_cast<long long>(st.partial_lines_skipped),
-                SkippedNote(FLAGS_imu).c_str());
-    BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteImuCsv(out + "imu.csv", imu.samples)));
-    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKfGinsImu(out + "imu.txt", imu.samples)));
+    std::printf(
+        "imu: %zu samples %s .. %s, nominal dt %.6f s; %lld duplicates, %lld out of "
+        "order dropped, %lld gaps, %lld repeated values, %lld partial lines%s\n",
+        imu.samples.size(), FormatGpst(imu.samples.front().t).c_str(),
+        FormatGpst(imu.samples.back().t).c_str(), st.nominal_dt,
+        static_cast<long long>(st.duplicates_dropped),
+        static_cast<long long>(st.out_of_order_dropped), static_cast<long long>(st.gaps),
+        static_cast<long long>(st.repeated_values),
+        static_cast<long long>(st.partial_lines_skipped), SkippedNote(FLAGS_imu).c_str());
+    BRIDGENAV_RETURN_IF_ERROR(
+        staged.InTarget(io::WriteImuCsv(out + "imu.csv", imu.samples)));
+    if (FLAGS_to_kfgins)
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKfGinsImu(out + "imu.txt", imu.samples)));
   }
   if (!FLAGS_gnss.empty()) {
     std::printf("gnss: %zu epochs %s .. %s%s\n", gnss.samples.size(),
                 gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.front().t).c_str(),
                 gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str(),
                 SkippedNote(FLAGS_gnss).c_str());
-    BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteGnssCsv(out + "gnss.csv", gnss.samples)));
+    BRIDGENAV_RETURN_IF_ERROR(
+        staged.InTarget(io::WriteGnssCsv(out + "gnss.csv", gnss.samples)));
     if (FLAGS_to_kfgins) {
-      BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(
-          io::WriteKfGinsGnss(out + "gnss.txt", gnss.samples, FLAGS_kfgins_gnss_columns)));
+      BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKfGinsGnss(
+          out + "gnss.txt", gnss.samples, FLAGS_kfgins_gnss_columns)));
     }
     if (FLAGS_to_kml) {
-      BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss")));
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss")));
     }
   }
   if (!FLAGS_reference.empty()) {
     std::printf("reference: %zu epochs%s%s\n", ref.size(),
                 !ref.empty() && !ref.front().has_attitude ? " (no attitude)" : "",
                 SkippedNote(FLAGS_reference).c_str());
-    BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteTrajectoryCsv(out + "reference.csv", ref)));
-    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKfGinsTruth(out + "truth.nav", ref)));
-    if (FLAGS_to_kml) BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKml(out + "reference.kml", ref, "reference")));
+    BRIDGENAV_RETURN_IF_ERROR(
+        staged.InTarget(io::WriteTrajectoryCsv(out + "reference.csv", ref)));
+    if (FLAGS_to_kfgins)
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKfGinsTruth(out + "truth.nav", ref)));
+    if (FLAGS_to_kml)
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKml(out + "reference.kml", ref, "reference")));
   }
   BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(staged.CommitAll()));
   std::printf("written to %s\n", FLAGS_out.c_str());
@@ -111,11 +122,14 @@ int RunConvert() { return ExitCode("convert", Convert()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "convert",
-    "convert IMU/GNSS/reference files of any supported format to the project CSV (+KF-GINS, KML)",
+    "convert IMU/GNSS/reference files of any supported format to the project CSV "
+    "(+KF-GINS, KML)",
     "bridgenav convert [--imu F --format csv|kfgins|drive0708|columns [--tag F.tag] "
     "[--gps_week W] [--columns_* ... --imu_time_tag end|start --imu_axes y,x,-z]] "
-    "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR [--to_kfgins] [--to_kml]",
-    "cmd_convert.cc", &RunConvert,
+    "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR "
+    "[--to_kfgins] [--to_kml]",
+    "cmd_convert.cc",
+    &RunConvert,
     {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out", "kfgins_gnss_columns"}});
 
 }  // namespace

@@ -76,8 +76,9 @@ Status Evaluate() {
   BRIDGENAV_RETURN_IF_ERROR(options.Validate().WithContext("--eval_rate_hz"));
   BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution,
                              io::ReadTrajectoryAnyFormat(FLAGS_solution, FlagInputLog()));
-  BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory reference,
-                             io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const Trajectory reference,
+      io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   if (reference.empty()) return Status::Error(FLAGS_reference + ": no epochs");
   BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<TimeWindow> outages,
                              Outages(reference.front().state.t));

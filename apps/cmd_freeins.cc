@@ -5,12 +5,12 @@
 // noisy one). The IMU is streamed through the propagator (core/imu_source.h)
 // and the output trajectory is written point by point, so memory does not
 // grow with the record.
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <memory>
-
-#include <gflags/gflags.h>
-#include <glog/logging.h>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
@@ -31,7 +31,8 @@ namespace {
 // `first` (already read from `rest` to find the start), then the rest.
 class FirstAgainImuSource final : public ImuSource {
  public:
-  FirstAgainImuSource(const ImuSample& first, ImuSource* rest) : first_(first), rest_(rest) {}
+  FirstAgainImuSource(const ImuSample& first, ImuSource* rest)
+      : first_(first), rest_(rest) {}
   StatusOr<bool> Next(ImuSample* sample) override {
     if (!first_done_) {
       first_done_ = true;
@@ -54,18 +55,21 @@ Status FreeIns() {
   if (!(FLAGS_freeins_output_rate_hz >= 0.0)) {
     return Status::Error("--freeins_output_rate_hz: must be >= 0");
   }
-  BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const Trajectory ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   if (ref.empty()) return Status::Error(FLAGS_reference + ": no epochs");
   std::vector<TimeWindow> outages;
   if (!FLAGS_gnss.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
+    BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss,
+                               io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
     outages = DetectOutages(gnss, FLAGS_freeins_min_outage_s);
   }
   // Start at the first reference epoch the IMU covers (the first IMU sample
   // integrates over (t - dt, t]), so no interpolation error enters the
   // initial state.
   ImuData held;  // formats other than the project CSV are read whole
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> source, OpenImuFromFlags(&held));
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> source,
+                             OpenImuFromFlags(&held));
   ImuSample first_sample;
   BRIDGENAV_ASSIGN_OR_RETURN(const bool any, source->Next(&first_sample));
   if (!any) return Status::Error(FLAGS_imu + ": no IMU samples");
@@ -100,9 +104,9 @@ Status FreeIns() {
     p.source = SolutionSource::kFreeInertial;
     return writer.Append(p);
   };
-  BRIDGENAV_ASSIGN_OR_RETURN(const ImuPropagatorStats stats,
-                             PropagateFreeInertial(first->state, &imu, on_state)
-                                 .WithContext(FLAGS_imu));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const ImuPropagatorStats stats,
+      PropagateFreeInertial(first->state, &imu, on_state).WithContext(FLAGS_imu));
   if (!sampler.last()) return Status::Error("the IMU ends before the reference starts");
 
   // Horizontal drift at sample i; at the end, at the last common epoch.
@@ -124,8 +128,9 @@ Status FreeIns() {
     BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> again,
                                OpenImuFromFlags(&held, &quiet));
     ImuPropagator propagator(*start, again.get());
-    BRIDGENAV_ASSIGN_OR_RETURN(const bool reached,
-                               propagator.PropagateTo(outages[i].end).WithContext(FLAGS_imu));
+    BRIDGENAV_ASSIGN_OR_RETURN(
+        const bool reached,
+        propagator.PropagateTo(outages[i].end).WithContext(FLAGS_imu));
     if (reached) {
       outage_drift[i] = EnuDifference(end->lla, propagator.state().lla).head<2>().norm();
     }
@@ -138,11 +143,12 @@ Status FreeIns() {
               FormatGpst(t0).c_str());
   // drift_start_m, drift_end_m: since t0; outage_drift_m: at the outage end,
   // free-inertial from the reference state at the outage start.
-  std::printf("%-8s %12s %12s %14s %14s %15s\n", "outage", "start_s", "end_s", "drift_start_m",
-              "drift_end_m", "outage_drift_m");
+  std::printf("%-8s %12s %12s %14s %14s %15s\n", "outage", "start_s", "end_s",
+              "drift_start_m", "drift_end_m", "outage_drift_m");
   for (size_t i = 0; i < outages.size(); ++i) {
-    std::printf("%-8zu %12.1f %12.1f %14.6f %14.6f %15.6f\n", i + 1, outages[i].start - t0,
-                outages[i].end - t0, drift(2 * i), drift(2 * i + 1), outage_drift[i]);
+    std::printf("%-8zu %12.1f %12.1f %14.6f %14.6f %15.6f\n", i + 1,
+                outages[i].start - t0, outages[i].end - t0, drift(2 * i),
+                drift(2 * i + 1), outage_drift[i]);
   }
   std::printf("%-8s %12s %12s %14s\n", "elapsed", "t_s", "", "drift_m");
   for (size_t k = 0; k < 3; ++k) {
@@ -172,9 +178,12 @@ int RunFreeIns() { return ExitCode("freeins", FreeIns()); }
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "freeins",
     "free-inertial navigation from the reference's initial state; drift at outages",
-    "bridgenav freeins --imu imu.csv [--format F ...] --reference reference.csv [--gnss gnss.csv] [--out traj.csv]"
+    "bridgenav freeins --imu imu.csv [--format F ...] --reference reference.csv [--gnss "
+    "gnss.csv] [--out traj.csv]"
     " [--freeins_output_rate_hz HZ]",
-    "cmd_freeins.cc", &RunFreeIns, {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out"}});
+    "cmd_freeins.cc",
+    &RunFreeIns,
+    {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

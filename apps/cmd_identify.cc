@@ -5,19 +5,19 @@
 // (core/io/readers.h); this file parses the flags, reads the record, calls the
 // library and writes the outputs atomically (all outputs are prepared before
 // any is committed).
+#include <gflags/gflags.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <utility>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include <gflags/gflags.h>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
@@ -90,30 +90,34 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
   std::vector<std::string> out;
   const double T = static_cast<double>(result.n_samples) * result.dt_s;
   for (int a = 0; a < identification::kNumAxes; ++a) {
-    const AxisNoiseModel& m = (identification::IsGyroAxis(a) ? model.gyro : model.accel)
-        [identification::SensorComponent(a)];
-    const std::string label = std::string(identification::AxisLabel(a)) + " 1GMP (" +
-                              m.method + ")";
+    const AxisNoiseModel& m =
+        (identification::IsGyroAxis(a) ? model.gyro
+                                       : model.accel)[identification::SensorComponent(a)];
+    const std::string label =
+        std::string(identification::AxisLabel(a)) + " 1GMP (" + m.method + ")";
     if (!(m.gm_sigma > 0.0)) {
-      out.push_back(label + ": no correlated term found; the model has none on this axis");
+      out.push_back(label +
+                    ": no correlated term found; the model has none on this axis");
       continue;
     }
     const double beta = m.gm_beta_per_s;
     char buf[320];
     if (beta * T < 10.0) {
-      std::snprintf(buf, sizeof(buf),
-                    "%s: the %.6g s record holds only %.3g correlation times (Tc %.6g s); "
-                    "beta is uncertain by about %.0f %% (sqrt(2 / (beta T)), AR(1) "
-                    "asymptotics); use a record of at least 10 Tc = %.6g s",
-                    label.c_str(), T, beta * T, 1.0 / beta, 100.0 * std::sqrt(2.0 / (beta * T)),
-                    10.0 / beta);
+      std::snprintf(
+          buf, sizeof(buf),
+          "%s: the %.6g s record holds only %.3g correlation times (Tc %.6g s); "
+          "beta is uncertain by about %.0f %% (sqrt(2 / (beta T)), AR(1) "
+          "asymptotics); use a record of at least 10 Tc = %.6g s",
+          label.c_str(), T, beta * T, 1.0 / beta, 100.0 * std::sqrt(2.0 / (beta * T)),
+          10.0 / beta);
       out.push_back(buf);
     }
     if (beta * result.dt_s > 1.0) {
-      std::snprintf(buf, sizeof(buf),
-                    "%s: Tc %.3g s is shorter than the sample interval %.3g s (beta dt = %.3g): "
-                    "the process cannot be told from white noise",
-                    label.c_str(), 1.0 / beta, result.dt_s, beta * result.dt_s);
+      std::snprintf(
+          buf, sizeof(buf),
+          "%s: Tc %.3g s is shorter than the sample interval %.3g s (beta dt = %.3g): "
+          "the process cannot be told from white noise",
+          label.c_str(), 1.0 / beta, result.dt_s, beta * result.dt_s);
       out.push_back(buf);
     }
     const identification::AxisIdentification& ax = result.axes[a];
@@ -125,7 +129,8 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
       out.push_back(buf);
     }
     const double tc_min = result.options.allan_fit.gm_tc_min_s;
-    if (m.method == "allan" && tc_min > 0.0 && std::abs(1.0 / beta - tc_min) <= 1e-6 * tc_min) {
+    if (m.method == "allan" && tc_min > 0.0 &&
+        std::abs(1.0 / beta - tc_min) <= 1e-6 * tc_min) {
       std::snprintf(buf, sizeof(buf),
                     "%s: Tc sits at the lower bound %.3g s of the Allan fit: no interior "
                     "optimum",
@@ -143,7 +148,8 @@ Status CheckOutputDirectory(const std::string& flag, const std::string& path) {
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-    return FieldError(flag, "directory '" + dir.string() + "' of '" + path + "' does not exist");
+    return FieldError(
+        flag, "directory '" + dir.string() + "' of '" + path + "' does not exist");
   }
   return Status::Ok();
 }
@@ -183,8 +189,10 @@ Status Identify() {
   }
 
   for (const auto& [flag, path] :
-       {std::pair<const char*, const std::string&>{"out", FLAGS_out}, {"table", FLAGS_table},
-        {"table_csv", FLAGS_table_csv}, {"allan_csv", FLAGS_allan_csv}}) {
+       {std::pair<const char*, const std::string&>{"out", FLAGS_out},
+        {"table", FLAGS_table},
+        {"table_csv", FLAGS_table_csv},
+        {"allan_csv", FLAGS_allan_csv}}) {
     BRIDGENAV_RETURN_IF_ERROR(CheckOutputDirectory(flag, path));
   }
 
@@ -282,11 +290,15 @@ int RunIdentify() {
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "identify",
-    "stochastic error identification of a static IMU record: Table 2, Allan curves, noise model",
-    "bridgenav identify --imu FILE [--format csv|columns|adis16405] --rate HZ --lod 2,6,8 "
+    "stochastic error identification of a static IMU record: Table 2, Allan curves, "
+    "noise model",
+    "bridgenav identify --imu FILE [--format csv|columns|adis16405] --rate HZ --lod "
+    "2,6,8 "
     "--methods acf,yw,burg,mcov,allan,ml --out noise_model.yaml --table table2.md "
     "[--allan_csv allan.csv]",
-    "cmd_identify.cc", &RunIdentify, {BRIDGENAV_IMU_INPUT_FLAGS, "out"}});
+    "cmd_identify.cc",
+    &RunIdentify,
+    {BRIDGENAV_IMU_INPUT_FLAGS, "out"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

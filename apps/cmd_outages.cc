@@ -22,7 +22,8 @@ Status Outages() {
   }
   BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
                              sim::LoadOutageSchedule(FLAGS_schedule));
-  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
+  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss,
+                             io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
   BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageReport report, sim::ApplyOutages(schedule, &gnss));
   BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(FLAGS_out, gnss.samples));
   for (size_t i = 0; i < schedule.windows.size(); ++i) {
@@ -41,8 +42,11 @@ int RunOutages() { return ExitCode("outages", Outages()); }
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "outages",
     "cut GNSS epochs of any record (simulated or real) by an outage schedule",
-    "bridgenav outages --gnss in.csv|in.pos|in.nmea --schedule outages.yaml --out out.csv",
-    "cmd_outages.cc", &RunOutages, {"gnss", "out", "strict_input"}});
+    "bridgenav outages --gnss in.csv|in.pos|in.nmea --schedule outages.yaml --out "
+    "out.csv",
+    "cmd_outages.cc",
+    &RunOutages,
+    {"gnss", "out", "strict_input"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -66,11 +66,13 @@ StatusOr<RunConfig> EffectiveConfig() {
 Status OpenImu(const RunConfig& c, std::unique_ptr<ImuSource>* source, ImuData* held) {
   switch (c.imu.format) {
     case ImuFormat::kCsv: {
-      BRIDGENAV_ASSIGN_OR_RETURN(*source, io::OpenImuCsvStream(c.imu.file, FlagInputLog()));
+      BRIDGENAV_ASSIGN_OR_RETURN(*source,
+                                 io::OpenImuCsvStream(c.imu.file, FlagInputLog()));
       return Status::Ok();
     }
     case ImuFormat::kKfGins: {
-      BRIDGENAV_ASSIGN_OR_RETURN(*held, io::ReadKfGinsImu(c.imu.file, c.imu.gps_week, FlagInputLog()));
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          *held, io::ReadKfGinsImu(c.imu.file, c.imu.gps_week, FlagInputLog()));
       break;
     }
     case ImuFormat::kDrive0708: {
@@ -94,11 +96,13 @@ Status Run() {
   BRIDGENAV_ASSIGN_OR_RETURN(const ImuNoiseModel noise, ReadNoiseModel(config.noise.model_file));
   BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions options,
                              filters::NavigationOptionsFromConfig(config, noise));
-  BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file, FlagInputLog()));
+  BRIDGENAV_ASSIGN_OR_RETURN(const GnssData gnss,
+                             io::ReadGnssAnyFormat(config.gnss.file, FlagInputLog()));
   Trajectory reference;
   if (!config.init.reference_file.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(reference, io::ReadTrajectoryAnyFormat(config.init.reference_file,
-                                                                   FlagInputLog()));
+    BRIDGENAV_ASSIGN_OR_RETURN(
+        reference,
+        io::ReadTrajectoryAnyFormat(config.init.reference_file, FlagInputLog()));
   }
   std::unique_ptr<ImuSource> raw;
   ImuData held;

@@ -22,19 +22,23 @@ DEFINE_string(reference, "",
 DEFINE_int32(kfgins_gnss_columns, 0,
              "KF-GINS gnss.txt layout: 13 (with velocity, KF-GINS order), 7 (position only) or "
              "0 = 13 when every epoch has a velocity, else 7");
-DEFINE_string(format, "",
-              "Format of --imu: csv (project CSV, default) | kfgins (--gps_week) | drive0708 "
-              "(--tag) | columns (any column CSV: --columns_*, --imu_time_tag, --imu_axes) | "
-              "adis16405");
+DEFINE_string(
+    format, "",
+    "Format of --imu: csv (project CSV, default) | kfgins (--gps_week) | drive0708 "
+    "(--tag) | columns (any column CSV: --columns_*, --imu_time_tag, --imu_axes) | "
+    "adis16405");
 DEFINE_string(tag, "", "drive0708 IMU: RTKLIB .tag time-tag file (default: <imu>.tag)");
-DEFINE_int32(gps_week, -1,
-             "GPS week of seconds-of-week time stamps: --format kfgins, or --format columns "
-             "whose time column is seconds of week (-1 = absolute GPS seconds)");
-DEFINE_double(rate, 0.0,
-              "Sample rate of the IMU record [Hz]; required for --format columns/adis16405 "
-              "without a time column, else checked against the time stamps (1 %)");
+DEFINE_int32(
+    gps_week, -1,
+    "GPS week of seconds-of-week time stamps: --format kfgins, or --format columns "
+    "whose time column is seconds of week (-1 = absolute GPS seconds)");
+DEFINE_double(
+    rate, 0.0,
+    "Sample rate of the IMU record [Hz]; required for --format columns/adis16405 "
+    "without a time column, else checked against the time stamps (1 %)");
 DEFINE_string(columns_gyro, "0,1,2", "--format columns: 0-based gyro x,y,z columns");
-DEFINE_string(columns_acc, "3,4,5", "--format columns: 0-based accelerometer x,y,z columns");
+DEFINE_string(columns_acc, "3,4,5",
+              "--format columns: 0-based accelerometer x,y,z columns");
 DEFINE_string(columns_gyro_unit, "dps", "--format columns: gyro unit dps | rad_per_s");
 DEFINE_string(columns_acc_unit, "g", "--format columns: accelerometer unit g | mps2");
 DEFINE_int32(columns_header_lines, 1, "--format columns: lines before the data");
@@ -42,13 +46,16 @@ DEFINE_int32(columns_time, -1,
              "--format columns: 0-based time column, -1 = none (rows at --rate)");
 DEFINE_double(columns_time_unit_s, 1.0,
               "--format columns: seconds per unit of the time column (0.001 for ms)");
-DEFINE_string(columns_delimiter, ",", "--format columns: field delimiter , | ; | tab | space");
-DEFINE_string(imu_time_tag, "end",
-              "--format columns: the time stamp names the end (end, the project's convention) "
-              "or the start (start) of the sample's interval");
-DEFINE_string(imu_axes, "",
-              "--format columns: sensor axis and sign for body x,y,z (right, forward, up), "
-              "e.g. y,x,-z for a forward-right-down IMU; empty = the sensor is RFU");
+DEFINE_string(columns_delimiter, ",",
+              "--format columns: field delimiter , | ; | tab | space");
+DEFINE_string(
+    imu_time_tag, "end",
+    "--format columns: the time stamp names the end (end, the project's convention) "
+    "or the start (start) of the sample's interval");
+DEFINE_string(
+    imu_axes, "",
+    "--format columns: sensor axis and sign for body x,y,z (right, forward, up), "
+    "e.g. y,x,-z for a forward-right-down IMU; empty = the sensor is RFU");
 DEFINE_string(solution, "",
               "run: estimator fs (FIS-SOEKF) | soekf | soekf-gm | ekf | ekf-rw "
               "[filter.solution]; evaluate: the solution trajectory file (formats as --reference)");
@@ -56,9 +63,10 @@ DEFINE_string(lever_arm_m, "",
               "Lever arm x,y,z in the body frame right,forward,up [m]; run: GNSS antenna from "
               "the IMU [sensor.lever_arm_m]; evaluate: reference point from the solution point");
 
-DEFINE_bool(strict_input, false,
-            "Treat skipped input (a wrong checksum or CRC, a truncated last line, line noise, "
-            "dropped duplicate or out-of-order IMU rows) as an error instead of a warning");
+DEFINE_bool(
+    strict_input, false,
+    "Treat skipped input (a wrong checksum or CRC, a truncated last line, line noise, "
+    "dropped duplicate or out-of-order IMU rows) as an error instead of a warning");
 
 namespace bridgenav::apps {
 
@@ -85,7 +93,8 @@ Status ParseThreeInts(const std::string& flag, const std::string& text, int out[
     char* end = nullptr;
     const long v = std::strtol(item.c_str(), &end, 10);
     if (i >= 3 || item.empty() || *end != '\0' || v < 0 || v > 10000) {
-      return FlagError(flag, "expected three non-negative column indices, got '" + text + "'");
+      return FlagError(flag,
+                       "expected three non-negative column indices, got '" + text + "'");
     }
     out[i++] = static_cast<int>(v);
   }
@@ -96,8 +105,10 @@ Status ParseThreeInts(const std::string& flag, const std::string& text, int out[
 // --format columns: the layout of the --columns_* flags.
 StatusOr<io::ImuColumnsOptions> ColumnsFromFlags() {
   io::ImuColumnsOptions opt;
-  BRIDGENAV_RETURN_IF_ERROR(ParseThreeInts("columns_gyro", FLAGS_columns_gyro, opt.gyro_columns));
-  BRIDGENAV_RETURN_IF_ERROR(ParseThreeInts("columns_acc", FLAGS_columns_acc, opt.acc_columns));
+  BRIDGENAV_RETURN_IF_ERROR(
+      ParseThreeInts("columns_gyro", FLAGS_columns_gyro, opt.gyro_columns));
+  BRIDGENAV_RETURN_IF_ERROR(
+      ParseThreeInts("columns_acc", FLAGS_columns_acc, opt.acc_columns));
   if (FLAGS_columns_gyro_unit == "dps") {
     opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kDegPerS;
   } else if (FLAGS_columns_gyro_unit == "rad_per_s") {
@@ -137,8 +148,8 @@ Status CheckColumnsOnlyFlags(const std::string& format) {
                                      "' has its own fixed axes)");
   }
   if (FLAGS_imu_time_tag != "end") {
-    return FlagError("imu_time_tag", "applies to --format columns only (format '" + format +
-                                         "' tags the end of the interval)");
+    return FlagError("imu_time_tag", "applies to --format columns only (format '" +
+                                         format + "' tags the end of the interval)");
   }
   return Status::Ok();
 }
@@ -148,11 +159,13 @@ StatusOr<ImuData> ReadImuFile(const std::string& format) {
   BRIDGENAV_RETURN_IF_ERROR(CheckColumnsOnlyFlags(format));
   if (format == "csv") return io::ReadImuCsv(FLAGS_imu, log);
   if (format == "kfgins") {
-    if (FLAGS_gps_week < 0) return FlagError("gps_week", "required (>= 0) by --format kfgins");
+    if (FLAGS_gps_week < 0)
+      return FlagError("gps_week", "required (>= 0) by --format kfgins");
     return io::ReadKfGinsImu(FLAGS_imu, FLAGS_gps_week, log);
   }
   if (format == "drive0708") {
-    return io::ReadDrive0708Imu(FLAGS_imu, FLAGS_tag.empty() ? FLAGS_imu + ".tag" : FLAGS_tag,
+    return io::ReadDrive0708Imu(FLAGS_imu,
+                                FLAGS_tag.empty() ? FLAGS_imu + ".tag" : FLAGS_tag,
                                 io::DefaultDrive0708Options(), log);
   }
   io::ImuColumnsOptions opt;
@@ -175,14 +188,16 @@ StatusOr<ImuData> ReadImuFile(const std::string& format) {
   if (FLAGS_imu_time_tag == "start") {
     opt.time_tag = io::ImuColumnsOptions::TimeTag::kStart;
   } else if (FLAGS_imu_time_tag != "end") {
-    return FlagError("imu_time_tag", "expected end or start, got '" + FLAGS_imu_time_tag + "'");
+    return FlagError("imu_time_tag",
+                     "expected end or start, got '" + FLAGS_imu_time_tag + "'");
   }
   if (!FLAGS_imu_axes.empty()) {
     BRIDGENAV_RETURN_IF_ERROR(
         io::ParseImuAxes(FLAGS_imu_axes, &opt.C_bs).WithContext("field 'imu_axes'"));
   }
   const Status valid = opt.Validate();
-  if (!valid.ok()) return FlagError("format", "--format " + format + ": " + valid.message());
+  if (!valid.ok())
+    return FlagError("format", "--format " + format + ": " + valid.message());
   return io::ReadImuColumnsCsv(FLAGS_imu, opt, log);
 }
 
@@ -199,8 +214,9 @@ StatusOr<ImuData> ReadImuFromFlags() {
     const double dt_flag = 1.0 / FLAGS_rate;
     if (std::abs(imu.stats.nominal_dt - dt_flag) > 0.01 * dt_flag) {
       char buf[160];
-      std::snprintf(buf, sizeof(buf), "--rate %.6g Hz disagrees with the record's %.6g Hz",
-                    FLAGS_rate, 1.0 / imu.stats.nominal_dt);
+      std::snprintf(buf, sizeof(buf),
+                    "--rate %.6g Hz disagrees with the record's %.6g Hz", FLAGS_rate,
+                    1.0 / imu.stats.nominal_dt);
       return DataError(FLAGS_imu, 0, "rate", buf);
     }
   }

@@ -48,10 +48,11 @@ namespace bridgenav::apps {
 io::InputLog* FlagInputLog();
 // The common flag names of IMU input: a subcommand that reads --imu lists
 // these in Subcommand::common_flags (kImuInputFlags).
-#define BRIDGENAV_IMU_INPUT_FLAGS                                                    \
-  "imu", "format", "tag", "gps_week", "rate", "columns_gyro", "columns_acc",         \
+#define BRIDGENAV_IMU_INPUT_FLAGS                                                      \
+  "imu", "format", "tag", "gps_week", "rate", "columns_gyro", "columns_acc",           \
       "columns_gyro_unit", "columns_acc_unit", "columns_header_lines", "columns_time", \
-      "columns_time_unit_s", "columns_delimiter", "imu_time_tag", "imu_axes", "strict_input"
+      "columns_time_unit_s", "columns_delimiter", "imu_time_tag", "imu_axes",          \
+      "strict_input"
 
 // Reads --imu in --format csv (default) | kfgins (--gps_week) | drive0708
 // (--tag) | columns (--columns_*, --rate or --columns_time, --gps_week,

@@ -5,13 +5,13 @@
 #include <string>
 
 #include "core/io/readers.h"
+#include "core/io/yaml_util.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
-#include "core/io/yaml_util.h"
+#include "fuzz/fuzz_util.h"
 #include "sim/gnss_model.h"
 #include "sim/imu_error_model.h"
 #include "sim/outages.h"
-#include "fuzz/fuzz_util.h"
 
 using namespace bridgenav;        // NOLINT: a fuzz target's one function
 using namespace bridgenav::fuzz;  // NOLINT
@@ -19,7 +19,8 @@ using namespace bridgenav::fuzz;  // NOLINT
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = InputFile(data, size, "imu.csv");
   static const std::string tag = [] {
-    // 60-byte header, tick_f 1000, time 1752003261 s, fraction 0.5, records 100 and 2000 ms.
+    // 60-byte header, tick_f 1000, time 1752003261 s, fraction 0.5, records 100 and 2000
+    // ms.
     std::string b(60, '\0');
     b.replace(0, 20, "TIMETAG RTKLIB demo5");
     auto put32 = [&b](uint32_t v) {
@@ -37,6 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     return InputFile(reinterpret_cast<const uint8_t*>(b.data()), b.size(), "fixed.tag");
   }();
-  CheckRead(io::ReadDrive0708Imu(path, tag, io::DefaultDrive0708Options()), path, CheckImu);
+  CheckRead(io::ReadDrive0708Imu(path, tag, io::DefaultDrive0708Options()), path,
+            CheckImu);
   return 0;
 }

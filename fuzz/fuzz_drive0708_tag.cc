@@ -5,13 +5,13 @@
 #include <string>
 
 #include "core/io/readers.h"
+#include "core/io/yaml_util.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
-#include "core/io/yaml_util.h"
+#include "fuzz/fuzz_util.h"
 #include "sim/gnss_model.h"
 #include "sim/imu_error_model.h"
 #include "sim/outages.h"
-#include "fuzz/fuzz_util.h"
 
 using namespace bridgenav;        // NOLINT: a fuzz target's one function
 using namespace bridgenav::fuzz;  // NOLINT
@@ -21,7 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string csv = [] {
     const std::string text =
         "0,0,1,0,0,10,1000\n0,0,1,0,0,10,1010\n0,0,1,0,0,10,1020\n0,0,1,0,0,10,1030\n";
-    return InputFile(reinterpret_cast<const uint8_t*>(text.data()), text.size(), "fixed.csv");
+    return InputFile(reinterpret_cast<const uint8_t*>(text.data()), text.size(),
+                     "fixed.csv");
   }();
   const auto imu = io::ReadDrive0708Imu(csv, path, io::DefaultDrive0708Options());
   if (imu.ok()) {

@@ -1,4 +1,6 @@
-// libFuzzer target: generic IMU column CSV: the first 8 bytes choose the options (delimiter, time column or rate, units, header lines, GPS week, time tag, axis mapping).
+// libFuzzer target: generic IMU column CSV: the first 8 bytes choose the options
+// (delimiter, time column or rate, units, header lines, GPS week, time tag, axis
+// mapping).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -42,7 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   CheckRead(io::ReadImuColumnsCsv(file, opt), file, CheckImu);
   // The axis-mapping parser on the text itself.
   Eigen::Matrix3d C;
-  const std::string text(reinterpret_cast<const char*>(data + 8), std::min<size_t>(size - 8, 32));
+  const std::string text(reinterpret_cast<const char*>(data + 8),
+                         std::min<size_t>(size - 8, 32));
   if (io::ParseImuAxes(text, &C).ok()) {
     BRIDGENAV_FUZZ_CHECK(std::abs(C.determinant() - 1.0) < 1e-12, "axes not a rotation");
   }

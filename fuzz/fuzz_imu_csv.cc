@@ -1,17 +1,18 @@
-// libFuzzer target: project IMU CSV, increment and rate forms (batch and streaming readers).
+// libFuzzer target: project IMU CSV, increment and rate forms (batch and streaming
+// readers).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
 
 #include "core/io/readers.h"
+#include "core/io/yaml_util.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
-#include "core/io/yaml_util.h"
+#include "fuzz/fuzz_util.h"
 #include "sim/gnss_model.h"
 #include "sim/imu_error_model.h"
 #include "sim/outages.h"
-#include "fuzz/fuzz_util.h"
 
 using namespace bridgenav;        // NOLINT: a fuzz target's one function
 using namespace bridgenav::fuzz;  // NOLINT

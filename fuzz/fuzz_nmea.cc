@@ -5,13 +5,13 @@
 #include <string>
 
 #include "core/io/readers.h"
+#include "core/io/yaml_util.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
-#include "core/io/yaml_util.h"
+#include "fuzz/fuzz_util.h"
 #include "sim/gnss_model.h"
 #include "sim/imu_error_model.h"
 #include "sim/outages.h"
-#include "fuzz/fuzz_util.h"
 
 using namespace bridgenav;        // NOLINT: a fuzz target's one function
 using namespace bridgenav::fuzz;  // NOLINT
@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto epochs = io::ReadNmeaEpochs(path, 1.4e9, nullptr);
   if (epochs.ok()) {
     for (size_t k = 1; k < epochs->size(); ++k) {
-      BRIDGENAV_FUZZ_CHECK((*epochs)[k].sample.t > (*epochs)[k - 1].sample.t, "epoch order");
+      BRIDGENAV_FUZZ_CHECK((*epochs)[k].sample.t > (*epochs)[k - 1].sample.t,
+                           "epoch order");
     }
   } else {
     CheckError(epochs.status(), path);

@@ -5,13 +5,13 @@
 #include <string>
 
 #include "core/io/readers.h"
+#include "core/io/yaml_util.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
-#include "core/io/yaml_util.h"
+#include "fuzz/fuzz_util.h"
 #include "sim/gnss_model.h"
 #include "sim/imu_error_model.h"
 #include "sim/outages.h"
-#include "fuzz/fuzz_util.h"
 
 using namespace bridgenav;        // NOLINT: a fuzz target's one function
 using namespace bridgenav::fuzz;  // NOLINT

@@ -21,12 +21,12 @@
 
 namespace bridgenav::fuzz {
 
-#define BRIDGENAV_FUZZ_CHECK(cond, what)                                        \
-  do {                                                                          \
-    if (!(cond)) {                                                              \
+#define BRIDGENAV_FUZZ_CHECK(cond, what)                                       \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
       std::fprintf(stderr, "fuzz invariant failed: %s (%s)\n", #cond, (what)); \
-      std::abort();                                                             \
-    }                                                                           \
+      std::abort();                                                            \
+    }                                                                          \
   } while (0)
 
 // Writes the input to /dev/shm/bridgenav_fuzz_<pid>_<name> (or $TMPDIR when
@@ -37,7 +37,8 @@ inline std::string InputFile(const uint8_t* data, size_t size, const std::string
     const char* t = std::getenv("TMPDIR");
     return std::string(t != nullptr ? t : "/tmp");
   }();
-  const std::string path = dir + "/bridgenav_fuzz_" + std::to_string(getpid()) + "_" + name;
+  const std::string path =
+      dir + "/bridgenav_fuzz_" + std::to_string(getpid()) + "_" + name;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
@@ -52,7 +53,8 @@ inline void CheckError(const Status& status, const std::string& path) {
 
 inline void CheckImu(const ImuData& imu) {
   BRIDGENAV_FUZZ_CHECK(imu.samples.size() >= 2, "fewer than two IMU samples accepted");
-  BRIDGENAV_FUZZ_CHECK(imu.stats.kept == static_cast<int64_t>(imu.samples.size()), "kept");
+  BRIDGENAV_FUZZ_CHECK(imu.stats.kept == static_cast<int64_t>(imu.samples.size()),
+                       "kept");
   BRIDGENAV_FUZZ_CHECK(std::isfinite(imu.stats.nominal_dt) && imu.stats.nominal_dt > 0.0,
                        "nominal dt");
   for (size_t k = 0; k < imu.samples.size(); ++k) {
@@ -60,7 +62,8 @@ inline void CheckImu(const ImuData& imu) {
     BRIDGENAV_FUZZ_CHECK(std::isfinite(s.t), "IMU time not finite");
     BRIDGENAV_FUZZ_CHECK(std::isfinite(s.dt) && s.dt > 0.0, "IMU dt not finite and > 0");
     BRIDGENAV_FUZZ_CHECK(s.dtheta.allFinite() && s.dvel.allFinite(), "IMU increment");
-    if (k > 0) BRIDGENAV_FUZZ_CHECK(s.t > imu.samples[k - 1].t, "IMU time not increasing");
+    if (k > 0)
+      BRIDGENAV_FUZZ_CHECK(s.t > imu.samples[k - 1].t, "IMU time not increasing");
   }
 }
 
@@ -71,10 +74,12 @@ inline void CheckGnss(const GnssData& gnss) {
     BRIDGENAV_FUZZ_CHECK(s.lla.allFinite(), "GNSS position not finite");
     BRIDGENAV_FUZZ_CHECK(std::abs(s.lla[0]) <= M_PI / 2 + 1e-12, "latitude range");
     for (int i = 0; i < 3; ++i) {
-      BRIDGENAV_FUZZ_CHECK(std::isnan(s.pos_std[i]) || s.pos_std[i] > 0.0, "position std");
+      BRIDGENAV_FUZZ_CHECK(std::isnan(s.pos_std[i]) || s.pos_std[i] > 0.0,
+                           "position std");
     }
     if (s.has_velocity) BRIDGENAV_FUZZ_CHECK(s.v_n.allFinite(), "GNSS velocity");
-    if (k > 0) BRIDGENAV_FUZZ_CHECK(s.t > gnss.samples[k - 1].t, "GNSS time not increasing");
+    if (k > 0)
+      BRIDGENAV_FUZZ_CHECK(s.t > gnss.samples[k - 1].t, "GNSS time not increasing");
   }
 }
 
@@ -83,11 +88,14 @@ inline void CheckTrajectory(const Trajectory& traj) {
     const TrajectoryPoint& p = traj[k];
     BRIDGENAV_FUZZ_CHECK(std::isfinite(p.state.t), "trajectory time not finite");
     BRIDGENAV_FUZZ_CHECK(p.state.lla.allFinite(), "trajectory position not finite");
-    if (p.has_velocity) BRIDGENAV_FUZZ_CHECK(p.state.v_n.allFinite(), "trajectory velocity");
+    if (p.has_velocity)
+      BRIDGENAV_FUZZ_CHECK(p.state.v_n.allFinite(), "trajectory velocity");
     if (p.has_attitude) {
-      BRIDGENAV_FUZZ_CHECK(std::abs(p.state.q_nb.norm() - 1.0) < 1e-9, "attitude not unit");
+      BRIDGENAV_FUZZ_CHECK(std::abs(p.state.q_nb.norm() - 1.0) < 1e-9,
+                           "attitude not unit");
     }
-    if (k > 0) BRIDGENAV_FUZZ_CHECK(p.state.t > traj[k - 1].state.t, "time not increasing");
+    if (k > 0)
+      BRIDGENAV_FUZZ_CHECK(p.state.t > traj[k - 1].state.t, "time not increasing");
   }
 }
 

@@ -25,8 +25,9 @@ SimulationResult RunSimulation(const Scenario& scenario, const ImuErrorProfile& 
   truth_options.t0_gps_s = scenario.t0_gps_s;
   truth_options.start_lla = scenario.start_lla;
   r.truth = GenerateTruth(scenario.profile, truth_options);
-  VLOG(1) << "truth: " << scenario.name << ", " << r.truth.ideal_imu.size() << " IMU samples, "
-            << scenario.profile.duration_s() << " s, " << scenario.profile.distance_m() << " m";
+  VLOG(1) << "truth: " << scenario.name << ", " << r.truth.ideal_imu.size()
+          << " IMU samples, " << scenario.profile.duration_s() << " s, "
+          << scenario.profile.distance_m() << " m";
 
   const ImuErrorModel imu_model(imu_profile);
   r.imu = imu_model.Corrupt(r.truth.ideal_imu, seed,
@@ -37,7 +38,7 @@ SimulationResult RunSimulation(const Scenario& scenario, const ImuErrorProfile& 
       SimulateSatelliteCounts(epochs, scenario.AbsoluteOutages(), scenario.satellites, seed);
   r.gnss = SimulateGnss(r.truth, gnss_profile, epochs, sats, seed);
   VLOG(1) << "gnss: " << r.gnss.data.samples.size() << " fixes, " << r.gnss.no_fix_epochs
-            << " epochs without fix, " << r.gnss.outlier_epochs << " outlier epochs";
+          << " epochs without fix, " << r.gnss.outlier_epochs << " outlier epochs";
   return r;
 }
 

@@ -67,7 +67,8 @@ StagedDirectory::~StagedDirectory() {
 Status StagedDirectory::InTarget(const Status& status) const {
   if (status.ok() || staging_.empty()) return status;
   std::string m = status.message();
-  for (size_t pos = m.find(staging_); pos != std::string::npos; pos = m.find(staging_, pos)) {
+  for (size_t pos = m.find(staging_); pos != std::string::npos;
+       pos = m.find(staging_, pos)) {
     m.replace(pos, staging_.size(), dir_);
     pos += dir_.size();
   }

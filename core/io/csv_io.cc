@@ -277,7 +277,8 @@ class ImuCsvStream final : public ImuSource {
       return DataError(path, 0, "",
                        "fewer than two IMU samples with increasing time: no sampling interval");
     }
-    sequencer_ = std::make_unique<ImuSequencer>(rows_.kind(), path, nominal, &stats_, log);
+    sequencer_ =
+        std::make_unique<ImuSequencer>(rows_.kind(), path, nominal, &stats_, log);
     return Status::Ok();
   }
 
@@ -349,7 +350,6 @@ Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& sample
 }
 
 // ---- GNSS -----------------------------------------------------------------------
-
 
 StatusOr<GnssData> ReadGnssCsv(const std::string& path, InputLog* log) {
   std::vector<std::string> known = {"t_gps_s", "lat_deg",  "lon_deg",

@@ -139,9 +139,9 @@ StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
     if (!row_status.ok()) {
       if (is_first) {
         ++stats.partial_lines_skipped;
-        BRIDGENAV_RETURN_IF_ERROR(skips.Skip(csv_path, rows.line(), "",
-                                             "malformed first line (logger started mid-line)",
-                                             Excerpt(rows.text())));
+        BRIDGENAV_RETURN_IF_ERROR(skips.Skip(
+            csv_path, rows.line(), "", "malformed first line (logger started mid-line)",
+            Excerpt(rows.text())));
       } else {
         pending = row_status;  // fatal unless no further line follows
         pending_line = rows.line();

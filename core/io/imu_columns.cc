@@ -21,7 +21,8 @@ Status ImuColumnsOptions::Validate() const {
     return Status::Error("give either a time column or rate_hz > 0 (exactly one)");
   }
   if (has_time && !(time_unit_s > 0.0)) return Status::Error("time_unit_s must be > 0");
-  if (gps_week < -1 || gps_week > 9999) return Status::Error("gps_week must be -1 or 0..9999");
+  if (gps_week < -1 || gps_week > 9999)
+    return Status::Error("gps_week must be -1 or 0..9999");
   if (gps_week >= 0 && !has_time) {
     return Status::Error("gps_week needs a time column (seconds of week)");
   }
@@ -56,8 +57,10 @@ Status ParseImuAxes(const std::string& text, Eigen::Matrix3d* C_bs) {
   std::vector<std::string_view> items;
   SplitDelimited(text, ',', &items);
   const std::string usage =
-      "expected three signed sensor axes for body x,y,z (right, forward, up), e.g. y,x,-z "
-      "for a forward-right-down sensor; got '" + text + "'";
+      "expected three signed sensor axes for body x,y,z (right, forward, up), e.g. "
+      "y,x,-z "
+      "for a forward-right-down sensor; got '" +
+      text + "'";
   if (items.size() != 3) return Status::Error(usage);
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
   for (int i = 0; i < 3; ++i) {
@@ -70,7 +73,8 @@ Status ParseImuAxes(const std::string& text, Eigen::Matrix3d* C_bs) {
     if (a.size() != 1 || a[0] < 'x' || a[0] > 'z') return Status::Error(usage);
     const int j = a[0] - 'x';
     if (C.col(j).any()) {
-      return Status::Error("sensor axis " + std::string(a) + " used twice in '" + text + "'");
+      return Status::Error("sensor axis " + std::string(a) + " used twice in '" + text +
+                           "'");
     }
     C(i, j) = sign;
   }

@@ -48,9 +48,9 @@ StatusOr<bool> ImuSequencer::Add(const RawImuRow& r, ImuSample* s) {
   if (has_prev_) {
     if (r.t == prev_.t) {
       ++stats_->duplicates_dropped;
-      BRIDGENAV_RETURN_IF_ERROR(log_->Skip(path_, r.line, "time",
-                                           "IMU row with the time of the previous row dropped",
-                                           "t = " + FormatDouble(r.t) + " s"));
+      BRIDGENAV_RETURN_IF_ERROR(log_->Skip(
+          path_, r.line, "time", "IMU row with the time of the previous row dropped",
+          "t = " + FormatDouble(r.t) + " s"));
       return false;
     }
     if (r.t < prev_.t) {

@@ -44,7 +44,8 @@ int64_t InputLog::Total() const {
 std::vector<std::string> InputLog::Summary() const {
   std::vector<std::string> files;
   for (const Tally& t : tallies_) {
-    if (std::find(files.begin(), files.end(), t.file) == files.end()) files.push_back(t.file);
+    if (std::find(files.begin(), files.end(), t.file) == files.end())
+      files.push_back(t.file);
   }
   std::vector<std::string> out;
   for (const std::string& f : files) {

@@ -55,9 +55,9 @@ std::string FieldName(const std::string& type, size_t i) {
         "fix_quality", "satellites_used", "hdop", "altitude", "altitude_unit",
         "geoid_separation", "separation_unit", "dgps_age", "dgps_station"}},
       {"RMC",
-       {"", "utc_time", "status", "latitude", "lat_hemisphere", "longitude", "lon_hemisphere",
-        "speed_knots", "course_deg", "date", "magnetic_variation", "variation_hemisphere",
-        "mode"}},
+       {"", "utc_time", "status", "latitude", "lat_hemisphere", "longitude",
+        "lon_hemisphere", "speed_knots", "course_deg", "date", "magnetic_variation",
+        "variation_hemisphere", "mode"}},
       {"VTG",
        {"", "course_true_deg", "course_true_flag", "course_magnetic_deg",
         "course_magnetic_flag", "speed_knots", "speed_knots_unit", "speed_kmh",
@@ -68,8 +68,8 @@ std::string FieldName(const std::string& type, size_t i) {
         "vdop", "system_id"}},
       {"GSV", {"", "message_count", "message_number", "satellites_in_view"}},
       {"GST",
-       {"", "utc_time", "range_rms", "semi_major_std", "semi_minor_std", "orientation_deg",
-        "latitude_std", "longitude_std", "altitude_std"}},
+       {"", "utc_time", "range_rms", "semi_major_std", "semi_minor_std",
+        "orientation_deg", "latitude_std", "longitude_std", "altitude_std"}},
   };
   const auto it = kNames.find(type);
   if (it != kNames.end() && i < it->second.size() && it->second[i][0] != '\0') {
@@ -215,7 +215,8 @@ int QualityFromGga(int q) {
 
 StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
                                                 double date_hint_gps,
-                                                NmeaReadStats* stats_out, InputLog* log_in) {
+                                                NmeaReadStats* stats_out,
+                                                InputLog* log_in) {
   NmeaReadStats stats;
   InputLog local;
   InputLog& log = LogOr(log_in, &local);
@@ -473,7 +474,8 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
   return out;
 }
 
-StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps, InputLog* log) {
+StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps,
+                            InputLog* log) {
   NmeaReadStats stats;
   BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<NmeaEpoch> epochs,
                              ReadNmeaEpochs(path, date_hint_gps, &stats, log));

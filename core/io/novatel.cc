@@ -52,7 +52,8 @@ enum class CrcCheck { kOk, kMissing, kWrong };
 // (or the CRC is missing).
 CrcCheck VerifyCrc(std::string_view line, std::string_view* content) {
   const size_t star = line.rfind('*');
-  if (star == std::string_view::npos || star + 9 != line.size()) return CrcCheck::kMissing;
+  if (star == std::string_view::npos || star + 9 != line.size())
+    return CrcCheck::kMissing;
   uint32_t expected = 0;
   for (size_t i = star + 1; i < line.size(); ++i) {
     const char c = line[i];
@@ -184,8 +185,8 @@ StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
       continue;
     }
     std::string_view content;
-    const CrcCheck crc = semi == std::string_view::npos ? CrcCheck::kMissing
-                                                        : VerifyCrc(t, &content);
+    const CrcCheck crc =
+        semi == std::string_view::npos ? CrcCheck::kMissing : VerifyCrc(t, &content);
     if (crc == CrcCheck::kMissing) {
       ++stats.truncated;
       BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, ln, std::string(name) + " crc",
@@ -194,7 +195,8 @@ StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
     }
     if (crc == CrcCheck::kWrong) {
       ++stats.bad_crc;
-      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, ln, std::string(name) + " crc", "wrong CRC",
+      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, ln, std::string(name) + " crc",
+                                         "wrong CRC",
                                          std::string(t.substr(t.rfind('*')))));
       continue;
     }
@@ -291,12 +293,12 @@ StatusOr<Trajectory> ReadNovatelInspva(const std::string& path,
   }
   if (stats_out != nullptr) *stats_out = stats;
   if (traj.empty()) {
-    return DataError(path, 0, "",
-                     "no usable INSPVAA/INSPVASA/INSPVAXA record (" +
-                         std::to_string(stats.bad_crc) + " wrong CRC, " +
-                         std::to_string(stats.truncated) + " without CRC, " +
-                         std::to_string(stats.non_novatel_lines) + " non-NovAtel lines, " +
-                         std::to_string(stats.not_navigating) + " not navigating)");
+    return DataError(
+        path, 0, "",
+        "no usable INSPVAA/INSPVASA/INSPVAXA record (" + std::to_string(stats.bad_crc) +
+            " wrong CRC, " + std::to_string(stats.truncated) + " without CRC, " +
+            std::to_string(stats.non_novatel_lines) + " non-NovAtel lines, " +
+            std::to_string(stats.not_navigating) + " not navigating)");
   }
   return traj;
 }

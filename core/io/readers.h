@@ -9,12 +9,11 @@
 #ifndef BRIDGENAV_CORE_IO_READERS_H_
 #define BRIDGENAV_CORE_IO_READERS_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/imu_source.h"
 #include "core/io/input_log.h"
@@ -103,16 +102,18 @@ struct NmeaEpoch {
 
 // The full epoch list behind ReadNmea (also epochs without a fix, for
 // satellite-count time series). `stats` may be null.
-StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path, double date_hint_gps,
+StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
+                                                double date_hint_gps,
                                                 NmeaReadStats* stats,
                                                 InputLog* log = nullptr);
 // What ReadNovatelInspva did with the lines of the file. Damaged lines
 // (bad_crc, truncated, non_novatel_lines) are also reported to the InputLog.
 struct NovatelReadStats {
   int64_t records_used = 0;
-  int64_t bad_crc = 0;             // INSPVA(X)A records with a wrong CRC: skipped
-  int64_t truncated = 0;           // INSPVA(X)A records without '*' + CRC (cut mid-line): skipped
-  int64_t non_novatel_lines = 0;   // lines not starting with '#'/'%' (noise, console): skipped
+  int64_t bad_crc = 0;    // INSPVA(X)A records with a wrong CRC: skipped
+  int64_t truncated = 0;  // INSPVA(X)A records without '*' + CRC (cut mid-line): skipped
+  int64_t non_novatel_lines =
+      0;  // lines not starting with '#'/'%' (noise, console): skipped
   int64_t not_navigating = 0;      // INS status without a solution (aligning...): skipped
   int64_t unknown_time = 0;        // header time status UNKNOWN: skipped
   int64_t duplicates_merged = 0;   // same time as another record (INSPVAX wins)
@@ -160,8 +161,10 @@ struct Drive0708Options {
   double logging_delay_s = -0.125;
 };
 Drive0708Options DefaultDrive0708Options();
-StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path, const std::string& tag_path,
-                                   const Drive0708Options& options, InputLog* log = nullptr);
+StatusOr<ImuData> ReadDrive0708Imu(const std::string& csv_path,
+                                   const std::string& tag_path,
+                                   const Drive0708Options& options,
+                                   InputLog* log = nullptr);
 
 // ---- Generic IMU column CSV (`--format columns` of every IMU subcommand) ----
 struct ImuColumnsOptions {

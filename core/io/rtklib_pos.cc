@@ -3,11 +3,10 @@
 // position as latitude/longitude in degrees or d m s, or ECEF x/y/z; the
 // optional velocity block (demo5 "outvel"). The header line naming the
 // columns ("%  GPST  latitude(deg) ...") selects the variant.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "core/geodesy.h"
 #include "core/io/readers.h"
@@ -225,10 +224,12 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog*
       const Eigen::Vector3d lambda = eig.eigenvalues();  // increasing
       if (!(lambda[0] >= -1e-3 * lambda[2])) {
         return DataError(path, rows.line(), names[3],
-                         std::string("the deviations ") + names[0] + ", " + names[1] + ", " +
-                             names[2] + " and covariances " + names[3] + ", " + names[4] +
-                             ", " + names[5] + " do not form a covariance matrix (smallest "
-                             "eigenvalue " + FormatDouble(lambda[0]) + ")");
+                         std::string("the deviations ") + names[0] + ", " + names[1] +
+                             ", " + names[2] + " and covariances " + names[3] + ", " +
+                             names[4] + ", " + names[5] +
+                             " do not form a covariance matrix (smallest "
+                             "eigenvalue " +
+                             FormatDouble(lambda[0]) + ")");
       }
       return Status::Ok();
     };
@@ -273,7 +274,8 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog*
       if (e.has_velocity) {
         e.v_enu = C_enu_file * v;
         e.vcov_enu = C_enu_file * cov * C_enu_file.transpose();
-        BRIDGENAV_RETURN_IF_ERROR(check_rotated(e.vcov_enu, ecef ? "sdvx_mps" : "sdvn_mps"));
+        BRIDGENAV_RETURN_IF_ERROR(
+            check_rotated(e.vcov_enu, ecef ? "sdvx_mps" : "sdvn_mps"));
       }
     }
     out.push_back(e);
@@ -290,7 +292,8 @@ Eigen::Vector3d SqrtDiagonal(const Eigen::Matrix3d& cov) {
 }  // namespace
 
 StatusOr<GnssData> ReadRtklibPos(const std::string& path, InputLog* log) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path, log));
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs,
+                             ReadPosEpochs(path, log));
   GnssData data;
   data.samples.reserve(epochs.size());
   for (const PosEpoch& e : epochs) {
@@ -309,7 +312,8 @@ StatusOr<GnssData> ReadRtklibPos(const std::string& path, InputLog* log) {
 }
 
 StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path, InputLog* log) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path, log));
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs,
+                             ReadPosEpochs(path, log));
   Trajectory traj;
   traj.reserve(epochs.size());
   for (const PosEpoch& e : epochs) {

@@ -98,7 +98,8 @@ Status YamlMap::CheckNoUnknownKeys() const {
     // A sequence or mapping used as a key ("[a]: 1") is no key of ours (and
     // as<std::string>() would throw: found by fuzz_run_config).
     if (!kv.first.IsScalar()) {
-      return DataError(file_, kv.first.Mark().line + 1, context_, "a key must be a plain name");
+      return DataError(file_, kv.first.Mark().line + 1, context_,
+                       "a key must be a plain name");
     }
     const std::string key = kv.first.Scalar();
     if (!consumed_.count(key)) {
@@ -129,7 +130,8 @@ StatusOr<std::vector<FlatYamlSetting>> ReadFlatYamlSettings(const std::string& p
   std::vector<FlatYamlSetting> out;
   for (const auto& kv : loaded.node()) {
     const int line = kv.first.Mark().line + 1;
-    if (!kv.first.IsScalar()) return DataError(path, line, "", "a key must be a plain name");
+    if (!kv.first.IsScalar())
+      return DataError(path, line, "", "a key must be a plain name");
     FlatYamlSetting s;
     s.key = kv.first.Scalar();
     s.line = line;

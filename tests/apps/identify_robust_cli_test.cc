@@ -1,14 +1,14 @@
 // Issue 10, defect 6: `bridgenav identify` on records it cannot identify
 // well (too short, rate changing mid-way, duplicates), flag combinations
 // that were refused, and outputs that were checked only after the work.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/noise_model.h"
 #include "tests/apps/cli_runner.h"
@@ -42,10 +42,12 @@ class IdentifyRobustCliTest : public bridgenav::testing::TempDirTest {
   // Rate-form rows "t,0,0,0,0,0,9.8" at the given times.
   std::string WriteRates(const std::string& name, const std::vector<double>& t) const {
     std::ofstream out(Path(name));
-    out << "t_gps_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2\n";
+    out << "t_gps_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,acc_x_mps2,acc_y_mps2,acc_z_"
+           "mps2\n";
     for (size_t k = 0; k < t.size(); ++k) {
       char row[160];
-      std::snprintf(row, sizeof(row), "%.4f,%.6f,0,0,0,0,9.8\n", t[k], 1e-4 * ((k * 7919) % 13));
+      std::snprintf(row, sizeof(row), "%.4f,%.6f,0,0,0,0,9.8\n", t[k],
+                    1e-4 * ((k * 7919) % 13));
       out << row;
     }
     return Path(name);
@@ -79,11 +81,13 @@ TEST_F(IdentifyRobustCliTest, RateChangeIsAnErrorNamingTheLine) {
   for (int k = 0; k < 300; ++k) t.push_back(100.0 + 0.005 * k);
   for (int k = 1; k <= 200; ++k) t.push_back(t[299] + 0.01 * k);
   const std::string csv = WriteRates("rate_change.csv", t);
-  const CliResult r = RunCli("identify --imu " + csv + " --methods allan --out " + Path("m.yaml"));
+  const CliResult r =
+      RunCli("identify --imu " + csv + " --methods allan --out " + Path("m.yaml"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   // Header line 1, row k at line k + 2: the first 10 ms interval ends at row 300.
-  EXPECT_THAT(r.output, HasSubstr(csv + ":302: field 'time': the sampling interval changes here "
-                                  "(200 of 500 intervals"));
+  EXPECT_THAT(r.output,
+              HasSubstr(csv + ":302: field 'time': the sampling interval changes here "
+                              "(200 of 500 intervals"));
   EXPECT_FALSE(fs::exists(Path("m.yaml")));
 }
 
@@ -91,18 +95,20 @@ TEST_F(IdentifyRobustCliTest, RateChangeIsAnErrorNamingTheLine) {
 TEST_F(IdentifyRobustCliTest, DroppedRowsAreReported) {
   std::vector<double> t;
   for (int k = 0; k < 2000; ++k) t.push_back(100.0 + 0.005 * k);
-  t.insert(t.begin() + 50, t[49]);         // duplicate at line 52
-  t.insert(t.begin() + 100, t[90]);        // out of order at line 102
+  t.insert(t.begin() + 50, t[49]);   // duplicate at line 52
+  t.insert(t.begin() + 100, t[90]);  // out of order at line 102
   const std::string csv = WriteRates("drops.csv", t);
   const CliResult r = RunCli("identify --imu " + csv + " --methods allan");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("warning: " + csv +
-                                  ":52: field 'time': IMU row with the time of the previous row "
-                                  "dropped"));
   EXPECT_THAT(r.output,
-              HasSubstr("warning: " + csv + ":102: field 'time': IMU row before the previous"));
+              HasSubstr("warning: " + csv +
+                        ":52: field 'time': IMU row with the time of the previous row "
+                        "dropped"));
+  EXPECT_THAT(r.output, HasSubstr("warning: " + csv +
+                                  ":102: field 'time': IMU row before the previous"));
   EXPECT_THAT(r.output, HasSubstr("1 duplicate and 1 out-of-order rows dropped"));
-  const CliResult strict = RunCli("identify --strict_input --imu " + csv + " --methods allan");
+  const CliResult strict =
+      RunCli("identify --strict_input --imu " + csv + " --methods allan");
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
   EXPECT_THAT(strict.output, HasSubstr(csv + ":52: field 'time'"));
 }
@@ -154,8 +160,9 @@ TEST_F(IdentifyRobustCliTest, MissingOutputDirectoryIsCheckedFirst) {
   const CliResult r = RunCli("identify --imu " + csv + " --methods allan --table " +
                              Path("no_such_dir/t.md"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("field 'table': directory '" + Path("no_such_dir") +
-                                  "' of '" + Path("no_such_dir/t.md") + "' does not exist"));
+  EXPECT_THAT(r.output,
+              HasSubstr("field 'table': directory '" + Path("no_such_dir") + "' of '" +
+                        Path("no_such_dir/t.md") + "' does not exist"));
   EXPECT_THAT(r.output, Not(HasSubstr("samples at")));  // nothing was read or computed
 }
 

@@ -5,13 +5,13 @@
 // ({F} = the file, {D} = the corpus directory, {OUT} = the output path). A
 // failed run must leave no output at {OUT} (file or directory); a run that
 // skips damaged input with a warning (exit 0) writes it.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tests/apps/cli_runner.h"
 
@@ -31,7 +31,8 @@ struct Case {
 };
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  for (size_t pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size())) {
+  for (size_t pos = s.find(from); pos != std::string::npos;
+       pos = s.find(from, pos + to.size())) {
     s.replace(pos, from.size(), to);
   }
   return s;
@@ -91,7 +92,8 @@ TEST_F(MalformedCorpusCliTest, EveryFileGivesItsMessageExitCodeAndNoPartialOutpu
   // Every corpus file is used by some case (valid_* are companions).
   for (const auto& e : fs::directory_iterator(kDir)) {
     const std::string name = e.path().filename().string();
-    if (name == "cases.tsv" || name == "make_corpus.py" || name.rfind("valid_", 0) == 0) continue;
+    if (name == "cases.tsv" || name == "make_corpus.py" || name.rfind("valid_", 0) == 0)
+      continue;
     bool used = false;
     for (const std::string& f : files_listed) used = used || f == name;
     EXPECT_TRUE(used) << name << " is in the corpus but not in cases.tsv";

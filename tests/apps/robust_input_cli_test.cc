@@ -1,17 +1,17 @@
 // Issue 10 (robustness), end to end through the `bridgenav` binary: damaged
 // input is skipped with a warning naming file and line and counted in the
 // summary, or refused under --strict_input with a non-zero exit and no output.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "tests/apps/cli_runner.h"
 
@@ -71,22 +71,25 @@ TEST_F(RobustInputCliTest, NovatelDropsAreWarnedCountedAndRefusedWhenStrict) {
 
   const CliResult ok = RunCli("convert --reference " + asc + " --out " + Path("out"));
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_THAT(ok.output, HasSubstr("warning: " + asc + ":5: field 'INSPVAA crc': wrong CRC"));
-  EXPECT_THAT(ok.output, HasSubstr("warning: " + asc + ":6: field 'INSPVAA crc': record without"));
   EXPECT_THAT(ok.output,
-              HasSubstr("warning: " + asc + ":7: not a NovAtel ASCII log line: '%% noise ?'"));
-  EXPECT_THAT(ok.output, HasSubstr("warning: " + asc + ":8: not a NovAtel ASCII log line"));
-  EXPECT_THAT(ok.output, HasSubstr("reference: 5 epochs; 4 damaged input line(s) skipped (1 "
-                                   "wrong CRC, 1 record without '*' and CRC (cut mid-line?), 2 "
-                                   "not a NovAtel ASCII log line)"));
+              HasSubstr("warning: " + asc + ":5: field 'INSPVAA crc': wrong CRC"));
+  EXPECT_THAT(ok.output,
+              HasSubstr("warning: " + asc + ":6: field 'INSPVAA crc': record without"));
+  EXPECT_THAT(ok.output, HasSubstr("warning: " + asc +
+                                   ":7: not a NovAtel ASCII log line: '%% noise ?'"));
+  EXPECT_THAT(ok.output,
+              HasSubstr("warning: " + asc + ":8: not a NovAtel ASCII log line"));
+  EXPECT_THAT(ok.output,
+              HasSubstr("reference: 5 epochs; 4 damaged input line(s) skipped (1 "
+                        "wrong CRC, 1 record without '*' and CRC (cut mid-line?), 2 "
+                        "not a NovAtel ASCII log line)"));
   EXPECT_THAT(ok.output, HasSubstr("warning: " + asc + ": skipped 4 line(s)"));
   EXPECT_THAT(ok.output, Not(HasSubstr("novatel.cc")));  // no glog line
 
   const CliResult strict =
       RunCli("convert --strict_input --reference " + asc + " --out " + Path("strict"));
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
-  EXPECT_THAT(strict.output,
-              HasSubstr(asc + ":5: field 'INSPVAA crc': wrong CRC: *"));
+  EXPECT_THAT(strict.output, HasSubstr(asc + ":5: field 'INSPVAA crc': wrong CRC: *"));
   EXPECT_THAT(strict.output, HasSubstr("--strict_input"));
   EXPECT_FALSE(fs::exists(Path("strict")));
 }
@@ -97,7 +100,8 @@ TEST_F(RobustInputCliTest, TruncatedDrive0708CopyLosesOnlyItsLastLine) {
   const std::string d = BRIDGENAV_SHARED_DATA_DIR "/drive_0708/";
   if (!fs::exists(d + "imu_1934.csv")) GTEST_SKIP() << "drive_0708 absent: " << d;
   std::ifstream in(d + "imu_1934.csv", std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
   ASSERT_GT(text.size(), 3u);
   const std::string csv = Write("imu.csv", text.substr(0, text.size() - 3));
   fs::copy_file(d + "imu_1934.csv.tag", Path("imu.csv.tag"));
@@ -106,9 +110,9 @@ TEST_F(RobustInputCliTest, TruncatedDrive0708CopyLosesOnlyItsLastLine) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("imu: 54859 samples"));
   EXPECT_THAT(r.output, HasSubstr("1 partial lines"));
-  EXPECT_THAT(r.output,
-              HasSubstr("warning: " + csv + ":54860: last line without a newline (truncated "
-                        "file?): '0.108,0.022,1.010,-0.229,0.465,0.099,8104'"));
+  EXPECT_THAT(r.output, HasSubstr("warning: " + csv +
+                                  ":54860: last line without a newline (truncated "
+                                  "file?): '0.108,0.022,1.010,-0.229,0.465,0.099,8104'"));
   const CliResult strict = RunCli("convert --strict_input --imu " + csv +
                                   " --format drive0708 --out " + Path("strict"));
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
@@ -123,15 +127,17 @@ TEST_F(RobustInputCliTest, ConvertAndFreeinsReadAnFrdColumnFileWithSecondsOfWeek
   std::string text = "# sow,gx,gy,gz [rad/s],ax,ay,az [m/s^2], FRD\n";
   for (int k = 0; k < 400; ++k) {
     char row[160];
-    std::snprintf(row, sizeof(row), "%.3f,0.01,0.02,0.03,0.5,0.25,-9.8\n", 345600.0 + 0.005 * k);
+    std::snprintf(row, sizeof(row), "%.3f,0.01,0.02,0.03,0.5,0.25,-9.8\n",
+                  345600.0 + 0.005 * k);
     text += row;
   }
   const std::string csv = Write("frd.csv", text);
-  const std::string flags = " --imu " + csv +
-                            " --format columns --columns_time 0 --columns_gyro 1,2,3 "
-                            "--columns_acc 4,5,6 --columns_gyro_unit rad_per_s "
-                            "--columns_acc_unit mps2 --gps_week 2370 --imu_time_tag start "
-                            "--imu_axes y,x,-z";
+  const std::string flags =
+      " --imu " + csv +
+      " --format columns --columns_time 0 --columns_gyro 1,2,3 "
+      "--columns_acc 4,5,6 --columns_gyro_unit rad_per_s "
+      "--columns_acc_unit mps2 --gps_week 2370 --imu_time_tag start "
+      "--imu_axes y,x,-z";
   const CliResult r = RunCli("convert" + flags + " --out " + Path("out"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Week 2370, 345600.005 s (start 345600 + one 5 ms interval) = 2025/06/12 00:00:00.005.
@@ -153,22 +159,25 @@ TEST_F(RobustInputCliTest, ConvertAndFreeinsReadAnFrdColumnFileWithSecondsOfWeek
   for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
   ASSERT_EQ(v.size(), 8u) << first_row;
   const double expected[8] = {0, 0.005, 1e-4, 5e-5, -1.5e-4, 1.25e-3, 2.5e-3, 0.049};
-  for (int i = 1; i < 8; ++i) EXPECT_NEAR(v[i], expected[i], 1e-4 * std::abs(expected[i])) << i;
+  for (int i = 1; i < 8; ++i)
+    EXPECT_NEAR(v[i], expected[i], 1e-4 * std::abs(expected[i])) << i;
 
   // A mirror mapping is refused, naming the flag; so is --imu_axes on the project CSV.
   CliResult bad = RunCli("convert" + flags + " --imu_axes x,y,-z --out " + Path("bad"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("field 'imu_axes': 'x,y,-z' is a mirror image"));
   EXPECT_FALSE(fs::exists(Path("bad")));
-  bad = RunCli("convert --imu " + Path("out") + "/imu.csv --imu_axes y,x,-z --out " + Path("b2"));
+  bad = RunCli("convert --imu " + Path("out") + "/imu.csv --imu_axes y,x,-z --out " +
+               Path("b2"));
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_THAT(bad.output, HasSubstr("field 'imu_axes': applies to --format columns only"));
+  EXPECT_THAT(bad.output,
+              HasSubstr("field 'imu_axes': applies to --format columns only"));
 
   // freeins on the same flags: the IMU is read by the same code.
-  const std::string ref =
-      Write("ref.csv",
-            "t_gps_s,lat_deg,lon_deg,h_m,ve_mps,vn_mps,vu_mps,roll_deg,pitch_deg,heading_deg\n"
-            "1433721600.005,45,-73,10,0,0,0,0,0,0\n1433721602,45,-73,10,0,0,0,0,0,0\n");
+  const std::string ref = Write(
+      "ref.csv",
+      "t_gps_s,lat_deg,lon_deg,h_m,ve_mps,vn_mps,vu_mps,roll_deg,pitch_deg,heading_deg\n"
+      "1433721600.005,45,-73,10,0,0,0,0,0,0\n1433721602,45,-73,10,0,0,0,0,0,0\n");
   const CliResult f = RunCli("freeins" + flags + " --reference " + ref);
   EXPECT_EQ(f.exit_code, 0) << f.output;
 }
@@ -177,8 +186,8 @@ TEST_F(RobustInputCliTest, ConvertAndFreeinsReadAnFrdColumnFileWithSecondsOfWeek
 // become truth.nav; the message names out/truth.nav (not the staging
 // directory) and neither the files nor the new directory are left.
 TEST_F(RobustInputCliTest, FailedConvertNamesTheFinalPathAndLeavesNoDirectory) {
-  const std::string ref = Write("ref.csv",
-                                "t_gps_s,lat_deg,lon_deg,h_m\n100,45,-73,10\n101,45,-73,10\n");
+  const std::string ref =
+      Write("ref.csv", "t_gps_s,lat_deg,lon_deg,h_m\n100,45,-73,10\n101,45,-73,10\n");
   const std::string out = Path("new/deeper");
   const CliResult r = RunCli("convert --reference " + ref + " --to_kfgins --out " + out);
   EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -187,7 +196,8 @@ TEST_F(RobustInputCliTest, FailedConvertNamesTheFinalPathAndLeavesNoDirectory) {
   EXPECT_FALSE(fs::exists(Path("new")));
   // An existing directory is kept, and stays as it was.
   fs::create_directories(Path("kept"));
-  const CliResult again = RunCli("convert --reference " + ref + " --to_kfgins --out " + Path("kept"));
+  const CliResult again =
+      RunCli("convert --reference " + ref + " --to_kfgins --out " + Path("kept"));
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_TRUE(fs::is_directory(Path("kept")));
   EXPECT_TRUE(fs::is_empty(Path("kept")));
@@ -210,7 +220,8 @@ TEST_F(RobustInputCliTest, WarningsNameTheInputLineNotTheSourceFile) {
   for (int k = 0; k < 12; ++k) {
     char t[16];
     std::snprintf(t, sizeof(t), "1010%02d.00", k);
-    text += NmeaSentence(std::string("GPRMC,") + t + ",A,4530.0000,N,07330.0000,W,0.1,,080725,,,A");
+    text += NmeaSentence(std::string("GPRMC,") + t +
+                         ",A,4530.0000,N,07330.0000,W,0.1,,080725,,,A");
     std::string gga = NmeaSentence(std::string("GPGGA,") + t +
                                    ",4530.0000,N,07330.0000,W,1,07,1.1,20.0,M,-30.0,M,,");
     if (k >= 2 && k < 7) gga[gga.size() - 4] ^= 1;  // 5 wrong checksums (lines 6, 8, ...)
@@ -220,13 +231,17 @@ TEST_F(RobustInputCliTest, WarningsNameTheInputLineNotTheSourceFile) {
   const std::string nmea = Write("gnss.nmea", text);
   const CliResult r = RunCli("convert --gnss " + nmea + " --out " + Path("out"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ":6: field 'checksum': wrong or missing "
+  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea +
+                                  ":6: field 'checksum': wrong or missing "
                                   "checksum: '$GPGGA,101002.00"));
   EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ":10: field 'checksum'"));
-  EXPECT_THAT(r.output, Not(HasSubstr(nmea + ":12: field 'checksum'")));  // only the first 3
-  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ":25: not an NMEA sentence (no '$'): "
+  EXPECT_THAT(r.output,
+              Not(HasSubstr(nmea + ":12: field 'checksum'")));  // only the first 3
+  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea +
+                                  ":25: not an NMEA sentence (no '$'): "
                                   "'u-center console line'"));
-  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea + ": skipped 6 line(s): 5 wrong or missing "
+  EXPECT_THAT(r.output, HasSubstr("warning: " + nmea +
+                                  ": skipped 6 line(s): 5 wrong or missing "
                                   "checksum, 1 not an NMEA sentence (no '$')"));
   EXPECT_THAT(r.output, HasSubstr("gnss: 7 epochs"));
   EXPECT_THAT(r.output, Not(HasSubstr("nmea.cc")));
@@ -256,11 +271,13 @@ std::string FilterByTime(const std::string& text, double t_min, double t_max) {
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::string((std::istreambuf_iterator<char>(in)),
+                     std::istreambuf_iterator<char>());
 }
 
 // The freeins line that starts with `first_word`, split on blanks.
-std::vector<std::string> TableRow(const std::string& output, const std::string& first_word) {
+std::vector<std::string> TableRow(const std::string& output,
+                                  const std::string& first_word) {
   std::stringstream in(output);
   for (std::string line; std::getline(in, line);) {
     std::stringstream words(line);
@@ -277,8 +294,8 @@ std::vector<std::string> TableRow(const std::string& output, const std::string& 
 // reference starts at the outage start. The end row is at the last common
 // epoch when the reference ends a fraction of a sample before the IMU.
 TEST_F(RobustInputCliTest, FreeinsDriftOverEachOutageFromTheReferenceAtItsStart) {
-  const CliResult sim = RunCli("simulate --scenario static --seed 5 --duration_s 30 --out " +
-                               Path("sim"));
+  const CliResult sim =
+      RunCli("simulate --scenario static --seed 5 --duration_s 30 --out " + Path("sim"));
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   const std::string imu = Path("sim") + "/imu.csv";
   const std::string ref_text = Slurp(Path("sim") + "/reference.csv");
@@ -314,7 +331,8 @@ TEST_F(RobustInputCliTest, FreeinsDriftOverEachOutageFromTheReferenceAtItsStart)
   std::snprintf(t_end, sizeof(t_end), "%.3f", t0 + 29.998);
   ref_text_cut += t_end + last_row.substr(last_row.find(','));
   const std::string ref = Write("ref.csv", ref_text_cut);
-  const CliResult r = RunCli("freeins --imu " + imu + " --reference " + ref + " --gnss " + gnss);
+  const CliResult r =
+      RunCli("freeins --imu " + imu + " --reference " + ref + " --gnss " + gnss);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("outage_drift_m"));
   const std::vector<std::string> row = TableRow(r.output, "1");
@@ -330,7 +348,8 @@ TEST_F(RobustInputCliTest, FreeinsDriftOverEachOutageFromTheReferenceAtItsStart)
   EXPECT_THAT(end[2], Not(HasSubstr("nan")));
 
   // Independent: freeins from the reference at the outage start to its end.
-  const std::string ref_outage = Write("ref_outage.csv", FilterByTime(ref_text, t0 + 11.0, t0 + 20.0));
+  const std::string ref_outage =
+      Write("ref_outage.csv", FilterByTime(ref_text, t0 + 11.0, t0 + 20.0));
   const CliResult alone = RunCli("freeins --imu " + imu + " --reference " + ref_outage);
   ASSERT_EQ(alone.exit_code, 0) << alone.output;
   const std::vector<std::string> alone_end = TableRow(alone.output, "end");

@@ -46,9 +46,10 @@ TEST(FuzzRegressionTest, RtklibCovarianceThatIsNotPositiveDefinite) {
   const std::string path = Input("rtklib_pos_covariance_not_positive.pos");
   const auto gnss = io::ReadRtklibPos(path);
   ASSERT_FALSE(gnss.ok());
-  EXPECT_THAT(gnss.status().message(),
-              HasSubstr(path + ":2: field 'sdxy_m': the deviations sdx_m, sdy_m, sdz_m and "
-                               "covariances sdxy_m, sdyz_m, sdzx_m do not form a covariance"));
+  EXPECT_THAT(
+      gnss.status().message(),
+      HasSubstr(path + ":2: field 'sdxy_m': the deviations sdx_m, sdy_m, sdz_m and "
+                       "covariances sdxy_m, sdyz_m, sdzx_m do not form a covariance"));
 }
 
 }  // namespace

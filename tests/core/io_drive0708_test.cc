@@ -244,13 +244,15 @@ TEST(Drive0708SyntheticTest, LastLineCutInsideTheCounterIsSkipped) {
   EXPECT_EQ(imu->samples.size(), 4u);
   EXPECT_EQ(imu->stats.partial_lines_skipped, 1);
   ASSERT_EQ(log.shown().size(), 1u);
-  EXPECT_THAT(log.shown()[0],
-              ::testing::HasSubstr(csv + ":5: last line without a newline (truncated file?)"));
+  EXPECT_THAT(
+      log.shown()[0],
+      ::testing::HasSubstr(csv + ":5: last line without a newline (truncated file?)"));
   // The counter 1000..1030 (not 1000..10) is mapped onto the tag's 2.0 s span.
   EXPECT_NEAR(imu->samples.back().t - imu->samples.front().t, 2.0, 1e-6);
   InputLog strict(true);
-  EXPECT_THAT(ReadDrive0708Imu(csv, tag, DefaultDrive0708Options(), &strict).status().message(),
-              ::testing::HasSubstr(csv + ":5: last line without a newline"));
+  EXPECT_THAT(
+      ReadDrive0708Imu(csv, tag, DefaultDrive0708Options(), &strict).status().message(),
+      ::testing::HasSubstr(csv + ":5: last line without a newline"));
 }
 
 TEST(Drive0708SyntheticTest, MalformedInputs) {

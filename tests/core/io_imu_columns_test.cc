@@ -210,8 +210,8 @@ TEST(IoImuColumnsTest, SecondsOfWeekStartTagAndFrdAxes) {
   EXPECT_NEAR(imu->samples[0].t, GpsSecondsFromWeek(2370, 345600.01), 1e-6);
   EXPECT_NEAR(imu->samples[0].dt, 0.01, 1e-6);  // GPS seconds near 1.4e9 resolve 0.24 us
   const ImuSample& s = imu->samples[2];
-  EXPECT_NEAR(s.gyro_rate().x(), 0.2, 1e-9);  // right = FRD y
-  EXPECT_NEAR(s.gyro_rate().y(), 0.1, 1e-9);  // forward = FRD x
+  EXPECT_NEAR(s.gyro_rate().x(), 0.2, 1e-9);   // right = FRD y
+  EXPECT_NEAR(s.gyro_rate().y(), 0.1, 1e-9);   // forward = FRD x
   EXPECT_NEAR(s.gyro_rate().z(), -0.3, 1e-9);  // up = -FRD z
   EXPECT_NEAR(s.specific_force().x(), 0.25, 1e-9);
   EXPECT_NEAR(s.specific_force().y(), 0.5, 1e-9);

@@ -156,8 +156,9 @@ TEST(IoNmeaTest, MalformedFieldWithValidChecksumIsAnError) {
   const std::string path2 = WriteText(
       dir, "e.nmea",
       Nmea("GPGGA,101010.00,4530.0000,N,07330.0000,X,1,07,1.1,20.0,M,-30.0,M,,"));
-  EXPECT_THAT(ReadNmea(path2, 0).status().message(),
-              HasSubstr(path2 + ":1: field 'GGA lon_hemisphere': hemisphere must be E or W"));
+  EXPECT_THAT(
+      ReadNmea(path2, 0).status().message(),
+      HasSubstr(path2 + ":1: field 'GGA lon_hemisphere': hemisphere must be E or W"));
 }
 
 // Issue 10, defects 8 and 9: fields are named (GGA field 9 was the
@@ -165,14 +166,17 @@ TEST(IoNmeaTest, MalformedFieldWithValidChecksumIsAnError) {
 // not NMEA is counted and reported too (it vanished without a count).
 TEST(IoNmeaTest, FieldNamesAndSkippedLinesWithTheirLine) {
   const TempDir temp_dir("bridgenav_io");
-  const std::string rmc = Nmea("GPRMC,101010.00,A,4530.0000,N,07330.0000,W,0.1,,080725,,,A");
+  const std::string rmc =
+      Nmea("GPRMC,101010.00,A,4530.0000,N,07330.0000,W,0.1,,080725,,,A");
   const std::string path = WriteText(
       temp_dir.path(), "alt.nmea",
       rmc + Nmea("GPGGA,101010.00,4530.0000,N,07330.0000,W,1,07,1.1,2x0.0,M,-30.0,M,,"));
   EXPECT_THAT(ReadNmea(path).status().message(),
               HasSubstr(path + ":2: field 'GGA altitude': not a number: '2x0.0'"));
-  const std::string gga = Nmea("GPGGA,101010.00,4530.0000,N,07330.0000,W,1,07,1.1,20.0,M,-30.0,M,,");
-  std::string bad = Nmea("GPGGA,101011.00,4530.0000,N,07330.0000,W,1,07,1.1,20.0,M,-30.0,M,,");
+  const std::string gga =
+      Nmea("GPGGA,101010.00,4530.0000,N,07330.0000,W,1,07,1.1,20.0,M,-30.0,M,,");
+  std::string bad =
+      Nmea("GPGGA,101011.00,4530.0000,N,07330.0000,W,1,07,1.1,20.0,M,-30.0,M,,");
   bad[10] = '9';  // corrupt the time: checksum no longer matches
   const std::string skips = WriteText(temp_dir.path(), "skips.nmea",
                                       rmc + gga + bad + "\xb5\x62 ubx binary\r\n");
@@ -183,9 +187,11 @@ TEST(IoNmeaTest, FieldNamesAndSkippedLinesWithTheirLine) {
   EXPECT_EQ(stats.bad_checksum, 1);
   EXPECT_EQ(stats.non_nmea_lines, 1);
   ASSERT_EQ(log.shown().size(), 2u);
-  EXPECT_THAT(log.shown()[0],
-              HasSubstr(skips + ":3: field 'checksum': wrong or missing checksum: '$GPGGA,1019"));
-  EXPECT_THAT(log.shown()[1], HasSubstr(skips + ":4: not an NMEA sentence (no '$'): '?b ubx"));
+  EXPECT_THAT(
+      log.shown()[0],
+      HasSubstr(skips + ":3: field 'checksum': wrong or missing checksum: '$GPGGA,1019"));
+  EXPECT_THAT(log.shown()[1],
+              HasSubstr(skips + ":4: not an NMEA sentence (no '$'): '?b ubx"));
   InputLog strict(true);
   EXPECT_THAT(ReadNmeaEpochs(skips, -1.0, nullptr, &strict).status().message(),
               HasSubstr(skips + ":3: field 'checksum': wrong or missing checksum"));

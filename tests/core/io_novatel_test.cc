@@ -166,10 +166,10 @@ TEST(IoNovatelTest, DamagedRecordsAreCountedByCauseWithTheirLine) {
   for (int k = 0; k < 3; ++k) text += Inspva(100.0 + k, 0.0, 0.0, 0.0);  // lines 1-3
   std::string bad = Inspva(103.0, 0.0, 0.0, 0.0);
   bad[60] = bad[60] == '1' ? '2' : '1';
-  text += bad;                                             // line 4: wrong CRC
+  text += bad;                                                  // line 4: wrong CRC
   text += Inspva(104.0, 0.0, 0.0, 0.0).substr(0, 70) + "\r\n";  // line 5: cut mid-line
-  text += "\x01\x7f garbage 123\r\n";                      // line 6: noise
-  text += Inspva(105.0, 0.0, 0.0, 0.0);                    // line 7
+  text += "\x01\x7f garbage 123\r\n";                           // line 6: noise
+  text += Inspva(105.0, 0.0, 0.0, 0.0);                         // line 7
   const std::string path = WriteText(temp_dir.path(), "damaged.asc", text);
 
   NovatelReadStats stats;
@@ -186,11 +186,13 @@ TEST(IoNovatelTest, DamagedRecordsAreCountedByCauseWithTheirLine) {
   EXPECT_EQ(log.Total(path), 3);
   ASSERT_EQ(log.shown().size(), 3u);
   EXPECT_THAT(log.shown()[0], HasSubstr(path + ":4: field 'INSPVAA crc': wrong CRC: *"));
-  EXPECT_THAT(log.shown()[1], HasSubstr(path + ":5: field 'INSPVAA crc': record without"));
+  EXPECT_THAT(log.shown()[1],
+              HasSubstr(path + ":5: field 'INSPVAA crc': record without"));
   EXPECT_THAT(log.shown()[2],
               HasSubstr(path + ":6: not a NovAtel ASCII log line: '?? garbage 123'"));
   ASSERT_EQ(log.Summary().size(), 1u);
-  EXPECT_THAT(log.Summary()[0], HasSubstr(path + ": skipped 3 line(s): 1 wrong CRC, 1 record"));
+  EXPECT_THAT(log.Summary()[0],
+              HasSubstr(path + ": skipped 3 line(s): 1 wrong CRC, 1 record"));
 
   InputLog strict(/*strict=*/true);
   const auto refused = ReadNovatelInspva(path, nullptr, &strict);

@@ -43,7 +43,8 @@ TEST(IoTruncationTest, ProjectImuCsvCutInsideTheLastFieldSkipsTheLine) {
   const std::string full = temp_dir.File("full.csv");
   ASSERT_TRUE(WriteImuCsv(full, SomeImu(50)).ok());
   const std::string text = ReadText(full);
-  const std::string cut = WriteText(temp_dir.path(), "cut.csv", text.substr(0, text.size() - 18));
+  const std::string cut =
+      WriteText(temp_dir.path(), "cut.csv", text.substr(0, text.size() - 18));
   const int last_line = 2 + 50;  // comment, header, 50 rows
 
   InputLog log;
@@ -53,8 +54,9 @@ TEST(IoTruncationTest, ProjectImuCsvCutInsideTheLastFieldSkipsTheLine) {
   EXPECT_EQ(imu->stats.partial_lines_skipped, 1);
   EXPECT_EQ(log.Count(cut, kTruncatedLastLine), 1);
   ASSERT_EQ(log.shown().size(), 1u);
-  EXPECT_THAT(log.shown()[0], HasSubstr(cut + ":" + std::to_string(last_line) +
-                                        ": last line without a newline (truncated file?)"));
+  EXPECT_THAT(log.shown()[0],
+              HasSubstr(cut + ":" + std::to_string(last_line) +
+                        ": last line without a newline (truncated file?)"));
   // The streaming reader agrees.
   InputLog stream_log;
   auto stream = OpenImuCsvStream(cut, &stream_log);
@@ -100,15 +102,16 @@ TEST(IoTruncationTest, ProjectGnssCsvCutBeforeTheQualityIsNotReadAsQualityOne) {
   EXPECT_THAT(ReadGnssCsv(path, &strict).status().message(),
               HasSubstr(path + ":3: last line without a newline"));
   // Trajectory CSV and KF-GINS text share the rule.
-  const std::string traj =
-      WriteText(temp_dir.path(), "ref.csv", "t_gps_s,lat_deg,lon_deg,h_m\n1,45,-73,10\n2,45,-7");
+  const std::string traj = WriteText(temp_dir.path(), "ref.csv",
+                                     "t_gps_s,lat_deg,lon_deg,h_m\n1,45,-73,10\n2,45,-7");
   InputLog traj_log;
   const auto ref = ReadTrajectoryCsv(traj, &traj_log);
   ASSERT_TRUE(ref.ok()) << ref.status().message();
   EXPECT_EQ(ref->size(), 1u);
   EXPECT_EQ(traj_log.Count(traj, kTruncatedLastLine), 1);
-  const std::string kf = WriteText(temp_dir.path(), "gnss.txt",
-                                   "100 45 -73 10 1 1 2\n101 45 -73 10 1 1 2\n102 45 -73 10 1 1");
+  const std::string kf =
+      WriteText(temp_dir.path(), "gnss.txt",
+                "100 45 -73 10 1 1 2\n101 45 -73 10 1 1 2\n102 45 -73 10 1 1");
   InputLog kf_log;
   const auto kfg = ReadKfGinsGnss(kf, 2000, &kf_log);
   ASSERT_TRUE(kfg.ok()) << kfg.status().message();
