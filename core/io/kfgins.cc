@@ -26,6 +26,15 @@ constexpr int kSowDecimals = 6;
 // rollover, which keeps the column monotonic).
 double SecondsOfWeek(double t_gps, int week) { return t_gps - week * kSecondsPerWeek; }
 
+// A KF-GINS file without a single epoch is refused (KF-GINS itself cannot
+// run on it), saying whether its only line was skipped as truncated.
+Status NoRows(const TextRows& rows, const std::string& path) {
+  return DataError(path, 0, "",
+                   rows.skipped_truncated_line()
+                       ? "no epochs (the only data line ends without a newline: truncated?)"
+                       : "no epochs (no data lines)");
+}
+
 }  // namespace
 
 // ---- IMU ------------------------------------------------------------------------
@@ -132,6 +141,7 @@ StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week, InputLo
     data.samples.push_back(s);
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
+  if (data.samples.empty()) return NoRows(rows, path);
   return data;
 }
 
@@ -229,6 +239,7 @@ StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path, InputLog* log) {
     traj.push_back(std::move(p));
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
+  if (traj.empty()) return NoRows(rows, path);
   return traj;
 }
 
