@@ -13,26 +13,19 @@
 #include "core/io/readers.h"
 #include "core/time.h"
 
-DEFINE_string(tag, "", "drive0708 IMU: RTKLIB .tag time-tag file (default: <imu>.tag)");
-DEFINE_int32(gps_week, -1, "kfgins IMU input: GPS week of its seconds-of-week time stamps");
 DEFINE_bool(to_kfgins, false, "Also write KF-GINS imu.txt, gnss.txt, truth.nav");
 DEFINE_bool(to_kml, false, "Also write reference.kml (and gnss.kml) for viewing");
 
 namespace bridgenav::apps {
 namespace {
 
-StatusOr<ImuData> ReadImu() {
-  const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
-  if (format == "csv") return io::ReadImuCsv(FLAGS_imu);
-  if (format == "kfgins") {
-    if (FLAGS_gps_week < 0) return Status::Error("--format kfgins needs --gps_week");
-    return io::ReadKfGinsImu(FLAGS_imu, FLAGS_gps_week);
-  }
-  if (format == "drive0708") {
-    return io::ReadDrive0708Imu(FLAGS_imu, FLAGS_tag.empty() ? FLAGS_imu + ".tag" : FLAGS_tag,
-                                io::DefaultDrive0708Options());
-  }
-  return Status::Error("--format '" + format + "': expected csv, kfgins or drive0708");
+// "; 3 damaged input lines skipped (2 wrong CRC, 1 ...)" for the summary
+// line of `path`, "" when nothing was skipped.
+std::string SkippedNote(const std::string& path) {
+  const io::InputLog& log = *FlagInputLog();
+  if (log.Total(path) == 0) return "";
+  return "; " + std::to_string(log.Total(path)) + " damaged input line(s) skipped (" +
+         log.Causes(path) + ")";
 }
 
 // Points of a GNSS record as a (position-only) trajectory, for KML.
@@ -60,52 +53,67 @@ Status Convert() {
   GnssData gnss;
   Trajectory ref;
   if (!FLAGS_imu.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(imu, ReadImu());
+    BRIDGENAV_ASSIGN_OR_RETURN(imu, ReadImuFromFlags());
   }
   if (!FLAGS_gnss.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
   }
   if (!FLAGS_reference.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(ref, io::ReadTrajectoryAnyFormat(FLAGS_reference));
+    BRIDGENAV_ASSIGN_OR_RETURN(
+        ref, io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   }
-  // All outputs appear together or not at all (staged, then moved into --out).
+  // All outputs appear together or not at all (staged, then moved into --out;
+  // errors name the final paths, and a failed run leaves no new directory).
   io::StagedDirectory staged;
   BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
   const std::string out = staged.staging_dir() + "/";
   if (!FLAGS_imu.empty()) {
     const ImuSequenceStats& st = imu.stats;
-    std::printf("imu: %zu samples %s .. %s, nominal dt %.6f s; %lld duplicates, %lld out of "
-                "order dropped, %lld gaps, %lld repeated values, %lld partial lines\n",
-                imu.samples.size(), FormatGpst(imu.samples.front().t).c_str(),
-                FormatGpst(imu.samples.back().t).c_str(), st.nominal_dt,
-                static_cast<long long>(st.duplicates_dropped),
-                static_cast<long long>(st.out_of_order_dropped),
-                static_cast<long long>(st.gaps), static_cast<long long>(st.repeated_values),
-                static_cast<long long>(st.partial_lines_skipped));
-    BRIDGENAV_RETURN_IF_ERROR(io::WriteImuCsv(out + "imu.csv", imu.samples));
-    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsImu(out + "imu.txt", imu.samples));
+    std::printf(
+        "imu: %zu samples %s .. %s, nominal dt %.6f s; %lld duplicates, %lld out of "
+        "order dropped, %lld gaps, %lld repeated values, %lld partial lines%s\n",
+        imu.samples.size(), FormatGpst(imu.samples.front().t).c_str(),
+        FormatGpst(imu.samples.back().t).c_str(), st.nominal_dt,
+        static_cast<long long>(st.duplicates_dropped),
+        static_cast<long long>(st.out_of_order_dropped), static_cast<long long>(st.gaps),
+        static_cast<long long>(st.repeated_values),
+        static_cast<long long>(st.partial_lines_skipped), SkippedNote(FLAGS_imu).c_str());
+    BRIDGENAV_RETURN_IF_ERROR(
+        staged.InTarget(io::WriteImuCsv(out + "imu.csv", imu.samples)));
+    if (FLAGS_to_kfgins)
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKfGinsImu(out + "imu.txt", imu.samples)));
   }
   if (!FLAGS_gnss.empty()) {
-    std::printf("gnss: %zu epochs %s .. %s\n", gnss.samples.size(),
+    std::printf("gnss: %zu epochs %s .. %s%s\n", gnss.samples.size(),
                 gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.front().t).c_str(),
-                gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str());
-    BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(out + "gnss.csv", gnss.samples));
+                gnss.samples.empty() ? "-" : FormatGpst(gnss.samples.back().t).c_str(),
+                SkippedNote(FLAGS_gnss).c_str());
+    BRIDGENAV_RETURN_IF_ERROR(
+        staged.InTarget(io::WriteGnssCsv(out + "gnss.csv", gnss.samples)));
     if (FLAGS_to_kfgins) {
-      BRIDGENAV_RETURN_IF_ERROR(
-          io::WriteKfGinsGnss(out + "gnss.txt", gnss.samples, FLAGS_kfgins_gnss_columns));
+      BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(io::WriteKfGinsGnss(
+          out + "gnss.txt", gnss.samples, FLAGS_kfgins_gnss_columns)));
     }
     if (FLAGS_to_kml) {
-      BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss"));
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss")));
     }
   }
   if (!FLAGS_reference.empty()) {
-    std::printf("reference: %zu epochs%s\n", ref.size(),
-                !ref.empty() && !ref.front().has_attitude ? " (no attitude)" : "");
-    BRIDGENAV_RETURN_IF_ERROR(io::WriteTrajectoryCsv(out + "reference.csv", ref));
-    if (FLAGS_to_kfgins) BRIDGENAV_RETURN_IF_ERROR(io::WriteKfGinsTruth(out + "truth.nav", ref));
-    if (FLAGS_to_kml) BRIDGENAV_RETURN_IF_ERROR(io::WriteKml(out + "reference.kml", ref, "reference"));
+    std::printf("reference: %zu epochs%s%s\n", ref.size(),
+                !ref.empty() && !ref.front().has_attitude ? " (no attitude)" : "",
+                SkippedNote(FLAGS_reference).c_str());
+    BRIDGENAV_RETURN_IF_ERROR(
+        staged.InTarget(io::WriteTrajectoryCsv(out + "reference.csv", ref)));
+    if (FLAGS_to_kfgins)
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKfGinsTruth(out + "truth.nav", ref)));
+    if (FLAGS_to_kml)
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteKml(out + "reference.kml", ref, "reference")));
   }
-  BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
+  BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(staged.CommitAll()));
   std::printf("written to %s\n", FLAGS_out.c_str());
   return Status::Ok();
 }
@@ -114,11 +122,15 @@ int RunConvert() { return ExitCode("convert", Convert()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "convert",
-    "convert IMU/GNSS/reference files of any supported format to the project CSV (+KF-GINS, KML)",
-    "bridgenav convert [--imu F --format csv|kfgins|drive0708 [--tag F.tag] [--gps_week W]] "
-    "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR [--to_kfgins] [--to_kml]",
-    "cmd_convert.cc", &RunConvert,
-    {"imu", "format", "gnss", "reference", "out", "kfgins_gnss_columns"}});
+    "convert IMU/GNSS/reference files of any supported format to the project CSV "
+    "(+KF-GINS, KML)",
+    "bridgenav convert [--imu F --format csv|kfgins|drive0708|columns [--tag F.tag] "
+    "[--gps_week W] [--columns_* ... --imu_time_tag end|start --imu_axes y,x,-z]] "
+    "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR "
+    "[--to_kfgins] [--to_kml]",
+    "cmd_convert.cc",
+    &RunConvert,
+    {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out", "kfgins_gnss_columns"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -42,7 +42,7 @@ Status ParseLeverArm(const std::string& text, Eigen::Vector3d* l_b) {
 StatusOr<std::vector<TimeWindow>> Outages(double reference_start_t) {
   GnssData gnss;
   if (!FLAGS_gnss.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss));
+    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
   }
   if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageDurationS);  // none w/o GNSS
   BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
@@ -67,9 +67,10 @@ Status Evaluate() {
   }
   BRIDGENAV_RETURN_IF_ERROR(options.Validate().WithContext("--eval_rate_hz"));
   BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution,
-                             io::ReadTrajectoryAnyFormat(FLAGS_solution));
-  BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory reference,
-                             io::ReadTrajectoryAnyFormat(FLAGS_reference));
+                             io::ReadTrajectoryAnyFormat(FLAGS_solution, FlagInputLog()));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const Trajectory reference,
+      io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   if (reference.empty()) return Status::Error(FLAGS_reference + ": no epochs");
   BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<TimeWindow> outages,
                              Outages(reference.front().state.t));
@@ -104,7 +105,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "[--out_csv F] [--eval_rate_hz HZ]",
     "cmd_evaluate.cc",
     &RunEvaluate,
-    {"solution", "reference", "gnss", "lever_arm_m", "outages", "eval_rate_hz"}});
+    {"solution", "reference", "gnss", "lever_arm_m", "outages", "eval_rate_hz", "strict_input"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

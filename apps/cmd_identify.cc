@@ -5,28 +5,29 @@
 // (core/io/readers.h); this file parses the flags, reads the record, calls the
 // library and writes the outputs atomically (all outputs are prepared before
 // any is committed).
+#include <gflags/gflags.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include <gflags/gflags.h>
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
 #include "core/io/atomic_file.h"
 #include "core/io/readers.h"
+#include "core/io/text_util.h"
 #include "core/noise_model.h"
 #include "identification/heap_tuning.h"
 #include "identification/pipeline.h"
 
-DEFINE_double(rate, 0.0,
-              "Sample rate of the IMU record [Hz]; required for --format columns/adis16405 "
-              "(no time column), checked against the time stamps for --format csv");
 DEFINE_string(lod, "2,6,8", "Wavelet levels of decomposition for the denoised methods");
 DEFINE_string(methods, "acf,yw,burg,mcov,allan,ml",
               "Identification methods: acf, acf_lsq, yw, burg, mcov (paper's recipe on the "
@@ -48,81 +49,90 @@ DEFINE_string(wavelet_mode, "symmetric", "Wavelet boundary mode: symmetric | per
 DEFINE_string(allan_convention, "allantools", "Allan convention: allantools | matlab | smac_mo");
 DEFINE_int32(allan_per_decade, 10, "Allan tau points per decade (0 = octave spacing)");
 DEFINE_int32(identify_threads, 2, "Worker threads (over axes)");
-DEFINE_string(columns_gyro, "0,1,2", "--format columns: 0-based gyro x,y,z columns");
-DEFINE_string(columns_acc, "3,4,5", "--format columns: 0-based accelerometer x,y,z columns");
-DEFINE_string(columns_gyro_unit, "dps", "--format columns: gyro unit dps | rad_per_s");
-DEFINE_string(columns_acc_unit, "g", "--format columns: accelerometer unit g | mps2");
-DEFINE_int32(columns_header_lines, 1, "--format columns: lines before the data");
-DEFINE_int32(columns_time, -1, "--format columns: 0-based time column [s], -1 = none (use --rate)");
 
 namespace bridgenav::apps {
 namespace {
 
 using identification::FieldError;
 
-Status ParseThreeInts(const std::string& flag, const std::string& text, int out[3]) {
-  std::istringstream in(text);
-  std::string item;
-  int i = 0;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const long v = std::strtol(item.c_str(), &end, 10);
-    if (i >= 3 || item.empty() || *end != '\0' || v < 0) {
-      return FieldError(flag, "expected three non-negative column indices, got '" + text + "'");
+// What the record can tell about each axis' 1GMP in the noise model, as
+// warnings ("" entries are not returned). Limits:
+//  - at least 10 correlation times in the record (beta T >= 10): the
+//    asymptotic standard error of an AR(1) pole phi from n samples is
+//    sqrt((1 - phi^2) / n) (Brockwell & Davis 1991, sec. 8.2), which for
+//    phi = exp(-beta dt) gives a relative error of beta of sqrt(2 / (beta T));
+//    10 correlation times still leave 45 %;
+//  - a correlation time longer than one sample (beta dt < 1), else the 1GMP
+//    cannot be told from white noise;
+//  - the ML maximum inside its search range [0.2 / T, 5 / (m dt)]
+//    (gm_white_ml.h) and the Allan Tc above its lower bound (PipelineOptions).
+std::vector<std::string> GmWarnings(const identification::IdentificationResult& result,
+                                    const ImuNoiseModel& model) {
+  std::vector<std::string> out;
+  const double T = static_cast<double>(result.n_samples) * result.dt_s;
+  for (int a = 0; a < identification::kNumAxes; ++a) {
+    const AxisNoiseModel& m =
+        (identification::IsGyroAxis(a) ? model.gyro
+                                       : model.accel)[identification::SensorComponent(a)];
+    const std::string label =
+        std::string(identification::AxisLabel(a)) + " 1GMP (" + m.method + ")";
+    if (!(m.gm_sigma > 0.0)) {
+      out.push_back(label +
+                    ": no correlated term found; the model has none on this axis");
+      continue;
     }
-    out[i++] = static_cast<int>(v);
+    const double beta = m.gm_beta_per_s;
+    char buf[320];
+    if (beta * T < 10.0) {
+      std::snprintf(
+          buf, sizeof(buf),
+          "%s: the %.6g s record holds only %.3g correlation times (Tc %.6g s); "
+          "beta is uncertain by about %.0f %% (sqrt(2 / (beta T)), AR(1) "
+          "asymptotics); use a record of at least 10 Tc = %.6g s",
+          label.c_str(), T, beta * T, 1.0 / beta, 100.0 * std::sqrt(2.0 / (beta * T)),
+          10.0 / beta);
+      out.push_back(buf);
+    }
+    if (beta * result.dt_s > 1.0) {
+      std::snprintf(
+          buf, sizeof(buf),
+          "%s: Tc %.3g s is shorter than the sample interval %.3g s (beta dt = %.3g): "
+          "the process cannot be told from white noise",
+          label.c_str(), 1.0 / beta, result.dt_s, beta * result.dt_s);
+      out.push_back(buf);
+    }
+    const identification::AxisIdentification& ax = result.axes[a];
+    if (m.method == "gm_white_ml" && ax.has_ml && ax.ml.beta_at_range_edge) {
+      std::snprintf(buf, sizeof(buf),
+                    "%s: beta %.6g 1/s is at the edge of the ML search range [0.2 / T, "
+                    "5 / (m dt)] = [%.3g, %.3g] 1/s: no interior maximum",
+                    label.c_str(), beta, 0.2 / T, 5.0 / ax.ml.block_dt_s);
+      out.push_back(buf);
+    }
+    const double tc_min = result.options.allan_fit.gm_tc_min_s;
+    if (m.method == "allan" && tc_min > 0.0 &&
+        std::abs(1.0 / beta - tc_min) <= 1e-6 * tc_min) {
+      std::snprintf(buf, sizeof(buf),
+                    "%s: Tc sits at the lower bound %.3g s of the Allan fit: no interior "
+                    "optimum",
+                    label.c_str(), tc_min);
+      out.push_back(buf);
+    }
   }
-  if (i != 3) return FieldError(flag, "expected three column indices, got '" + text + "'");
+  return out;
+}
+
+// Output files are checked before hours of computation: their directory
+// must exist.
+Status CheckOutputDirectory(const std::string& flag, const std::string& path) {
+  if (path.empty() || path == "none") return Status::Ok();
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+    return FieldError(
+        flag, "directory '" + dir.string() + "' of '" + path + "' does not exist");
+  }
   return Status::Ok();
-}
-
-// --format columns: the layout of the --columns_* flags.
-StatusOr<io::ImuColumnsOptions> ColumnsFromFlags() {
-  io::ImuColumnsOptions opt;
-  BRIDGENAV_RETURN_IF_ERROR(
-      ParseThreeInts("columns_gyro", FLAGS_columns_gyro, opt.gyro_columns));
-  BRIDGENAV_RETURN_IF_ERROR(
-      ParseThreeInts("columns_acc", FLAGS_columns_acc, opt.acc_columns));
-  if (FLAGS_columns_gyro_unit == "dps") {
-    opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kDegPerS;
-  } else if (FLAGS_columns_gyro_unit == "rad_per_s") {
-    opt.gyro_unit = io::ImuColumnsOptions::GyroUnit::kRadPerS;
-  } else {
-    return FieldError("columns_gyro_unit", "expected dps or rad_per_s");
-  }
-  if (FLAGS_columns_acc_unit == "g") {
-    opt.acc_unit = io::ImuColumnsOptions::AccUnit::kG;
-  } else if (FLAGS_columns_acc_unit == "mps2") {
-    opt.acc_unit = io::ImuColumnsOptions::AccUnit::kMps2;
-  } else {
-    return FieldError("columns_acc_unit", "expected g or mps2");
-  }
-  opt.header_lines = FLAGS_columns_header_lines;
-  opt.time_column = FLAGS_columns_time;
-  return opt;
-}
-
-StatusOr<ImuData> ReadRecord() {
-  const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
-  if (format == "csv") return io::ReadImuCsv(FLAGS_imu);
-  io::ImuColumnsOptions opt;
-  if (format == "columns") {
-    BRIDGENAV_ASSIGN_OR_RETURN(opt, ColumnsFromFlags());
-  } else {
-    StatusOr<io::ImuColumnsOptions> preset = io::ImuColumnsPreset(format);
-    if (!preset.ok()) {
-      return FieldError("format", "unknown IMU format '" + format +
-                                      "' for identify (csv | columns | " + "adis16405)");
-    }
-    opt = *preset;
-  }
-  if (opt.time_column < 0 && !(FLAGS_rate > 0.0)) {
-    return FieldError("rate", "--rate HZ is required when the file has no time column");
-  }
-  opt.rate_hz = FLAGS_rate > 0.0 ? FLAGS_rate : 0.0;
-  const Status valid = opt.Validate();
-  if (!valid.ok()) return FieldError("format", valid.message());
-  return io::ReadImuColumnsCsv(FLAGS_imu, opt);
 }
 
 StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
@@ -147,10 +157,6 @@ Status Identify() {
   // Process-wide allocator setting for the pipeline's large scratch vectors;
   // what it measured: identification/heap_tuning.h.
   identification::KeepFreedMemoryInHeap();
-  if (FLAGS_imu.empty()) return FieldError("imu", "--imu FILE is required");
-  if (FLAGS_rate < 0.0 || !std::isfinite(FLAGS_rate)) {
-    return FieldError("rate", "must be a positive rate in Hz");
-  }
   BRIDGENAV_ASSIGN_OR_RETURN(identification::PipelineOptions options,
                              PipelineOptionsFromFlags());
   identification::NoiseModelChoice choice;
@@ -163,27 +169,41 @@ Status Identify() {
         identification::ParseIdentMethod(FLAGS_model_method).WithContext("--model_method"));
   }
 
-  BRIDGENAV_ASSIGN_OR_RETURN(const ImuData imu, ReadRecord());
+  for (const auto& [flag, path] :
+       {std::pair<const char*, const std::string&>{"out", FLAGS_out},
+        {"table", FLAGS_table},
+        {"table_csv", FLAGS_table_csv},
+        {"allan_csv", FLAGS_allan_csv}}) {
+    BRIDGENAV_RETURN_IF_ERROR(CheckOutputDirectory(flag, path));
+  }
+
+  BRIDGENAV_ASSIGN_OR_RETURN(const ImuData imu, ReadImuFromFlags());
   if (imu.samples.size() < 2)
     return DataError(FLAGS_imu, 0, "imu", "fewer than two samples");
-  double dt_s = imu.stats.nominal_dt;
-  if (FLAGS_rate > 0.0) {
-    const double dt_flag = 1.0 / FLAGS_rate;
-    if (dt_s > 0.0 && std::abs(dt_s - dt_flag) > 0.01 * dt_flag) {
-      char buf[160];
-      std::snprintf(buf, sizeof(buf), "--rate %.6g Hz disagrees with the record's %.6g Hz",
-                    FLAGS_rate, 1.0 / dt_s);
-      return DataError(FLAGS_imu, 0, "rate", buf);
-    }
-    dt_s = dt_flag;
+  const ImuSequenceStats& st = imu.stats;
+  // Identification needs one sampling rate: many gaps are a rate change
+  // (200 Hz, then 100 Hz), not drop-outs.
+  if (st.gaps > std::max<int64_t>(10, static_cast<int64_t>(imu.samples.size()) / 1000)) {
+    return DataError(FLAGS_imu, st.first_gap_line, "time",
+                     "the sampling interval changes here (" + std::to_string(st.gaps) +
+                         " of " + std::to_string(imu.samples.size()) +
+                         " intervals longer than 1.5 x the median " +
+                         io::FormatDouble(st.nominal_dt) +
+                         " s): identification needs a record at one rate");
   }
+  // --rate, when given, agrees with the time stamps (ReadImuFromFlags).
+  const double rate_hz = FLAGS_rate > 0.0 ? FLAGS_rate : identification::RecordRateHz(imu);
+  const double dt_s = 1.0 / rate_hz;
   if (!(dt_s > 0.0)) return DataError(FLAGS_imu, 0, "rate", "no sample interval");
-  if (imu.stats.gaps > 0) {
-    std::cerr << "bridgenav identify: warning: " << imu.stats.gaps
-              << " gaps in the record; the series is treated as uniform\n";
+  if (st.gaps > 0) {
+    std::cerr << "warning: " << FLAGS_imu << ":" << st.first_gap_line << ": " << st.gaps
+              << " gap(s) in the record (first here); the series is treated as uniform\n";
   }
-  std::cerr << "bridgenav identify: " << imu.samples.size() << " samples at "
-            << 1.0 / dt_s << " Hz (" << imu.samples.size() * dt_s << " s)\n";
+  std::cerr << "bridgenav identify: " << imu.samples.size() << " samples at " << rate_hz
+            << " Hz (" << imu.samples.size() * dt_s << " s); " << st.rows_read
+            << " rows read, " << st.duplicates_dropped << " duplicate and "
+            << st.out_of_order_dropped << " out-of-order rows dropped, "
+            << st.partial_lines_skipped << " partial lines skipped\n";
   options.progress = [](const std::string& stage, double fraction) {
     std::fprintf(stderr, "bridgenav identify: [%3.0f%%] %s\n", 100.0 * fraction, stage.c_str());
   };
@@ -218,7 +238,13 @@ Status Identify() {
     }
     BRIDGENAV_ASSIGN_OR_RETURN(const ImuNoiseModel model,
                                identification::BuildNoiseModel(result, choice));
-    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_out, NoiseModelToYaml(model)));
+    // The warnings go to stderr and, as comments, into the model file.
+    std::string marks;
+    for (const std::string& w : GmWarnings(result, model)) {
+      std::cerr << "warning: identify: " << w << "\n";
+      marks += "# warning: " + w + "\n";
+    }
+    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_out, marks + NoiseModelToYaml(model)));
   }
   if (!FLAGS_table.empty())
     BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_table, table + allan_terms));
@@ -245,11 +271,15 @@ int RunIdentify() {
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "identify",
-    "stochastic error identification of a static IMU record: Table 2, Allan curves, noise model",
-    "bridgenav identify --imu FILE [--format csv|columns|adis16405] --rate HZ --lod 2,6,8 "
+    "stochastic error identification of a static IMU record: Table 2, Allan curves, "
+    "noise model",
+    "bridgenav identify --imu FILE [--format csv|columns|adis16405] --rate HZ --lod "
+    "2,6,8 "
     "--methods acf,yw,burg,mcov,allan,ml --out noise_model.yaml --table table2.md "
     "[--allan_csv allan.csv]",
-    "cmd_identify.cc", &RunIdentify, {"imu", "format", "out"}});
+    "cmd_identify.cc",
+    &RunIdentify,
+    {BRIDGENAV_IMU_INPUT_FLAGS, "out"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -68,16 +68,19 @@ StatusOr<RunConfig> EffectiveConfig() {
 Status OpenImu(const RunConfig& c, std::unique_ptr<ImuSource>* source, ImuData* held) {
   switch (c.imu.format) {
     case ImuFormat::kCsv: {
-      BRIDGENAV_ASSIGN_OR_RETURN(*source, io::OpenImuCsvStream(c.imu.file));
+      BRIDGENAV_ASSIGN_OR_RETURN(*source,
+                                 io::OpenImuCsvStream(c.imu.file, FlagInputLog()));
       return Status::Ok();
     }
     case ImuFormat::kKfGins: {
-      BRIDGENAV_ASSIGN_OR_RETURN(*held, io::ReadKfGinsImu(c.imu.file, c.imu.gps_week));
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          *held, io::ReadKfGinsImu(c.imu.file, c.imu.gps_week, FlagInputLog()));
       break;
     }
     case ImuFormat::kDrive0708: {
       BRIDGENAV_ASSIGN_OR_RETURN(
-          *held, io::ReadDrive0708Imu(c.imu.file, ImuTagFile(c.imu), io::DefaultDrive0708Options()));
+          *held, io::ReadDrive0708Imu(c.imu.file, ImuTagFile(c.imu),
+                                      io::DefaultDrive0708Options(), FlagInputLog()));
       break;
     }
   }
@@ -138,7 +141,8 @@ Status Run() {
     BRIDGENAV_RETURN_IF_ERROR(debug.Open(config.output.debug_out));
     options.on_gnss_epoch = [&debug](const filters::GnssEpochRecord& r) { return debug.Append(r); };
   }
-  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(config.gnss.file));
+  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss,
+                             io::ReadGnssAnyFormat(config.gnss.file, FlagInputLog()));
   // The schedule's epochs cut before the filter sees them; the per-outage
   // table's windows: the schedule's and the record's own.
   BRIDGENAV_ASSIGN_OR_RETURN(
@@ -151,7 +155,9 @@ Status Run() {
   }
   Trajectory reference;
   if (!config.init.reference_file.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(reference, io::ReadTrajectoryAnyFormat(config.init.reference_file));
+    BRIDGENAV_ASSIGN_OR_RETURN(
+        reference,
+        io::ReadTrajectoryAnyFormat(config.init.reference_file, FlagInputLog()));
   }
   std::unique_ptr<ImuSource> raw;
   ImuData held;
@@ -198,7 +204,8 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "[--outages schedule.yaml] [--reference ref.csv] [--print_config]",
     "cmd_run.cc",
     &RunRun,
-    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m", "outages", "run_config"}});
+    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m", "outages", "run_config",
+     "strict_input"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -234,7 +234,7 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
       return DataError(f.static_imu, 0, "static_imu",
                        "fewer than two samples or no sample interval");
     }
-    d.static_dt_s = d.static_imu.stats.nominal_dt;
+    d.static_dt_s = 1.0 / identification::RecordRateHz(d.static_imu);
   }
   return d;
 }

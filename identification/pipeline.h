@@ -167,6 +167,14 @@ StatusOr<IdentificationResult> IdentifyRateSeries(
 // first).
 std::array<std::vector<double>, kNumAxes> RateSeriesFromImu(const ImuData& imu);
 
+// The record's sampling rate [Hz]: the mean interval over the record,
+// rounded to the nearest integer rate when it is that rate to within the
+// time-stamp resolution (an absolute GPS time of 1.4e9 s resolves 0.24 us,
+// printed stamps typically 1 us), so that 200 Hz does not print as
+// 199.99999981373549 Hz; a real clock error (tens of ppm) stays visible.
+// `bridgenav identify` and `bridgenav compare` on user data use it.
+double RecordRateHz(const ImuData& imu);
+
 // IdentifyRateSeries on an IMU record at dt_s (the nominal rate of the
 // record; the caller checks it against the user's --rate).
 StatusOr<IdentificationResult> IdentifyImu(const ImuData& imu, double dt_s,
@@ -181,13 +189,16 @@ struct NoiseModelChoice {
   int lod = 0;  // for LOD methods
   std::string imu_name = "imu";
 };
-// Errors: the chosen method/LOD was not run, or failed on some axis.
+// Errors: the chosen method/LOD was not run, or failed on some axis. An
+// Allan fit that succeeded without a correlated term gives that axis no
+// 1GMP (gm_sigma = gm_beta = 0).
 StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
                                         const NoiseModelChoice& choice);
 
 // The 1GMP source used when the user does not choose one: ml if it ran and
 // found a 1GMP on every axis, else the first of allan, burg, mcov, yw,
-// acf_lsq, acf that did (LOD methods at `lod`). Error if none did.
+// acf_lsq, acf that did (LOD methods at `lod`), else allan when its fit
+// succeeded on every axis (some without a 1GMP). Error if none did.
 StatusOr<IdentMethod> DefaultNoiseModelMethod(const IdentificationResult& result, int lod);
 
 // Table 2 in the paper's layout: one Markdown table per LOD (and one for the

@@ -26,12 +26,21 @@ constexpr int kSowDecimals = 6;
 // rollover, which keeps the column monotonic).
 double SecondsOfWeek(double t_gps, int week) { return t_gps - week * kSecondsPerWeek; }
 
+// A KF-GINS file without a single epoch is refused (KF-GINS itself cannot
+// run on it), saying whether its only line was skipped as truncated.
+Status NoRows(const TextRows& rows, const std::string& path) {
+  return DataError(path, 0, "",
+                   rows.skipped_truncated_line()
+                       ? "no epochs (the only data line ends without a newline: truncated?)"
+                       : "no epochs (no data lines)");
+}
+
 }  // namespace
 
 // ---- IMU ------------------------------------------------------------------------
 
-StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week) {
-  TextRows rows("#%", /*also_commas=*/true);
+StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week, InputLog* log) {
+  TextRows rows("#%", /*also_commas=*/true, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   static const char* kNames[] = {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad",
                                  "dvel_x_mps",   "dvel_y_mps",   "dvel_z_mps"};
@@ -58,7 +67,8 @@ StatusOr<ImuData> ReadKfGinsImu(const std::string& path, int gps_week) {
     ++stats.rows_read;
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
-  return BuildImuSequence(raw, ImuRowKind::kIncrement, path, stats);
+  stats.partial_lines_skipped = rows.skipped_truncated_line() ? 1 : 0;
+  return BuildImuSequence(raw, ImuRowKind::kIncrement, path, stats, log);
 }
 
 Status WriteKfGinsImu(const std::string& path, const std::vector<ImuSample>& samples) {
@@ -81,8 +91,8 @@ Status WriteKfGinsImu(const std::string& path, const std::vector<ImuSample>& sam
 
 // ---- GNSS -----------------------------------------------------------------------
 
-StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week) {
-  TextRows rows("#%", /*also_commas=*/true);
+StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week, InputLog* log) {
+  TextRows rows("#%", /*also_commas=*/true, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   GnssData data;
   Status st;
@@ -131,6 +141,7 @@ StatusOr<GnssData> ReadKfGinsGnss(const std::string& path, int gps_week) {
     data.samples.push_back(s);
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
+  if (data.samples.empty()) return NoRows(rows, path);
   return data;
 }
 
@@ -186,8 +197,8 @@ Status WriteKfGinsGnss(const std::string& path, const std::vector<GnssSample>& s
 
 // ---- truth.nav ------------------------------------------------------------------
 
-StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path) {
-  TextRows rows("#%", /*also_commas=*/true);
+StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path, InputLog* log) {
+  TextRows rows("#%", /*also_commas=*/true, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   Trajectory traj;
   Status st;
@@ -198,8 +209,8 @@ StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path) {
     NavState<double>& s = p.state;
     double week, sow, lat_deg, lon_deg;
     BRIDGENAV_RETURN_IF_ERROR(rows.Double(0, "week", &week));
-    if (week < 0 || week != std::floor(week)) {
-      return DataError(path, rows.line(), "week", "must be a non-negative integer");
+    if (week < 0 || week > 9999 || week != std::floor(week)) {
+      return DataError(path, rows.line(), "week", "must be an integer in [0, 9999]");
     }
     BRIDGENAV_RETURN_IF_ERROR(rows.Double(1, "sow_s", &sow));
     s.t = GpsSecondsFromWeek(static_cast<int>(week), sow);
@@ -228,6 +239,7 @@ StatusOr<Trajectory> ReadKfGinsTruth(const std::string& path) {
     traj.push_back(std::move(p));
   }
   BRIDGENAV_RETURN_IF_ERROR(st);
+  if (traj.empty()) return NoRows(rows, path);
   return traj;
 }
 

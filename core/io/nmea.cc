@@ -4,8 +4,6 @@
 // lines are skipped and counted; a sentence with a valid checksum but an
 // unparseable field is an error with file:line:field. UTC times are placed on
 // the GPS time line with the leap-second table.
-#include <glog/logging.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -47,6 +45,39 @@ bool VerifyChecksum(std::string_view line, std::string_view* body) {
   return true;
 }
 
+// The names of the fields of each sentence (NMEA 0183 v4.10; u-blox 7
+// receiver description), index 1 = the first field after the address, for
+// messages such as "field 'GGA altitude'" instead of "GGA field 9".
+std::string FieldName(const std::string& type, size_t i) {
+  static const std::map<std::string, std::vector<const char*>> kNames = {
+      {"GGA",
+       {"", "utc_time", "latitude", "lat_hemisphere", "longitude", "lon_hemisphere",
+        "fix_quality", "satellites_used", "hdop", "altitude", "altitude_unit",
+        "geoid_separation", "separation_unit", "dgps_age", "dgps_station"}},
+      {"RMC",
+       {"", "utc_time", "status", "latitude", "lat_hemisphere", "longitude",
+        "lon_hemisphere", "speed_knots", "course_deg", "date", "magnetic_variation",
+        "variation_hemisphere", "mode"}},
+      {"VTG",
+       {"", "course_true_deg", "course_true_flag", "course_magnetic_deg",
+        "course_magnetic_flag", "speed_knots", "speed_knots_unit", "speed_kmh",
+        "speed_kmh_unit", "mode"}},
+      {"GSA",
+       {"", "selection_mode", "fix_type", "prn_1", "prn_2", "prn_3", "prn_4", "prn_5",
+        "prn_6", "prn_7", "prn_8", "prn_9", "prn_10", "prn_11", "prn_12", "pdop", "hdop",
+        "vdop", "system_id"}},
+      {"GSV", {"", "message_count", "message_number", "satellites_in_view"}},
+      {"GST",
+       {"", "utc_time", "range_rms", "semi_major_std", "semi_minor_std",
+        "orientation_deg", "latitude_std", "longitude_std", "altitude_std"}},
+  };
+  const auto it = kNames.find(type);
+  if (it != kNames.end() && i < it->second.size() && it->second[i][0] != '\0') {
+    return type + " " + it->second[i];
+  }
+  return type + " field " + std::to_string(i);  // GSV satellite blocks, unknown types
+}
+
 // Field parsers: empty fields are "absent" (return false in *present).
 class Sentence {
  public:
@@ -62,7 +93,7 @@ class Sentence {
   std::string_view field(size_t i) const {
     return i < f_.size() ? f_[i] : std::string_view();
   }
-  std::string Name(size_t i) const { return type_ + " field " + std::to_string(i); }
+  std::string Name(size_t i) const { return FieldName(type_, i); }
 
   Status Require(size_t n) const {
     if (f_.size() < n) {
@@ -82,6 +113,7 @@ class Sentence {
     BRIDGENAV_RETURN_IF_ERROR(Double(i, &v, present));
     if (*present) {
       if (v != std::floor(v)) return Error(i, "must be an integer");
+      if (std::abs(v) > 1e6) return Error(i, "integer out of range");
       *out = static_cast<int>(v);
     }
     return Status::Ok();
@@ -93,6 +125,10 @@ class Sentence {
     const std::string_view t = field(i);
     double v = 0;
     BRIDGENAV_RETURN_IF_ERROR(ParseDouble(t, path_, line_, Name(i), &v));
+    // Range first: casting 1e19 to int is undefined (found by fuzz_nmea).
+    if (!(v >= 0.0 && v < 240000.0)) {
+      return Error(i, "UTC time must be hhmmss[.ss], got '" + std::string(t) + "'");
+    }
     const int hh = static_cast<int>(v / 10000), mm = static_cast<int>(v / 100) % 100;
     const double ss = v - hh * 10000 - mm * 100;
     if (t.size() < 6 || hh > 23 || mm > 59 || !(ss >= 0 && ss < 61)) {
@@ -139,6 +175,7 @@ struct Date {
 
 // Epoch under construction.
 struct Pending {
+  int line = 0;       // line of the epoch's first sentence
   double tod = -1.0;  // UTC seconds of day
   Date date;          // from RMC of this epoch
   NmeaEpoch e;
@@ -178,8 +215,11 @@ int QualityFromGga(int q) {
 
 StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
                                                 double date_hint_gps,
-                                                NmeaReadStats* stats_out) {
+                                                NmeaReadStats* stats_out,
+                                                InputLog* log_in) {
   NmeaReadStats stats;
+  InputLog local;
+  InputLog& log = LogOr(log_in, &local);
   LineReader reader;
   BRIDGENAV_RETURN_IF_ERROR(reader.Open(path));
   std::vector<Pending> epochs;
@@ -190,6 +230,7 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     if (epochs.empty() || epochs.back().tod != tod) {
       epochs.emplace_back();
       epochs.back().tod = tod;
+      epochs.back().line = reader.line_number();
     }
     return &epochs.back();
   };
@@ -199,11 +240,15 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     if (t.empty()) continue;
     if (t.front() != '$') {
       ++stats.non_nmea_lines;
+      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, reader.line_number(), "",
+                                         "not an NMEA sentence (no '$')", Excerpt(t)));
       continue;
     }
     std::string_view body;
     if (!VerifyChecksum(t, &body)) {
       ++stats.bad_checksum;
+      BRIDGENAV_RETURN_IF_ERROR(log.Skip(path, reader.line_number(), "checksum",
+                                         "wrong or missing checksum", Excerpt(t)));
       continue;
     }
     const Sentence s(body, path, reader.line_number());
@@ -409,7 +454,7 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     e.sample.t = GpsSecondsFromUtcCalendar(
         {p.date.y, p.date.m, p.date.d, hh, mm, p.tod - hh * 3600.0 - mm * 60.0});
     if (!out.empty() && !(e.sample.t > out.back().sample.t)) {
-      return DataError(path, 0, "time",
+      return DataError(path, p.line, "time",
                        "epoch at " + FormatGpst(e.sample.t) +
                            " GPST is not after the previous " +
                            FormatGpst(out.back().sample.t) + " (time must increase)");
@@ -431,18 +476,15 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     if (!e.has_fix) ++stats.epochs_without_fix;
     out.push_back(e);
   }
-  if (stats.bad_checksum > 0) {
-    LOG(WARNING) << path << ": skipped " << stats.bad_checksum
-                 << " NMEA line(s) with a wrong or missing checksum";
-  }
   if (stats_out != nullptr) *stats_out = stats;
   return out;
 }
 
-StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps) {
+StatusOr<GnssData> ReadNmea(const std::string& path, double date_hint_gps,
+                            InputLog* log) {
   NmeaReadStats stats;
   BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<NmeaEpoch> epochs,
-                             ReadNmeaEpochs(path, date_hint_gps, &stats));
+                             ReadNmeaEpochs(path, date_hint_gps, &stats, log));
   GnssData data;
   for (const NmeaEpoch& e : epochs) {
     if (e.has_fix) data.samples.push_back(e.sample);

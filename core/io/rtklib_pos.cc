@@ -3,6 +3,7 @@
 // position as latitude/longitude in degrees or d m s, or ECEF x/y/z; the
 // optional velocity block (demo5 "outvel"). The header line naming the
 // columns ("%  GPST  latitude(deg) ...") selects the variant.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -74,7 +75,7 @@ struct PosEpoch {
 };
 
 // Reads the whole file into epochs.
-StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
+StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path, InputLog* log) {
   LineReader probe;
   PosLayout layout;
   // First pass over the '%' header: find the column-name line.
@@ -102,7 +103,7 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
   }
   BRIDGENAV_RETURN_IF_ERROR(probe.status());
 
-  TextRows rows("%#");
+  TextRows rows("%#", /*also_commas=*/false, log);
   BRIDGENAV_RETURN_IF_ERROR(rows.Open(path));
   const int n_pos = layout.format == PosFormat::kLlhDms ? 7 : 3;  // d m s d m s h
   std::vector<PosEpoch> out;
@@ -140,7 +141,8 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
       double week, sow;
       BRIDGENAV_RETURN_IF_ERROR(rows.Double(0, "week", &week));
       BRIDGENAV_RETURN_IF_ERROR(rows.Double(1, "sow_s", &sow));
-      if (week < 0 || week != std::floor(week) || sow < 0 || sow >= kSecondsPerWeek + 1) {
+      if (week < 0 || week > 9999 || week != std::floor(week) || sow < 0 ||
+          sow >= kSecondsPerWeek + 1) {
         return DataError(path, rows.line(), "week", "week/seconds-of-week out of range");
       }
       if (layout.time_system != TimeSystem::kGpst) {
@@ -187,8 +189,8 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
     if (q != std::floor(q) || q < 0 || q > 7) {
       return DataError(path, rows.line(), "Q", "solution status must be an integer 0..7");
     }
-    if (ns != std::floor(ns) || ns < 0) {
-      return DataError(path, rows.line(), "ns", "must be a non-negative integer");
+    if (ns != std::floor(ns) || ns < 0 || ns > 1000) {
+      return DataError(path, rows.line(), "ns", "must be an integer in [0, 1000]");
     }
     e.q = static_cast<int>(q);
     e.ns = static_cast<int>(ns);
@@ -214,6 +216,29 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
       (*cov)(0, 1) = (*cov)(1, 0) = CovFromSignedSqrt(s[3]);
       (*cov)(1, 2) = (*cov)(2, 1) = CovFromSignedSqrt(s[4]);
       (*cov)(2, 0) = (*cov)(0, 2) = CovFromSignedSqrt(s[5]);
+      // The six numbers must form a covariance: positive semi-definite up to
+      // the rounding of the printed values (relative 1e-3). Otherwise the
+      // rotated ENU diagonal can be 0 or negative, i.e. a "standard
+      // deviation" of 0 (found by fuzz_rtklib_pos: sdxy 8.5 with sdx 1.1, sdy 1.2).
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(*cov);
+      const Eigen::Vector3d lambda = eig.eigenvalues();  // increasing
+      if (!(lambda[0] >= -1e-3 * lambda[2])) {
+        return DataError(path, rows.line(), names[3],
+                         std::string("the deviations ") + names[0] + ", " + names[1] +
+                             ", " + names[2] + " and covariances " + names[3] + ", " +
+                             names[4] + ", " + names[5] +
+                             " do not form a covariance matrix (smallest "
+                             "eigenvalue " +
+                             FormatDouble(lambda[0]) + ")");
+      }
+      return Status::Ok();
+    };
+    // Standard deviations from a rotated covariance: each must stay > 0.
+    auto check_rotated = [&](const Eigen::Matrix3d& cov_enu, const char* name) -> Status {
+      if (!(cov_enu.diagonal().minCoeff() > 0.0)) {
+        return DataError(path, rows.line(), name,
+                         "covariance has a zero variance in E, N or U (singular)");
+      }
       return Status::Ok();
     };
     static const char* const kLlhStd[6] = {"sdn_m",  "sde_m",  "sdu_m",
@@ -234,6 +259,7 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
     Eigen::Matrix3d cov;
     BRIDGENAV_RETURN_IF_ERROR(read_cov(i, ecef ? kXyzStd : kLlhStd, &cov, nullptr));
     e.cov_enu = C_enu_file * cov * C_enu_file.transpose();
+    BRIDGENAV_RETURN_IF_ERROR(check_rotated(e.cov_enu, ecef ? "sdx_m" : "sdn_m"));
     i += 6 + 2;  // age, ratio: not used
     if (static_cast<int>(rows.size()) == base + 9) {
       Eigen::Vector3d v;
@@ -248,6 +274,8 @@ StatusOr<std::vector<PosEpoch>> ReadPosEpochs(const std::string& path) {
       if (e.has_velocity) {
         e.v_enu = C_enu_file * v;
         e.vcov_enu = C_enu_file * cov * C_enu_file.transpose();
+        BRIDGENAV_RETURN_IF_ERROR(
+            check_rotated(e.vcov_enu, ecef ? "sdvx_mps" : "sdvn_mps"));
       }
     }
     out.push_back(e);
@@ -263,8 +291,9 @@ Eigen::Vector3d SqrtDiagonal(const Eigen::Matrix3d& cov) {
 
 }  // namespace
 
-StatusOr<GnssData> ReadRtklibPos(const std::string& path) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path));
+StatusOr<GnssData> ReadRtklibPos(const std::string& path, InputLog* log) {
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs,
+                             ReadPosEpochs(path, log));
   GnssData data;
   data.samples.reserve(epochs.size());
   for (const PosEpoch& e : epochs) {
@@ -282,8 +311,9 @@ StatusOr<GnssData> ReadRtklibPos(const std::string& path) {
   return data;
 }
 
-StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs, ReadPosEpochs(path));
+StatusOr<Trajectory> ReadRtklibPosAsTrajectory(const std::string& path, InputLog* log) {
+  BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<PosEpoch> epochs,
+                             ReadPosEpochs(path, log));
   Trajectory traj;
   traj.reserve(epochs.size());
   for (const PosEpoch& e : epochs) {

@@ -25,6 +25,8 @@ Status LineReader::Open(const std::string& path) {
     return status_;
   }
   gzbuffer(static_cast<gzFile>(gz_), 1 << 17);
+  buffer_.resize(1 << 16);
+  pos_ = end_ = 0;
   return Status::Ok();
 }
 
@@ -32,31 +34,43 @@ bool LineReader::Next(std::string* line) {
   line->clear();
   if (gz_ == nullptr || !status_.ok()) return false;
   gzFile f = static_cast<gzFile>(gz_);
-  char buf[4096];
   bool got_any = false;
   while (true) {
-    if (gzgets(f, buf, sizeof(buf)) == nullptr) {
+    if (pos_ == end_) {
+      const int n = gzread(f, buffer_.data(), static_cast<unsigned>(buffer_.size()));
       int err = Z_OK;
       const char* msg = gzerror(f, &err);
-      if (err != Z_OK && err != Z_BUF_ERROR) {
+      // Z_BUF_ERROR: a truncated gzip stream; what was read is the last,
+      // unterminated line.
+      if (n < 0 || (err != Z_OK && err != Z_BUF_ERROR)) {
         status_ = Status::Error(path_ + ":" + std::to_string(line_number_ + 1) +
                                 ": read error: " + msg);
         return false;
       }
-      // Z_BUF_ERROR: a truncated gzip stream; what was read is the last,
-      // unterminated line.
-      if (!got_any) return false;
-      terminated_ = false;
-      break;
+      if (n == 0) {
+        if (!got_any) return false;
+        terminated_ = false;
+        break;
+      }
+      pos_ = 0;
+      end_ = static_cast<size_t>(n);
     }
     got_any = true;
-    const size_t n = std::strlen(buf);
-    if (n > 0 && buf[n - 1] == '\n') {
-      line->append(buf, n - 1);
+    const char* start = buffer_.data() + pos_;
+    const char* nl = static_cast<const char*>(std::memchr(start, '\n', end_ - pos_));
+    const size_t take = nl != nullptr ? static_cast<size_t>(nl - start) : end_ - pos_;
+    line->append(start, take);
+    pos_ += take + (nl != nullptr ? 1 : 0);
+    if (line->size() > kMaxLineBytes) {
+      status_ = Status::Error(path_ + ":" + std::to_string(line_number_ + 1) +
+                              ": line longer than " + std::to_string(kMaxLineBytes) +
+                              " bytes (not a text file?)");
+      return false;
+    }
+    if (nl != nullptr) {
       terminated_ = true;
       break;
     }
-    line->append(buf, n);
   }
   if (!line->empty() && line->back() == '\r') line->pop_back();
   ++line_number_;
@@ -161,10 +175,31 @@ Status ParsePositive(std::string_view text, const std::string& file, int line,
   return Status::Ok();
 }
 
+Status SkipTruncatedLastLine(InputLog* log, const std::string& file, int line,
+                             std::string_view text) {
+  InputLog local;
+  return LogOr(log, &local).Skip(file, line, "", kTruncatedLastLine, Excerpt(Trim(text)));
+}
+
+std::string Excerpt(std::string_view t) {
+  constexpr size_t kMax = 60;
+  std::string out;
+  for (size_t i = 0; i < t.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(t[i]);
+    out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+  }
+  return "'" + out + (t.size() > kMax ? "...'" : "'");
+}
+
 bool TextRows::Next(Status* status) {
   while (reader_.Next(&line_)) {
     const std::string_view t = Trim(line_);
     if (t.empty() || comment_chars_.find(t.front()) != std::string::npos) continue;
+    if (!reader_.last_line_terminated()) {
+      skipped_truncated_ = true;
+      *status = SkipTruncatedLastLine(log_, path(), line(), line_);
+      return false;
+    }
     SplitWhitespace(line_, &fields_, also_commas_);
     return true;
   }
