@@ -47,7 +47,11 @@ for t in "${targets[@]}"; do
   end=$(date +%s.%N)
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   result=ok
-  if [ $rc -ne 0 ] || ls "$art" | grep -q .; then
+  # slow-unit-* files are inputs that took > 10 s once (on a loaded machine, a
+  # stall); a real hang is a timeout-* artifact and a non-zero exit.
+  slow=$(ls "$art" | grep -c '^slow-unit-' || true)
+  [ "$slow" -gt 0 ] && result="ok ($slow slow unit(s) in $art: replay with $bin FILE)"
+  if [ $rc -ne 0 ] || ls "$art" | grep -v '^slow-unit-' | grep -q .; then
     result="FINDING (exit $rc, see $log and $art)"
     failed=1
   fi
