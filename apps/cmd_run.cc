@@ -182,6 +182,11 @@ Status Run() {
               static_cast<long long>(s.filter.rejected),
               static_cast<long long>(s.imu.gaps_bridged), config.output.file.c_str(),
               static_cast<long long>(writer.written()));
+  if (s.filter.resets > 0) {
+    std::cerr << "warning: " << config.gnss.file << ": the filter diverged " << s.filter.resets
+              << " time(s) (fixes rejected by the gate in a row) and was re-initialised from "
+                 "the GNSS fix; those output epochs have source=filter-reset\n";
+  }
   if (!reference.empty()) {
     // Per-outage errors against the reference.
     BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution, io::ReadTrajectoryCsv(config.output.file));

@@ -125,7 +125,8 @@ void InsGnssFilter::ResetFromFix(const GnssSample& g, const GnssMeasurement& m) 
                                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * 100.0);
   UpdateTotalCovariance();
   ++stats_.resets;
-  LOG(WARNING) << "filter diverged (" << consecutive_divergent_
+  // User-facing: `run` prints the count and the output marks the epoch.
+  VLOG(1) << "filter diverged (" << consecutive_divergent_
                << " consecutive rejected epochs): position and velocity re-initialised from "
                   "the GNSS fix at "
                << g.t;

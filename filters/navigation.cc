@@ -85,7 +85,7 @@ StatusOr<NavigationSummary> RunNavigation(
     const Trajectory* reference, const std::function<Status(const TrajectoryPoint&)>& on_output) {
   NavigationSummary summary;
   BRIDGENAV_ASSIGN_OR_RETURN(summary.init, Initialize(options.init, imu, gnss, reference));
-  LOG(INFO) << "init: " << summary.init.description;
+  VLOG(1) << "init: " << summary.init.description;
   ErrorStateMatrix P0 = options.P0;
   if (summary.init.method_used == InitMethod::kStatic && summary.init.static_duration_s > 0.0) {
     // The alignment measured the gyro bias (turn-on + the coloured bias at

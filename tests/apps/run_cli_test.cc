@@ -167,6 +167,10 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
              " --debug_out " + Path("dbg"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("fs: static alignment"));
+  // The divergence reset after the 180 s outage reaches the user as a
+  // warning naming the input, not as a glog line naming the source file.
+  EXPECT_THAT(r.output, HasSubstr("warning: " + Path("fw/gnss.csv") + ": the filter diverged 1 time(s)"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("ins_gnss_filter.cc")));
   std::ifstream dbg(Path("dbg/gnss_epochs.csv"));
   ASSERT_TRUE(dbg.good());
   int epochs = 0, off_neutral = 0;
