@@ -12,17 +12,17 @@ double StdOr(double reported, double fallback) {
   return std::isfinite(reported) && reported > 0.0 ? reported : fallback;
 }
 
-Eigen::Vector3d NavFrameRate(const NavState<double>& x) {
-  double r_m, r_n;
-  RadiiOfCurvature(x.lla.x(), &r_m, &r_n);
-  return EarthRateEnu(x.lla.x()) + TransportRateEnu(x.lla.x(), x.lla.z(), x.v_n, r_m, r_n);
-}
-
 Eigen::Vector3d BodyRateWrtNav(const NavState<double>& x, const Eigen::Vector3d& w_ib_b) {
   return w_ib_b - x.q_nb.conjugate() * NavFrameRate(x);
 }
 
 }  // namespace
+
+Eigen::Vector3d NavFrameRate(const NavState<double>& x) {
+  double r_m, r_n;
+  RadiiOfCurvature(x.lla.x(), &r_m, &r_n);
+  return EarthRateEnu(x.lla.x()) + TransportRateEnu(x.lla.x(), x.lla.z(), x.v_n, r_m, r_n);
+}
 
 Eigen::Vector3d AntennaPosition(const NavState<double>& x, const Eigen::Vector3d& l_ba_b) {
   return ApplyCurvilinearOffset<double>(x.lla, x.q_nb * l_ba_b);

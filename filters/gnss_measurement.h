@@ -51,6 +51,9 @@ struct GnssMeasurement {
   MeasMatrix R;
 };
 
+// w_in_n = w_ie_n + w_en_n at state x (ENU) [rad/s].
+Eigen::Vector3d NavFrameRate(const NavState<double>& x);
+
 // Predicted antenna position (lat, lon, h) for the IMU state x.
 Eigen::Vector3d AntennaPosition(const NavState<double>& x, const Eigen::Vector3d& l_ba_b);
 // The IMU position under an antenna at lla_antenna (the inverse of

@@ -1,7 +1,7 @@
 #include "filters/second_order.h"
 
-#include "core/earth.h"
 #include "core/rotation.h"
+#include "filters/gnss_measurement.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -68,11 +68,7 @@ SecondOrderTerms MeasurementSecondOrderTerms(const NavState<double>& x,
     AddDoubleCross(0.5, l_n, i, &t.A[t.rows - 1]);
   }
   if (!has_velocity) return t;
-  double r_m, r_n;
-  RadiiOfCurvature(x.lla.x(), &r_m, &r_n);
-  const Eigen::Vector3d w_in =
-      EarthRateEnu(x.lla.x()) + TransportRateEnu(x.lla.x(), x.lla.z(), x.v_n, r_m, r_n);
-  const Eigen::Matrix3d W = Skew(w_in);
+  const Eigen::Matrix3d W = Skew(NavFrameRate(x));
   const Eigen::Vector3d u = C_nb * w_ib_b.cross(l_ba_b);
   const Eigen::Matrix3d M_bg = -C_nb * Skew(l_ba_b);  // C (dbg x l) = M_bg dbg
   for (int i = 0; i < 3; ++i) {
