@@ -13,19 +13,15 @@
 
 #include "core/noise_model.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/test_util/files.h"
 
 namespace bridgenav {
 namespace {
 
+using ::bridgenav::testing::ReadText;
 using testing::CliResult;
 using ::testing::HasSubstr;
 using testing::RunCli;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
 
 // Field `column` (0-based) of the runs.csv row starting with `prefix`.
 std::string RunsField(const std::string& csv, const std::string& prefix, int column) {
@@ -84,8 +80,8 @@ TEST_F(CompareCliTest, FreewaySeedMatchesRunAndReportsFailedSolutions) {
        {"compare.md", "summary.csv", "runs.csv", "compare.json", "noise_models.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(Path(std::string("c/") + f))) << f;
   }
-  EXPECT_THAT(c.output, HasSubstr(ReadFile(Path("c/compare.md"))));  // as printed
-  const std::string runs = ReadFile(Path("c/runs.csv"));
+  EXPECT_THAT(c.output, HasSubstr(ReadText(Path("c/compare.md"))));  // as printed
+  const std::string runs = ReadText(Path("c/runs.csv"));
   EXPECT_THAT(runs, HasSubstr("\n1,SOEKF,failed,identification: field 'lod': LOD 8"));
 
   const CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " +
@@ -122,11 +118,11 @@ TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
   ASSERT_EQ(two.exit_code, 0) << two.output;
   for (const char* f :
        {"compare.md", "summary.csv", "runs.csv", "compare.json", "noise_models.csv"}) {
-    const std::string a = ReadFile(Path(std::string("t1/") + f));
+    const std::string a = ReadText(Path(std::string("t1/") + f));
     EXPECT_FALSE(a.empty()) << f;
-    EXPECT_EQ(a, ReadFile(Path(std::string("t2/") + f))) << f;
+    EXPECT_EQ(a, ReadText(Path(std::string("t2/") + f))) << f;
   }
-  const std::string md = ReadFile(Path("t1/compare.md"));
+  const std::string md = ReadText(Path("t1/compare.md"));
   EXPECT_THAT(md, HasSubstr("## freeway, seeds 3-4"));
   EXPECT_THAT(md, HasSubstr("2 seeds; cells: mean [95% t-interval of the mean]"));
   // Both EKF rows have an interval in the first outage's cell.
@@ -137,7 +133,7 @@ TEST_F(CompareCliTest, TwoSeedsAreDeterministicWhateverTheThreads) {
   ASSERT_EQ(p.exit_code, 0) << p.output;
   EXPECT_THAT(p.output,
               HasSubstr("2 seeds; cells: mean [2.5% / 97.5% percentiles of the seeds]"));
-  const std::string summary = ReadFile(Path("t1/summary.csv"));
+  const std::string summary = ReadText(Path("t1/summary.csv"));
   EXPECT_THAT(summary, HasSubstr("\nEKF-RW(true),1,80,30,rmse_h_m,2,0,2,"));
   EXPECT_THAT(summary, HasSubstr("\nFS(ML),1,80,30,rmse_h_m,2,"));  // runs or fails, 2 seeds
 }
@@ -192,7 +188,7 @@ TEST_F(CompareCliTest, IdentifiedModelsAreThoseOfIdentify) {
              " --solutions soekf,fs-acf2,fs-burg6,fs-ml --minloglevel=2" + " --out " +
              Path("c"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string csv = ReadFile(Path("c/noise_models.csv"));
+  const std::string csv = ReadText(Path("c/noise_models.csv"));
   struct Case {
     const char* id;
     const char* identify_flags;

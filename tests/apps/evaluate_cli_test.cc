@@ -14,21 +14,17 @@
 #include "core/geodesy.h"
 #include "core/io/readers.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/test_util/files.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav {
 namespace {
 
+using ::bridgenav::testing::ReadText;
 using testing::CliResult;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::RunCli;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
 
 class EvaluateCliTest : public ::testing::Test {
  protected:
@@ -61,8 +57,8 @@ TEST_F(EvaluateCliTest, ReferenceAgainstItselfHasZeroErrorInEveryOutage) {
   EXPECT_THAT(r.output, HasSubstr("| 2 | 190.0 | 180.0 | 0.000 | 0.000 |"));
   EXPECT_THAT(r.output, HasSubstr("| 5 | 610.0 | 30.0 | 0.000 |"));
   EXPECT_THAT(r.output, HasSubstr("| outside | 0.0 |"));
-  EXPECT_THAT(ReadAll(json), HasSubstr("\"label\": \"#2 skyway\""));
-  EXPECT_THAT(ReadAll(csv), HasSubstr("\n5,#5 urban canyon,610,640,30,300,"));
+  EXPECT_THAT(ReadText(json), HasSubstr("\"label\": \"#2 skyway\""));
+  EXPECT_THAT(ReadText(csv), HasSubstr("\n5,#5 urban canyon,610,640,30,300,"));
 }
 
 TEST_F(EvaluateCliTest, ShiftedCopyHasTheShiftAsErrorWithDetectedOutages) {
@@ -77,7 +73,7 @@ TEST_F(EvaluateCliTest, ShiftedCopyHasTheShiftAsErrorWithDetectedOutages) {
   EXPECT_THAT(r.output, HasSubstr("| 5.000 | 5.000 | 5.000 | 0.000 | 0.000 | - |"));
   EXPECT_THAT(r.output,
               HasSubstr("| outside | 0.0 | 704.3 | 5.000 | 5.000 | - | 0.000 |"));
-  EXPECT_EQ(ReadAll(md), r.output.substr(r.output.find("| #")));
+  EXPECT_EQ(ReadText(md), r.output.substr(r.output.find("| #")));
 }
 
 TEST_F(EvaluateCliTest, LeverArmMovesTheSolutionPoint) {

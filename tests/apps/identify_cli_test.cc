@@ -12,21 +12,17 @@
 
 #include "core/noise_model.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/test_util/files.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace {
+
+using ::bridgenav::testing::ReadText;
 
 namespace fs = std::filesystem;
 
 using bridgenav::testing::CliResult;
 using bridgenav::testing::RunCli;
-
-std::string ReadAll(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // A fresh directory per test (tests/test_util/temp_dir.h).
 class IdentifyCliTest : public ::testing::Test {
@@ -57,9 +53,9 @@ TEST_F(IdentifyCliTest, SimulatedStaticLogGivesTableAllanCurvesAndNoiseModel) {
                         "Gyr z", "ML 1GMP+white", "[100%]"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
-  EXPECT_NE(ReadAll(Path("table2.md")).find("8 LODs of WDT"), std::string::npos);
-  EXPECT_NE(ReadAll(Path("table2.csv")).find("gyr_z,mcov,8,"), std::string::npos);
-  EXPECT_NE(ReadAll(Path("allan.csv")).find("\nacc_x,"), std::string::npos);
+  EXPECT_NE(ReadText(Path("table2.md")).find("8 LODs of WDT"), std::string::npos);
+  EXPECT_NE(ReadText(Path("table2.csv")).find("gyr_z,mcov,8,"), std::string::npos);
+  EXPECT_NE(ReadText(Path("allan.csv")).find("\nacc_x,"), std::string::npos);
   auto model = bridgenav::ReadNoiseModel(Path("model.yaml"));
   ASSERT_TRUE(model.ok()) << model.status().message();
   EXPECT_EQ(model->imu_name, "sim_static");
@@ -93,7 +89,7 @@ TEST_F(IdentifyCliTest, Adis16405PresetReadsDegreesAndG) {
       " --format adis16405 --rate 100 --lod 2 --methods yw --table_csv " + Path("t.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("2000 samples at 100 Hz"), std::string::npos) << r.output;
-  EXPECT_NE(ReadAll(Path("t.csv")).find("\ngyr_x,yw,2,1,"), std::string::npos);
+  EXPECT_NE(ReadText(Path("t.csv")).find("\ngyr_x,yw,2,1,"), std::string::npos);
   // No time column: --rate is required.
   r = RunCli("identify --imu " + Path("adis.csv") + " --format adis16405 --methods yw");
   EXPECT_NE(r.exit_code, 0);

@@ -12,8 +12,11 @@
 
 #include "core/noise_model.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/test_util/files.h"
 
 namespace {
+
+using ::bridgenav::testing::ReadText;
 
 namespace fs = std::filesystem;
 
@@ -21,13 +24,6 @@ using bridgenav::testing::CliResult;
 using bridgenav::testing::RunCli;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string ReadAll(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class IdentifyRobustCliTest : public bridgenav::testing::TempDirTest {
  protected:
@@ -67,7 +63,7 @@ TEST_F(IdentifyRobustCliTest, ShortRecordWarnsAndMarksTheNoiseModel) {
   EXPECT_THAT(r.output, HasSubstr("warning: identify: "));
   EXPECT_THAT(r.output, HasSubstr("correlation times"));
   EXPECT_THAT(r.output, HasSubstr("AR(1) asymptotics"));
-  const std::string yaml = ReadAll(Path("m.yaml"));
+  const std::string yaml = ReadText(Path("m.yaml"));
   EXPECT_THAT(yaml, HasSubstr("# warning: "));
   EXPECT_THAT(yaml, HasSubstr("\nrate_hz: 200\n"));
   const auto model = bridgenav::ReadNoiseModel(Path("m.yaml"));

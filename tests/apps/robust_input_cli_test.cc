@@ -14,8 +14,12 @@
 #include <vector>
 
 #include "tests/apps/cli_runner.h"
+#include "tests/test_util/files.h"
+#include "tests/test_util/novatel_text.h"
 
 namespace {
+
+using ::bridgenav::testing::ReadText;
 
 namespace fs = std::filesystem;
 
@@ -32,17 +36,9 @@ class RobustInputCliTest : public bridgenav::testing::TempDirTest {
   }
 };
 
-// A NovAtel ASCII record "#<content>*crc" (CRC-32, reflected 0xEDB88320, init 0).
+// A NovAtel ASCII record "#<content>*crc".
 std::string NovatelRecord(const std::string& content) {
-  uint32_t crc = 0;
-  for (unsigned char c : content) {
-    uint32_t v = (crc ^ c) & 0xFFu;
-    for (int j = 0; j < 8; ++j) v = (v & 1u) ? (v >> 1) ^ 0xEDB88320u : v >> 1;
-    crc = ((crc >> 8) & 0x00FFFFFFu) ^ v;
-  }
-  char buf[16];
-  std::snprintf(buf, sizeof(buf), "*%08x", crc);
-  return "#" + content + buf + "\r\n";
+  return bridgenav::testing::NovatelWithCrc("#", content);
 }
 
 std::string Inspva(double sow) {
@@ -269,12 +265,6 @@ std::string FilterByTime(const std::string& text, double t_min, double t_max) {
   return out;
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)),
-                     std::istreambuf_iterator<char>());
-}
-
 // The freeins line that starts with `first_word`, split on blanks.
 std::vector<std::string> TableRow(const std::string& output,
                                   const std::string& first_word) {
@@ -298,8 +288,8 @@ TEST_F(RobustInputCliTest, FreeinsDriftOverEachOutageFromTheReferenceAtItsStart)
       RunCli("simulate --scenario static --seed 5 --duration_s 30 --out " + Path("sim"));
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   const std::string imu = Path("sim") + "/imu.csv";
-  const std::string ref_text = Slurp(Path("sim") + "/reference.csv");
-  const std::string gnss_text = Slurp(Path("sim") + "/gnss.csv");
+  const std::string ref_text = ReadText(Path("sim") + "/reference.csv");
+  const std::string gnss_text = ReadText(Path("sim") + "/gnss.csv");
   // The static scenario starts at a whole GPS second t0 (first reference epoch).
   double t0 = 0.0;
   {

@@ -12,11 +12,13 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "tests/core/io_test_util.h"
+#include "tests/test_util/novatel_text.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::io {
 namespace {
 
+using ::bridgenav::testing::NovatelWithCrc;
 using ::bridgenav::testing::TempDir;
 using ::testing::HasSubstr;
 using testing::WriteText;
@@ -32,19 +34,6 @@ const char kManualInspvax[] =
     "944295466,"
     "0.944567084,1.000131845,3,0*e877c178";
 
-// NovAtel CRC-32 written out again for the test (reflected 0xEDB88320, init 0).
-std::string WithCrc(const std::string& sync, const std::string& content) {
-  uint32_t crc = 0;
-  for (unsigned char c : content) {
-    uint32_t v = (crc ^ c) & 0xFFu;
-    for (int j = 0; j < 8; ++j) v = (v & 1u) ? (v >> 1) ^ 0xEDB88320u : v >> 1;
-    crc = ((crc >> 8) & 0x00FFFFFFu) ^ v;
-  }
-  char buf[16];
-  std::snprintf(buf, sizeof(buf), "*%08x", crc);
-  return sync + content + buf + "\r\n";
-}
-
 std::string Inspva(double sow, double roll, double pitch, double azimuth,
                    const std::string& status = "INS_SOLUTION_GOOD") {
   char body[512];
@@ -53,7 +42,7 @@ std::string Inspva(double sow, double roll, double pitch, double azimuth,
       "INSPVAA,COM1,0,31.0,FINESTEERING,1695,%.3f,02040000,5615,1541;1695,%.9f,"
       "51.116827527,-114.037738908,401.191547167,1.5,2.5,-0.25,%.9f,%.9f,%.9f,%s",
       sow, sow, roll, pitch, azimuth, status.c_str());
-  return WithCrc("#", body);
+  return NovatelWithCrc("#", body);
 }
 
 TEST(IoNovatelTest, ManualInspvaxExample) {
@@ -98,7 +87,7 @@ TEST(IoNovatelTest, AttitudeMeaningAndMergeWithInspvax) {
   bad[60] = bad[60] == '1' ? '2' : '1';  // corrupt a digit
   text += bad;
   text +=
-      WithCrc("#",
+      NovatelWithCrc("#",
               "BESTPOSA,COM1,0,78.0,FINESTEERING,1695,309428.000,00000000,6145,2748;"
               "SOL_COMPUTED,SINGLE,51.1,-114.0,1064.3,-16.3,WGS84,2.3,1.3,4.7,\"\",0,0,"
               "7,7,0,0,0,06,0,03");
@@ -134,7 +123,7 @@ TEST(IoNovatelTest, MalformedInputs) {
   // Valid CRC but a non-numeric latitude.
   const std::string p1 = WriteText(
       dir, "c.asc",
-      WithCrc("#",
+      NovatelWithCrc("#",
               "INSPVAA,COM1,0,31.0,FINESTEERING,1695,1.000,0,0,0;1695,1.0,5x.1,-114.0,"
               "401.1,1.5,2.5,-0.25,0,0,0,INS_SOLUTION_GOOD"));
   EXPECT_THAT(ReadNovatelInspva(p1).status().message(),
@@ -147,7 +136,7 @@ TEST(IoNovatelTest, MalformedInputs) {
   // Missing fields.
   const std::string p3 = WriteText(
       dir, "e.asc",
-      WithCrc("#",
+      NovatelWithCrc("#",
               "INSPVAXA,COM1,0,73.5,FINESTEERING,1695,309428.000,0,0,0;INS_SOLUTION_GOOD,"
               "INS_PSRSP,51.1,-114.0,1063.6,-16.9"));
   EXPECT_THAT(ReadNovatelInspva(p3).status().message(),

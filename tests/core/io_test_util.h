@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/test_util/files.h"
+
 namespace bridgenav::io::testing {
 
 inline std::string WriteText(const std::string& dir, const std::string& name,
@@ -16,11 +18,7 @@ inline std::string WriteText(const std::string& dir, const std::string& name,
   return path;
 }
 
-inline std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
+using ::bridgenav::testing::ReadText;
 
 // Number of entries in a directory (to check that no temporary file is left).
 inline int CountFiles(const std::string& dir) {

@@ -22,11 +22,13 @@
 #include <string>
 #include <vector>
 
+#include "tests/test_util/files.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::filters {
 namespace {
 
+using ::bridgenav::testing::ReadText;
 using ::testing::HasSubstr;
 using Scales = FisAdapter::Scales;
 
@@ -444,11 +446,6 @@ TEST(FisOptionsTest, ValidateNamesTheField) {
   }
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 StatusOr<FisAdapter> CreateFromText(const testing::TempDir& dir, const std::string& text,
                                     std::string* path) {
   *path = dir.File("rules.fll");
@@ -506,7 +503,7 @@ TEST(FisRuleFileTest, MalformedFileIsAnErrorNamingIt) {
 }
 
 TEST(FisRuleFileTest, EachRequiredVariableIsChecked) {
-  const std::string good = ReadFile(DefaultRuleFile());
+  const std::string good = ReadText(DefaultRuleFile());
   ASSERT_FALSE(good.empty());
   testing::TempDir dir("fis");
   std::string path;

@@ -12,17 +12,13 @@
 #include "core/io/readers.h"
 #include "core/outages.h"
 #include "sim/outages.h"
+#include "tests/test_util/files.h"
 #include "tests/test_util/temp_dir.h"
 
 namespace bridgenav::sim {
 namespace {
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ::bridgenav::testing::ReadText;
 
 TEST(Simulation, FreewayOutputsReadBackAndOutagesAreGaps) {
   const Scenario s = FreewayScenario();
@@ -63,7 +59,7 @@ TEST(Simulation, FreewayOutputsReadBackAndOutagesAreGaps) {
   const StatusOr<OutageSchedule> sched = LoadOutageSchedule(dir + "/outages.yaml");
   ASSERT_TRUE(sched.ok()) << sched.status().message();
   EXPECT_EQ(sched->windows.size(), 5u);
-  EXPECT_NE(Slurp(dir + "/scenario.yaml").find("#2 skyway"), std::string::npos);
+  EXPECT_NE(ReadText(dir + "/scenario.yaml").find("#2 skyway"), std::string::npos);
   EXPECT_TRUE(io::ReadKfGinsTruth(dir + "/truth.nav").ok());
 }
 
@@ -79,11 +75,11 @@ TEST(Simulation, SameSeedSameFilesDifferentSeedDifferent) {
                     .ok());
   }
   for (const char* f : {"/imu.csv", "/gnss.csv", "/reference.csv", "/satellites.csv"}) {
-    EXPECT_EQ(Slurp(a + f), Slurp(b + f)) << f;
+    EXPECT_EQ(ReadText(a + f), ReadText(b + f)) << f;
   }
-  EXPECT_NE(Slurp(a + "/imu.csv"), Slurp(c + "/imu.csv"));
-  EXPECT_NE(Slurp(a + "/gnss.csv"), Slurp(c + "/gnss.csv"));
-  EXPECT_EQ(Slurp(a + "/reference.csv"), Slurp(c + "/reference.csv"));  // truth has no noise
+  EXPECT_NE(ReadText(a + "/imu.csv"), ReadText(c + "/imu.csv"));
+  EXPECT_NE(ReadText(a + "/gnss.csv"), ReadText(c + "/gnss.csv"));
+  EXPECT_EQ(ReadText(a + "/reference.csv"), ReadText(c + "/reference.csv"));  // truth has no noise
 }
 
 TEST(Simulation, InjectOutagesIntoASimulatedRecordByRelativeSchedule) {
