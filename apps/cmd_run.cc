@@ -26,6 +26,7 @@
 #include "evaluation/alignment.h"
 #include "evaluation/metrics.h"
 #include "evaluation/report.h"
+#include "estimation/smoothed_navigation.h"
 #include "filters/navigation.h"
 #include "sim/outages.h"
 
@@ -41,6 +42,9 @@ DEFINE_string(mounting_rpy_deg, "",
 DEFINE_string(output_rate_hz, "",
               "Output trajectory rate [Hz]; 0 = IMU rate [output.rate_hz]");
 DEFINE_string(debug_out, "", "Directory for debug outputs [output.debug_out]");
+DEFINE_string(backend, "",
+              "filter | outage-smoother (the filter, and a Ceres window over each GNSS "
+              "outage) | full-smoother (offline, the whole drive) [smoother.backend]");
 
 namespace bridgenav::apps {
 namespace {
@@ -126,6 +130,52 @@ class GnssEpochCsv {
   io::AtomicFileWriter out_;
 };
 
+// The smoother's per-window summary CSV, and with --debug_out the Ceres
+// report of every window.
+class WindowSummaryFiles {
+ public:
+  Status Open(const std::string& csv_path, const std::string& debug_dir) {
+    debug_dir_ = debug_dir;
+    if (!csv_path.empty()) {
+      BRIDGENAV_RETURN_IF_ERROR(csv_.Open(csv_path));
+      csv_.stream() << estimation::WindowSummaryCsvHeader();
+      csv_open_ = true;
+    }
+    if (!debug_dir.empty()) {
+      BRIDGENAV_RETURN_IF_ERROR(debug_csv_.Open(debug_dir + "/smoother_windows.csv"));
+      debug_csv_.stream() << estimation::WindowSummaryCsvHeader();
+      BRIDGENAV_RETURN_IF_ERROR(reports_.Open(debug_dir + "/smoother_reports.txt"));
+    }
+    return Status::Ok();
+  }
+  Status Append(const estimation::WindowResult& r) {
+    const std::string row = estimation::WindowSummaryCsvRow(index_, r);
+    if (csv_open_) csv_.stream() << row;
+    if (!debug_dir_.empty()) {
+      debug_csv_.stream() << row;
+      reports_.stream() << "=== window " << index_ << ": " << (r.ok ? "smoother" : "filter-fallback")
+                        << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n"
+                        << r.full_report << "\n";
+    }
+    ++index_;
+    return Status::Ok();
+  }
+  Status Commit() {
+    if (csv_open_) BRIDGENAV_RETURN_IF_ERROR(csv_.Commit());
+    if (!debug_dir_.empty()) {
+      BRIDGENAV_RETURN_IF_ERROR(debug_csv_.Commit());
+      BRIDGENAV_RETURN_IF_ERROR(reports_.Commit());
+    }
+    return Status::Ok();
+  }
+
+ private:
+  std::string debug_dir_;
+  bool csv_open_ = false;
+  io::AtomicFileWriter csv_, debug_csv_, reports_;
+  int index_ = 0;
+};
+
 Status Run() {
   BRIDGENAV_ASSIGN_OR_RETURN(const RunConfig config, EffectiveConfig());
   if (FLAGS_print_config) {
@@ -166,14 +216,26 @@ Status Run() {
   MountedImuSource imu(raw.get(), sensor.C_bs, sensor.imu_time_offset_s);
   io::TrajectoryCsvWriter writer;
   BRIDGENAV_RETURN_IF_ERROR(writer.Open(config.output.file));
+  estimation::SmoothedNavigationOptions smoothed =
+      estimation::SmoothedOptionsFromConfig(config, options);
+  WindowSummaryFiles windows;
+  if (config.smoother.backend != Backend::kFilter) {
+    BRIDGENAV_RETURN_IF_ERROR(
+        windows.Open(config.smoother.summary_file, config.output.debug_out));
+    smoothed.on_window = [&windows](const estimation::WindowResult& r) {
+      return windows.Append(r);
+    };
+  }
   BRIDGENAV_ASSIGN_OR_RETURN(
-      const filters::NavigationSummary s,
-      filters::RunNavigation(options, &imu, gnss.samples,
-                             reference.empty() ? nullptr : &reference,
-                             [&writer](const TrajectoryPoint& p) { return writer.Append(p); })
+      const estimation::SmoothedNavigationSummary run,
+      estimation::RunSmoothedNavigation(
+          smoothed, &imu, gnss.samples, reference.empty() ? nullptr : &reference,
+          [&writer](const TrajectoryPoint& p) { return writer.Append(p); })
           .WithContext(config.imu.file));
+  const filters::NavigationSummary& s = run.nav;
   BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
   if (!config.output.debug_out.empty()) BRIDGENAV_RETURN_IF_ERROR(debug.Commit());
+  if (config.smoother.backend != Backend::kFilter) BRIDGENAV_RETURN_IF_ERROR(windows.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
   std::printf("%.1f s navigated, %lld GNSS epochs, %lld GNSS updates, %lld rejected by the "
               "gate, %lld IMU gaps bridged -> %s (%lld epochs)\n",
@@ -182,6 +244,17 @@ Status Run() {
               static_cast<long long>(s.filter.rejected),
               static_cast<long long>(s.imu.gaps_bridged), config.output.file.c_str(),
               static_cast<long long>(writer.written()));
+  if (config.smoother.backend != Backend::kFilter) {
+    std::printf("%s: %d window(s), %d smoothed, %d kept the filter's segment "
+                "(source=filter-fallback), %.2f s in the smoother\n",
+                ToString(config.smoother.backend), run.windows, run.smoothed, run.fallbacks,
+                run.solve_time_s);
+    if (run.fallbacks > 0) {
+      std::cerr << "warning: " << run.fallbacks << " smoother window(s) failed or were "
+                << "rejected; the filter's output stands there (source=filter-fallback; "
+                << "reasons in the window summary)\n";
+    }
+  }
   if (s.filter.resets > 0) {
     std::cerr << "warning: " << config.gnss.file << ": the filter diverged " << s.filter.resets
               << " time(s) (fixes rejected by the gate in a row) and was re-initialised from "
@@ -206,7 +279,8 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "navigate one drive: online filter (EKF/SOEKF/FIS) with the outage smoother",
     "bridgenav run [--run_config run.yaml] --imu imu.csv --gnss gnss.pos --noise_model "
     "noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] "
-    "[--outages schedule.yaml] [--reference ref.csv] [--print_config]",
+    "[--outages schedule.yaml] [--reference ref.csv] [--backend filter|outage-smoother|"
+    "full-smoother] [--print_config]",
     "cmd_run.cc",
     &RunRun,
     {"imu", "gnss", "reference", "out", "solution", "lever_arm_m", "outages", "run_config",

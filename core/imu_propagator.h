@@ -51,6 +51,11 @@ class ImuPropagator {
   const NavState<double>& state() const { return state_; }
   // Replaces the state at the same time (closed-loop feedback, resets).
   void SetState(const NavState<double>& state);
+  // Sets the previous bias-corrected increment (the coning/sculling history
+  // of the first step), as if the propagator had run up to its start: the
+  // smoother starts one propagator per segment and continues the drive's
+  // history exactly.
+  void SetHistory(const ImuIncrement<double>& prev_corrected) { prev_corrected_ = prev_corrected; }
 
   // One mechanization step: the rest of the current IMU interval, or a gap
   // bridge. Returns false at the end of the data.

@@ -49,6 +49,22 @@ class VectorImuSource final : public ImuSource {
   size_t next_ = 0;
 };
 
+// Samples [begin, end) of an array held elsewhere (not owned; must outlive
+// the source): a window of a recorded drive (the smoother's segments).
+class SpanImuSource final : public ImuSource {
+ public:
+  SpanImuSource(const ImuSample* begin, const ImuSample* end) : next_(begin), end_(end) {}
+  StatusOr<bool> Next(ImuSample* sample) override {
+    if (next_ >= end_) return false;
+    *sample = *next_++;
+    return true;
+  }
+
+ private:
+  const ImuSample* next_;
+  const ImuSample* end_;
+};
+
 // Applies the IMU mounting and time offset of a SensorSetup to another
 // source: dtheta_b = C_bs dtheta_s, dvel_b = C_bs dvel_s, t_gps = t + offset.
 class MountedImuSource final : public ImuSource {

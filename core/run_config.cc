@@ -53,6 +53,12 @@ struct EnumNames<RobustLoss> {
   static constexpr std::array<const char*, 3> kNames = {"none", "huber", "cauchy"};
 };
 
+template <>
+struct EnumNames<Backend> {
+  static constexpr std::array<const char*, 3> kNames = {"filter", "outage-smoother",
+                                                        "full-smoother"};
+};
+
 template <typename E>
 const char* EnumToString(E v) {
   return EnumNames<E>::kNames.at(static_cast<size_t>(v));
@@ -165,7 +171,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("min_speed_mps", c.init.min_speed_mps);
   v("reference_file", c.init.reference_file);
   v.Section("smoother");
-  v("enabled", c.smoother.enabled);
+  v("backend", c.smoother.backend);
   v("t_pre_s", c.smoother.t_pre_s);
   v("t_post_s", c.smoother.t_post_s);
   v("node_spacing_s", c.smoother.node_spacing_s);
@@ -175,6 +181,14 @@ void VisitSchema(Config& c, Visitor& v) {
   v("num_threads", c.smoother.num_threads);
   v("robust_loss", c.smoother.robust_loss);
   v("loss_scale", c.smoother.loss_scale);
+  v("min_outage_s", c.smoother.min_outage_s);
+  v("max_relinearizations", c.smoother.max_relinearizations);
+  v("estimate_stochastic", c.smoother.estimate_stochastic);
+  v("log_beta_prior_sd", c.smoother.log_beta_prior_sd);
+  v("log_sigma_prior_sd", c.smoother.log_sigma_prior_sd);
+  v("ar_weight", c.smoother.ar_weight);
+  v("compute_covariance", c.smoother.compute_covariance);
+  v("summary_file", c.smoother.summary_file);
   v.Section("output");
   v("file", c.output.file);
   v("rate_hz", c.output.rate_hz);
@@ -383,6 +397,11 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.smoother.max_solver_time_s, "smoother", "max_solver_time_s");
   k.AtLeast(c.smoother.num_threads, 1, "smoother", "num_threads");
   k.Positive(c.smoother.loss_scale, "smoother", "loss_scale");
+  k.Positive(c.smoother.min_outage_s, "smoother", "min_outage_s");
+  k.AtLeast(c.smoother.max_relinearizations, 1, "smoother", "max_relinearizations");
+  k.Positive(c.smoother.log_beta_prior_sd, "smoother", "log_beta_prior_sd");
+  k.Positive(c.smoother.log_sigma_prior_sd, "smoother", "log_sigma_prior_sd");
+  k.NonNegative(c.smoother.ar_weight, "smoother", "ar_weight");
   k.NonNegative(c.output.rate_hz, "output", "rate_hz");
   return k.status();
 }
@@ -404,6 +423,7 @@ const char* ToString(Solution v) { return EnumToString(v); }
 const char* ToString(InitMode v) { return EnumToString(v); }
 const char* ToString(LinearSolver v) { return EnumToString(v); }
 const char* ToString(RobustLoss v) { return EnumToString(v); }
+const char* ToString(Backend v) { return EnumToString(v); }
 
 Status RunConfig::Validate() const {
   return CheckRules(*this, [](const std::string& section, const std::string& key,
@@ -443,13 +463,13 @@ std::string RunConfigToYaml(const RunConfig& config) {
   return std::string(out.c_str()) + "\n";
 }
 
-const std::array<const char*, 13>& FlatSettingNames() {
-  static const std::array<const char*, 13> kNames = {
+const std::array<const char*, 14>& FlatSettingNames() {
+  static const std::array<const char*, 14> kNames = {
       "imu",         "imu_format",     "gnss",
       "noise_model", "solution",       "init",
       "reference",   "lever_arm_m",    "mounting_rpy_deg",
       "out",         "output_rate_hz", "debug_out",
-      "outages"};
+      "outages",     "backend"};
   return kNames;
 }
 
@@ -474,6 +494,8 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
       error = ParseEnum(value, &c.filter.solution);
     } else if (name == "init") {
       error = ParseEnum(value, &c.init.mode);
+    } else if (name == "backend") {
+      error = ParseEnum(value, &c.smoother.backend);
     } else if (name == "lever_arm_m" || name == "mounting_rpy_deg") {
       const auto triple = ParseTriple(value);
       if (!triple) {

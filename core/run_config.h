@@ -65,8 +65,10 @@
 //     static_duration_s: 10    coarse-alignment window at standstill [s] (> 0)
 //     min_speed_mps: 3         GNSS speed for heading from its course [m/s] (> 0)
 //     reference_file: ""       reference trajectory (required by mode reference)
-//   smoother:                  Ceres sliding-window smoother over each GNSS outage
-//     enabled: true
+//   smoother:                  Ceres smoother (estimation/smoothed_navigation.h)
+//     backend: filter          filter (the online filter alone) | outage-smoother
+//                              (filter + a window over each GNSS outage) |
+//                              full-smoother (offline, the whole drive)
 //     t_pre_s: 30, t_post_s: 30   window before the outage / after GNSS back [s] (>= 0)
 //     node_spacing_s: 1        node spacing inside the gap [s] (> 0)
 //     linear_solver: sparse_normal_cholesky   | dense_schur
@@ -75,6 +77,14 @@
 //     num_threads: 1           (>= 1)
 //     robust_loss: huber       none | huber | cauchy, on the GNSS factors
 //     loss_scale: 1            loss scale on the whitened residual [sigma] (> 0)
+//     min_outage_s: 3          a gap between valid fixes longer than this is an outage [s] (> 0)
+//     max_relinearizations: 5  re-propagate and solve again up to this often (>= 1)
+//     estimate_stochastic: true  refine the 1GMP beta and sigma per axis
+//     log_beta_prior_sd: 0.5   prior 1-sigma of log(beta) (> 0)
+//     log_sigma_prior_sd: 0.5  prior 1-sigma of log(sigma) (> 0)
+//     ar_weight: 1             weight of the AR(1) noise-fit residuals (>= 0; 0 = off)
+//     compute_covariance: true std columns from ceres::Covariance (NaN when off)
+//     summary_file: ""         per-window summary CSV; "" = none
 //   output:
 //     file: ""                 trajectory CSV (required by `run`)
 //     rate_hz: 0               output rate [Hz]; 0 = IMU rate (>= 0)
@@ -100,6 +110,8 @@ enum class Solution { kFs, kSoekf, kSoekfGm, kEkf, kEkfRw };
 enum class InitMode { kAuto, kStatic, kMoving, kReference };
 enum class LinearSolver { kSparseNormalCholesky, kDenseSchur };
 enum class RobustLoss { kNone, kHuber, kCauchy };
+// What produces the output (estimation/smoothed_navigation.h).
+enum class Backend { kFilter, kOutageSmoother, kFullSmoother };
 
 // The YAML / flag spelling of each enum value ("soekf-gm", ...).
 const char* ToString(ImuFormat v);
@@ -108,6 +120,7 @@ const char* ToString(Solution v);
 const char* ToString(InitMode v);
 const char* ToString(LinearSolver v);
 const char* ToString(RobustLoss v);
+const char* ToString(Backend v);
 
 struct RunConfig {
   struct Imu {
@@ -165,7 +178,7 @@ struct RunConfig {
     std::string reference_file;
   };
   struct Smoother {
-    bool enabled = true;
+    Backend backend = Backend::kFilter;
     double t_pre_s = 30.0;
     double t_post_s = 30.0;
     double node_spacing_s = 1.0;
@@ -175,6 +188,14 @@ struct RunConfig {
     int num_threads = 1;
     RobustLoss robust_loss = RobustLoss::kHuber;
     double loss_scale = 1.0;
+    double min_outage_s = 3.0;
+    int max_relinearizations = 5;
+    bool estimate_stochastic = true;
+    double log_beta_prior_sd = 0.5;
+    double log_sigma_prior_sd = 0.5;
+    double ar_weight = 1.0;
+    bool compute_covariance = true;
+    std::string summary_file;
   };
   struct Output {
     std::string file;
@@ -218,14 +239,14 @@ std::string RunConfigToYaml(const RunConfig& config);
 //   lever_arm_m "x,y,z" -> sensor.lever_arm_m,
 //   mounting_rpy_deg "r,p,y" -> sensor.mounting_rpy_deg, out -> output.file,
 //   output_rate_hz -> output.rate_hz, debug_out -> output.debug_out,
-//   outages -> gnss.outages_file.
+//   outages -> gnss.outages_file, backend -> smoother.backend.
 // Unknown names and unparsable values are errors naming the flag. Does not
 // call Validate.
 Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
                          RunConfig* config);
 
 // The flat names ApplyFlatSettings accepts, in the order above.
-const std::array<const char*, 13>& FlatSettingNames();
+const std::array<const char*, 14>& FlatSettingNames();
 
 // What `run` needs before it starts: imu.file, gnss.file, noise.model_file
 // and output.file set, and every input file named (imu, tag, gnss, outage

@@ -15,6 +15,7 @@ constexpr SourceName kSourceNames[] = {
     {SolutionSource::kFilter, "filter"},
     {SolutionSource::kSmoother, "smoother"},
     {SolutionSource::kFilterReset, "filter-reset"},
+    {SolutionSource::kFilterFallback, "filter-fallback"},
 };
 
 }  // namespace

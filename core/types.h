@@ -80,6 +80,8 @@ enum class SolutionSource : uint8_t {
   kFilter,        // "filter"
   kSmoother,      // "smoother"
   kFilterReset,   // "filter-reset": the filter's epoch at a divergence re-initialisation
+  kFilterFallback,  // "filter-fallback": the filter's epoch where the smoother's
+                    // solve failed or was rejected (estimation/)
 };
 const char* SolutionSourceName(SolutionSource source);
 // false for a name that is not one of the above.

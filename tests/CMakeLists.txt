@@ -27,3 +27,7 @@ endif()
 if(TARGET bridgenav_compare)
   bridgenav_test_suite(NAME compare_tests DIR tests/compare DEPS bridgenav_compare)
 endif()
+if(TARGET bridgenav_estimation)
+  bridgenav_test_suite(NAME estimation_tests DIR tests/estimation
+    DEPS bridgenav_estimation bridgenav_sim bridgenav_evaluation)
+endif()

@@ -60,7 +60,7 @@ init:
   reference_file: ""      # reference trajectory (required by mode reference; --reference)
 
 smoother:
-  enabled: true
+  backend: filter         # filter | outage-smoother | full-smoother (--backend)
   t_pre_s: 30             # window before the outage start [s]
   t_post_s: 30            # window after GNSS returns [s]
   node_spacing_s: 1       # node spacing inside the gap [s]
@@ -70,6 +70,14 @@ smoother:
   num_threads: 1
   robust_loss: huber      # none | huber | cauchy (GNSS factors)
   loss_scale: 1           # on the whitened residual [sigma]
+  min_outage_s: 3         # a gap between valid fixes longer than this is an outage [s]
+  max_relinearizations: 5 # re-propagate the IMU segments and solve again, at most
+  estimate_stochastic: true  # refine the 1GMP beta and sigma per axis
+  log_beta_prior_sd: 0.5  # prior 1-sigma of log(beta) (identification's uncertainty)
+  log_sigma_prior_sd: 0.5 # prior 1-sigma of log(sigma)
+  ar_weight: 1            # weight of the AR(1) noise-fit residuals (0 = off)
+  compute_covariance: true  # std columns from ceres::Covariance
+  summary_file: ""        # per-window summary CSV; "" = none
 
 output:
   file: ""                # trajectory CSV (required by `run`; --out)

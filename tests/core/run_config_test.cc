@@ -45,9 +45,9 @@ RunConfig AllFieldsChanged() {
   c.filter = {Solution::kEkfRw, 0.99, 0.005, 27.877, 3};
   c.fis = {30, "my rules.fll", 0.05, 20.0, 0.2, 5.0};
   c.init = {InitMode::kReference, 2.5, 4.5, "ref.asc"};
-  c.smoother = {
-      false, 12.5, 7.25, 0.2, LinearSolver::kDenseSchur, 7, 0.5, 2, RobustLoss::kCauchy,
-      2.5};
+  c.smoother = {Backend::kFullSmoother, 12.5, 7.25, 0.2, LinearSolver::kDenseSchur, 7, 0.5, 2,
+                RobustLoss::kCauchy, 2.5, 4.5, 3, false, 0.25, 0.75, 0.5, false,
+                "windows.csv"};
   c.output = {"out/traj.csv", 10.0, "debug", false};
   return c;
 }
@@ -133,7 +133,7 @@ TEST(RunConfigTest, UnknownSectionIsAnError) {
 
 TEST(RunConfigTest, NegativeTPreIsAnErrorNamingTheKeyAndLine) {
   const std::string path =
-      WriteText(TestDir(), "neg.yaml", "smoother:\n  enabled: true\n  t_pre_s: -1\n");
+      WriteText(TestDir(), "neg.yaml", "smoother:\n  backend: filter\n  t_pre_s: -1\n");
   const StatusOr<RunConfig> c = ReadRunConfig(path);
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.status().message(), HasSubstr(path + ":3: field 'smoother.t_pre_s'"));
@@ -154,7 +154,7 @@ TEST(RunConfigTest, WrongTypesAreErrorsNamingTheKey) {
   const std::string dir = TestDir();
   const std::pair<std::string, std::string> cases[] = {
       {"smoother:\n  max_iterations: 2.5\n", "smoother.max_iterations"},
-      {"smoother:\n  enabled: maybe\n", "smoother.enabled"},
+      {"smoother:\n  backend: maybe\n", "smoother.backend"},
       {"sensor:\n  lever_arm_m: [0.1, 0.2]\n", "sensor.lever_arm_m"},
       {"sensor:\n  mounting_rpy_deg: 5\n", "sensor.mounting_rpy_deg"},
       {"output:\n  rate_hz: fast\n", "output.rate_hz"},

@@ -1,0 +1,640 @@
+#include "estimation/window_smoother.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <utility>
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include "core/error_state_model.h"
+#include "core/imu_propagator.h"
+#include "core/imu_source.h"
+#include "core/time.h"
+#include "factors/gm_bias_factor.h"
+#include "factors/gnss_factor.h"
+#include "factors/imu_factor.h"
+#include "factors/nav_blocks.h"
+#include "factors/prior_factor.h"
+#include "factors/stochastic_factors.h"
+#include "filters/navigation.h"
+
+namespace bridgenav::estimation {
+namespace {
+
+using factors::ImuSegment;
+using factors::NodeBlocks;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Parameter bounds of the refined 1GMP around the identified values: a
+// factor 100 either way (the log-det constant is built for the lower ones).
+const double kLogParamRange = std::log(100.0);
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+struct Node {
+  NodeBlocks b;
+  int epoch = -1;  // index into input.epochs, -1 for a gap node
+};
+
+const AxisNoiseModel& Axis(const ImuNoiseModel& m, int a) {
+  return a < 3 ? m.gyro[a] : m.accel[a - 3];
+}
+
+// The node times: epochs, gap nodes at IMU sample times, a last node at
+// t_end.
+std::vector<Node> MakeNodes(const SmootherOptions& o, const WindowInput& in) {
+  std::vector<Node> nodes;
+  const ImuSample* s = in.imu_begin;
+  auto add_gap_nodes = [&](double from, double to) {
+    // Gap nodes at the sample times closest after from + k spacing, at least
+    // half a spacing before `to`.
+    double next = from + o.node_spacing_s;
+    while (next < to - 0.5 * o.node_spacing_s) {
+      while (s < in.imu_end && s->t < next - 1e-9) ++s;
+      if (s >= in.imu_end || s->t >= to - 0.5 * o.node_spacing_s) break;
+      Node n;
+      n.b.t = s->t;
+      nodes.push_back(n);
+      next = s->t + o.node_spacing_s;
+    }
+  };
+  for (size_t e = 0; e < in.epochs.size(); ++e) {
+    const double t = in.epochs[e].fix.t;
+    if (!nodes.empty()) {
+      const double prev = nodes.back().b.t;
+      if (t - prev > 1.5 * o.node_spacing_s) add_gap_nodes(prev, t);
+    }
+    Node n;
+    n.b.t = t;
+    n.epoch = static_cast<int>(e);
+    nodes.push_back(n);
+  }
+  if (in.t_end > nodes.back().b.t + 1e-6) {
+    add_gap_nodes(nodes.back().b.t, in.t_end);
+    Node n;
+    n.b.t = in.t_end;
+    nodes.push_back(n);
+  }
+  return nodes;
+}
+
+}  // namespace
+
+Status SmootherOptions::Validate() const {
+  if (!(node_spacing_s > 0.0)) return Status::Error("smoother: node_spacing_s must be > 0");
+  if (!(covariance_interval_s >= 0.0)) {
+    return Status::Error("smoother: covariance_interval_s must be >= 0");
+  }
+  if (!(loss_scale > 0.0)) return Status::Error("smoother: loss_scale must be > 0");
+  if (max_iterations < 1) return Status::Error("smoother: max_iterations must be >= 1");
+  if (!(max_solver_time_s > 0.0)) return Status::Error("smoother: max_solver_time_s must be > 0");
+  if (num_threads < 1) return Status::Error("smoother: num_threads must be >= 1");
+  if (max_relinearizations < 1) {
+    return Status::Error("smoother: max_relinearizations must be >= 1");
+  }
+  if (!(log_beta_prior_sd > 0.0) || !(log_sigma_prior_sd > 0.0)) {
+    return Status::Error("smoother: the log-parameter prior deviations must be > 0");
+  }
+  if (!(ar_weight >= 0.0)) return Status::Error("smoother: ar_weight must be >= 0");
+  if (!(process_noise_scale > 0.0)) {
+    return Status::Error("smoother: process_noise_scale must be > 0");
+  }
+  if (bias_model == SmootherBiasModel::kGaussMarkov) {
+    for (int a = 0; a < 6; ++a) {
+      const AxisNoiseModel& m = Axis(noise, a);
+      if (!(m.gm_beta_per_s > 0.0) || !(m.gm_sigma > 0.0)) {
+        return Status::Error(
+            "smoother: the 1GMP bias model needs beta and sigma > 0 on every axis of the "
+            "noise model (axis " +
+            std::string(a < 3 ? "gyro " : "accel ") + "xyz"[a % 3] + " has none)");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+double GnssChi2(const NavState<double>& x, const Eigen::Vector3d& w_ib_b, const GnssSample& g,
+                const SmootherOptions& o) {
+  const filters::GnssMeasurement m =
+      filters::BuildGnssMeasurement(x, w_ib_b, g, o.lever_arm_b_m, o.gnss_std, o.use_velocity);
+  double chi2 = 0.0;
+  for (int i = 0; i < m.dim; ++i) chi2 += m.z[i] * m.z[i] / m.R(i, i);
+  return chi2;
+}
+
+double InnovationChi2(const Eigen::VectorXd& z, const GnssSample& g, const SmootherOptions& o) {
+  const NavState<double> x;  // R does not depend on the state
+  const filters::GnssMeasurement m = filters::BuildGnssMeasurement(
+      x, Eigen::Vector3d::Zero(), g, o.lever_arm_b_m, o.gnss_std, o.use_velocity);
+  double chi2 = 0.0;
+  for (int i = 0; i < std::min<int>(m.dim, static_cast<int>(z.size())); ++i) {
+    chi2 += z[i] * z[i] / m.R(i, i);
+  }
+  return chi2;
+}
+
+std::string WindowSummaryCsvHeader() {
+  std::string h =
+      "window,t0_s,t_end_s,status,reason,nodes,gnss_epochs,imu_steps,iterations,"
+      "relinearizations,initial_cost,final_cost,termination,solve_time_s,total_time_s,"
+      "gnss_chi2_filter,gnss_chi2_smoother";
+  for (const char* q : {"beta_id", "beta", "sigma_id", "sigma"}) {
+    for (const char* a : {"gx", "gy", "gz", "ax", "ay", "az"}) {
+      h += std::string(",") + q + "_" + a;
+    }
+  }
+  return h + "\n";
+}
+
+std::string WindowSummaryCsvRow(int index, const WindowResult& r) {
+  auto num = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof(buf), "%.9g", v);
+    return std::string(buf);
+  };
+  std::string reason = r.reason;
+  std::replace(reason.begin(), reason.end(), ',', ';');
+  std::replace(reason.begin(), reason.end(), '\n', ' ');
+  char t0[32], t1[32];
+  std::snprintf(t0, sizeof(t0), "%.3f", r.t0);
+  std::snprintf(t1, sizeof(t1), "%.3f", r.t_end);
+  std::string row = std::to_string(index) + "," + t0 + "," + t1 + "," +
+                    (r.ok ? "smoother" : "filter-fallback") + "," + reason + "," +
+                    std::to_string(r.nodes) + "," + std::to_string(r.gnss_epochs) + "," +
+                    std::to_string(r.imu_steps) + "," + std::to_string(r.iterations) + "," +
+                    std::to_string(r.relinearizations) + "," + num(r.initial_cost) + "," +
+                    num(r.final_cost) + "," + r.termination + "," + num(r.solve_time_s) + "," +
+                    num(r.total_time_s) + "," + num(r.gnss_chi2_filter) + "," +
+                    num(r.gnss_chi2_smoother);
+  for (const auto* v : {&r.beta_identified, &r.beta_refined, &r.sigma_identified,
+                        &r.sigma_refined}) {
+    for (double x : *v) row += "," + num(x);
+  }
+  return row + "\n";
+}
+
+StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput& in) {
+  const auto t_start = std::chrono::steady_clock::now();
+  BRIDGENAV_RETURN_IF_ERROR(o.Validate());
+  if (in.epochs.empty()) return Status::Error("smoother window without a first node");
+  if (in.imu_begin == nullptr || in.imu_end <= in.imu_begin) {
+    return Status::Error("smoother window without IMU samples");
+  }
+  WindowResult res;
+  res.t0 = in.epochs.front().fix.t;
+  res.t_end = std::max(in.t_end, in.epochs.back().fix.t);
+  auto fail = [&](std::string why) -> StatusOr<WindowResult> {
+    res.ok = false;
+    res.reason = std::move(why);
+    res.total_time_s = Seconds(t_start);
+    return res;
+  };
+
+  const bool gm = o.bias_model == SmootherBiasModel::kGaussMarkov;
+  const bool constant_bias = o.bias_model == SmootherBiasModel::kConstant;
+  NoisePsd qc = ContinuousNoisePsd(o.noise) * o.process_noise_scale;
+
+  std::vector<Node> nodes = MakeNodes(o, in);
+  const int n_nodes = static_cast<int>(nodes.size());
+  res.nodes = n_nodes;
+  const FilterEpoch& first = in.epochs.front();
+  double cg[3], ca[3];
+  for (int k = 0; k < 3; ++k) {
+    cg[k] = gm ? first.turn_on_bg[k] : 0.0;
+    ca[k] = gm ? first.turn_on_ba[k] : 0.0;
+  }
+
+  // Initial values: filter states at epochs, propagation (with the mismatch
+  // at the next epoch spread linearly) in gaps.
+  std::vector<ImuSegment> segments(std::max(0, n_nodes - 1));
+  {
+    NavState<double> x = first.state;
+    x.t = nodes[0].b.t;
+    factors::SetNodeBlocks(x, &nodes[0].b);
+    ImuIncrement<double> history = first.history;
+    int gap_begin = -1;  // first gap node of the current gap
+    for (int i = 1; i < n_nodes; ++i) {
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          ImuSegment seg, factors::PropagateImuSegment(x, history, in.imu_begin, in.imu_end,
+                                                       nodes[i].b.t, qc, o.covariance_interval_s));
+      history = seg.history_j;
+      x = seg.xhat_j;
+      if (nodes[i].epoch < 0) {
+        if (gap_begin < 0) gap_begin = i;
+        factors::SetNodeBlocks(x, &nodes[i].b);
+        continue;
+      }
+      NavState<double> f = in.epochs[nodes[i].epoch].state;
+      f.t = nodes[i].b.t;
+      if (gap_begin >= 0) {
+        const ErrorState mismatch = Minus(f, x);
+        const double ta = nodes[gap_begin - 1].b.t, tb = nodes[i].b.t;
+        const double zero[3] = {0.0, 0.0, 0.0};
+        for (int k = gap_begin; k < i; ++k) {
+          const NavState<double> xk = factors::NodeState(nodes[k].b, zero, zero);
+          const double alpha = (nodes[k].b.t - ta) / (tb - ta);
+          NavState<double> y = Plus(xk, ErrorState(alpha * mismatch));
+          y.t = nodes[k].b.t;
+          factors::SetNodeBlocks(y, &nodes[k].b);
+        }
+        gap_begin = -1;
+      }
+      x = f;
+      factors::SetNodeBlocks(x, &nodes[i].b);
+    }
+    // Node biases hold the 1GMP parts (the total minus the window's c).
+    for (Node& n : nodes) {
+      for (int k = 0; k < 3; ++k) {
+        n.b.bg[k] -= cg[k];
+        n.b.ba[k] -= ca[k];
+      }
+    }
+  }
+
+  // Stochastic parameters.
+  double log_beta[6], log_sigma[6];
+  for (int a = 0; a < 6; ++a) {
+    const AxisNoiseModel& m = Axis(o.noise, a);
+    res.beta_identified[a] = gm ? m.gm_beta_per_s : kNaN;
+    res.sigma_identified[a] = gm ? m.gm_sigma : kNaN;
+    log_beta[a] = gm ? std::log(m.gm_beta_per_s) : 0.0;
+    log_sigma[a] = gm ? std::log(m.gm_sigma) : 0.0;
+  }
+
+  auto node_state = [&](int i) {
+    const NodeBlocks& b = constant_bias ? nodes[0].b : nodes[i].b;
+    NavState<double> s = factors::NodeState(nodes[i].b, cg, ca);
+    for (int k = 0; k < 3; ++k) {
+      s.bg[k] = b.bg[k] + cg[k];
+      s.ba[k] = b.ba[k] + ca[k];
+    }
+    return s;
+  };
+  auto history_of = [&](int i) {
+    return i == 0 ? first.history : segments[i - 1].history_j;
+  };
+  auto relinearize = [&]() -> Status {
+    for (int i = 0; i + 1 < n_nodes; ++i) {
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          segments[i], factors::PropagateImuSegment(node_state(i), history_of(i), in.imu_begin,
+                                                    in.imu_end, nodes[i + 1].b.t, qc,
+                                                    o.covariance_interval_s));
+    }
+    return Status::Ok();
+  };
+  if (Status s = relinearize(); !s.ok()) return fail("IMU propagation: " + s.message());
+  for (const ImuSegment& s : segments) res.imu_steps += s.steps;
+
+  // The problem.
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  factors::LlaManifold lla_manifold;
+  factors::AttitudeManifold att_manifold;
+  for (Node& n : nodes) {
+    problem.AddParameterBlock(n.b.lla, 3, &lla_manifold);
+    problem.AddParameterBlock(n.b.v, 3);
+    problem.AddParameterBlock(n.b.q, 4, &att_manifold);
+  }
+  problem.AddParameterBlock(cg, 3);
+  problem.AddParameterBlock(ca, 3);
+  auto bg_of = [&](int i) { return constant_bias ? nodes[0].b.bg : nodes[i].b.bg; };
+  auto ba_of = [&](int i) { return constant_bias ? nodes[0].b.ba : nodes[i].b.ba; };
+
+  // Prior on node 0.
+  {
+    factors::PriorMatrix P = first.P;
+    if (!gm) {
+      P.bottomRightCorner<6, 6>().setIdentity();
+      P.bottomRows<6>().leftCols<15>().setZero();
+      P.rightCols<6>().topRows<15>().setZero();
+    }
+    StatusOr<factors::PriorMatrix> S = factors::PriorSqrtInformation(P);
+    if (!S.ok()) return fail(S.status().message());
+    NavState<double> xbar = first.state;
+    for (int k = 0; k < 3; ++k) {
+      xbar.bg[k] -= cg[k];
+      xbar.ba[k] -= ca[k];
+    }
+    Eigen::Matrix<double, 6, 1> cbar;
+    cbar << cg[0], cg[1], cg[2], ca[0], ca[1], ca[2];
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<factors::NodePriorFactor, factors::kPriorDim, 3, 3, 4, 3,
+                                        3, 3, 3>(new factors::NodePriorFactor(xbar, cbar, *S)),
+        nullptr, nodes[0].b.lla, nodes[0].b.v, nodes[0].b.q, bg_of(0), ba_of(0), cg, ca);
+  }
+  if (!gm) {
+    problem.SetParameterBlockConstant(cg);
+    problem.SetParameterBlockConstant(ca);
+  }
+  // IMU factors.
+  for (int i = 0; i + 1 < n_nodes; ++i) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<factors::ImuFactor, 9, 3, 3, 4, 3, 3, 3, 3, 3, 3, 4>(
+            new factors::ImuFactor(&segments[i])),
+        nullptr, nodes[i].b.lla, nodes[i].b.v, nodes[i].b.q, bg_of(i), ba_of(i), cg, ca,
+        nodes[i + 1].b.lla, nodes[i + 1].b.v, nodes[i + 1].b.q);
+  }
+  // GNSS factors (not at node 0: its fix is in the prior).
+  auto make_loss = [&]() -> ceres::LossFunction* {
+    switch (o.robust_loss) {
+      case RobustLoss::kNone: return nullptr;
+      case RobustLoss::kHuber: return new ceres::HuberLoss(o.loss_scale);
+      case RobustLoss::kCauchy: return new ceres::CauchyLoss(o.loss_scale);
+    }
+    return nullptr;
+  };
+  std::vector<int> gnss_nodes;
+  for (int i = 1; i < n_nodes; ++i) {
+    if (nodes[i].epoch < 0 || !in.epochs[nodes[i].epoch].used) continue;
+    const GnssSample& g = in.epochs[nodes[i].epoch].fix;
+    const NavState<double> x = node_state(i);
+    const Eigen::Vector3d w_ib = segments[i - 1].rate_j;
+    const filters::GnssMeasurement m = filters::BuildGnssMeasurement(
+        x, w_ib, g, o.lever_arm_b_m, o.gnss_std, o.use_velocity);
+    const Eigen::Vector3d pos_std(std::sqrt(m.R(0, 0)), std::sqrt(m.R(1, 1)),
+                                  std::sqrt(m.R(2, 2)));
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<factors::GnssPositionFactor, 3, 3, 4>(
+            new factors::GnssPositionFactor(g.lla, pos_std, o.lever_arm_b_m)),
+        make_loss(), nodes[i].b.lla, nodes[i].b.q);
+    if (m.has_velocity) {
+      const Eigen::Vector3d vel_std(std::sqrt(m.R(3, 3)), std::sqrt(m.R(4, 4)),
+                                    std::sqrt(m.R(5, 5)));
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::GnssVelocityFactor, 3, 3, 4>(
+              new factors::GnssVelocityFactor(g.v_n, vel_std, o.lever_arm_b_m, w_ib,
+                                              filters::NavFrameRate(x))),
+          make_loss(), nodes[i].b.v, nodes[i].b.q);
+    }
+    gnss_nodes.push_back(i);
+    res.gnss_epochs++;
+  }
+  // Bias models. The 1GMP parameters are constant blocks of the state
+  // problem; the EM step below re-estimates them between solves.
+  if (gm && n_nodes > 1) {
+    for (int a = 0; a < 6; ++a) {
+      problem.AddParameterBlock(&log_beta[a], 1);
+      problem.AddParameterBlock(&log_sigma[a], 1);
+      problem.SetParameterBlockConstant(&log_beta[a]);
+      problem.SetParameterBlockConstant(&log_sigma[a]);
+      for (int i = 0; i + 1 < n_nodes; ++i) {
+        const double dt = nodes[i + 1].b.t - nodes[i].b.t;
+        double* b0 = a < 3 ? nodes[i].b.bg : nodes[i].b.ba;
+        double* b1 = a < 3 ? nodes[i + 1].b.bg : nodes[i + 1].b.ba;
+        problem.AddResidualBlock(new factors::GmBiasFactor(a % 3, dt), nullptr, b0, b1,
+                                 &log_beta[a], &log_sigma[a]);
+      }
+    }
+  } else if (o.bias_model == SmootherBiasModel::kRandomWalk) {
+    Eigen::Vector3d psd_g, psd_a;
+    for (int k = 0; k < 3; ++k) {
+      // The filter's kRandomWalk: PSD 2 beta sigma^2 of the model's 1GMP; a
+      // floor keeps an axis without one finite (and practically constant).
+      psd_g[k] = std::max(qc(kNoiseGyroBias + k), 1e-30);
+      psd_a[k] = std::max(qc(kNoiseAccelBias + k), 1e-30);
+    }
+    for (int i = 0; i + 1 < n_nodes; ++i) {
+      const double dt = nodes[i + 1].b.t - nodes[i].b.t;
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::RandomWalkBiasFactor, 3, 3, 3>(
+              new factors::RandomWalkBiasFactor(psd_g, dt)),
+          nullptr, nodes[i].b.bg, nodes[i + 1].b.bg);
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::RandomWalkBiasFactor, 3, 3, 3>(
+              new factors::RandomWalkBiasFactor(psd_a, dt)),
+          nullptr, nodes[i].b.ba, nodes[i + 1].b.ba);
+    }
+  }
+
+  // The filter's fit to the same GNSS: its pre-update innovations.
+  for (int i : gnss_nodes) res.gnss_chi2_filter += in.epochs[nodes[i].epoch].innovation_chi2;
+
+  if (o.inject_failure && o.inject_failure(in.index)) return fail("forced failure (test hook)");
+
+  // EM step for the 1GMP parameters (docs/smoother.md): the posterior
+  // covariance of the bias states at the current solution (E-step), then per
+  // axis a small problem over (log beta, log sigma): ExpectedGmFactor per
+  // transition, GmLogDetFactor, the AR(1) noise-fit residuals on the
+  // smoothed bias means (ArFitFactor) and the identification priors.
+  auto em_step = [&]() -> bool {
+    ceres::Covariance::Options co;
+    co.num_threads = o.num_threads;
+    co.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (int i = 0; i < n_nodes; ++i) {
+      blocks.emplace_back(nodes[i].b.bg, nodes[i].b.bg);
+      blocks.emplace_back(nodes[i].b.ba, nodes[i].b.ba);
+      if (i + 1 < n_nodes) {
+        blocks.emplace_back(nodes[i].b.bg, nodes[i + 1].b.bg);
+        blocks.emplace_back(nodes[i].b.ba, nodes[i + 1].b.ba);
+      }
+    }
+    if (!covariance.Compute(blocks, &problem)) return false;
+    for (int a = 0; a < 6; ++a) {
+      const AxisNoiseModel& m = Axis(o.noise, a);
+      const double lb0 = std::log(m.gm_beta_per_s), ls0 = std::log(m.gm_sigma);
+      const int c = a % 3;
+      ceres::Problem::Options mo;
+      mo.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+      ceres::Problem mstep(mo);
+      std::vector<double> dts;
+      for (int i = 0; i + 1 < n_nodes; ++i) {
+        const double dt = nodes[i + 1].b.t - nodes[i].b.t;
+        dts.push_back(dt);
+        double* b0 = a < 3 ? nodes[i].b.bg : nodes[i].b.ba;
+        double* b1 = a < 3 ? nodes[i + 1].b.bg : nodes[i + 1].b.ba;
+        double P00[9], P01[9], P11[9];
+        covariance.GetCovarianceBlock(b0, b0, P00);
+        covariance.GetCovarianceBlock(b0, b1, P01);
+        covariance.GetCovarianceBlock(b1, b1, P11);
+        mstep.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<factors::ExpectedGmFactor, 1, 1, 1>(
+                new factors::ExpectedGmFactor(b0[c], b1[c], P00[4 * c], P01[4 * c], P11[4 * c],
+                                              dt)),
+            nullptr, &log_beta[a], &log_sigma[a]);
+        if (o.ar_weight > 0.0) {
+          const double s_ar = m.gm_sigma * std::sqrt(-std::expm1(-2.0 * m.gm_beta_per_s * dt));
+          mstep.AddResidualBlock(
+              new ceres::AutoDiffCostFunction<factors::ArFitFactor, 1, 3, 3, 1>(
+                  new factors::ArFitFactor(c, dt, s_ar, o.ar_weight)),
+              nullptr, b0, b1, &log_beta[a]);
+          mstep.SetParameterBlockConstant(b0);
+          mstep.SetParameterBlockConstant(b1);
+        }
+      }
+      mstep.AddResidualBlock(
+          new factors::GmLogDetFactor(dts, lb0 - kLogParamRange, ls0 - kLogParamRange), nullptr,
+          &log_beta[a], &log_sigma[a]);
+      mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
+                                 new factors::LogParameterPrior(lb0, o.log_beta_prior_sd)),
+                             nullptr, &log_beta[a]);
+      mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
+                                 new factors::LogParameterPrior(ls0, o.log_sigma_prior_sd)),
+                             nullptr, &log_sigma[a]);
+      for (double* p : {&log_beta[a], &log_sigma[a]}) {
+        const double c0 = p == &log_beta[a] ? lb0 : ls0;
+        mstep.SetParameterLowerBound(p, 0, c0 - kLogParamRange);
+        mstep.SetParameterUpperBound(p, 0, c0 + kLogParamRange);
+      }
+      ceres::Solver::Options mso;
+      mso.linear_solver_type = ceres::DENSE_QR;
+      mso.logging_type = ceres::SILENT;
+      mso.max_num_iterations = 50;
+      ceres::Solver::Summary ms;
+      const double keep_b = log_beta[a], keep_s = log_sigma[a];
+      ceres::Solve(mso, &mstep, &ms);
+      if (!ms.IsSolutionUsable()) {
+        log_beta[a] = keep_b;
+        log_sigma[a] = keep_s;
+      }
+    }
+    ++res.em_steps;
+    return true;
+  };
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = o.linear_solver == LinearSolver::kDenseSchur
+                              ? ceres::DENSE_SCHUR
+                              : ceres::SPARSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = o.max_iterations;
+  so.num_threads = o.num_threads;
+  so.logging_type = ceres::SILENT;
+  // The problem is close to linear in the error state once the attitude is
+  // near: start as Gauss-Newton (a large trust region) instead of Ceres's
+  // cautious default of 1e4, which took 100+ iterations from the filter's
+  // initial values.
+  so.initial_trust_region_radius = 1e12;
+  so.max_trust_region_radius = 1e16;
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  double time_left = o.max_solver_time_s;
+  for (int r = 0; r < o.max_relinearizations; ++r) {
+    std::vector<NodeBlocks> before(n_nodes);
+    for (int i = 0; i < n_nodes; ++i) before[i] = nodes[i].b;
+    so.max_solver_time_in_seconds = std::max(time_left, 1e-3);
+    ceres::Solve(so, &problem, &summary);
+    time_left -= summary.total_time_in_seconds;
+    res.solve_time_s += summary.total_time_in_seconds;
+    res.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    if (r == 0) res.initial_cost = summary.initial_cost;
+    res.final_cost = summary.final_cost;
+    res.relinearizations = r + 1;
+    if (!summary.IsSolutionUsable()) break;
+    double max_dp = 0.0, max_da = 0.0;
+    for (int i = 0; i < n_nodes; ++i) {
+      const ErrorState d = Minus(factors::NodeState(nodes[i].b, cg, ca),
+                                 factors::NodeState(before[i], cg, ca));
+      max_dp = std::max(max_dp, d.segment<3>(kPos).norm());
+      max_da = std::max(max_da, d.segment<3>(kAtt).norm());
+    }
+    const bool em = gm && o.estimate_stochastic && r < o.em_iterations;
+    if (em && !em_step()) LOG(WARNING) << "smoother window " << in.index << ": EM step skipped "
+                                       << "(no covariance of the bias states)";
+    if (Status s = relinearize(); !s.ok()) return fail("IMU propagation: " + s.message());
+    if (!em && max_dp < 1e-3 && max_da < 1e-6) break;
+    if (time_left <= 0.0) break;
+  }
+  res.termination = ceres::TerminationTypeToString(summary.termination_type);
+  res.full_report = summary.FullReport();
+  if (!summary.IsSolutionUsable()) return fail("the solver failed: " + summary.message);
+  if (summary.termination_type == ceres::NO_CONVERGENCE) {
+    return fail("the solver did not converge (" + summary.message + ")");
+  }
+  for (int a = 0; a < 6; ++a) {
+    res.beta_refined[a] = gm ? std::exp(log_beta[a]) : kNaN;
+    res.sigma_refined[a] = gm ? std::exp(log_sigma[a]) : kNaN;
+  }
+  for (int i : gnss_nodes) {
+    res.gnss_chi2_smoother += GnssChi2(node_state(i), segments[i - 1].rate_j,
+                                       in.epochs[nodes[i].epoch].fix, o);
+  }
+  if (!std::isfinite(res.final_cost)) return fail("the solution is not finite");
+  if (res.gnss_chi2_smoother > res.gnss_chi2_filter) {
+    return fail("the smoothed trajectory fits the GNSS worse than the filter (chi2 " +
+                std::to_string(res.gnss_chi2_smoother) + " > " +
+                std::to_string(res.gnss_chi2_filter) + ")");
+  }
+
+  // Marginal covariances of the nodes (tangent space = error-state units).
+  std::vector<ErrorStateMatrix> node_cov(n_nodes, ErrorStateMatrix::Constant(kNaN));
+  if (o.compute_covariance) {
+    ceres::Covariance::Options co;
+    co.num_threads = o.num_threads;
+    co.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (const Node& n : nodes) {
+      blocks.emplace_back(n.b.lla, n.b.lla);
+      blocks.emplace_back(n.b.v, n.b.v);
+      blocks.emplace_back(n.b.q, n.b.q);
+    }
+    if (covariance.Compute(blocks, &problem)) {
+      res.covariance_ok = true;
+      for (int i = 0; i < n_nodes; ++i) {
+        Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c;
+        ErrorStateMatrix& P = node_cov[i];
+        P.setZero();
+        covariance.GetCovarianceBlockInTangentSpace(nodes[i].b.lla, nodes[i].b.lla, c.data());
+        P.block<3, 3>(kPos, kPos) = c;
+        covariance.GetCovarianceBlockInTangentSpace(nodes[i].b.v, nodes[i].b.v, c.data());
+        P.block<3, 3>(kVel, kVel) = c;
+        covariance.GetCovarianceBlockInTangentSpace(nodes[i].b.q, nodes[i].b.q, c.data());
+        P.block<3, 3>(kAtt, kAtt) = c;
+      }
+    } else {
+      LOG(WARNING) << "smoother window " << in.index << ": covariance not computed";
+    }
+  }
+
+  // The refined trajectory at IMU rate: each segment re-propagated from its
+  // refined start, with the mismatch at its end spread linearly in time.
+  for (int i = 0; i + 1 < n_nodes; ++i) {
+    const NavState<double> xi = node_state(i);
+    const double ti = nodes[i].b.t, tj = nodes[i + 1].b.t;
+    const ImuSample* begin = in.imu_begin;
+    while (begin < in.imu_end && begin->t <= ti) ++begin;
+    SpanImuSource source(begin, in.imu_end);
+    ImuPropagator propagator(xi, &source);
+    propagator.SetHistory(history_of(i));
+    std::vector<NavState<double>> states;
+    while (propagator.state().t < tj - 1e-9) {
+      StatusOr<bool> more = propagator.StepUntil(tj);
+      if (!more.ok() || !*more) return fail("IMU re-propagation ended early");
+      states.push_back(propagator.state());
+    }
+    states.back().t = tj;
+    NavState<double> xj = node_state(i + 1);
+    const ErrorState mismatch = Minus(xj, states.back());
+    for (NavState<double>& s : states) {
+      const double alpha = (s.t - ti) / (tj - ti);
+      const double t = s.t;
+      s = Plus(s, ErrorState(alpha * mismatch));
+      s.t = t;
+      TrajectoryPoint p;
+      p.state = s;
+      p.source = SolutionSource::kSmoother;
+      const ErrorStateMatrix P = (1.0 - alpha) * node_cov[i] + alpha * node_cov[i + 1];
+      filters::SetStdFromCovariance(P, &p);
+      res.trajectory.push_back(p);
+    }
+  }
+  res.ok = true;
+  res.total_time_s = Seconds(t_start);
+  return res;
+}
+
+}  // namespace bridgenav::estimation

@@ -1,0 +1,158 @@
+// One smoother window: a Ceres batch problem over nodes from the first node
+// t0 (a GNSS epoch, with the filter's state and covariance as its prior) to
+// t_end, that jointly refines the trajectory, the biases and the 1GMP
+// parameters (beta, sigma per axis), then re-propagates the refined
+// trajectory at IMU rate. docs/smoother.md has the equations.
+//
+// NODES at every GNSS epoch of the window and, where consecutive epochs are
+// more than 1.5 node spacings apart (an outage), every node_spacing_s at the
+// IMU sample times in between; a last node at t_end when it is past the last
+// epoch. Initial values: the filter's state at each epoch; inside a gap the
+// propagation from the epoch before it, with the mismatch to the filter at
+// the epoch after it spread linearly in time (an initial value only).
+//
+// FACTORS (factors/): the prior on node 0; an IMU factor per consecutive
+// pair; GNSS position (and velocity) factors at every epoch after node 0
+// with the robust loss; per bias model
+//   kGaussMarkov: node biases are the 1GMP parts g, the window has turn-on
+//     constants c (in the prior); per axis the GmBiasFactor chain; the EM
+//     step's problem has per axis ExpectedGmFactor, GmLogDetFactor, the
+//     ArFitFactor chain (ar_weight > 0) and the priors on log beta and log
+//     sigma from identification;
+//   kRandomWalk: RandomWalkBiasFactor chains (PSD 2 beta sigma^2 of the
+//     model, the filter's ekf-rw), c = 0 held;
+//   kConstant: one bias block for the window (the soekf's random constants).
+// SOLVE: Levenberg-Marquardt with the configured linear solver, then every
+// IMU segment is re-propagated from the new estimate (re-linearization) and
+// solved again, until a solve moves no node by more than 1 mm / 1e-6 rad or
+// max_relinearizations is reached. With estimate_stochastic, beta and sigma
+// are constant in those solves and an EM step after each of the first
+// em_iterations solves re-estimates them (factors/gm_bias_factor.h).
+//
+// FAILURE (WindowResult::ok false, with the reason): an IMU segment that
+// cannot be propagated, a solve Ceres reports as failed or unusable, a last
+// solve that did not converge (iteration or time limit), a non-finite
+// result, or a smoothed trajectory whose fit to the window's GNSS (sum of
+// whitened position and velocity residuals squared, no robust loss) is worse
+// than the filter's (the same sum over its pre-update innovations).
+#ifndef BRIDGENAV_ESTIMATION_WINDOW_SMOOTHER_H_
+#define BRIDGENAV_ESTIMATION_WINDOW_SMOOTHER_H_
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/mechanization.h"
+#include "core/nav_state.h"
+#include "core/noise_model.h"
+#include "core/run_config.h"
+#include "core/status.h"
+#include "core/types.h"
+#include "filters/gnss_measurement.h"
+#include "filters/ins_gnss_filter.h"
+
+namespace bridgenav::estimation {
+
+enum class SmootherBiasModel { kGaussMarkov, kRandomWalk, kConstant };
+
+struct SmootherOptions {
+  ImuNoiseModel noise;  // body axes, as the filter's
+  SmootherBiasModel bias_model = SmootherBiasModel::kGaussMarkov;
+  double process_noise_scale = 1.0;  // multiplies the white-noise PSDs (the filter's)
+  Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();
+  filters::GnssStdFallback gnss_std;
+  bool use_velocity = true;
+  double node_spacing_s = 1.0;
+  double covariance_interval_s = 0.1;  // error-state steps inside an IMU segment
+  RobustLoss robust_loss = RobustLoss::kHuber;
+  double loss_scale = 1.0;  // on the whitened GNSS residual [sigma]
+  LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
+  int max_iterations = 50;
+  double max_solver_time_s = 10.0;
+  int num_threads = 1;
+  int max_relinearizations = 5;
+  // 1GMP parameters: refine beta and sigma per axis (kGaussMarkov) by up
+  // to em_iterations EM steps between the state solves.
+  bool estimate_stochastic = true;
+  int em_iterations = 2;
+  // Prior standard deviations of log(beta) and log(sigma) where the noise
+  // model gives none (0.5: a factor e^0.5 = 1.65 at 1 sigma, the +-50% of
+  // beta that identification from a 2 h record allows, issue 8).
+  double log_beta_prior_sd = 0.5;
+  double log_sigma_prior_sd = 0.5;
+  double ar_weight = 1.0;  // weight of the AR(1) noise-fit residuals; 0 = off
+  bool compute_covariance = true;
+  // Test hook: called with the window index before solving; true forces a
+  // solver failure (the fallback tests).
+  std::function<bool(int)> inject_failure;
+  Status Validate() const;
+};
+
+// The filter at one GNSS epoch, after its update.
+struct FilterEpoch {
+  GnssSample fix;
+  NavState<double> state;  // total biases
+  Eigen::Vector3d turn_on_bg = Eigen::Vector3d::Zero(), turn_on_ba = Eigen::Vector3d::Zero();
+  filters::AugStateMatrix P = filters::AugStateMatrix::Zero();  // augmented covariance
+  ImuIncrement<double> history;  // the filter's last bias-corrected increment
+  double innovation_chi2 = 0.0;  // filter's pre-update innovation, whitened by R
+  bool used = true;              // the fix enters the window (valid)
+};
+
+struct WindowInput {
+  int index = 0;
+  // IMU samples covering (epochs[0].fix.t, t_end].
+  const ImuSample* imu_begin = nullptr;
+  const ImuSample* imu_end = nullptr;
+  // epochs[0] is the first node (its prior); the others are the window's
+  // GNSS epochs, in time order.
+  std::vector<FilterEpoch> epochs;
+  double t_end = 0.0;
+};
+
+struct WindowResult {
+  bool ok = false;
+  std::string reason;  // why the smoothed segment was rejected
+  double t0 = 0.0, t_end = 0.0;
+  int nodes = 0, gnss_epochs = 0, imu_steps = 0;
+  int iterations = 0, relinearizations = 0, em_steps = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+  std::string termination;
+  double solve_time_s = 0.0, total_time_s = 0.0;
+  double gnss_chi2_filter = 0.0, gnss_chi2_smoother = 0.0;
+  // Per axis gyro x, y, z, accel x, y, z: identified and refined 1GMP (NaN
+  // where not estimated).
+  std::array<double, 6> beta_identified{}, beta_refined{}, sigma_identified{}, sigma_refined{};
+  std::string full_report;  // Ceres FullReport of the last solve
+  bool covariance_ok = false;
+  // The refined trajectory at IMU rate over (t0, t_end] (source smoother;
+  // biases are the total biases).
+  Trajectory trajectory;
+};
+
+// Solves one window; an error only for inconsistent input (a failed solve
+// is a WindowResult with ok false).
+StatusOr<WindowResult> SmoothWindow(const SmootherOptions& options, const WindowInput& input);
+
+// The per-window summary file (smoother.summary_file, --debug_out
+// smoother_windows.csv): a header line and one row per window: index, times,
+// status and reason, sizes, iterations, costs, termination, times, the GNSS
+// fits, and per axis the identified and refined beta [1/s] and sigma
+// (rad/s, m/s^2).
+std::string WindowSummaryCsvHeader();
+std::string WindowSummaryCsvRow(int index, const WindowResult& r);
+
+// Sum of squared whitened GNSS residuals of state x (total biases) at fix
+// g, with the smoother's R (the filter's, filters/gnss_measurement.h).
+double GnssChi2(const NavState<double>& x, const Eigen::Vector3d& w_ib_b, const GnssSample& g,
+                const SmootherOptions& options);
+// The same for an innovation z (measured - predicted; 3 or 6 rows) at g.
+double InnovationChi2(const Eigen::VectorXd& z, const GnssSample& g,
+                      const SmootherOptions& options);
+
+}  // namespace bridgenav::estimation
+
+#endif  // BRIDGENAV_ESTIMATION_WINDOW_SMOOTHER_H_
