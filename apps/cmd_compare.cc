@@ -107,6 +107,8 @@ Status Compare() {
   for (size_t k = 0; k < solutions.size(); ++k) runs[k].name = solutions[k].name;
   std::vector<int> seeds;
   std::vector<std::vector<std::optional<ImuNoiseModel>>> models;  // per seed
+  std::vector<std::vector<std::vector<compare::SmootherWindowRow>>> windows;  // per seed
+  std::optional<ImuNoiseModel> true_noise;
   const int n = user_data ? 1 : FLAGS_seeds;
   for (int i = 0; i < n; ++i) {
     const int seed = FLAGS_first_seed + i;  // simulated scenarios only
@@ -126,6 +128,8 @@ Status Compare() {
                                compare::CompareOnDrive(drive, solutions, options));
     for (size_t k = 0; k < solutions.size(); ++k) runs[k].runs.push_back(r.runs[k]);
     models.push_back(r.noise_models);
+    windows.push_back(r.windows);
+    true_noise = drive.true_noise;
     if (!user_data) seeds.push_back(seed);
     std::fprintf(
         stderr,
@@ -154,10 +158,14 @@ Status Compare() {
   BRIDGENAV_RETURN_IF_ERROR(
       io::WriteFileAtomically(staged.Path("noise_models.csv"),
                               compare::NoiseModelsCsv(solutions, seeds, models)));
+  BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(
+      staged.Path("smoother_windows.csv"),
+      compare::SmootherWindowsCsv(solutions, user_data ? std::vector<int>{0} : seeds, windows,
+                                  true_noise)));
   BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
   std::fprintf(stderr,
                "bridgenav compare: wrote compare.md, summary.csv, runs.csv, "
-               "compare.json, noise_models.csv in %s\n",
+               "compare.json, noise_models.csv, smoother_windows.csv in %s\n",
                FLAGS_out.c_str());
   return Status::Ok();
 }

@@ -11,6 +11,7 @@
 #include "core/io/readers.h"
 #include "core/outages.h"
 #include "core/sensor_setup.h"
+#include "estimation/smoothed_navigation.h"
 #include "filters/navigation.h"
 #include "sim/outages.h"
 #include "sim/random.h"
@@ -44,19 +45,34 @@ void ParallelFor(int n, int threads, const Body& body) {
 // One solution on the drive: navigation into memory, alignment, metrics.
 StatusOr<evaluation::EvaluationReport> NavigateAndEvaluate(
     const DriveData& drive, const RunConfig& config, const ImuNoiseModel& noise,
-    const CompareOptions& options) {
+    const CompareOptions& options, std::vector<SmootherWindowRow>* windows) {
   BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions nav,
                              filters::NavigationOptionsFromConfig(config, noise));
+  estimation::SmoothedNavigationOptions smoothed =
+      estimation::SmoothedOptionsFromConfig(config, nav);
+  smoothed.on_window = [windows](const estimation::WindowResult& w) {
+    SmootherWindowRow row;
+    row.t0 = w.t0;
+    row.t_end = w.t_end;
+    row.ok = w.ok;
+    row.reason = w.reason;
+    row.beta_identified = w.beta_identified;
+    row.beta_refined = w.beta_refined;
+    row.sigma_identified = w.sigma_identified;
+    row.sigma_refined = w.sigma_refined;
+    windows->push_back(row);
+    return Status::Ok();
+  };
   const SensorSetup sensor = MakeSensorSetup(config.sensor);
   VectorImuSource raw(drive.imu);
   MountedImuSource imu(&raw, sensor.C_bs, sensor.imu_time_offset_s);
   Trajectory trajectory;
   BRIDGENAV_RETURN_IF_ERROR(
-      filters::RunNavigation(nav, &imu, drive.gnss, &drive.reference,
-                             [&trajectory](const TrajectoryPoint& p) {
-                               trajectory.push_back(p);
-                               return Status::Ok();
-                             })
+      estimation::RunSmoothedNavigation(smoothed, &imu, drive.gnss, &drive.reference,
+                                        [&trajectory](const TrajectoryPoint& p) {
+                                          trajectory.push_back(p);
+                                          return Status::Ok();
+                                        })
           .status());
   BRIDGENAV_ASSIGN_OR_RETURN(
       const evaluation::Alignment alignment,
@@ -103,6 +119,23 @@ const std::vector<SolutionSpec>& AllSolutions() {
     truth("ekf-true", "EKF(true)", Solution::kEkf);
     truth("ekf-rw-true", "EKF-RW(true)", Solution::kEkfRw);
     truth("fs-true", "FS(true)", Solution::kFs);
+    // Smoother rows: copies of filter rows with another backend.
+    auto with_backend = [&v](const std::string& id, Backend b) {
+      for (size_t k = 0; k < v.size(); ++k) {
+        if (v[k].id != id) continue;
+        SolutionSpec s = v[k];
+        const bool full = b == Backend::kFullSmoother;
+        s.id += full ? "+full" : "+smoother";
+        s.name += full ? "+full" : "+smoother";
+        s.backend = b;
+        v.push_back(s);
+        return;
+      }
+    };
+    for (const char* id : {"fs-burg6", "fs-ml", "fs-true", "soekf-gm-true", "ekf-rw-true"}) {
+      with_backend(id, Backend::kOutageSmoother);
+    }
+    for (const char* id : {"fs-ml", "fs-true"}) with_backend(id, Backend::kFullSmoother);
     return v;
   }();
   return kAll;
@@ -165,6 +198,45 @@ std::string NoiseModelsCsv(
                  number(m.white_noise_density) + "," + number(m.gm_sigma) + "," +
                  number(m.gm_beta_per_s) + "," + m.method + "," + std::to_string(m.lod) +
                  "\n";
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::string SmootherWindowsCsv(const std::vector<SolutionSpec>& solutions,
+                               const std::vector<int>& seeds,
+                               const std::vector<std::vector<std::vector<SmootherWindowRow>>>& w,
+                               const std::optional<ImuNoiseModel>& true_noise) {
+  std::string out =
+      "seed,solution,window,t0_s,t_end_s,status,sensor,axis,beta_identified,beta_refined,"
+      "beta_true,sigma_identified,sigma_refined,sigma_true\n";
+  auto num = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof(buf), "%.9g", v);
+    return std::string(buf);
+  };
+  for (size_t k = 0; k < seeds.size() && k < w.size(); ++k) {
+    for (size_t i = 0; i < solutions.size() && i < w[k].size(); ++i) {
+      for (size_t j = 0; j < w[k][i].size(); ++j) {
+        const SmootherWindowRow& r = w[k][i][j];
+        for (int a = 0; a < 6; ++a) {
+          double beta_true = std::nan(""), sigma_true = std::nan("");
+          if (true_noise) {
+            const AxisNoiseModel& m = a < 3 ? true_noise->gyro[a] : true_noise->accel[a - 3];
+            beta_true = m.gm_beta_per_s;
+            sigma_true = m.gm_sigma;
+          }
+          char t0[32], t1[32];
+          std::snprintf(t0, sizeof(t0), "%.3f", r.t0);
+          std::snprintf(t1, sizeof(t1), "%.3f", r.t_end);
+          out += std::to_string(seeds[k]) + "," + solutions[i].name + "," + std::to_string(j) +
+                 "," + t0 + "," + t1 + "," + (r.ok ? "smoother" : "filter-fallback") + "," +
+                 (a < 3 ? "gyro" : "accel") + "," + "xyz"[a % 3] + "," +
+                 num(r.beta_identified[a]) + "," + num(r.beta_refined[a]) + "," +
+                 num(beta_true) + "," + num(r.sigma_identified[a]) + "," +
+                 num(r.sigma_refined[a]) + "," + num(sigma_true) + "\n";
         }
       }
     }
@@ -264,6 +336,7 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
   DriveResult result;
   result.runs.resize(n);
   result.noise_models.resize(n);
+  result.windows.resize(n);
   // 1. Identification, once for all identified solutions.
   std::optional<identification::IdentificationResult> ident;
   if (NeedsIdentification(solutions)) {
@@ -315,8 +388,9 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
     if (!result.noise_models[i]) return;
     RunConfig c = config;
     c.filter.solution = solutions[i].solution;
+    c.smoother.backend = solutions[i].backend;
     StatusOr<evaluation::EvaluationReport> report =
-        NavigateAndEvaluate(drive, c, *result.noise_models[i], options);
+        NavigateAndEvaluate(drive, c, *result.noise_models[i], options, &result.windows[i]);
     evaluation::SolutionRun& run = result.runs[i];
     run.ok = report.ok();
     if (report.ok()) {

@@ -19,6 +19,7 @@
 #ifndef BRIDGENAV_COMPARE_COMPARE_H_
 #define BRIDGENAV_COMPARE_COMPARE_H_
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -52,6 +53,9 @@ struct SolutionSpec {
   NoiseSource noise = NoiseSource::kIdentified;
   identification::IdentMethod method = identification::IdentMethod::kMl;
   int lod = 0;  // LOD of a denoised method; 0 for ml
+  // filter, or the solution's filter followed by the outage smoother
+  // ("+smoother" rows) or the offline refinement ("+full" rows).
+  Backend backend = Backend::kFilter;
 };
 
 // Name of the baseline of the improvement columns (the paper's SOEKF).
@@ -60,7 +64,11 @@ inline constexpr char kBaselineName[] = "SOEKF";
 // The paper's twelve (SOEKF, FS(ACF2), FS(ACF6), FS(MCOV-ARP2/6/8),
 // FS(YW-ARP2/6/8), FS(BURG-ARP2/6/8)), FS(ML), and the baselines with the true
 // noise model: SOEKF-GM(true), EKF(true), EKF-RW(true), FS(true); in table
-// order. SOEKF has no stochastic bias states; it reads only the white noise
+// order; then the smoother rows (estimation/smoothed_navigation.h):
+// FS(BURG-ARP6), FS(ML), FS(true), SOEKF-GM(true) and EKF-RW(true) with
+// "+smoother" (the outage smoother after the same filter) and FS(ML),
+// FS(true) with "+full" (the offline whole-drive refinement). SOEKF has no
+// stochastic bias states; it reads only the white noise
 // of its model, the ML-identified one (every identified model has the same
 // white noise: BuildNoiseModel takes it from the Allan fit).
 const std::vector<SolutionSpec>& AllSolutions();
@@ -129,8 +137,19 @@ struct CompareOptions {
   Status Validate() const;
 };
 
+// One smoother window of a smoother row: the refined 1GMP next to the one
+// identified (the solution's noise model), per axis gyro x y z, accel x y z.
+struct SmootherWindowRow {
+  double t0 = 0.0, t_end = 0.0;
+  bool ok = false;
+  std::string reason;
+  std::array<double, 6> beta_identified{}, beta_refined{}, sigma_identified{}, sigma_refined{};
+};
+
 struct DriveResult {
   std::vector<evaluation::SolutionRun> runs;  // one per spec, in spec order
+  // The smoother windows of each smoother row (empty for filter rows).
+  std::vector<std::vector<SmootherWindowRow>> windows;
   // The noise model each solution ran with (nullopt when it had none).
   std::vector<std::optional<ImuNoiseModel>> noise_models;
   std::string identification_error;  // non-empty when the pipeline failed
@@ -149,6 +168,15 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
 std::string NoiseModelsCsv(
     const std::vector<SolutionSpec>& solutions, const std::vector<int>& seeds,
     const std::vector<std::vector<std::optional<ImuNoiseModel>>>& models);
+
+// The smoother windows of every smoother row: "seed,solution,window,t0_s,
+// t_end_s,status,sensor,axis,beta_identified,beta_refined,beta_true,
+// sigma_identified,sigma_refined,sigma_true" (the true 1GMP from the
+// drive's true noise model, NaN without one; SI units, %.9g).
+std::string SmootherWindowsCsv(const std::vector<SolutionSpec>& solutions,
+                               const std::vector<int>& seeds,
+                               const std::vector<std::vector<std::vector<SmootherWindowRow>>>& w,
+                               const std::optional<ImuNoiseModel>& true_noise);
 
 // True when some solution needs the static log.
 bool NeedsIdentification(const std::vector<SolutionSpec>& solutions);

@@ -430,16 +430,25 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     co.num_threads = o.num_threads;
     co.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(co);
+    // The E-step statistics on at most max_covariance_nodes transitions,
+    // evenly spaced, each standing for `stride` of them (the posterior
+    // covariance is the expensive part: ceres::Covariance, sparse QR).
+    const int n_trans = n_nodes - 1;
+    const int stride = std::max(1, (n_trans + o.max_covariance_nodes - 1) /
+                                       std::max(1, o.max_covariance_nodes));
+    std::vector<int> sampled;
+    for (int i = 0; i < n_trans; i += stride) sampled.push_back(i);
     std::vector<std::pair<const double*, const double*>> blocks;
-    for (int i = 0; i < n_nodes; ++i) {
-      blocks.emplace_back(nodes[i].b.bg, nodes[i].b.bg);
-      blocks.emplace_back(nodes[i].b.ba, nodes[i].b.ba);
-      if (i + 1 < n_nodes) {
-        blocks.emplace_back(nodes[i].b.bg, nodes[i + 1].b.bg);
-        blocks.emplace_back(nodes[i].b.ba, nodes[i + 1].b.ba);
-      }
+    for (int i : sampled) {
+      for (double* b : {nodes[i].b.bg, nodes[i].b.ba}) blocks.emplace_back(b, b);
+      for (double* b : {nodes[i + 1].b.bg, nodes[i + 1].b.ba}) blocks.emplace_back(b, b);
+      blocks.emplace_back(nodes[i].b.bg, nodes[i + 1].b.bg);
+      blocks.emplace_back(nodes[i].b.ba, nodes[i + 1].b.ba);
     }
+    std::sort(blocks.begin(), blocks.end());
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
     if (!covariance.Compute(blocks, &problem)) return false;
+    const double weight = static_cast<double>(n_trans) / static_cast<double>(sampled.size());
     for (int a = 0; a < 6; ++a) {
       const AxisNoiseModel& m = Axis(o.noise, a);
       const double lb0 = std::log(m.gm_beta_per_s), ls0 = std::log(m.gm_sigma);
@@ -448,9 +457,8 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       mo.cost_function_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem mstep(mo);
       std::vector<double> dts;
-      for (int i = 0; i + 1 < n_nodes; ++i) {
+      for (int i : sampled) {
         const double dt = nodes[i + 1].b.t - nodes[i].b.t;
-        dts.push_back(dt);
         double* b0 = a < 3 ? nodes[i].b.bg : nodes[i].b.ba;
         double* b1 = a < 3 ? nodes[i + 1].b.bg : nodes[i + 1].b.ba;
         double P00[9], P01[9], P11[9];
@@ -460,8 +468,14 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
         mstep.AddResidualBlock(
             new ceres::AutoDiffCostFunction<factors::ExpectedGmFactor, 1, 1, 1>(
                 new factors::ExpectedGmFactor(b0[c], b1[c], P00[4 * c], P01[4 * c], P11[4 * c],
-                                              dt)),
+                                              dt, weight)),
             nullptr, &log_beta[a], &log_sigma[a]);
+      }
+      for (int i = 0; i + 1 < n_nodes; ++i) {
+        const double dt = nodes[i + 1].b.t - nodes[i].b.t;
+        dts.push_back(dt);
+        double* b0 = a < 3 ? nodes[i].b.bg : nodes[i].b.ba;
+        double* b1 = a < 3 ? nodes[i + 1].b.bg : nodes[i + 1].b.ba;
         if (o.ar_weight > 0.0) {
           const double s_ar = m.gm_sigma * std::sqrt(-std::expm1(-2.0 * m.gm_beta_per_s * dt));
           mstep.AddResidualBlock(
@@ -489,10 +503,18 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       ceres::Solver::Options mso;
       mso.linear_solver_type = ceres::DENSE_QR;
       mso.logging_type = ceres::SILENT;
-      mso.max_num_iterations = 50;
+      mso.max_num_iterations = 200;
+      // The log-det constant dominates the cost: tolerances relative to it
+      // must be tiny, or the first step already "converges".
+      mso.function_tolerance = 1e-15;
+      mso.gradient_tolerance = 1e-15;
+      mso.parameter_tolerance = 1e-12;
       ceres::Solver::Summary ms;
       const double keep_b = log_beta[a], keep_s = log_sigma[a];
       ceres::Solve(mso, &mstep, &ms);
+      VLOG(2) << "window " << in.index << " EM axis " << a << ": " << ms.BriefReport()
+              << " beta " << std::exp(keep_b) << " -> " << std::exp(log_beta[a]) << ", sigma "
+              << std::exp(keep_s) << " -> " << std::exp(log_sigma[a]);
       if (!ms.IsSolutionUsable()) {
         log_beta[a] = keep_b;
         log_sigma[a] = keep_s;
@@ -576,15 +598,23 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     co.num_threads = o.num_threads;
     co.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(co);
+    // At most max_covariance_nodes nodes (evenly spaced, always the first
+    // and last); the others interpolate linearly in time between them.
+    std::vector<int> at;
+    const int stride = std::max(1, (n_nodes + o.max_covariance_nodes - 1) /
+                                       std::max(1, o.max_covariance_nodes));
+    for (int i = 0; i < n_nodes; i += stride) at.push_back(i);
+    if (at.back() != n_nodes - 1) at.push_back(n_nodes - 1);
     std::vector<std::pair<const double*, const double*>> blocks;
-    for (const Node& n : nodes) {
+    for (int i : at) {
+      const Node& n = nodes[i];
       blocks.emplace_back(n.b.lla, n.b.lla);
       blocks.emplace_back(n.b.v, n.b.v);
       blocks.emplace_back(n.b.q, n.b.q);
     }
     if (covariance.Compute(blocks, &problem)) {
       res.covariance_ok = true;
-      for (int i = 0; i < n_nodes; ++i) {
+      for (int i : at) {
         Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c;
         ErrorStateMatrix& P = node_cov[i];
         P.setZero();
@@ -594,6 +624,13 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
         P.block<3, 3>(kVel, kVel) = c;
         covariance.GetCovarianceBlockInTangentSpace(nodes[i].b.q, nodes[i].b.q, c.data());
         P.block<3, 3>(kAtt, kAtt) = c;
+      }
+      for (size_t k = 0; k + 1 < at.size(); ++k) {
+        const int i0 = at[k], i1 = at[k + 1];
+        for (int i = i0 + 1; i < i1; ++i) {
+          const double w = (nodes[i].b.t - nodes[i0].b.t) / (nodes[i1].b.t - nodes[i0].b.t);
+          node_cov[i] = (1.0 - w) * node_cov[i0] + w * node_cov[i1];
+        }
       }
     } else {
       LOG(WARNING) << "smoother window " << in.index << ": covariance not computed";

@@ -77,7 +77,7 @@ struct SmootherOptions {
   // 1GMP parameters: refine beta and sigma per axis (kGaussMarkov) by up
   // to em_iterations EM steps between the state solves.
   bool estimate_stochastic = true;
-  int em_iterations = 2;
+  int em_iterations = 1;
   // Prior standard deviations of log(beta) and log(sigma) where the noise
   // model gives none (0.5: a factor e^0.5 = 1.65 at 1 sigma, the +-50% of
   // beta that identification from a 2 h record allows, issue 8).
@@ -85,6 +85,9 @@ struct SmootherOptions {
   double log_sigma_prior_sd = 0.5;
   double ar_weight = 1.0;  // weight of the AR(1) noise-fit residuals; 0 = off
   bool compute_covariance = true;
+  // Marginal covariances (output std columns, EM statistics) at no more
+  // than this many nodes, evenly spaced; the rest interpolate.
+  int max_covariance_nodes = 60;
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;

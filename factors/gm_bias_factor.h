@@ -65,7 +65,8 @@ class GmLogDetFactor final : public ceres::SizedCostFunction<1, 1, 1> {
 // P_k+1,k+1 of the bias states held fixed (the E-step), the expected
 // squared residual is E[r^2] = E_k / s^2 with
 //   E_k = (m_{k+1} - phi m_k)^2 + P_k+1,k+1 - 2 phi P_k,k+1 + phi^2 P_kk,
-// and this factor's residual is sqrt(E_k) / s (autodiff). Together with
+// and this factor's residual is sqrt(w E_k) / s (autodiff; w = 1 unless it
+// stands for w transitions of a subsample). Together with
 // GmLogDetFactor and the parameter priors, its cost is the negative expected
 // complete-data log likelihood of (beta, sigma): the function an EM step
 // maximises. Maximising the joint (states, sigma) likelihood instead lets
@@ -73,8 +74,11 @@ class GmLogDetFactor final : public ceres::SizedCostFunction<1, 1, 1> {
 // BLOCKS: log_beta [1], log_sigma [1].
 class ExpectedGmFactor {
  public:
-  ExpectedGmFactor(double m0, double m1, double p00, double p01, double p11, double dt_s)
-      : m0_(m0), m1_(m1), p00_(p00), p01_(p01), p11_(p11), dt_(dt_s) {}
+  // weight: the number of transitions this one stands for (the smoother
+  // evaluates the E-step on a subsample of long windows).
+  ExpectedGmFactor(double m0, double m1, double p00, double p01, double p11, double dt_s,
+                   double weight = 1.0)
+      : m0_(m0), m1_(m1), p00_(p00), p01_(p01), p11_(p11), dt_(dt_s), w_(weight) {}
   template <typename T>
   bool operator()(const T* log_beta, const T* log_sigma, T* residual) const {
     using std::exp;
@@ -86,12 +90,12 @@ class ExpectedGmFactor {
     const T d = T(m1_) - phi * T(m0_);
     const T e = d * d + T(p11_) - T(2.0) * phi * T(p01_) + phi * phi * T(p00_);
     if (!(e > T(0.0))) return false;
-    residual[0] = sqrt(e / one_minus) / exp(log_sigma[0]);
+    residual[0] = sqrt(T(w_) * e / one_minus) / exp(log_sigma[0]);
     return true;
   }
 
  private:
-  double m0_, m1_, p00_, p01_, p11_, dt_;
+  double m0_, m1_, p00_, p01_, p11_, dt_, w_;
 };
 
 }  // namespace bridgenav::factors

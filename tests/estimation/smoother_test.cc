@@ -1,0 +1,154 @@
+// The outage smoother and the offline refinement on simulated drives: a
+// zero-noise IMU with perfect GNSS reproduces the truth through an outage, a
+// forced solver failure keeps the filter's segment (marked), the backends
+// leave the output outside the windows to the filter, and the smoother
+// cuts the filter's outage error on the freeway's first outages.
+#include <gtest/gtest.h>
+
+#include "core/units.h"
+#include "tests/estimation/smoother_test_util.h"
+
+namespace bridgenav::estimation {
+namespace {
+
+// The first `seconds` of a simulation (IMU and GNSS).
+void Truncate(double seconds, sim::SimulationResult* r) {
+  const double t_end = r->truth.states.front().t + seconds;
+  while (!r->imu.empty() && r->imu.back().t > t_end) r->imu.pop_back();
+  auto& g = r->gnss.data.samples;
+  while (!g.empty() && g.back().t > t_end) g.pop_back();
+}
+
+// Zero-noise IMU, error-free GNSS (no lever arm: the simulator's antenna
+// velocity differs from the lever-arm term by up to 8 mm/s at motion-segment
+// boundaries, tests/filters/ins_gnss_filter_test.cc): over the freeway's
+// first outage (30 s at 80-110 s) the smoother reproduces the truth within
+// 1 cm, where the filter, started 0.3 deg off in heading, has drifted.
+TEST(OutageSmootherTest, ZeroNoiseImuReproducesTheTruthThroughAnOutage) {
+  sim::GnssErrorProfile gp = sim::ZeroGnssErrorProfile();
+  sim::SimulationResult r =
+      sim::RunSimulation(sim::FreewayScenario(), sim::ZeroImuErrorProfile(), gp, 3);
+  Truncate(160.0, &r);
+  const sim::ImuErrorProfile model_profile = sim::MicroIbbLikeProfile();
+  SmoothedNavigationOptions o =
+      DriveOptions(Solution::kEkf, Backend::kOutageSmoother, sim::TrueNoiseModel(model_profile),
+                   model_profile, gp);
+  o.nav.init.method = filters::InitMethod::kReference;
+  Trajectory reference;
+  for (const NavState<double>& s : r.truth.states) {
+    TrajectoryPoint p;
+    p.state = s;
+    reference.push_back(p);
+  }
+  o.nav.filter.gnss_std.position_std_m = 0.01;
+  o.nav.filter.gnss_std.vertical_std_ratio = 1.0;
+  o.nav.filter.gnss_std.velocity_std_mps = 0.005;
+  o.smoother.gnss_std = o.nav.filter.gnss_std;
+  o.nav.P0 = ErrorStateMatrix::Identity() * 1e-6;
+  o.nav.P0(kAtt + 2, kAtt + 2) = DegToRad(0.3) * DegToRad(0.3);
+  const DriveRun run = RunDrive(o, r.imu, r.gnss.data.samples, &reference);
+  ASSERT_EQ(run.summary.windows, 1);
+  ASSERT_EQ(run.summary.smoothed, 1) << run.windows[0].reason;
+  const TimeWindow outage = sim::FreewayScenario().AbsoluteOutages()[0];
+  const WindowErrors e = HorizontalErrors(run.out, r.truth, outage.start, outage.end);
+  EXPECT_GT(e.n, 290);  // 10 Hz output through the outage
+  EXPECT_LT(e.max_m, 0.01);
+  std::printf("zero-noise outage: smoother max horizontal error %.2e m over %d epochs\n",
+              e.max_m, e.n);
+  for (const TrajectoryPoint& p : run.out) {
+    if (p.state.t > outage.start + 0.05 && p.state.t <= outage.end) {
+      EXPECT_EQ(p.source, SolutionSource::kSmoother);
+    }
+  }
+}
+
+// A forced solver failure keeps the filter's output (bit for bit) over the
+// window, marks it filter-fallback, and the run completes.
+TEST(OutageSmootherTest, ForcedFailureKeepsTheFiltersSegment) {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
+  sim::SimulationResult r = sim::RunSimulation(sim::FreewayScenario(), imu, gp, 1);
+  Truncate(160.0, &r);
+  SmoothedNavigationOptions o =
+      DriveOptions(Solution::kEkf, Backend::kOutageSmoother, sim::TrueNoiseModel(imu), imu, gp);
+  o.smoother.inject_failure = [](int) { return true; };
+  const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.backend = Backend::kFilter;
+  const DriveRun filter = RunDrive(o, r.imu, r.gnss.data.samples);
+  ASSERT_EQ(smoothed.summary.windows, 1);
+  EXPECT_EQ(smoothed.summary.fallbacks, 1);
+  EXPECT_EQ(smoothed.windows[0].reason, "forced failure (test hook)");
+  ASSERT_EQ(smoothed.out.size(), filter.out.size());
+  const TimeWindow outage = sim::FreewayScenario().AbsoluteOutages()[0];
+  int marked = 0;
+  for (size_t i = 0; i < filter.out.size(); ++i) {
+    EXPECT_EQ(smoothed.out[i].state.t, filter.out[i].state.t);
+    EXPECT_EQ(smoothed.out[i].state.lla, filter.out[i].state.lla);
+    if (smoothed.out[i].source == SolutionSource::kFilterFallback) {
+      ++marked;
+      EXPECT_GT(smoothed.out[i].state.t, outage.start - 1.0);
+    } else {
+      EXPECT_EQ(smoothed.out[i].source, filter.out[i].source);
+    }
+  }
+  // (last fix before the outage, GNSS back + t_post 30 s] at 10 Hz.
+  EXPECT_NEAR(marked, 600, 15);
+}
+
+// The same first 160 s with the true noise: the outage smoother's RMSE over
+// the 30 s outage is below the filter's (seed 1: 3.12 m against 4.79 m; the
+// floor is the GNSS error on both sides of the outage, a 1GMP of 1.5 m per
+// axis with a 60 s correlation time plus 0.7 m white, which a smoother
+// cannot remove: 2.2 m horizontal RMS), outside the window the output is
+// the filter's,
+// outside the window the output is the filter's, and the offline refinement
+// is no worse than the outage smoother over the outage.
+TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
+  sim::SimulationResult r = sim::RunSimulation(sim::FreewayScenario(), imu, gp, 1);
+  Truncate(160.0, &r);
+  SmoothedNavigationOptions o =
+      DriveOptions(Solution::kFs, Backend::kOutageSmoother, sim::TrueNoiseModel(imu), imu, gp);
+  const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.backend = Backend::kFilter;
+  const DriveRun filter = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.backend = Backend::kFullSmoother;
+  const DriveRun full = RunDrive(o, r.imu, r.gnss.data.samples);
+  ASSERT_EQ(smoothed.summary.smoothed, 1) << smoothed.windows[0].reason;
+  ASSERT_EQ(full.summary.smoothed, 1) << full.windows[0].reason;
+  const TimeWindow outage = sim::FreewayScenario().AbsoluteOutages()[0];
+  const WindowErrors es = HorizontalErrors(smoothed.out, r.truth, outage.start, outage.end);
+  const WindowErrors ef = HorizontalErrors(filter.out, r.truth, outage.start, outage.end);
+  const WindowErrors eo = HorizontalErrors(full.out, r.truth, outage.start, outage.end);
+  std::printf("freeway seed 1, outage 1: RMSE filter %.2f m, outage smoother %.2f m, full %.2f m\n",
+              ef.rmse_m, es.rmse_m, eo.rmse_m);
+  EXPECT_LT(es.rmse_m, 0.8 * ef.rmse_m);
+  EXPECT_LT(eo.rmse_m, 1.2 * es.rmse_m + 0.5);
+  ASSERT_EQ(smoothed.out.size(), filter.out.size());
+  const double window_start = smoothed.windows[0].t0;
+  for (size_t i = 0; i < filter.out.size(); ++i) {
+    const double t = filter.out[i].state.t;
+    if (t <= outage.start - 1.0 || t > outage.end + o.t_post_s + 1.0) {
+      EXPECT_EQ(smoothed.out[i].state.lla, filter.out[i].state.lla) << t;
+      EXPECT_NE(smoothed.out[i].source, SolutionSource::kSmoother);
+    }
+  }
+  EXPECT_NEAR(window_start, outage.start - o.t_pre_s, 1.01);
+  // Standard deviations: finite in the window, and the smoother's
+  // horizontal sigma in mid-outage is below the filter's.
+  const auto at = [](const Trajectory& tr, double t) {
+    for (const TrajectoryPoint& p : tr) {
+      if (p.state.t >= t) return p;
+    }
+    return tr.back();
+  };
+  const double t_mid = 0.5 * (outage.start + outage.end);
+  const TrajectoryPoint ps = at(smoothed.out, t_mid), pf = at(filter.out, t_mid);
+  EXPECT_EQ(ps.source, SolutionSource::kSmoother);
+  EXPECT_TRUE(std::isfinite(ps.pos_std.x()));
+  EXPECT_LT(ps.pos_std.head<2>().norm(), pf.pos_std.head<2>().norm());
+}
+
+}  // namespace
+}  // namespace bridgenav::estimation
