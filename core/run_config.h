@@ -73,7 +73,8 @@
 //     node_spacing_s: 1        node spacing inside the gap [s] (> 0)
 //     linear_solver: sparse_normal_cholesky   | dense_schur
 //     max_iterations: 50       (>= 1)
-//     max_solver_time_s: 10    (> 0)
+//     max_solver_time_s: 60    per window, over all its solves (> 0); a guard: a
+//                              window takes well under 1 s on the bundled drives
 //     num_threads: 1           (>= 1)
 //     robust_loss: huber       none | huber | cauchy, on the GNSS factors
 //     loss_scale: 1            loss scale on the whitened residual [sigma] (> 0)
@@ -184,7 +185,7 @@ struct RunConfig {
     double node_spacing_s = 1.0;
     LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
     int max_iterations = 50;
-    double max_solver_time_s = 10.0;
+    double max_solver_time_s = 60.0;
     int num_threads = 1;
     RobustLoss robust_loss = RobustLoss::kHuber;
     double loss_scale = 1.0;

@@ -31,7 +31,9 @@ class RecordingImuSource final : public ImuSource {
   std::deque<ImuSample> samples_;
 };
 
-FilterEpoch MakeEpoch(const filters::GnssEpochRecord& r, const SmootherOptions& o) {
+}  // namespace
+
+FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& r, const SmootherOptions& o) {
   FilterEpoch e;
   e.fix = *r.sample;
   e.state = r.filter->state();
@@ -43,6 +45,8 @@ FilterEpoch MakeEpoch(const filters::GnssEpochRecord& r, const SmootherOptions& 
   e.innovation_chi2 = InnovationChi2(r.report->z, *r.sample, o);
   return e;
 }
+
+namespace {
 
 // Solves the window [epochs from first_epoch_t, t_end] and replaces the
 // points of `points` in (replace_from, t_end] by the smoothed ones (or marks
@@ -168,7 +172,7 @@ StatusOr<SmoothedNavigationSummary> RunOutageSmoother(
       }
       win_t_end = t + o.t_post_s;
     }
-    epochs.push_back(MakeEpoch(r, o.smoother));
+    epochs.push_back(MakeFilterEpoch(r, o.smoother));
     t_last_fix = t;
     while (!epochs.empty() && epochs.front().fix.t < keep_from()) epochs.pop_front();
     recorder.TrimBefore(keep_from());
@@ -201,7 +205,7 @@ StatusOr<SmoothedNavigationSummary> RunFullSmoother(
   const auto user_epoch = nav.on_gnss_epoch;
   nav.on_gnss_epoch = [&](const filters::GnssEpochRecord& r) -> Status {
     if (user_epoch) BRIDGENAV_RETURN_IF_ERROR(user_epoch(r));
-    epochs.push_back(MakeEpoch(r, o.smoother));
+    epochs.push_back(MakeFilterEpoch(r, o.smoother));
     return Status::Ok();
   };
   BRIDGENAV_ASSIGN_OR_RETURN(

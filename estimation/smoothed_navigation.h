@@ -64,6 +64,10 @@ struct SmoothedNavigationSummary {
 SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& config,
                                                     const filters::NavigationOptions& nav);
 
+// The window's view of the filter at one GNSS epoch (after its update).
+FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& record,
+                            const SmootherOptions& options);
+
 StatusOr<SmoothedNavigationSummary> RunSmoothedNavigation(
     const SmoothedNavigationOptions& options, ImuSource* imu, const std::vector<GnssSample>& gnss,
     const Trajectory* reference, const std::function<Status(const TrajectoryPoint&)>& on_output);

@@ -71,7 +71,7 @@ struct SmootherOptions {
   double loss_scale = 1.0;  // on the whitened GNSS residual [sigma]
   LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
   int max_iterations = 50;
-  double max_solver_time_s = 10.0;
+  double max_solver_time_s = 60.0;
   int num_threads = 1;
   int max_relinearizations = 5;
   // 1GMP parameters: refine beta and sigma per axis (kGaussMarkov) by up

@@ -145,6 +145,12 @@ class InsGnssFilter {
   // The augmented covariance (turn-on constants in rows 15..20).
   const AugStateMatrix& augmented_covariance() const { return P_; }
   const InsGnssFilterStats& stats() const { return stats_; }
+  // The turn-on bias estimates c (zero without 1GMP states): state() =
+  // the 1GMP parts g plus these.
+  Eigen::Vector3d turn_on_gyro_bias() const { return offset_source_.bg_offset(); }
+  Eigen::Vector3d turn_on_accel_bias() const { return offset_source_.ba_offset(); }
+  // The last bias-corrected IMU increment (coning/sculling history).
+  const ImuIncrement<double>& last_increment() const { return propagator_.last_increment(); }
   const ImuPropagatorStats& imu_stats() const { return propagator_.stats(); }
 
  private:

@@ -122,6 +122,7 @@ StatusOr<NavigationSummary> RunNavigation(
       record.report = &report;
       record.mu = mu[kind];
       record.eta = eta;
+      record.filter = &filter;
       BRIDGENAV_RETURN_IF_ERROR(options.on_gnss_epoch(record));
     }
     if (!fis) return Status::Ok();

@@ -24,6 +24,9 @@ struct GnssEpochRecord {
   const UpdateReport* report = nullptr;
   FisAdapter::AxisVector mu;  // the R scales this update used (1 without FIS)
   double eta = 1.0;           // the Q scale (FIS eta; 1 without FIS)
+  // The filter after the update (state, covariance, turn-on biases): the
+  // outage smoother (estimation/) takes its window priors from here.
+  const InsGnssFilter* filter = nullptr;
 };
 
 struct NavigationOptions {

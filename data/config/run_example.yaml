@@ -66,7 +66,7 @@ smoother:
   node_spacing_s: 1       # node spacing inside the gap [s]
   linear_solver: sparse_normal_cholesky   # sparse_normal_cholesky | dense_schur
   max_iterations: 50
-  max_solver_time_s: 10   # [s]
+  max_solver_time_s: 60   # per window, a guard (a window takes < 1 s) [s]
   num_threads: 1
   robust_loss: huber      # none | huber | cauchy (GNSS factors)
   loss_scale: 1           # on the whitened residual [sigma]
