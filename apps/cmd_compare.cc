@@ -34,7 +34,8 @@ DEFINE_int32(threads, 2,
 DEFINE_double(static_duration_s, 7200.0,
               "Length of the simulated static log for the identification [s]");
 DEFINE_string(static_imu, "",
-              "User data: static IMU record (project CSV) for the identification");
+              "User data: static IMU record for the identification, read with the same "
+              "--format settings as --imu");
 DEFINE_string(
     true_noise_model, "",
     "User data: noise model for the *-true baselines (else they are reported failed)");
@@ -60,6 +61,20 @@ Status Compare() {
   if (user_data && !scenario_flag.is_default) {
     return Status::Error(
         "--scenario and --imu exclude each other (simulated or user data)");
+  }
+  // The IMU input flags describe the user's records (--imu, --static_imu).
+  RunConfig::Imu imu_layout;
+  if (user_data) {
+    BRIDGENAV_ASSIGN_OR_RETURN(imu_layout, ImuSettingsFromFlags());
+  } else {
+    for (const char* name : ImuInputFlagNames()) {
+      gflags::CommandLineFlagInfo info;
+      if (gflags::GetCommandLineFlagInfo(name, &info) && !info.is_default) {
+        return identification::FieldError(
+            name, "describes the user's IMU records: needs --imu (simulated scenarios "
+                  "have their own)");
+      }
+    }
   }
   if (!user_data && FLAGS_scenario != "freeway" && FLAGS_scenario != "downtown") {
     return identification::FieldError(
@@ -116,7 +131,8 @@ Status Compare() {
       BRIDGENAV_ASSIGN_OR_RETURN(
           drive,
           compare::LoadDrive({FLAGS_imu, FLAGS_gnss, FLAGS_reference, FLAGS_static_imu,
-                              FLAGS_outages, FLAGS_true_noise_model}));
+                              FLAGS_outages, FLAGS_true_noise_model},
+                             imu_layout, ImuFieldNames::kFlags, FlagInputLog()));
     } else {
       drive = compare::SimulateDrive(*setup, static_cast<uint64_t>(seed),
                                      compare::NeedsIdentification(solutions));
@@ -170,13 +186,14 @@ BRIDGENAV_SUBCOMMAND(Subcommand{"compare",
                                 "bridgenav compare --scenario freeway|downtown --seeds N "
                                 "[--first_seed S] [--solutions "
                                 "list] [--out DIR] [--threads 2] [--run_config run.yaml] "
-                                "| --imu F --gnss F --reference F "
+                                "| --imu F [--format F ...] --gnss F --reference F "
                                 "--static_imu F [--outages S.yaml] [--true_noise_model "
                                 "nm.yaml] [--lever_arm_m x,y,z]",
                                 "cmd_compare.cc",
                                 &RunCompare,
-                                {"out", "scenario", "run_config", "imu", "gnss",
-                                 "reference", "outages", "lever_arm_m", "eval_rate_hz"}});
+                                {BRIDGENAV_IMU_INPUT_FLAGS, "out", "scenario",
+                                 "run_config", "gnss", "reference", "outages",
+                                 "lever_arm_m", "eval_rate_hz"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -273,7 +273,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "identify",
     "stochastic error identification of a static IMU record: Table 2, Allan curves, "
     "noise model",
-    "bridgenav identify --imu FILE [--format csv|columns|adis16405] --rate HZ --lod "
+    "bridgenav identify --imu FILE [--format F ...] [--rate HZ] --lod "
     "2,6,8 "
     "--methods acf,yw,burg,mcov,allan,ml --out noise_model.yaml --table table2.md "
     "[--allan_csv allan.csv]",

@@ -18,6 +18,7 @@
 #include "apps/subcommand.h"
 #include "core/imu_source.h"
 #include "core/io/atomic_file.h"
+#include "core/io/imu_input.h"
 #include "core/io/readers.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
@@ -31,7 +32,9 @@
 
 DEFINE_bool(print_config, false,
             "Print the effective configuration as YAML to stdout and exit 0");
-DEFINE_string(imu_format, "", "IMU format: csv | kfgins | drive0708 [imu.format]");
+DEFINE_string(imu_format, "",
+              "IMU format, the same as --format (kept for older flat configs): csv | kfgins "
+              "| drive0708 | columns | adis16405 [imu.format]");
 DEFINE_string(noise_model, "",
               "IMU noise-model YAML written by `bridgenav identify` [noise.model_file]");
 DEFINE_string(init, "", "Initialisation: auto | static | moving | reference [init.mode]");
@@ -61,31 +64,6 @@ StatusOr<RunConfig> EffectiveConfig() {
   BRIDGENAV_RETURN_IF_ERROR(ApplyFlatSettings(flat, &config));
   BRIDGENAV_RETURN_IF_ERROR(config.Validate());
   return config;
-}
-
-// The IMU as a pull-style source: the project CSV streams; the other formats
-// are read whole (their readers need the record for the sequence policy).
-Status OpenImu(const RunConfig& c, std::unique_ptr<ImuSource>* source, ImuData* held) {
-  switch (c.imu.format) {
-    case ImuFormat::kCsv: {
-      BRIDGENAV_ASSIGN_OR_RETURN(*source,
-                                 io::OpenImuCsvStream(c.imu.file, FlagInputLog()));
-      return Status::Ok();
-    }
-    case ImuFormat::kKfGins: {
-      BRIDGENAV_ASSIGN_OR_RETURN(
-          *held, io::ReadKfGinsImu(c.imu.file, c.imu.gps_week, FlagInputLog()));
-      break;
-    }
-    case ImuFormat::kDrive0708: {
-      BRIDGENAV_ASSIGN_OR_RETURN(
-          *held, io::ReadDrive0708Imu(c.imu.file, ImuTagFile(c.imu),
-                                      io::DefaultDrive0708Options(), FlagInputLog()));
-      break;
-    }
-  }
-  *source = std::make_unique<VectorImuSource>(held->samples);
-  return Status::Ok();
 }
 
 // --debug_out: one row per GNSS epoch offered to the filter.
@@ -159,9 +137,12 @@ Status Run() {
         reference,
         io::ReadTrajectoryAnyFormat(config.init.reference_file, FlagInputLog()));
   }
-  std::unique_ptr<ImuSource> raw;
+  // The project CSV streams; the other formats are read whole (their readers
+  // need the record for the sequence policy).
   ImuData held;
-  BRIDGENAV_RETURN_IF_ERROR(OpenImu(config, &raw, &held));
+  BRIDGENAV_ASSIGN_OR_RETURN(
+      const std::unique_ptr<ImuSource> raw,
+      io::OpenImuInput(config.imu, ImuFieldNames::kSchema, &held, FlagInputLog()));
   const SensorSetup sensor = MakeSensorSetup(config.sensor);
   MountedImuSource imu(raw.get(), sensor.C_bs, sensor.imu_time_offset_s);
   io::TrajectoryCsvWriter writer;
@@ -204,13 +185,13 @@ int RunRun() { return ExitCode("run", Run()); }
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "run",
     "navigate one drive: online filter (EKF/SOEKF/FIS) with the outage smoother",
-    "bridgenav run [--run_config run.yaml] --imu imu.csv --gnss gnss.pos --noise_model "
-    "noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] "
+    "bridgenav run [--run_config run.yaml] --imu imu.csv [--format F ...] --gnss gnss.pos "
+    "--noise_model noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] "
     "[--outages schedule.yaml] [--reference ref.csv] [--print_config]",
     "cmd_run.cc",
     &RunRun,
-    {"imu", "gnss", "reference", "out", "solution", "lever_arm_m", "outages", "run_config",
-     "strict_input"}});
+    {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out", "solution", "lever_arm_m",
+     "outages", "run_config"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -10,6 +10,7 @@
 
 #include "core/imu_source.h"
 #include "core/io/input_log.h"
+#include "core/run_config.h"
 #include "core/status.h"
 #include "core/types.h"
 
@@ -50,23 +51,28 @@ namespace bridgenav::apps {
 // skips per file and cause is printed to stderr as it happens,
 // "warning: file:line: ...", and PrintInputSummary() prints the totals.
 io::InputLog* FlagInputLog();
-// The common flag names of IMU input: a subcommand that reads --imu lists
-// these in Subcommand::common_flags (kImuInputFlags).
+// The common flag names of IMU input (--imu, ImuInputFlagNames() of
+// core/run_config.h, --strict_input): a subcommand that reads --imu lists
+// these in Subcommand::common_flags.
 #define BRIDGENAV_IMU_INPUT_FLAGS                                                      \
   "imu", "format", "tag", "gps_week", "rate", "columns_gyro", "columns_acc",           \
       "columns_gyro_unit", "columns_acc_unit", "columns_header_lines", "columns_time", \
       "columns_time_unit_s", "columns_delimiter", "imu_time_tag", "imu_axes",          \
       "strict_input"
 
-// Reads --imu in --format csv (default) | kfgins (--gps_week) | drive0708
-// (--tag) | columns (--columns_*, --rate or --columns_time, --gps_week,
-// --imu_time_tag, --imu_axes) | adis16405, reporting skips to FlagInputLog().
-// --rate with time stamps in the file is checked against them (1 %); errors
-// name the flag as the field.
+// The IMU input flags that were given (--imu, --format, --rate, --gps_week,
+// --tag, --columns_*, --imu_time_tag, --imu_axes) on the defaults of the
+// run-config imu section (core/run_config.h): the one description of the
+// IMU input that every subcommand reads.
+StatusOr<RunConfig::Imu> ImuSettingsFromFlags();
+// Reads --imu as ImuSettingsFromFlags() describes (io::ReadImuInput),
+// reporting skips to FlagInputLog(); errors about the settings name the flag
+// as the field, errors in the file name file, line and field.
 StatusOr<ImuData> ReadImuFromFlags();
-// The same as a pull-style source: the project CSV streams (memory does not
-// grow with the record); the other formats are read whole into *held, which
-// must outlive the source.
+// The same as a pull-style source (io::OpenImuInput): the project CSV
+// streams (memory does not grow with the record); the other formats are
+// read whole into *held, which must outlive the source (a second call with
+// the same *held replays it).
 // Skips go to `log` (FlagInputLog() when null; a second pass over the same
 // file passes a quiet log so as not to warn twice).
 StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held,

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/imu_source.h"
+#include "core/io/imu_input.h"
 #include "core/io/readers.h"
 #include "core/outages.h"
 #include "core/sensor_setup.h"
@@ -206,18 +207,21 @@ DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed,
   return d;
 }
 
-StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
+StatusOr<DriveData> LoadDrive(const DriveFiles& f, const RunConfig::Imu& imu_layout,
+                              ImuFieldNames names, io::InputLog* log) {
   DriveData d;
   for (const auto& [path, flag] : {std::pair{&f.imu, "imu"}, std::pair{&f.gnss, "gnss"},
                                    std::pair{&f.reference, "reference"}}) {
     if (path->empty()) return identification::FieldError(flag, "required with user data");
   }
+  RunConfig::Imu imu_input = imu_layout;
   {
-    BRIDGENAV_ASSIGN_OR_RETURN(ImuData imu, io::ReadImuCsv(f.imu));
+    imu_input.file = f.imu;
+    BRIDGENAV_ASSIGN_OR_RETURN(ImuData imu, io::ReadImuInput(imu_input, names, log));
     d.imu = std::move(imu.samples);
   }
-  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(f.gnss));
-  BRIDGENAV_ASSIGN_OR_RETURN(d.reference, io::ReadTrajectoryAnyFormat(f.reference));
+  BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss, io::ReadGnssAnyFormat(f.gnss, log));
+  BRIDGENAV_ASSIGN_OR_RETURN(d.reference, io::ReadTrajectoryAnyFormat(f.reference, log));
   if (d.reference.size() < 2)
     return DataError(f.reference, 0, "reference", "fewer than two epochs");
   BRIDGENAV_ASSIGN_OR_RETURN(
@@ -229,7 +233,8 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
     BRIDGENAV_ASSIGN_OR_RETURN(d.true_noise, ReadNoiseModel(f.true_noise));
   }
   if (!f.static_imu.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(d.static_imu, io::ReadImuCsv(f.static_imu));
+    imu_input.file = f.static_imu;
+    BRIDGENAV_ASSIGN_OR_RETURN(d.static_imu, io::ReadImuInput(imu_input, names, log));
     if (d.static_imu.samples.size() < 2 || !(d.static_imu.stats.nominal_dt > 0.0)) {
       return DataError(f.static_imu, 0, "static_imu",
                        "fewer than two samples or no sample interval");

@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/io/input_log.h"
 #include "core/noise_model.h"
 #include "core/run_config.h"
 #include "core/status.h"
@@ -101,8 +102,10 @@ DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed,
 uint64_t StaticLogSeed(uint64_t seed);
 
 // A drive from files (user data): the IMU and the static record in the
-// project CSV, GNSS and reference in any format the readers know
-// (core/io/readers.h). Outages: the windows of the schedule `outages` when
+// format `imu_layout` describes (its file is ignored: both records are read
+// with the same format settings, io::ReadImuInput; the project CSV by
+// default), GNSS and reference in any format the readers know
+// (core/io/readers.h); skipped input goes to `log` (may be null). Outages: the windows of the schedule `outages` when
 // given (its epochs are cut from the GNSS, as `run --outages` does) and the
 // GNSS's own gaps of at least 5 s (MergeOutages). `true_noise` ("" = none)
 // feeds the *-true baselines; `static_imu` ("" = none) the identification,
@@ -110,7 +113,10 @@ uint64_t StaticLogSeed(uint64_t seed);
 struct DriveFiles {
   std::string imu, gnss, reference, static_imu, outages, true_noise;
 };
-StatusOr<DriveData> LoadDrive(const DriveFiles& files);
+StatusOr<DriveData> LoadDrive(const DriveFiles& files,
+                              const RunConfig::Imu& imu_layout = RunConfig::Imu(),
+                              ImuFieldNames names = ImuFieldNames::kFlags,
+                              io::InputLog* log = nullptr);
 
 // The run configuration for simulated drives: `base` with the GNSS
 // profile's lever arm and static initialisation (the scenarios start at

@@ -12,9 +12,11 @@
 #include <optional>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
+#include "core/io/readers.h"
 #include "core/io/yaml_util.h"
 #include "core/units.h"
 
@@ -27,7 +29,24 @@ template <typename E>
 struct EnumNames;
 template <>
 struct EnumNames<ImuFormat> {
-  static constexpr std::array<const char*, 3> kNames = {"csv", "kfgins", "drive0708"};
+  static constexpr std::array<const char*, 5> kNames = {"csv", "kfgins", "drive0708",
+                                                        "columns", "adis16405"};
+};
+template <>
+struct EnumNames<ImuGyroUnit> {
+  static constexpr std::array<const char*, 2> kNames = {"dps", "rad_per_s"};
+};
+template <>
+struct EnumNames<ImuAccUnit> {
+  static constexpr std::array<const char*, 2> kNames = {"g", "mps2"};
+};
+template <>
+struct EnumNames<ColumnDelimiter> {
+  static constexpr std::array<const char*, 4> kNames = {",", ";", "tab", "space"};
+};
+template <>
+struct EnumNames<ImuTimeTag> {
+  static constexpr std::array<const char*, 2> kNames = {"end", "start"};
 };
 template <>
 struct EnumNames<GnssStdSource> {
@@ -111,6 +130,31 @@ std::optional<std::array<double, 3>> ParseTriple(const std::string& text) {
   return out;
 }
 
+// "0,1,2": three column indices 0..kMaxColumn.
+constexpr int kMaxColumn = 10000;
+std::optional<std::array<int, 3>> ParseColumnTriple(const std::string& text) {
+  std::array<int, 3> out{};
+  size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const size_t comma = text.find(',', start);
+    if ((i < 2) == (comma == std::string::npos)) return std::nullopt;
+    const std::string item = text.substr(start, comma - start);
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || v < 0 || v > kMaxColumn) return std::nullopt;
+    out[i] = static_cast<int>(v);
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::optional<int> ParseInt(const std::string& text) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < -1000000 || v > 1000000) return std::nullopt;
+  return static_cast<int>(v);
+}
+
 // ---- the schema, once: every (section, key, member) -----------------------
 
 // Calls v.Section(name) before each section's fields and v(key, member) for
@@ -123,6 +167,16 @@ void VisitSchema(Config& c, Visitor& v) {
   v("rate_hz", c.imu.rate_hz);
   v("gps_week", c.imu.gps_week);
   v("tag_file", c.imu.tag_file);
+  v("columns_gyro", c.imu.columns_gyro);
+  v("columns_acc", c.imu.columns_acc);
+  v("columns_gyro_unit", c.imu.columns_gyro_unit);
+  v("columns_acc_unit", c.imu.columns_acc_unit);
+  v("columns_header_lines", c.imu.columns_header_lines);
+  v("columns_time", c.imu.columns_time);
+  v("columns_time_unit_s", c.imu.columns_time_unit_s);
+  v("columns_delimiter", c.imu.columns_delimiter);
+  v("time_tag", c.imu.time_tag);
+  v("axes", c.imu.axes);
   v.Section("gnss");
   v("file", c.gnss.file);
   v("position_std_source", c.gnss.position_std_source);
@@ -214,13 +268,14 @@ class Reader {
       status_ = current_->GetOptional(key, &text);
       if (!status_.ok() || !current_->Has(key)) return;
       if (auto error = ParseEnum(text, &field)) status_ = current_->Error(key, *error);
-    } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
+    } else if constexpr (std::is_same_v<T, std::array<double, 3>> ||
+                         std::is_same_v<T, std::array<int, 3>>) {
       if (!current_->Has(key)) {
         std::string unused;
         status_ = current_->GetOptional(key, &unused);
         return;
       }
-      std::vector<double> values;
+      std::vector<typename T::value_type> values;
       status_ = current_->GetVector(key, &values, 3);
       if (status_.ok()) std::copy(values.begin(), values.end(), field.begin());
     } else {
@@ -262,6 +317,10 @@ class Writer {
       *out_ << YAML::Flow << YAML::BeginSeq;
       for (double x : field) *out_ << FormatDouble(x);
       *out_ << YAML::EndSeq;
+    } else if constexpr (std::is_same_v<T, std::array<int, 3>>) {
+      *out_ << YAML::Flow << YAML::BeginSeq;
+      for (int x : field) *out_ << x;
+      *out_ << YAML::EndSeq;
     } else if constexpr (std::is_same_v<T, double>) {
       *out_ << FormatDouble(field);
     } else if constexpr (std::is_same_v<T, std::string>) {
@@ -277,7 +336,8 @@ class Writer {
 };
 
 // Flattens a config into (qualified key, value) for comparisons.
-using FieldValue = std::variant<std::string, double, int, bool, std::array<double, 3>>;
+using FieldValue = std::variant<std::string, double, int, bool, std::array<double, 3>,
+                                std::array<int, 3>>;
 class Collector {
  public:
   void Section(const std::string& name) { section_ = name; }
@@ -341,10 +401,35 @@ class Checker {
   Status status_;
 };
 
+// The value rules of the imu section (ValidateImuSettings).
+void CheckImuValues(const RunConfig::Imu& imu, Checker& k) {
+  k.NonNegative(imu.rate_hz, "imu", "rate_hz");
+  k.Require(imu.gps_week >= -1 && imu.gps_week <= 9999, "imu", "gps_week",
+            "must be -1 (absolute GPS seconds) or a GPS week 0..9999, got " +
+                std::to_string(imu.gps_week));
+  for (const auto& [key, cols] : {std::pair{"columns_gyro", &imu.columns_gyro},
+                                  std::pair{"columns_acc", &imu.columns_acc}}) {
+    for (int col : *cols) {
+      k.Require(col >= 0 && col <= kMaxColumn, "imu", key,
+                "column indices must be in 0.." + std::to_string(kMaxColumn) + ", got " +
+                    std::to_string(col));
+    }
+  }
+  k.AtLeast(imu.columns_header_lines, 0, "imu", "columns_header_lines");
+  k.Require(imu.columns_time >= -1 && imu.columns_time <= kMaxColumn, "imu", "columns_time",
+            "must be -1 (no time column) or a column index 0.." +
+                std::to_string(kMaxColumn) + ", got " + std::to_string(imu.columns_time));
+  k.Positive(imu.columns_time_unit_s, "imu", "columns_time_unit_s");
+  if (!imu.axes.empty()) {
+    Eigen::Matrix3d C_bs;
+    const Status axes = io::ParseImuAxes(imu.axes, &C_bs);
+    k.Require(axes.ok(), "imu", "axes", axes.message());
+  }
+}
+
 Status CheckRules(const RunConfig& c, Reporter report) {
   Checker k(std::move(report));
-  k.NonNegative(c.imu.rate_hz, "imu", "rate_hz");
-  k.AtLeast(c.imu.gps_week, -1, "imu", "gps_week");
+  CheckImuValues(c.imu, k);
   k.Positive(c.gnss.position_std_m, "gnss", "position_std_m");
   k.Positive(c.gnss.uere_m, "gnss", "uere_m");
   k.Positive(c.gnss.vertical_std_ratio, "gnss", "vertical_std_ratio");
@@ -399,6 +484,10 @@ Status CheckReadable(const std::string& path, const std::string& field) {
 }  // namespace
 
 const char* ToString(ImuFormat v) { return EnumToString(v); }
+const char* ToString(ImuGyroUnit v) { return EnumToString(v); }
+const char* ToString(ImuAccUnit v) { return EnumToString(v); }
+const char* ToString(ColumnDelimiter v) { return EnumToString(v); }
+const char* ToString(ImuTimeTag v) { return EnumToString(v); }
 const char* ToString(GnssStdSource v) { return EnumToString(v); }
 const char* ToString(Solution v) { return EnumToString(v); }
 const char* ToString(InitMode v) { return EnumToString(v); }
@@ -443,13 +532,26 @@ std::string RunConfigToYaml(const RunConfig& config) {
   return std::string(out.c_str()) + "\n";
 }
 
-const std::array<const char*, 13>& FlatSettingNames() {
-  static const std::array<const char*, 13> kNames = {
-      "imu",         "imu_format",     "gnss",
-      "noise_model", "solution",       "init",
-      "reference",   "lever_arm_m",    "mounting_rpy_deg",
-      "out",         "output_rate_hz", "debug_out",
-      "outages"};
+const std::vector<const char*>& ImuInputFlagNames() {
+  static const std::vector<const char*> kNames = {
+      "format",        "rate",          "gps_week",          "tag",
+      "columns_gyro",  "columns_acc",   "columns_gyro_unit", "columns_acc_unit",
+      "columns_header_lines", "columns_time", "columns_time_unit_s",
+      "columns_delimiter",    "imu_time_tag", "imu_axes"};
+  return kNames;
+}
+
+const std::vector<const char*>& FlatSettingNames() {
+  static const std::vector<const char*> kNames = [] {
+    std::vector<const char*> names = {
+        "imu",         "imu_format",     "gnss",
+        "noise_model", "solution",       "init",
+        "reference",   "lever_arm_m",    "mounting_rpy_deg",
+        "out",         "output_rate_hz", "debug_out",
+        "outages"};
+    names.insert(names.end(), ImuInputFlagNames().begin(), ImuInputFlagNames().end());
+    return names;
+  }();
   return kNames;
 }
 
@@ -463,13 +565,60 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
       {"reference", &c.init.reference_file},
       {"out", &c.output.file},
       {"debug_out", &c.output.debug_out},
-      {"outages", &c.gnss.outages_file}};
+      {"outages", &c.gnss.outages_file},
+      {"tag", &c.imu.tag_file},
+      {"imu_axes", &c.imu.axes}};
+  const std::map<std::string, int*> ints = {
+      {"gps_week", &c.imu.gps_week},
+      {"columns_header_lines", &c.imu.columns_header_lines},
+      {"columns_time", &c.imu.columns_time}};
+  const std::map<std::string, double*> doubles = {
+      {"output_rate_hz", &c.output.rate_hz},
+      {"rate", &c.imu.rate_hz},
+      {"columns_time_unit_s", &c.imu.columns_time_unit_s}};
+  const auto format = flat.find("format");
+  const auto imu_format = flat.find("imu_format");
+  if (format != flat.end() && imu_format != flat.end() &&
+      format->second != imu_format->second) {
+    return FieldError("imu_format", "'" + imu_format->second + "' disagrees with --format '" +
+                                        format->second + "' (give one of them)");
+  }
   for (const auto& [name, value] : flat) {
     std::optional<std::string> error;
     if (const auto it = strings.find(name); it != strings.end()) {
       *it->second = value;
-    } else if (name == "imu_format") {
+    } else if (const auto i = ints.find(name); i != ints.end()) {
+      const auto v = ParseInt(value);
+      if (!v) {
+        error = "expected an integer, got '" + value + "'";
+      } else {
+        *i->second = *v;
+      }
+    } else if (const auto d = doubles.find(name); d != doubles.end()) {
+      const auto v = ParseDouble(value);
+      if (!v) {
+        error = "expected a number, got '" + value + "'";
+      } else {
+        *d->second = *v;
+      }
+    } else if (name == "imu_format" || name == "format") {
       error = ParseEnum(value, &c.imu.format);
+    } else if (name == "columns_gyro_unit") {
+      error = ParseEnum(value, &c.imu.columns_gyro_unit);
+    } else if (name == "columns_acc_unit") {
+      error = ParseEnum(value, &c.imu.columns_acc_unit);
+    } else if (name == "columns_delimiter") {
+      error = ParseEnum(value, &c.imu.columns_delimiter);
+    } else if (name == "imu_time_tag") {
+      error = ParseEnum(value, &c.imu.time_tag);
+    } else if (name == "columns_gyro" || name == "columns_acc") {
+      const auto triple = ParseColumnTriple(value);
+      if (!triple) {
+        error = "expected three comma-separated column indices 0.." +
+                std::to_string(kMaxColumn) + ", got '" + value + "'";
+      } else {
+        (name == "columns_gyro" ? c.imu.columns_gyro : c.imu.columns_acc) = *triple;
+      }
     } else if (name == "solution") {
       error = ParseEnum(value, &c.filter.solution);
     } else if (name == "init") {
@@ -482,17 +631,70 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
         (name == "lever_arm_m" ? c.sensor.lever_arm_m : c.sensor.mounting_rpy_deg) =
             *triple;
       }
-    } else if (name == "output_rate_hz") {
-      const auto v = ParseDouble(value);
-      if (!v) {
-        error = "expected a number, got '" + value + "'";
-      } else {
-        c.output.rate_hz = *v;
-      }
     } else {
       error = "unknown setting";
     }
     if (error) return FieldError(name, *error);
+  }
+  return Status::Ok();
+}
+
+std::string ImuFieldName(const std::string& key, ImuFieldNames names) {
+  if (names == ImuFieldNames::kSchema) return "imu." + key;
+  static const std::map<std::string, std::string> kFlags = {{"file", "imu"},
+                                                            {"rate_hz", "rate"},
+                                                            {"tag_file", "tag"},
+                                                            {"time_tag", "imu_time_tag"},
+                                                            {"axes", "imu_axes"}};
+  const auto it = kFlags.find(key);
+  return it == kFlags.end() ? key : it->second;
+}
+
+Status ValidateImuSettings(const RunConfig::Imu& imu, ImuFieldNames names) {
+  Checker k([names](const std::string&, const std::string& key, const std::string& what) {
+    return FieldError(ImuFieldName(key, names), what);
+  });
+  CheckImuValues(imu, k);
+  return k.status();
+}
+
+Status CheckImuInput(const RunConfig::Imu& imu, ImuFieldNames names) {
+  auto error = [names](const std::string& key, const std::string& what) {
+    return FieldError(ImuFieldName(key, names), what);
+  };
+  const std::string format = ToString(imu.format);
+  const bool columns =
+      imu.format == ImuFormat::kColumns || imu.format == ImuFormat::kAdis16405;
+  // The preset has no time column; columns_* apply to format columns only.
+  const bool has_time = imu.format == ImuFormat::kColumns && imu.columns_time >= 0;
+  if (imu.file.empty()) return error("file", "required (the IMU record)");
+  if (imu.format == ImuFormat::kKfGins && imu.gps_week < 0) {
+    return error("gps_week", "required (>= 0) by imu format 'kfgins' (its time is seconds "
+                             "of week)");
+  }
+  if (columns && !has_time && !(imu.rate_hz > 0.0)) {
+    return error("rate_hz", "required (> 0) by imu format '" + format +
+                                "' when the file has no time column (" +
+                                ImuFieldName("columns_time", names) + " -1)");
+  }
+  if (columns && !has_time && imu.gps_week >= 0) {
+    return error("gps_week", "seconds of week need a time column (" +
+                                 ImuFieldName("columns_time", names) + ")");
+  }
+  if (!columns && imu.format != ImuFormat::kKfGins && imu.gps_week >= 0) {
+    return error("gps_week", "applies to imu formats kfgins and columns only (format '" +
+                                 format + "' has absolute GPS time)");
+  }
+  if (!columns && !imu.axes.empty()) {
+    return error("axes", "applies to imu formats columns and adis16405 only (format '" +
+                             format + "' has its own fixed axes)");
+  }
+  if (!columns && imu.time_tag != ImuTimeTag::kEnd) {
+    return error("time_tag", "applies to imu formats columns and adis16405 only (format '" +
+                                 format + "' tags the end of the interval)");
+  }
+  if (imu.format != ImuFormat::kDrive0708 && !imu.tag_file.empty()) {
+    return error("tag_file", "applies to imu format drive0708 only");
   }
   return Status::Ok();
 }
@@ -510,9 +712,7 @@ Status CheckRunInputs(const RunConfig& c) {
   for (const auto& [value, field, flag] : required) {
     if (value->empty()) return FieldError(field, std::string("required (") + flag + ")");
   }
-  if (c.imu.format == ImuFormat::kKfGins && c.imu.gps_week < 0) {
-    return FieldError("imu.gps_week", "required (>= 0) by imu format 'kfgins'");
-  }
+  BRIDGENAV_RETURN_IF_ERROR(CheckImuInput(c.imu, ImuFieldNames::kSchema));
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.imu.file, "imu.file"));
   if (c.imu.format == ImuFormat::kDrive0708) {
     BRIDGENAV_RETURN_IF_ERROR(CheckReadable(ImuTagFile(c.imu), "imu.tag_file"));

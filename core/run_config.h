@@ -9,13 +9,33 @@
 // MakeSensorSetup). ALL DEFAULTS LIVE HERE, in the member initialisers.
 // Relative paths are relative to the current working directory.
 //
-//   imu:                       IMU record
+//   imu:                       IMU record (every subcommand that reads an IMU
+//                              takes the same settings as flags, ImuFlagName)
 //     file: ""                 path (required by `run`)
-//     format: csv              csv (project CSV) | kfgins | drive0708 (docs/formats.md)
-//     rate_hz: 0               nominal IMU rate [Hz]; 0 = from the time stamps
-//     gps_week: -1             kfgins only: GPS week of its seconds-of-week (>= 0)
+//     format: csv              csv (project CSV) | kfgins | drive0708 | columns
+//                              (any column CSV, the keys below) | adis16405
+//                              (docs/formats.md)
+//     rate_hz: 0               IMU rate [Hz]: required by columns/adis16405
+//                              without a time column; else 0 = from the time
+//                              stamps, > 0 = checked against them (1 %)
+//     gps_week: -1             kfgins: GPS week of its seconds-of-week (>= 0,
+//                              required); columns: the time column is seconds of
+//                              this week; -1 = absolute GPS seconds
 //     tag_file: ""             drive0708 only: the RTKLIB .tag time-tag file
 //                              ("" = the IMU file name + ".tag")
+//     columns_gyro: [0, 1, 2]  columns: 0-based gyro x, y, z columns
+//     columns_acc: [3, 4, 5]   columns: 0-based accelerometer x, y, z columns
+//     columns_gyro_unit: dps   columns: dps | rad_per_s
+//     columns_acc_unit: g      columns: g | mps2
+//     columns_header_lines: 1  columns: lines before the data (>= 0)
+//     columns_time: -1         columns: 0-based time column; -1 = none (rate_hz)
+//     columns_time_unit_s: 1   columns: seconds per unit of the time column (> 0)
+//     columns_delimiter: ","   columns: "," | ";" | tab | space (runs of blanks)
+//     time_tag: end            columns/adis16405: the stamp names the end (the
+//                              project's convention) or the start of the interval
+//     axes: ""                 columns/adis16405: sensor axis and sign for body
+//                              x, y, z (RFU), e.g. "y,x,-z" for a forward-right-
+//                              down IMU; "" = the sensor is RFU
 //   gnss:                      GNSS solution (.pos RTKLIB, .nmea NMEA, else CSV)
 //     file: ""                 path (required by `run`)
 //     position_std_source: fixed  fallback when the file gives no std: fixed
@@ -88,13 +108,18 @@
 #include <array>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/sensor_setup.h"
 #include "core/status.h"
 
 namespace bridgenav {
 
-enum class ImuFormat { kCsv, kKfGins, kDrive0708 };
+enum class ImuFormat { kCsv, kKfGins, kDrive0708, kColumns, kAdis16405 };
+enum class ImuGyroUnit { kDegPerS, kRadPerS };
+enum class ImuAccUnit { kG, kMps2 };
+enum class ColumnDelimiter { kComma, kSemicolon, kTab, kSpace };
+enum class ImuTimeTag { kEnd, kStart };
 enum class GnssStdSource { kFixed, kHdop };
 enum class Solution { kFs, kSoekf, kSoekfGm, kEkf, kEkfRw };
 enum class InitMode { kAuto, kStatic, kMoving, kReference };
@@ -103,6 +128,10 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 
 // The YAML / flag spelling of each enum value ("soekf-gm", ...).
 const char* ToString(ImuFormat v);
+const char* ToString(ImuGyroUnit v);
+const char* ToString(ImuAccUnit v);
+const char* ToString(ColumnDelimiter v);
+const char* ToString(ImuTimeTag v);
 const char* ToString(GnssStdSource v);
 const char* ToString(Solution v);
 const char* ToString(InitMode v);
@@ -116,6 +145,16 @@ struct RunConfig {
     double rate_hz = 0.0;
     int gps_week = -1;
     std::string tag_file;
+    std::array<int, 3> columns_gyro = {0, 1, 2};
+    std::array<int, 3> columns_acc = {3, 4, 5};
+    ImuGyroUnit columns_gyro_unit = ImuGyroUnit::kDegPerS;
+    ImuAccUnit columns_acc_unit = ImuAccUnit::kG;
+    int columns_header_lines = 1;
+    int columns_time = -1;
+    double columns_time_unit_s = 1.0;
+    ColumnDelimiter columns_delimiter = ColumnDelimiter::kComma;
+    ImuTimeTag time_tag = ImuTimeTag::kEnd;
+    std::string axes;
   };
   struct Gnss {
     std::string file;
@@ -218,18 +257,48 @@ std::string RunConfigToYaml(const RunConfig& config);
 //   lever_arm_m "x,y,z" -> sensor.lever_arm_m,
 //   mounting_rpy_deg "r,p,y" -> sensor.mounting_rpy_deg, out -> output.file,
 //   output_rate_hz -> output.rate_hz, debug_out -> output.debug_out,
-//   outages -> gnss.outages_file.
+//   outages -> gnss.outages_file,
+// and the IMU input flags of every IMU-reading subcommand (ImuFlagName):
+//   format -> imu.format (the same as imu_format; both given must agree),
+//   rate -> imu.rate_hz, gps_week -> imu.gps_week, tag -> imu.tag_file,
+//   columns_gyro "0,1,2" / columns_acc -> imu.columns_gyro / columns_acc,
+//   columns_gyro_unit, columns_acc_unit, columns_header_lines, columns_time,
+//   columns_time_unit_s, columns_delimiter -> imu.<the same name>,
+//   imu_time_tag -> imu.time_tag, imu_axes -> imu.axes.
 // Unknown names and unparsable values are errors naming the flag. Does not
 // call Validate.
 Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
                          RunConfig* config);
 
 // The flat names ApplyFlatSettings accepts, in the order above.
-const std::array<const char*, 13>& FlatSettingNames();
+const std::vector<const char*>& FlatSettingNames();
+// The IMU input flags among them (format ... imu_axes, without imu and
+// imu_format): the common flags of every IMU-reading subcommand.
+const std::vector<const char*>& ImuInputFlagNames();
+
+// How the rules of the imu section name a field: by its schema key
+// ("imu.axes": run, --run_config) or by its flag ("imu_axes": the
+// subcommands that take the IMU from flags only).
+enum class ImuFieldNames { kSchema, kFlags };
+// "imu.<key>" or the flag of imu.<key> (file -> imu, rate_hz -> rate,
+// tag_file -> tag, time_tag -> imu_time_tag, axes -> imu_axes, else the key).
+std::string ImuFieldName(const std::string& key, ImuFieldNames names);
+// The value rules of the imu section (part of RunConfig::Validate): rate_hz
+// >= 0, gps_week -1..9999, column indices 0..10000, columns_header_lines >= 0,
+// columns_time >= -1, columns_time_unit_s > 0, axes a rotation ("y,x,-z").
+// Errors "field '<name>': what".
+Status ValidateImuSettings(const RunConfig::Imu& imu, ImuFieldNames names);
+// What reading the record needs beyond the value rules (not part of
+// Validate, so a --run_config file may leave it to the flags): a file;
+// kfgins: gps_week >= 0; columns/adis16405: either a time column or
+// rate_hz > 0, gps_week only with a time column; time_tag start and axes only
+// for columns/adis16405 (the other formats define their own).
+Status CheckImuInput(const RunConfig::Imu& imu, ImuFieldNames names);
 
 // What `run` needs before it starts: imu.file, gnss.file, noise.model_file
-// and output.file set, and every input file named (imu, tag, gnss, outage
-// schedule, noise model, reference) readable. Does not read their contents.
+// and output.file set, CheckImuInput, and every input file named (imu, tag,
+// gnss, outage schedule, noise model, reference) readable. Does not read
+// their contents.
 Status CheckRunInputs(const RunConfig& config);
 
 // The drive0708 time-tag file: imu.tag_file, or imu.file + ".tag" when empty.

@@ -124,8 +124,8 @@ TEST_F(IdentifyRobustCliTest, RateWithATimeColumnIsCheckedNotRefused) {
   EXPECT_THAT(agree.output, HasSubstr("2000 samples at 200 Hz"));
   const CliResult disagree = RunCli(base + " --rate 100");
   EXPECT_EQ(disagree.exit_code, 1) << disagree.output;
-  EXPECT_THAT(disagree.output, HasSubstr("field 'rate': --rate 100 Hz disagrees with the "
-                                         "record's 200 Hz"));
+  EXPECT_THAT(disagree.output,
+              HasSubstr("field 'rate': 100 Hz disagrees with the record's 200 Hz"));
   EXPECT_THAT(disagree.output, Not(HasSubstr("field 'format'")));
 }
 

@@ -167,7 +167,8 @@ TEST_F(RobustInputCliTest, ConvertAndFreeinsReadAnFrdColumnFileWithSecondsOfWeek
                Path("b2"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output,
-              HasSubstr("field 'imu_axes': applies to --format columns only"));
+              HasSubstr("field 'imu_axes': applies to imu formats columns and adis16405 "
+                        "only"));
 
   // freeins on the same flags: the IMU is read by the same code.
   const std::string ref = Write(

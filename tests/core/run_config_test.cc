@@ -30,7 +30,21 @@ using ::testing::HasSubstr;
 // Every field changed from its default, with values that need all 17 digits.
 RunConfig AllFieldsChanged() {
   RunConfig c;
-  c.imu = {"imu data/a b.csv", ImuFormat::kDrive0708, 1.0 / 3.0 * 300.0, 2100, "x.tag"};
+  c.imu.file = "imu data/a b.csv";
+  c.imu.format = ImuFormat::kAdis16405;
+  c.imu.rate_hz = 1.0 / 3.0 * 300.0;
+  c.imu.gps_week = 2100;
+  c.imu.tag_file = "x.tag";
+  c.imu.columns_gyro = {3, 2, 1};
+  c.imu.columns_acc = {10000, 0, 7};
+  c.imu.columns_gyro_unit = ImuGyroUnit::kRadPerS;
+  c.imu.columns_acc_unit = ImuAccUnit::kMps2;
+  c.imu.columns_header_lines = 0;
+  c.imu.columns_time = 12;
+  c.imu.columns_time_unit_s = 0.1 + 0.2;
+  c.imu.columns_delimiter = ColumnDelimiter::kSpace;
+  c.imu.time_tag = ImuTimeTag::kStart;
+  c.imu.axes = "y,x,-z";
   c.gnss = {"g.pos", GnssStdSource::kHdop, 0.1 + 0.2, 2.0 / 3.0, 1.7, 1e-300, "cut s.yaml"};
   c.sensor.lever_arm_m = {0.1, -0.2, 1.5e-17};
   c.sensor.mounting_rpy_deg = {180.0, -0.0, 359.99999999999994};
@@ -215,7 +229,21 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
                                                    {"out", "t.csv"},
                                                    {"output_rate_hz", "10"},
                                                    {"debug_out", "dbg"},
-                                                   {"outages", "cut.yaml"}};
+                                                   {"outages", "cut.yaml"},
+                                                   {"format", "kfgins"},
+                                                   {"rate", "200"},
+                                                   {"gps_week", "2370"},
+                                                   {"tag", "t.tag"},
+                                                   {"columns_gyro", "4,5,6"},
+                                                   {"columns_acc", "1,2,3"},
+                                                   {"columns_gyro_unit", "rad_per_s"},
+                                                   {"columns_acc_unit", "mps2"},
+                                                   {"columns_header_lines", "2"},
+                                                   {"columns_time", "0"},
+                                                   {"columns_time_unit_s", "0.001"},
+                                                   {"columns_delimiter", "tab"},
+                                                   {"imu_time_tag", "start"},
+                                                   {"imu_axes", "y,x,-z"}};
   ASSERT_EQ(flat.size(), FlatSettingNames().size());
   ASSERT_TRUE(ApplyFlatSettings(flat, &*c).ok());
   EXPECT_EQ(c->imu.file, "imu.txt");
@@ -231,7 +259,125 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
   EXPECT_EQ(c->output.rate_hz, 10.0);
   EXPECT_EQ(c->output.debug_out, "dbg");
   EXPECT_EQ(c->gnss.outages_file, "cut.yaml");
+  EXPECT_EQ(c->imu.rate_hz, 200.0);
+  EXPECT_EQ(c->imu.gps_week, 2370);
+  EXPECT_EQ(c->imu.tag_file, "t.tag");
+  EXPECT_EQ(c->imu.columns_gyro, (std::array<int, 3>{4, 5, 6}));
+  EXPECT_EQ(c->imu.columns_acc, (std::array<int, 3>{1, 2, 3}));
+  EXPECT_EQ(c->imu.columns_gyro_unit, ImuGyroUnit::kRadPerS);
+  EXPECT_EQ(c->imu.columns_acc_unit, ImuAccUnit::kMps2);
+  EXPECT_EQ(c->imu.columns_header_lines, 2);
+  EXPECT_EQ(c->imu.columns_time, 0);
+  EXPECT_EQ(c->imu.columns_time_unit_s, 0.001);
+  EXPECT_EQ(c->imu.columns_delimiter, ColumnDelimiter::kTab);
+  EXPECT_EQ(c->imu.time_tag, ImuTimeTag::kStart);
+  EXPECT_EQ(c->imu.axes, "y,x,-z");
   EXPECT_EQ(c->smoother.t_pre_s, 30.0);  // untouched
+}
+
+// The IMU input flags of every subcommand: --format and run's older
+// --imu_format must agree; bad values name the flag.
+TEST(RunConfigTest, ImuInputFlagsAreCheckedByName) {
+  RunConfig c;
+  EXPECT_THAT(ApplyFlatSettings({{"format", "columns"}, {"imu_format", "csv"}}, &c).message(),
+              HasSubstr("field 'imu_format': 'csv' disagrees with --format 'columns'"));
+  EXPECT_THAT(ApplyFlatSettings({{"columns_gyro", "1,2"}}, &c).message(),
+              HasSubstr("field 'columns_gyro': expected three comma-separated column "
+                        "indices 0..10000, got '1,2'"));
+  EXPECT_THAT(ApplyFlatSettings({{"columns_acc", "1,-2,3"}}, &c).message(),
+              HasSubstr("field 'columns_acc'"));
+  EXPECT_THAT(ApplyFlatSettings({{"columns_gyro_unit", "deg"}}, &c).message(),
+              HasSubstr("field 'columns_gyro_unit': unknown value 'deg' (expected dps | "
+                        "rad_per_s)"));
+  EXPECT_THAT(ApplyFlatSettings({{"imu_time_tag", "middle"}}, &c).message(),
+              HasSubstr("field 'imu_time_tag': unknown value 'middle' (expected end | "
+                        "start)"));
+  EXPECT_THAT(ApplyFlatSettings({{"gps_week", "23.5"}}, &c).message(),
+              HasSubstr("field 'gps_week': expected an integer, got '23.5'"));
+  EXPECT_THAT(ApplyFlatSettings({{"columns_delimiter", "|"}}, &c).message(),
+              HasSubstr("field 'columns_delimiter': unknown value '|' (expected , | ; | "
+                        "tab | space)"));
+}
+
+// Value rules (Validate) and what reading needs (CheckImuInput), named by
+// schema key or by flag.
+TEST(RunConfigTest, ImuInputRulesNameTheKeyOrTheFlag) {
+  RunConfig::Imu imu;
+  imu.file = "imu.csv";
+  imu.axes = "x,y,-z";
+  EXPECT_THAT(ValidateImuSettings(imu, ImuFieldNames::kFlags).message(),
+              HasSubstr("field 'imu_axes': 'x,y,-z' is a mirror image"));
+  EXPECT_THAT(ValidateImuSettings(imu, ImuFieldNames::kSchema).message(),
+              HasSubstr("field 'imu.axes': 'x,y,-z' is a mirror image"));
+  imu.axes = "y,x,-z";
+  EXPECT_TRUE(ValidateImuSettings(imu, ImuFieldNames::kFlags).ok());
+  EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kFlags).message(),
+              HasSubstr("field 'imu_axes': applies to imu formats columns and adis16405 "
+                        "only (format 'csv' has its own fixed axes)"));
+  imu.format = ImuFormat::kColumns;
+  EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kFlags).message(),
+              HasSubstr("field 'rate': required (> 0) by imu format 'columns' when the "
+                        "file has no time column (columns_time -1)"));
+  EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kSchema).message(),
+              HasSubstr("field 'imu.rate_hz': required (> 0) by imu format 'columns' when "
+                        "the file has no time column (imu.columns_time -1)"));
+  imu.rate_hz = 100.0;
+  EXPECT_TRUE(CheckImuInput(imu, ImuFieldNames::kFlags).ok());
+  imu.gps_week = 2370;
+  EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kFlags).message(),
+              HasSubstr("field 'gps_week': seconds of week need a time column "
+                        "(columns_time)"));
+  imu.columns_time = 0;
+  imu.rate_hz = 0.0;
+  EXPECT_TRUE(CheckImuInput(imu, ImuFieldNames::kFlags).ok());
+  imu.format = ImuFormat::kKfGins;
+  imu.axes.clear();
+  imu.gps_week = -1;
+  EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kFlags).message(),
+              HasSubstr("field 'gps_week': required (>= 0) by imu format 'kfgins'"));
+  imu.format = ImuFormat::kCsv;
+  imu.time_tag = ImuTimeTag::kStart;
+  EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kSchema).message(),
+              HasSubstr("field 'imu.time_tag': applies to imu formats columns and "
+                        "adis16405 only"));
+  imu.time_tag = ImuTimeTag::kEnd;
+  imu.columns_time_unit_s = 0.0;
+  EXPECT_THAT(ValidateImuSettings(imu, ImuFieldNames::kFlags).message(),
+              HasSubstr("field 'columns_time_unit_s': must be > 0, got 0"));
+}
+
+// A --run_config file holds the column format; written before the column
+// keys existed, a file still reads (every new key has its default).
+TEST(RunConfigTest, ImuColumnKeysReadFromTheFileWithLines) {
+  const std::string dir = TestDir();
+  StatusOr<RunConfig> c = ReadRunConfig(WriteText(
+      dir, "cols.yaml",
+      "imu:\n  file: frd.csv\n  format: columns\n  gps_week: 2370\n  columns_time: 0\n"
+      "  columns_gyro: [1, 2, 3]\n  columns_acc: [4, 5, 6]\n  columns_gyro_unit: rad_per_s\n"
+      "  columns_acc_unit: mps2\n  time_tag: start\n  axes: y,x,-z\n"));
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_EQ(c->imu.format, ImuFormat::kColumns);
+  EXPECT_EQ(c->imu.columns_gyro, (std::array<int, 3>{1, 2, 3}));
+  EXPECT_EQ(c->imu.columns_acc, (std::array<int, 3>{4, 5, 6}));
+  EXPECT_EQ(c->imu.columns_header_lines, 1);  // default
+  EXPECT_EQ(c->imu.time_tag, ImuTimeTag::kStart);
+  EXPECT_EQ(c->imu.axes, "y,x,-z");
+  EXPECT_TRUE(CheckImuInput(c->imu, ImuFieldNames::kSchema).ok());
+  const std::string bad = WriteText(dir, "bad.yaml",
+                                    "imu:\n  format: columns\n  columns_gyro: [1, 2.5, 3]\n"
+                                    "  axes: y,y,z\n");
+  EXPECT_THAT(ReadRunConfig(bad).status().message(),
+              HasSubstr(bad + ":3: field 'imu.columns_gyro'"));
+  const std::string axes = WriteText(dir, "axes.yaml", "imu:\n  axes: x,y,-z\n");
+  EXPECT_THAT(ReadRunConfig(axes).status().message(),
+              HasSubstr(axes + ":2: field 'imu.axes': 'x,y,-z' is a mirror image"));
+  const std::string old = WriteText(dir, "old.yaml",
+                                    "imu:\n  file: a.txt\n  format: kfgins\n  rate_hz: 0\n"
+                                    "  gps_week: 2100\n  tag_file: \"\"\n");
+  StatusOr<RunConfig> o = ReadRunConfig(old);
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  EXPECT_EQ(o->imu.format, ImuFormat::kKfGins);
+  EXPECT_EQ(o->imu.columns_gyro_unit, ImuGyroUnit::kDegPerS);
 }
 
 TEST(RunConfigTest, BadFlatSettingsNameTheFlag) {
