@@ -67,14 +67,7 @@ Status Compare() {
   if (user_data) {
     BRIDGENAV_ASSIGN_OR_RETURN(imu_layout, ImuSettingsFromFlags());
   } else {
-    for (const char* name : ImuInputFlagNames()) {
-      gflags::CommandLineFlagInfo info;
-      if (gflags::GetCommandLineFlagInfo(name, &info) && !info.is_default) {
-        return identification::FieldError(
-            name, "describes the user's IMU records: needs --imu (simulated scenarios "
-                  "have their own)");
-      }
-    }
+    BRIDGENAV_RETURN_IF_ERROR(ImuFlagsNeedImu("the user's IMU records"));
   }
   if (!user_data && FLAGS_scenario != "freeway" && FLAGS_scenario != "downtown") {
     return identification::FieldError(
@@ -180,20 +173,20 @@ Status Compare() {
 
 int RunCompare() { return ExitCode("compare", Compare()); }
 
-BRIDGENAV_SUBCOMMAND(Subcommand{"compare",
-                                "the paper's twelve solutions and the baselines over "
-                                "seeds: per-outage tables with intervals",
-                                "bridgenav compare --scenario freeway|downtown --seeds N "
-                                "[--first_seed S] [--solutions "
-                                "list] [--out DIR] [--threads 2] [--run_config run.yaml] "
-                                "| --imu F [--format F ...] --gnss F --reference F "
-                                "--static_imu F [--outages S.yaml] [--true_noise_model "
-                                "nm.yaml] [--lever_arm_m x,y,z]",
-                                "cmd_compare.cc",
-                                &RunCompare,
-                                {BRIDGENAV_IMU_INPUT_FLAGS, "out", "scenario",
-                                 "run_config", "gnss", "reference", "outages",
-                                 "lever_arm_m", "eval_rate_hz"}});
+BRIDGENAV_SUBCOMMAND(Subcommand{
+    "compare",
+    "the paper's twelve solutions and the baselines over "
+    "seeds: per-outage tables with intervals",
+    "bridgenav compare --scenario freeway|downtown --seeds N "
+    "[--first_seed S] [--solutions "
+    "list] [--out DIR] [--threads 2] [--run_config run.yaml] "
+    "| --imu F [--format F ...] --gnss F --reference F "
+    "--static_imu F [--outages S.yaml] [--true_noise_model "
+    "nm.yaml] [--lever_arm_m x,y,z]",
+    "cmd_compare.cc",
+    &RunCompare,
+    {BRIDGENAV_IMU_INPUT_FLAGS, "out", "scenario", "run_config", "gnss", "reference",
+     "outages", "lever_arm_m", "eval_rate_hz"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -54,6 +54,8 @@ Status Convert() {
   Trajectory ref;
   if (!FLAGS_imu.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(imu, ReadImuFromFlags());
+  } else {
+    BRIDGENAV_RETURN_IF_ERROR(ImuFlagsNeedImu("the IMU record"));
   }
   if (!FLAGS_gnss.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
@@ -124,7 +126,8 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "convert",
     "convert IMU/GNSS/reference files of any supported format to the project CSV "
     "(+KF-GINS, KML)",
-    "bridgenav convert [--imu F --format csv|kfgins|drive0708|columns [--tag F.tag] "
+    "bridgenav convert [--imu F --format csv|kfgins|drive0708|columns|adis16405 "
+    "[--tag F.tag] "
     "[--gps_week W] [--columns_* ... --imu_time_tag end|start --imu_axes y,x,-z]] "
     "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR "
     "[--to_kfgins] [--to_kml]",

@@ -106,7 +106,7 @@ Status FreeIns() {
   };
   BRIDGENAV_ASSIGN_OR_RETURN(
       const ImuPropagatorStats stats,
-      PropagateFreeInertial(first->state, &imu, on_state).WithContext(FLAGS_imu));
+      InFile(PropagateFreeInertial(first->state, &imu, on_state), FLAGS_imu));
   if (!sampler.last()) return Status::Error("the IMU ends before the reference starts");
 
   // Horizontal drift at sample i; at the end, at the last common epoch.
@@ -128,9 +128,8 @@ Status FreeIns() {
     BRIDGENAV_ASSIGN_OR_RETURN(const std::unique_ptr<ImuSource> again,
                                OpenImuFromFlags(&held, &quiet));
     ImuPropagator propagator(*start, again.get());
-    BRIDGENAV_ASSIGN_OR_RETURN(
-        const bool reached,
-        propagator.PropagateTo(outages[i].end).WithContext(FLAGS_imu));
+    BRIDGENAV_ASSIGN_OR_RETURN(const bool reached,
+                               InFile(propagator.PropagateTo(outages[i].end), FLAGS_imu));
     if (reached) {
       outage_drift[i] = EnuDifference(end->lla, propagator.state().lla).head<2>().norm();
     }

@@ -21,9 +21,9 @@
 #include "core/io/imu_input.h"
 #include "core/io/readers.h"
 #include "core/noise_model.h"
+#include "core/outages.h"
 #include "core/run_config.h"
 #include "core/sensor_setup.h"
-#include "core/outages.h"
 #include "evaluation/alignment.h"
 #include "evaluation/metrics.h"
 #include "evaluation/report.h"
@@ -32,9 +32,10 @@
 
 DEFINE_bool(print_config, false,
             "Print the effective configuration as YAML to stdout and exit 0");
-DEFINE_string(imu_format, "",
-              "IMU format, the same as --format (kept for older flat configs): csv | kfgins "
-              "| drive0708 | columns | adis16405 [imu.format]");
+DEFINE_string(
+    imu_format, "",
+    "IMU format, the same as --format (kept for older flat configs): csv | kfgins "
+    "| drive0708 | columns | adis16405 [imu.format]");
 DEFINE_string(noise_model, "",
               "IMU noise-model YAML written by `bridgenav identify` [noise.model_file]");
 DEFINE_string(init, "", "Initialisation: auto | static | moving | reference [init.mode]");
@@ -149,10 +150,10 @@ Status Run() {
   BRIDGENAV_RETURN_IF_ERROR(writer.Open(config.output.file));
   BRIDGENAV_ASSIGN_OR_RETURN(
       const filters::NavigationSummary s,
-      filters::RunNavigation(options, &imu, gnss.samples,
-                             reference.empty() ? nullptr : &reference,
-                             [&writer](const TrajectoryPoint& p) { return writer.Append(p); })
-          .WithContext(config.imu.file));
+      InFile(filters::RunNavigation(
+                 options, &imu, gnss.samples, reference.empty() ? nullptr : &reference,
+                 [&writer](const TrajectoryPoint& p) { return writer.Append(p); }),
+             config.imu.file));
   BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
   if (!config.output.debug_out.empty()) BRIDGENAV_RETURN_IF_ERROR(debug.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
@@ -185,8 +186,9 @@ int RunRun() { return ExitCode("run", Run()); }
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "run",
     "navigate one drive: online filter (EKF/SOEKF/FIS) with the outage smoother",
-    "bridgenav run [--run_config run.yaml] --imu imu.csv [--format F ...] --gnss gnss.pos "
-    "--noise_model noise_model.yaml --out traj.csv [--solution fs] [--lever_arm_m x,y,z] "
+    "bridgenav run [--run_config run.yaml] --imu imu.csv [--format F ...] "
+    "--gnss gnss.pos --noise_model noise_model.yaml --out traj.csv [--solution fs] "
+    "[--lever_arm_m x,y,z] "
     "[--outages schedule.yaml] [--reference ref.csv] [--print_config]",
     "cmd_run.cc",
     &RunRun,

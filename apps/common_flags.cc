@@ -13,9 +13,10 @@ DEFINE_string(config, "",
               "YAML file of flag values for this subcommand (keys = flag names, which carry their "
               "units; sequences join with commas; the command line wins; unknown keys are errors)");
 DEFINE_int32(seed, 1, "Random seed (same input + same seed = same output)");
-DEFINE_string(imu, "",
-              "IMU file (format per --format; project CSV by default, see docs/formats.md) "
-              "[imu.file]");
+DEFINE_string(
+    imu, "",
+    "IMU file (format per --format; project CSV by default, see docs/formats.md) "
+    "[imu.file]");
 DEFINE_string(gnss, "", "GNSS solution file by extension: .pos RTKLIB, .nmea NMEA 0183, else project CSV");
 DEFINE_string(reference, "",
               "Reference trajectory by extension: .pos RTKLIB, .nav KF-GINS truth, .asc/.log/.gps "
@@ -31,8 +32,9 @@ DEFINE_string(
     "Format of --imu: csv (project CSV, default) | kfgins (--gps_week) | drive0708 "
     "(--tag) | columns (any column CSV: --columns_*, --gps_week, --imu_time_tag, "
     "--imu_axes) | adis16405 [imu.format]");
-DEFINE_string(tag, "",
-              "drive0708 IMU: RTKLIB .tag time-tag file (default: <imu>.tag) [imu.tag_file]");
+DEFINE_string(
+    tag, "",
+    "drive0708 IMU: RTKLIB .tag time-tag file (default: <imu>.tag) [imu.tag_file]");
 DEFINE_int32(
     gps_week, -1,
     "GPS week of seconds-of-week time stamps: --format kfgins (required), or --format "
@@ -118,6 +120,17 @@ StatusOr<RunConfig::Imu> ImuSettingsFromFlags() {
   RunConfig config;
   BRIDGENAV_RETURN_IF_ERROR(ApplyFlatSettings(flat, &config));
   return config.imu;
+}
+
+Status ImuFlagsNeedImu(const std::string& why) {
+  for (const char* name : ImuInputFlagNames()) {
+    gflags::CommandLineFlagInfo info;
+    if (gflags::GetCommandLineFlagInfo(name, &info) && !info.is_default) {
+      return Status::Error(std::string("field '") + name + "': describes " + why +
+                           ": needs --imu");
+    }
+  }
+  return Status::Ok();
 }
 
 StatusOr<ImuData> ReadImuFromFlags() {

@@ -7,6 +7,8 @@
 #include <gflags/gflags.h>
 
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "core/imu_source.h"
 #include "core/io/input_log.h"
@@ -65,6 +67,9 @@ io::InputLog* FlagInputLog();
 // run-config imu section (core/run_config.h): the one description of the
 // IMU input that every subcommand reads.
 StatusOr<RunConfig::Imu> ImuSettingsFromFlags();
+// An error "field 'format': describes <why>: needs --imu" when an IMU input
+// flag (ImuInputFlagNames) was given without --imu (it would be ignored).
+Status ImuFlagsNeedImu(const std::string& why);
 // Reads --imu as ImuSettingsFromFlags() describes (io::ReadImuInput),
 // reporting skips to FlagInputLog(); errors about the settings name the flag
 // as the field, errors in the file name file, line and field.
@@ -81,6 +86,14 @@ StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held,
 // "warning: <file>: skipped N line(s): ..." per file with skips (stderr);
 // main() calls it after the subcommand.
 void PrintInputSummary();
+
+// `result` with its error prefixed by "file: ", unless the message already
+// starts with it (an error of the file's own reader, raised while streaming).
+template <typename T>
+StatusOr<T> InFile(StatusOr<T> result, const std::string& file) {
+  if (result.ok() || result.status().message().rfind(file + ":", 0) == 0) return result;
+  return std::move(result).WithContext(file);
+}
 
 // Reports a failed subcommand: prints "bridgenav <subcommand>: <message>"
 // to stderr and returns 1, the exit code of a subcommand that failed on its

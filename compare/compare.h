@@ -105,11 +105,12 @@ uint64_t StaticLogSeed(uint64_t seed);
 // format `imu_layout` describes (its file is ignored: both records are read
 // with the same format settings, io::ReadImuInput; the project CSV by
 // default), GNSS and reference in any format the readers know
-// (core/io/readers.h); skipped input goes to `log` (may be null). Outages: the windows of the schedule `outages` when
-// given (its epochs are cut from the GNSS, as `run --outages` does) and the
-// GNSS's own gaps of at least 5 s (MergeOutages). `true_noise` ("" = none)
-// feeds the *-true baselines; `static_imu` ("" = none) the identification,
-// at the record's nominal interval. Reader errors name file, line and field.
+// (core/io/readers.h); skipped input goes to `log` (may be null). Outages:
+// the windows of the schedule `outages` when given (its epochs are cut from
+// the GNSS, as `run --outages` does) and the GNSS's own gaps of at least 5 s
+// (MergeOutages). `true_noise` ("" = none) feeds the *-true baselines;
+// `static_imu` ("" = none) the identification, at the record's nominal
+// interval. Reader errors name file, line and field.
 struct DriveFiles {
   std::string imu, gnss, reference, static_imu, outages, true_noise;
 };

@@ -416,7 +416,8 @@ void CheckImuValues(const RunConfig::Imu& imu, Checker& k) {
     }
   }
   k.AtLeast(imu.columns_header_lines, 0, "imu", "columns_header_lines");
-  k.Require(imu.columns_time >= -1 && imu.columns_time <= kMaxColumn, "imu", "columns_time",
+  k.Require(imu.columns_time >= -1 && imu.columns_time <= kMaxColumn, "imu",
+            "columns_time",
             "must be -1 (no time column) or a column index 0.." +
                 std::to_string(kMaxColumn) + ", got " + std::to_string(imu.columns_time));
   k.Positive(imu.columns_time_unit_s, "imu", "columns_time_unit_s");
@@ -533,22 +534,30 @@ std::string RunConfigToYaml(const RunConfig& config) {
 }
 
 const std::vector<const char*>& ImuInputFlagNames() {
-  static const std::vector<const char*> kNames = {
-      "format",        "rate",          "gps_week",          "tag",
-      "columns_gyro",  "columns_acc",   "columns_gyro_unit", "columns_acc_unit",
-      "columns_header_lines", "columns_time", "columns_time_unit_s",
-      "columns_delimiter",    "imu_time_tag", "imu_axes"};
+  static const std::vector<const char*> kNames = {"format",
+                                                  "rate",
+                                                  "gps_week",
+                                                  "tag",
+                                                  "columns_gyro",
+                                                  "columns_acc",
+                                                  "columns_gyro_unit",
+                                                  "columns_acc_unit",
+                                                  "columns_header_lines",
+                                                  "columns_time",
+                                                  "columns_time_unit_s",
+                                                  "columns_delimiter",
+                                                  "imu_time_tag",
+                                                  "imu_axes"};
   return kNames;
 }
 
 const std::vector<const char*>& FlatSettingNames() {
   static const std::vector<const char*> kNames = [] {
-    std::vector<const char*> names = {
-        "imu",         "imu_format",     "gnss",
-        "noise_model", "solution",       "init",
-        "reference",   "lever_arm_m",    "mounting_rpy_deg",
-        "out",         "output_rate_hz", "debug_out",
-        "outages"};
+    std::vector<const char*> names = {"imu",         "imu_format",     "gnss",
+                                      "noise_model", "solution",       "init",
+                                      "reference",   "lever_arm_m",    "mounting_rpy_deg",
+                                      "out",         "output_rate_hz", "debug_out",
+                                      "outages"};
     names.insert(names.end(), ImuInputFlagNames().begin(), ImuInputFlagNames().end());
     return names;
   }();
@@ -580,8 +589,9 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
   const auto imu_format = flat.find("imu_format");
   if (format != flat.end() && imu_format != flat.end() &&
       format->second != imu_format->second) {
-    return FieldError("imu_format", "'" + imu_format->second + "' disagrees with --format '" +
-                                        format->second + "' (give one of them)");
+    return FieldError("imu_format", "'" + imu_format->second +
+                                        "' disagrees with --format '" + format->second +
+                                        "' (give one of them)");
   }
   for (const auto& [name, value] : flat) {
     std::optional<std::string> error;
@@ -669,8 +679,9 @@ Status CheckImuInput(const RunConfig::Imu& imu, ImuFieldNames names) {
   const bool has_time = imu.format == ImuFormat::kColumns && imu.columns_time >= 0;
   if (imu.file.empty()) return error("file", "required (the IMU record)");
   if (imu.format == ImuFormat::kKfGins && imu.gps_week < 0) {
-    return error("gps_week", "required (>= 0) by imu format 'kfgins' (its time is seconds "
-                             "of week)");
+    return error("gps_week",
+                 "required (>= 0) by imu format 'kfgins' (its time is seconds "
+                 "of week)");
   }
   if (columns && !has_time && !(imu.rate_hz > 0.0)) {
     return error("rate_hz", "required (> 0) by imu format '" + format +
@@ -690,8 +701,9 @@ Status CheckImuInput(const RunConfig::Imu& imu, ImuFieldNames names) {
                              format + "' has its own fixed axes)");
   }
   if (!columns && imu.time_tag != ImuTimeTag::kEnd) {
-    return error("time_tag", "applies to imu formats columns and adis16405 only (format '" +
-                                 format + "' tags the end of the interval)");
+    return error("time_tag",
+                 "applies to imu formats columns and adis16405 only (format '" + format +
+                     "' tags the end of the interval)");
   }
   if (imu.format != ImuFormat::kDrive0708 && !imu.tag_file.empty()) {
     return error("tag_file", "applies to imu format drive0708 only");

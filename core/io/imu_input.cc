@@ -22,7 +22,7 @@ Status CheckRate(const RunConfig::Imu& imu, ImuFieldNames names, double nominal_
   if (std::abs(nominal_dt - dt) <= 0.01 * dt) return Status::Ok();
   char buf[200];
   std::snprintf(buf, sizeof(buf),
-                "%.6g Hz disagrees with the record's %.6g Hz (median interval of its "
+                "%.6g Hz disagrees with the record's %.4g Hz (median interval of its "
                 "time stamps)",
                 imu.rate_hz, 1.0 / nominal_dt);
   return DataError(imu.file, 0, ImuFieldName("rate_hz", names), buf);
@@ -31,7 +31,8 @@ Status CheckRate(const RunConfig::Imu& imu, ImuFieldNames names, double nominal_
 // The median of the time differences of samples, 0 for fewer than two.
 double MedianInterval(const std::deque<ImuSample>& samples) {
   std::vector<double> dt;
-  for (size_t i = 1; i < samples.size(); ++i) dt.push_back(samples[i].t - samples[i - 1].t);
+  for (size_t i = 1; i < samples.size(); ++i)
+    dt.push_back(samples[i].t - samples[i - 1].t);
   if (dt.empty()) return 0.0;
   std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
   return dt[dt.size() / 2];
@@ -89,8 +90,9 @@ StatusOr<ImuColumnsOptions> ImuColumnsOptionsOf(const RunConfig::Imu& imu,
     opt.gyro_unit = imu.columns_gyro_unit == ImuGyroUnit::kDegPerS
                         ? ImuColumnsOptions::GyroUnit::kDegPerS
                         : ImuColumnsOptions::GyroUnit::kRadPerS;
-    opt.acc_unit = imu.columns_acc_unit == ImuAccUnit::kG ? ImuColumnsOptions::AccUnit::kG
-                                                          : ImuColumnsOptions::AccUnit::kMps2;
+    opt.acc_unit = imu.columns_acc_unit == ImuAccUnit::kG
+                       ? ImuColumnsOptions::AccUnit::kG
+                       : ImuColumnsOptions::AccUnit::kMps2;
     opt.header_lines = imu.columns_header_lines;
     opt.time_column = imu.columns_time;
     opt.time_unit_s = imu.columns_time_unit_s;
@@ -107,13 +109,15 @@ StatusOr<ImuColumnsOptions> ImuColumnsOptionsOf(const RunConfig::Imu& imu,
   opt.time_tag = imu.time_tag == ImuTimeTag::kStart ? ImuColumnsOptions::TimeTag::kStart
                                                     : ImuColumnsOptions::TimeTag::kEnd;
   if (!imu.axes.empty()) {
-    BRIDGENAV_RETURN_IF_ERROR(ParseImuAxes(imu.axes, &opt.C_bs)
-                                  .WithContext("field '" + ImuFieldName("axes", names) + "'"));
+    BRIDGENAV_RETURN_IF_ERROR(
+        ParseImuAxes(imu.axes, &opt.C_bs)
+            .WithContext("field '" + ImuFieldName("axes", names) + "'"));
   }
   const Status valid = opt.Validate();
   if (!valid.ok()) {
-    return FieldError("format", names,
-                      std::string("format ") + ToString(imu.format) + ": " + valid.message());
+    return FieldError(
+        "format", names,
+        std::string("format ") + ToString(imu.format) + ": " + valid.message());
   }
   return opt;
 }
@@ -139,7 +143,8 @@ StatusOr<ImuData> ReadImuInput(const RunConfig::Imu& imu, ImuFieldNames names,
     }
     case ImuFormat::kColumns:
     case ImuFormat::kAdis16405: {
-      BRIDGENAV_ASSIGN_OR_RETURN(const ImuColumnsOptions opt, ImuColumnsOptionsOf(imu, names));
+      BRIDGENAV_ASSIGN_OR_RETURN(const ImuColumnsOptions opt,
+                                 ImuColumnsOptionsOf(imu, names));
       BRIDGENAV_ASSIGN_OR_RETURN(data, ReadImuColumnsCsv(imu.file, opt, log));
       break;
     }

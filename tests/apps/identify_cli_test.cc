@@ -96,7 +96,9 @@ TEST_F(IdentifyCliTest, Adis16405PresetReadsDegreesAndG) {
   EXPECT_NE(r.output.find("field 'rate'"), std::string::npos) << r.output;
   r = RunCli("identify --imu " + Path("adis.csv") + " --format adis16404 --rate 100");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("unknown IMU format 'adis16404'"), std::string::npos)
+  EXPECT_NE(r.output.find("field 'format': unknown value 'adis16404' (expected csv | "
+                          "kfgins | drive0708 | columns | adis16405)"),
+            std::string::npos)
       << r.output;
 }
 

@@ -279,8 +279,9 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
 // --imu_format must agree; bad values name the flag.
 TEST(RunConfigTest, ImuInputFlagsAreCheckedByName) {
   RunConfig c;
-  EXPECT_THAT(ApplyFlatSettings({{"format", "columns"}, {"imu_format", "csv"}}, &c).message(),
-              HasSubstr("field 'imu_format': 'csv' disagrees with --format 'columns'"));
+  EXPECT_THAT(
+      ApplyFlatSettings({{"format", "columns"}, {"imu_format", "csv"}}, &c).message(),
+      HasSubstr("field 'imu_format': 'csv' disagrees with --format 'columns'"));
   EXPECT_THAT(ApplyFlatSettings({{"columns_gyro", "1,2"}}, &c).message(),
               HasSubstr("field 'columns_gyro': expected three comma-separated column "
                         "indices 0..10000, got '1,2'"));
@@ -318,9 +319,10 @@ TEST(RunConfigTest, ImuInputRulesNameTheKeyOrTheFlag) {
   EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kFlags).message(),
               HasSubstr("field 'rate': required (> 0) by imu format 'columns' when the "
                         "file has no time column (columns_time -1)"));
-  EXPECT_THAT(CheckImuInput(imu, ImuFieldNames::kSchema).message(),
-              HasSubstr("field 'imu.rate_hz': required (> 0) by imu format 'columns' when "
-                        "the file has no time column (imu.columns_time -1)"));
+  EXPECT_THAT(
+      CheckImuInput(imu, ImuFieldNames::kSchema).message(),
+      HasSubstr("field 'imu.rate_hz': required (> 0) by imu format 'columns' when "
+                "the file has no time column (imu.columns_time -1)"));
   imu.rate_hz = 100.0;
   EXPECT_TRUE(CheckImuInput(imu, ImuFieldNames::kFlags).ok());
   imu.gps_week = 2370;
@@ -353,7 +355,8 @@ TEST(RunConfigTest, ImuColumnKeysReadFromTheFileWithLines) {
   StatusOr<RunConfig> c = ReadRunConfig(WriteText(
       dir, "cols.yaml",
       "imu:\n  file: frd.csv\n  format: columns\n  gps_week: 2370\n  columns_time: 0\n"
-      "  columns_gyro: [1, 2, 3]\n  columns_acc: [4, 5, 6]\n  columns_gyro_unit: rad_per_s\n"
+      "  columns_gyro: [1, 2, 3]\n  columns_acc: [4, 5, 6]\n  columns_gyro_unit: "
+      "rad_per_s\n"
       "  columns_acc_unit: mps2\n  time_tag: start\n  axes: y,x,-z\n"));
   ASSERT_TRUE(c.ok()) << c.status().message();
   EXPECT_EQ(c->imu.format, ImuFormat::kColumns);
@@ -363,17 +366,19 @@ TEST(RunConfigTest, ImuColumnKeysReadFromTheFileWithLines) {
   EXPECT_EQ(c->imu.time_tag, ImuTimeTag::kStart);
   EXPECT_EQ(c->imu.axes, "y,x,-z");
   EXPECT_TRUE(CheckImuInput(c->imu, ImuFieldNames::kSchema).ok());
-  const std::string bad = WriteText(dir, "bad.yaml",
-                                    "imu:\n  format: columns\n  columns_gyro: [1, 2.5, 3]\n"
-                                    "  axes: y,y,z\n");
+  const std::string bad =
+      WriteText(dir, "bad.yaml",
+                "imu:\n  format: columns\n  columns_gyro: [1, 2.5, 3]\n"
+                "  axes: y,y,z\n");
   EXPECT_THAT(ReadRunConfig(bad).status().message(),
               HasSubstr(bad + ":3: field 'imu.columns_gyro'"));
   const std::string axes = WriteText(dir, "axes.yaml", "imu:\n  axes: x,y,-z\n");
   EXPECT_THAT(ReadRunConfig(axes).status().message(),
               HasSubstr(axes + ":2: field 'imu.axes': 'x,y,-z' is a mirror image"));
-  const std::string old = WriteText(dir, "old.yaml",
-                                    "imu:\n  file: a.txt\n  format: kfgins\n  rate_hz: 0\n"
-                                    "  gps_week: 2100\n  tag_file: \"\"\n");
+  const std::string old =
+      WriteText(dir, "old.yaml",
+                "imu:\n  file: a.txt\n  format: kfgins\n  rate_hz: 0\n"
+                "  gps_week: 2100\n  tag_file: \"\"\n");
   StatusOr<RunConfig> o = ReadRunConfig(old);
   ASSERT_TRUE(o.ok()) << o.status().message();
   EXPECT_EQ(o->imu.format, ImuFormat::kKfGins);

@@ -7,18 +7,29 @@
 
 imu:
   file: ""                # IMU record (required by `run`; --imu)
-  format: csv             # csv | kfgins | drive0708 (docs/formats.md; --imu_format)
-  rate_hz: 0              # nominal IMU rate [Hz]; 0 = from the time stamps
-  gps_week: -1            # kfgins only: GPS week of its seconds-of-week (>= 0)
-  tag_file: ""            # drive0708 only: RTKLIB .tag time-tag file
+  format: csv             # csv | kfgins | drive0708 | columns | adis16405 (docs/formats.md; --format)
+  rate_hz: 0              # IMU rate [Hz]: required by columns without a time column; else 0 = from the time stamps, > 0 = checked (--rate)
+  gps_week: -1            # kfgins: GPS week of its seconds-of-week (required); columns: time column is seconds of this week (--gps_week)
+  tag_file: ""            # drive0708 only: RTKLIB .tag time-tag file (--tag)
+  columns_gyro: [0, 1, 2] # columns: 0-based gyro x, y, z columns (--columns_gyro)
+  columns_acc: [3, 4, 5]  # columns: 0-based accelerometer x, y, z columns
+  columns_gyro_unit: dps  # columns: dps | rad_per_s
+  columns_acc_unit: g     # columns: g | mps2
+  columns_header_lines: 1 # columns: lines before the data
+  columns_time: -1        # columns: 0-based time column; -1 = none (rate_hz)
+  columns_time_unit_s: 1  # columns: seconds per unit of the time column
+  columns_delimiter: ","  # columns: "," | ";" | tab | space
+  time_tag: end           # columns/adis16405: stamp at the end | start of the interval (--imu_time_tag)
+  axes: ""                # columns/adis16405: sensor axis per body x,y,z (RFU), "y,x,-z" for FRD (--imu_axes)
 
 gnss:
   file: ""                # .pos RTKLIB | .nmea NMEA 0183 | else project CSV (--gnss)
-  position_std_source: fixed  # when the file has no std: fixed | hdop (HDOP x uere_m)
+  position_std_source: fixed  # when the file has no std: fixed | hdop (horizontal HDOP x uere_m, docs/configuration.md)
   position_std_m: 5       # horizontal 1-sigma of the fixed fallback [m]
   uere_m: 3               # user equivalent range error for hdop [m]
   vertical_std_ratio: 1.5 # vertical sigma = ratio x horizontal sigma
   velocity_std_mps: 0.2   # velocity 1-sigma fallback per axis [m/s]
+  outages_file: ""        # outage schedule YAML (outages.yaml of simulate): cut before the filter (--outages)
 
 sensor:
   lever_arm_m: [0, 0, 0]        # IMU -> GNSS antenna, body right/forward/up [m] (--lever_arm_m)
@@ -41,6 +52,8 @@ filter:
   covariance_interval_s: 0.1    # covariance propagation interval [s]; 0 = every IMU sample (10x slower, build/bench/filter_bench)
   divergence_nis_threshold: 100 # NIS above which an epoch counts as divergent
   divergence_count: 10          # consecutive divergent epochs before a reset
+  divergence_count_after_gap: 2 # the same after divergence_gap_s without an accepted update
+  divergence_gap_s: 10          # [s]
 
 fis:
   window_epochs: 20       # D, innovation window [epochs] (>= 2)

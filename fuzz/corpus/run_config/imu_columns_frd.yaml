@@ -1,0 +1,12 @@
+imu:
+  file: frd.csv
+  format: columns
+  columns_time: 0
+  columns_gyro: [1, 2, 3]
+  columns_acc: [4, 5, 6]
+  columns_gyro_unit: rad_per_s
+  columns_acc_unit: mps2
+  columns_delimiter: tab
+  gps_week: 2370
+  time_tag: start
+  axes: y,x,-z
