@@ -31,3 +31,7 @@ if(TARGET bridgenav_estimation)
   bridgenav_test_suite(NAME estimation_tests DIR tests/estimation
     DEPS bridgenav_estimation bridgenav_sim bridgenav_evaluation)
 endif()
+if(TARGET bridgenav_factors)
+  bridgenav_test_suite(NAME factors_tests DIR tests/factors
+    DEPS bridgenav_factors bridgenav_sim Ceres::ceres)
+endif()

@@ -1,0 +1,331 @@
+// ceres::GradientChecker for every factor of factors/ (issue 9), with the
+// manifolds of factors/nav_blocks.h attached so the Jacobians are compared
+// in the tangent space (m, m/s, rad) the solver uses, at random non-trivial
+// states (fixed seeds): latitude ~0.6 rad (and 1.4 rad for the GNSS
+// factors), ~20 m/s, non-zero attitude and biases, non-zero residuals.
+//
+// TOLERANCE. GradientChecker compares every Jacobian entry with Ridders'
+// extrapolated central differences (NumericDiffOptions defaults: initial
+// step 1e-2 of the parameter, 10 halvings, error estimate to 1e-12), whose
+// accuracy on these smooth residuals is ~1e-9 relative. An entry fails when
+// |J_user - J_numeric| / max(|J_user|, |J_numeric|) > 1e-6 (the absolute
+// difference when one of them is exactly zero): a wrong sign, factor or
+// missing term in an analytic Jacobian is an O(1) relative error, and the
+// negative control below shows that a 1e-4 relative error in one entry is
+// caught.
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/gradient_checker.h>
+#include <ceres/manifold.h>
+#include <ceres/numeric_diff_options.h>
+#include <gtest/gtest.h>
+
+#include "core/earth.h"
+#include "core/error_state_model.h"
+#include "factors/gm_bias_factor.h"
+#include "factors/gnss_factor.h"
+#include "factors/imu_factor.h"
+#include "factors/nav_blocks.h"
+#include "factors/prior_factor.h"
+#include "factors/stochastic_factors.h"
+#include "tests/factors/factor_test_data.h"
+
+namespace bridgenav::factors {
+namespace {
+
+using testing::NodeErrorSigma;
+using testing::RandomError;
+using testing::RandomState;
+
+constexpr double kRelativePrecision = 1e-6;
+
+// Probes `f` at `params` and expects every tangent-space Jacobian entry to
+// match; returns the worst relative error (for the negative control).
+double ExpectJacobiansMatch(const ceres::CostFunction& f,
+                            const std::vector<const ceres::Manifold*>& manifolds,
+                            const std::vector<const double*>& params) {
+  const ceres::NumericDiffOptions options;
+  const ceres::GradientChecker checker(&f, &manifolds, options);
+  ceres::GradientChecker::ProbeResults results;
+  const bool ok = checker.Probe(params.data(), kRelativePrecision, &results);
+  EXPECT_TRUE(ok) << results.error_log;
+  EXPECT_TRUE(results.return_value);
+  return results.maximum_relative_error;
+}
+
+// ------------------------------------------------------------------ IMU
+
+// A 3 s segment of the simulated drive from its biased truth, propagated
+// through PropagateImuSegment (the factor's real input).
+class ImuFactorGradientTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    truth_ = testing::TestDrive(6.0, 1000.0);
+    raw_ = testing::WithBiases(truth_.ideal_imu, testing::TestGyroBias(),
+                               testing::TestAccelBias());
+    const NoisePsd qc = (NoisePsd() << Eigen::Vector3d::Constant(3e-4 * 3e-4),
+                         Eigen::Vector3d::Constant(2e-3 * 2e-3), Eigen::Vector3d::Constant(1e-10),
+                         Eigen::Vector3d::Constant(1e-8))
+                            .finished();
+    const NavState<double> xbar_i = testing::BiasedTruth(truth_, 200);  // t0 + 1 s
+    ImuIncrement<double> history;
+    history.dt = 0.0;
+    auto seg = PropagateImuSegment(xbar_i, history, raw_.data(), raw_.data() + raw_.size(),
+                                   xbar_i.t + 3.0, qc, 0.1);
+    ASSERT_TRUE(seg.ok()) << seg.status().message();
+    seg_ = *seg;
+  }
+
+  // Node blocks of x_i (biases split between the node and the turn-on
+  // constants) and x_j.
+  void Probe(const NavState<double>& x_i, const NavState<double>& x_j) {
+    NodeBlocks i, j;
+    SetNodeBlocks(x_i, &i);
+    SetNodeBlocks(x_j, &j);
+    double cg[3], ca[3];
+    for (int k = 0; k < 3; ++k) {
+      cg[k] = 0.7 * x_i.bg[k];
+      ca[k] = 0.6 * x_i.ba[k];
+      i.bg[k] = x_i.bg[k] - cg[k];
+      i.ba[k] = x_i.ba[k] - ca[k];
+    }
+    ceres::AutoDiffCostFunction<ImuFactor, 9, 3, 3, 4, 3, 3, 3, 3, 3, 3, 4> f(
+        new ImuFactor(&seg_));
+    const LlaManifold lla;
+    const AttitudeManifold att;
+    ExpectJacobiansMatch(
+        f, {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr, &lla, nullptr, &att},
+        {i.lla, i.v, i.q, i.bg, i.ba, cg, ca, j.lla, j.v, j.q});
+  }
+
+  sim::SimulatedTruth truth_;
+  std::vector<ImuSample> raw_;
+  ImuSegment seg_;
+};
+
+TEST_F(ImuFactorGradientTest, JacobiansMatchAtPerturbedNodes) {
+  ASSERT_EQ(seg_.steps, 600);
+  std::mt19937 gen{12345};
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> x_i = Plus(seg_.xbar_i, RandomError(NodeErrorSigma(), &gen));
+    const NavState<double> x_j = Plus(seg_.xhat_j, RandomError(NodeErrorSigma(), &gen));
+    Probe(x_i, x_j);
+  }
+}
+
+// At the linearization point with x_j = xhat_j every error is zero: the
+// attitude error is at the zero branch of QuaternionLog.
+TEST_F(ImuFactorGradientTest, JacobiansMatchAtZeroResidual) {
+  NavState<double> x_j = seg_.xhat_j;
+  x_j.bg.setZero();
+  x_j.ba.setZero();
+  Probe(seg_.xbar_i, x_j);
+}
+
+// ----------------------------------------------------------------- GNSS
+
+TEST(GnssFactorGradientTest, PositionJacobiansMatchWithLeverArm) {
+  std::mt19937 gen{2024};
+  const Eigen::Vector3d lever(0.35, 1.20, 0.95);  // right, forward, up [m]
+  for (double lat : {0.6, 1.4}) {
+    for (int trial = 0; trial < 3; ++trial) {
+      SCOPED_TRACE(::testing::Message() << "lat " << lat << " trial " << trial);
+      const NavState<double> x = RandomState(lat, &gen);
+      // The fix: the antenna of a state a few metres away.
+      const NavState<double> fix_state = Plus(x, RandomError(NodeErrorSigma(), &gen));
+      const Eigen::Vector3d lla_gnss =
+          ApplyCurvilinearOffset<double>(fix_state.lla, fix_state.q_nb * lever);
+      ceres::AutoDiffCostFunction<GnssPositionFactor, 3, 3, 4> f(
+          new GnssPositionFactor(lla_gnss, Eigen::Vector3d(1.5, 1.5, 3.0), lever));
+      NodeBlocks n;
+      SetNodeBlocks(x, &n);
+      const LlaManifold lla;
+      const AttitudeManifold att;
+      ExpectJacobiansMatch(f, {&lla, &att}, {n.lla, n.q});
+    }
+  }
+}
+
+TEST(GnssFactorGradientTest, VelocityJacobiansMatchWithLeverArm) {
+  std::mt19937 gen{2025};
+  const Eigen::Vector3d lever(0.35, 1.20, 0.95);
+  for (double lat : {0.6, 1.4}) {
+    for (int trial = 0; trial < 3; ++trial) {
+      SCOPED_TRACE(::testing::Message() << "lat " << lat << " trial " << trial);
+      const NavState<double> x = RandomState(lat, &gen);
+      // Turning at ~10 deg/s with some roll and pitch rate; w_in_n: Earth
+      // rate plus the transport rate of x (earth.h).
+      const Eigen::Vector3d w_ib_b(0.03, -0.02, -0.17);
+      double r_m, r_n;
+      RadiiOfCurvature(x.lla.x(), &r_m, &r_n);
+      const Eigen::Vector3d w_in_n =
+          EarthRateEnu(x.lla.x()) + TransportRateEnu(x.lla.x(), x.lla.z(), x.v_n, r_m, r_n);
+      const Eigen::Vector3d v_gnss = x.v_n + Eigen::Vector3d(0.12, -0.2, 0.05);
+      ceres::AutoDiffCostFunction<GnssVelocityFactor, 3, 3, 4> f(new GnssVelocityFactor(
+          v_gnss, Eigen::Vector3d(0.1, 0.1, 0.2), lever, w_ib_b, w_in_n));
+      NodeBlocks n;
+      SetNodeBlocks(x, &n);
+      const AttitudeManifold att;
+      ExpectJacobiansMatch(f, {nullptr, &att}, {n.v, n.q});
+    }
+  }
+}
+
+// ---------------------------------------------------------------- prior
+
+TEST(NodePriorFactorGradientTest, JacobiansMatch) {
+  std::mt19937 gen{77};
+  std::normal_distribution<double> n01;
+  // A dense covariance: the filter's sigmas with random correlations.
+  Eigen::Matrix<double, kPriorDim, 1> sigma;
+  sigma << NodeErrorSigma(), Eigen::Vector3d::Constant(2e-3), Eigen::Vector3d::Constant(0.1);
+  PriorMatrix A;
+  for (int r = 0; r < kPriorDim; ++r) {
+    for (int c = 0; c < kPriorDim; ++c) A(r, c) = n01(gen);
+  }
+  const PriorMatrix corr = A * A.transpose() / kPriorDim + 0.5 * PriorMatrix::Identity();
+  const PriorMatrix P = sigma.asDiagonal() * corr * sigma.asDiagonal();
+  auto S = PriorSqrtInformation(P);
+  ASSERT_TRUE(S.ok()) << S.status().message();
+
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> xbar = RandomState(0.6, &gen);
+    Eigen::Matrix<double, 6, 1> cbar;
+    cbar << 1e-3, -2e-3, 5e-4, 0.05, -0.1, 0.08;
+    const NavState<double> x = Plus(xbar, RandomError(NodeErrorSigma(), &gen));
+    double cg[3], ca[3];
+    for (int k = 0; k < 3; ++k) {
+      cg[k] = cbar[k] + 1e-3 * n01(gen);
+      ca[k] = cbar[3 + k] + 0.05 * n01(gen);
+    }
+    NodeBlocks n;
+    SetNodeBlocks(x, &n);
+    ceres::AutoDiffCostFunction<NodePriorFactor, kPriorDim, 3, 3, 4, 3, 3, 3, 3> f(
+        new NodePriorFactor(xbar, cbar, *S));
+    const LlaManifold lla;
+    const AttitudeManifold att;
+    ExpectJacobiansMatch(f, {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr},
+                         {n.lla, n.v, n.q, n.bg, n.ba, cg, ca});
+  }
+}
+
+// ------------------------------------------------------ 1GMP (analytic)
+
+// Bias states of a gyro (rad/s) and an accelerometer (m/s^2) axis at
+// correlation times from 0.5 s to 1000 s (beta dt from 2 to 1e-3), off the
+// 1GMP mean so the residual is not small.
+struct GmCase {
+  double b0[3], b1[3];
+  double log_beta, log_sigma, dt;
+};
+
+std::vector<GmCase> GmCases() {
+  return {
+      {{1.2e-3, -4e-4, 7e-4}, {1.1e-3, -6e-4, 9e-4}, std::log(1.0 / 300.0), std::log(2e-4), 1.0},
+      {{0.02, -0.05, 0.01}, {0.05, -0.02, 0.03}, std::log(1.0 / 1000.0), std::log(0.03), 0.5},
+      {{0.02, -0.05, 0.01}, {-0.01, 0.04, 0.02}, std::log(2.0), std::log(0.05), 1.0},
+  };
+}
+
+TEST(GmBiasFactorGradientTest, AnalyticJacobiansMatchOnEveryAxis) {
+  for (const GmCase& c : GmCases()) {
+    for (int axis = 0; axis < 3; ++axis) {
+      SCOPED_TRACE(::testing::Message() << "beta " << std::exp(c.log_beta) << " axis " << axis);
+      const GmBiasFactor f(axis, c.dt);
+      ExpectJacobiansMatch(f, {nullptr, nullptr, nullptr, nullptr},
+                           {c.b0, c.b1, &c.log_beta, &c.log_sigma});
+    }
+  }
+}
+
+TEST(GmLogDetFactorGradientTest, AnalyticJacobiansMatch) {
+  // Node spacings of a window: 1 s inside the outage, GNSS epochs around it.
+  const std::vector<double> dt = {1.0, 1.0, 0.5, 1.0, 1.0, 2.0, 0.2};
+  const GmLogDetFactor f(dt, std::log(1e-4), std::log(1e-6));
+  for (double log_beta : {std::log(1e-4), std::log(1.0 / 300.0), std::log(2.0)}) {
+    for (double log_sigma : {std::log(1e-6), std::log(3e-4), std::log(0.05)}) {
+      SCOPED_TRACE(::testing::Message() << "log_beta " << log_beta << " log_sigma "
+                                        << log_sigma);
+      ExpectJacobiansMatch(f, {nullptr, nullptr}, {&log_beta, &log_sigma});
+    }
+  }
+}
+
+TEST(ExpectedGmFactorGradientTest, JacobiansMatch) {
+  for (const GmCase& c : GmCases()) {
+    SCOPED_TRACE(::testing::Message() << "beta " << std::exp(c.log_beta));
+    // Posterior variances of the size of the squared mean change (the
+    // E-step of a window without much information on the bias).
+    const double m0 = c.b0[0], m1 = c.b1[0];
+    const double v = 0.5 * (m1 - m0) * (m1 - m0) + 1e-2 * m0 * m0;
+    ceres::AutoDiffCostFunction<ExpectedGmFactor, 1, 1, 1> f(
+        new ExpectedGmFactor(m0, m1, v, 0.6 * v, 1.1 * v, c.dt));
+    ExpectJacobiansMatch(f, {nullptr, nullptr}, {&c.log_beta, &c.log_sigma});
+  }
+}
+
+// --------------------------------------------------- other stochastic
+
+TEST(ArFitFactorGradientTest, JacobiansMatchOnEveryAxis) {
+  for (const GmCase& c : GmCases()) {
+    for (int axis = 0; axis < 3; ++axis) {
+      SCOPED_TRACE(::testing::Message() << "beta " << std::exp(c.log_beta) << " axis " << axis);
+      const double s_ar = std::exp(c.log_sigma) *
+                          std::sqrt(-std::expm1(-2.0 * std::exp(c.log_beta) * c.dt));
+      ceres::AutoDiffCostFunction<ArFitFactor, 1, 3, 3, 1> f(
+          new ArFitFactor(axis, c.dt, s_ar, 0.5));
+      ExpectJacobiansMatch(f, {nullptr, nullptr, nullptr}, {c.b0, c.b1, &c.log_beta});
+    }
+  }
+}
+
+TEST(LogParameterPriorGradientTest, JacobianMatches) {
+  const double x = std::log(1.0 / 250.0);
+  ceres::AutoDiffCostFunction<LogParameterPrior, 1, 1> f(
+      new LogParameterPrior(std::log(1.0 / 300.0), 0.7));
+  ExpectJacobiansMatch(f, {nullptr}, {&x});
+}
+
+TEST(RandomWalkBiasFactorGradientTest, JacobiansMatch) {
+  const double b0[3] = {1.2e-3, -4e-4, 7e-4};
+  const double b1[3] = {1.3e-3, -5e-4, 6.5e-4};
+  ceres::AutoDiffCostFunction<RandomWalkBiasFactor, 3, 3, 3> f(
+      new RandomWalkBiasFactor(Eigen::Vector3d(1e-9, 2e-9, 4e-9), 1.0));
+  ExpectJacobiansMatch(f, {nullptr, nullptr}, {b0, b1});
+}
+
+// ------------------------------------------------- negative control
+
+// GmBiasFactor with its log_beta derivative off by 1e-4 relative.
+class SkewedGmBiasFactor final : public ceres::SizedCostFunction<1, 3, 3, 1, 1> {
+ public:
+  SkewedGmBiasFactor(int axis, double dt) : f_(axis, dt) {}
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    if (!f_.Evaluate(p, r, J)) return false;
+    if (J != nullptr && J[2] != nullptr) J[2][0] *= 1.0 + 1e-4;
+    return true;
+  }
+
+ private:
+  GmBiasFactor f_;
+};
+
+TEST(GradientCheckerControlTest, ASmallJacobianErrorIsCaught) {
+  const GmCase c = GmCases()[0];
+  const SkewedGmBiasFactor f(1, c.dt);
+  const ceres::NumericDiffOptions options;
+  const std::vector<const ceres::Manifold*> manifolds(4, nullptr);
+  const ceres::GradientChecker checker(&f, &manifolds, options);
+  ceres::GradientChecker::ProbeResults results;
+  const double* params[] = {c.b0, c.b1, &c.log_beta, &c.log_sigma};
+  EXPECT_FALSE(checker.Probe(params, kRelativePrecision, &results));
+  EXPECT_NEAR(results.maximum_relative_error, 1e-4, 1e-5);
+}
+
+}  // namespace
+}  // namespace bridgenav::factors
