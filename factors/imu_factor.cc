@@ -61,7 +61,7 @@ StatusOr<ImuSegment> PropagateImuSegment(const NavState<double>& xbar_i,
   seg.history_j = propagator.last_increment();
   if (seg.history_j.dt > 0.0) seg.rate_j = seg.history_j.dtheta / seg.history_j.dt;
   seg.Q = P.topLeftCorner<9, 9>();
-  seg.Q = 0.5 * (seg.Q + seg.Q.transpose());
+  seg.Q = 0.5 * (seg.Q + seg.Q.transpose()).eval();  // eval: no aliasing
   // Information of the delta: Q^-1 = S^T S with S upper triangular (S = L^-1
   // of Q = L L^T, transposed). A tiny floor keeps zero-noise models finite.
   NavMatrix Qr = seg.Q;

@@ -4,23 +4,37 @@
 // states (fixed seeds): latitude ~0.6 rad (and 1.4 rad for the GNSS
 // factors), ~20 m/s, non-zero attitude and biases, non-zero residuals.
 //
-// TOLERANCE. GradientChecker compares every Jacobian entry with Ridders'
-// extrapolated central differences (NumericDiffOptions defaults: initial
-// step 1e-2 of the parameter, 10 halvings, error estimate to 1e-12), whose
-// accuracy on these smooth residuals is ~1e-9 relative. An entry fails when
-// |J_user - J_numeric| / max(|J_user|, |J_numeric|) > 1e-6 (the absolute
-// difference when one of them is exactly zero): a wrong sign, factor or
-// missing term in an analytic Jacobian is an O(1) relative error, and the
-// negative control below shows that a 1e-4 relative error in one entry is
-// caught.
-#include <memory>
+// TOLERANCE. GradientChecker evaluates the user Jacobians and Ridders'
+// extrapolated central differences and maps both to the tangent space.
+//  - Analytic and scalar factors (GmBiasFactor, GmLogDetFactor, the
+//    stochastic factors): every entry within 1e-6 relative (Ceres'
+//    criterion; the absolute error where one of them is exactly zero). A
+//    wrong sign, factor or missing term is an O(1) relative error; the
+//    negative control shows a 1e-4 relative error in one entry is caught.
+//  - Navigation factors (IMU, GNSS, prior): an entry passes at 1e-6
+//    relative, or when its absolute error is below 2e-7 of the largest
+//    entry of its residual row over all blocks. The numeric derivative's
+//    absolute error is set by the round-off of the whole residual: lla is
+//    stored in radians, so a position is quantised at ulp(lat) R ~ 0.7 nm,
+//    and whitened by 1/sigma ~ 1e3 1/m that is ~1e-6 of noise on residuals of
+//    ~1e3 (the IMU factor), divided by the final Ridders step. Entries of
+//    ~1e-3 in rows of ~1e3 (e.g. the vertical velocity's effect on the east
+//    residual) are then known numerically only to ~1e-4 relative. The
+//    largest row-relative error measured over all probes is 3.0e-8 (GNSS
+//    position at latitude 1.4 rad; the probes print theirs): 2e-7 leaves a
+//    factor ~7.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
 #include <ceres/numeric_diff_options.h>
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include "core/earth.h"
@@ -41,19 +55,74 @@ using testing::RandomError;
 using testing::RandomState;
 
 constexpr double kRelativePrecision = 1e-6;
+constexpr double kNavRowPrecision = 2e-7;
 
-// Probes `f` at `params` and expects every tangent-space Jacobian entry to
-// match; returns the worst relative error (for the negative control).
-double ExpectJacobiansMatch(const ceres::CostFunction& f,
-                            const std::vector<const ceres::Manifold*>& manifolds,
-                            const std::vector<const double*>& params) {
-  const ceres::NumericDiffOptions options;
-  const ceres::GradientChecker checker(&f, &manifolds, options);
+// Ridders' first step is 32 delta, delta = max(r, r |x|) with r the
+// "relative" initial step: Ceres' default r = 1e-2 starts latitude 1.4 rad
+// at +-0.45 rad (past the pole), log sigma = -13.8 at +-4.4 (the log
+// determinant's square root turns imaginary) and biases of 1e-3 at +-0.32.
+// r = 1e-4 starts at 32e-4 of the parameter (29 km of latitude, 0.7 m of
+// height, 0.06 m/s) or 3.2e-3 absolute, and ends 2^9 times smaller.
+ceres::NumericDiffOptions NumericOptions() {
+  ceres::NumericDiffOptions o;
+  o.ridders_relative_initial_step_size = 1e-3;
+  return o;
+}
+
+// Probes `f` at `params`; returns the number of tangent-space Jacobian
+// entries outside the tolerance above (each reported). row_precision = 0:
+// the relative criterion alone.
+int BadJacobianEntries(const ceres::CostFunction& f,
+                       const std::vector<const ceres::Manifold*>& manifolds,
+                       const std::vector<const double*>& params, double row_precision) {
+  const ceres::GradientChecker checker(&f, &manifolds, NumericOptions());
   ceres::GradientChecker::ProbeResults results;
-  const bool ok = checker.Probe(params.data(), kRelativePrecision, &results);
-  EXPECT_TRUE(ok) << results.error_log;
-  EXPECT_TRUE(results.return_value);
-  return results.maximum_relative_error;
+  const bool all_within_relative = checker.Probe(params.data(), kRelativePrecision, &results);
+  EXPECT_TRUE(results.return_value) << results.error_log;
+  if (!results.return_value) return -1;
+  if (all_within_relative) return 0;
+  const int rows = f.num_residuals();
+  std::vector<double> row_scale(rows, 0.0);
+  for (const ceres::Matrix& J : results.local_numeric_jacobians) {
+    for (int r = 0; r < rows; ++r) {
+      row_scale[r] = std::max(row_scale[r], J.row(r).cwiseAbs().maxCoeff());
+    }
+  }
+  int bad = 0;
+  double worst = 0.0;  // the smaller of the relative and the row-relative error
+  for (size_t k = 0; k < results.local_jacobians.size(); ++k) {
+    const ceres::Matrix& user = results.local_jacobians[k];
+    const ceres::Matrix& numeric = results.local_numeric_jacobians[k];
+    for (int r = 0; r < user.rows(); ++r) {
+      for (int c = 0; c < user.cols(); ++c) {
+        const double abs_err = std::abs(user(r, c) - numeric(r, c));
+        const double scale = std::max(std::abs(user(r, c)), std::abs(numeric(r, c)));
+        worst = std::max(worst, std::min(abs_err / scale, abs_err / row_scale[r]));
+        if (abs_err <= kRelativePrecision * scale || abs_err <= row_precision * row_scale[r]) {
+          continue;
+        }
+        ++bad;
+        ADD_FAILURE() << "block " << k << " row " << r << " col " << c << ": user "
+                      << user(r, c) << ", numeric " << numeric(r, c) << ", row scale "
+                      << row_scale[r];
+      }
+    }
+  }
+  std::printf("worst Jacobian error %.3g (relative %.3g)\n", worst,
+              results.maximum_relative_error);
+  return bad;
+}
+
+void ExpectJacobiansMatch(const ceres::CostFunction& f,
+                          const std::vector<const ceres::Manifold*>& manifolds,
+                          const std::vector<const double*>& params) {
+  EXPECT_EQ(BadJacobianEntries(f, manifolds, params, 0.0), 0);
+}
+
+void ExpectNavJacobiansMatch(const ceres::CostFunction& f,
+                             const std::vector<const ceres::Manifold*>& manifolds,
+                             const std::vector<const double*>& params) {
+  EXPECT_EQ(BadJacobianEntries(f, manifolds, params, kNavRowPrecision), 0);
 }
 
 // ------------------------------------------------------------------ IMU
@@ -96,7 +165,7 @@ class ImuFactorGradientTest : public ::testing::Test {
         new ImuFactor(&seg_));
     const LlaManifold lla;
     const AttitudeManifold att;
-    ExpectJacobiansMatch(
+    ExpectNavJacobiansMatch(
         f, {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr, &lla, nullptr, &att},
         {i.lla, i.v, i.q, i.bg, i.ba, cg, ca, j.lla, j.v, j.q});
   }
@@ -145,7 +214,7 @@ TEST(GnssFactorGradientTest, PositionJacobiansMatchWithLeverArm) {
       SetNodeBlocks(x, &n);
       const LlaManifold lla;
       const AttitudeManifold att;
-      ExpectJacobiansMatch(f, {&lla, &att}, {n.lla, n.q});
+      ExpectNavJacobiansMatch(f, {&lla, &att}, {n.lla, n.q});
     }
   }
 }
@@ -170,7 +239,7 @@ TEST(GnssFactorGradientTest, VelocityJacobiansMatchWithLeverArm) {
       NodeBlocks n;
       SetNodeBlocks(x, &n);
       const AttitudeManifold att;
-      ExpectJacobiansMatch(f, {nullptr, &att}, {n.v, n.q});
+      ExpectNavJacobiansMatch(f, {nullptr, &att}, {n.v, n.q});
     }
   }
 }
@@ -209,7 +278,7 @@ TEST(NodePriorFactorGradientTest, JacobiansMatch) {
         new NodePriorFactor(xbar, cbar, *S));
     const LlaManifold lla;
     const AttitudeManifold att;
-    ExpectJacobiansMatch(f, {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr},
+    ExpectNavJacobiansMatch(f, {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr},
                          {n.lla, n.v, n.q, n.bg, n.ba, cg, ca});
   }
 }
@@ -318,13 +387,21 @@ class SkewedGmBiasFactor final : public ceres::SizedCostFunction<1, 3, 3, 1, 1> 
 TEST(GradientCheckerControlTest, ASmallJacobianErrorIsCaught) {
   const GmCase c = GmCases()[0];
   const SkewedGmBiasFactor f(1, c.dt);
-  const ceres::NumericDiffOptions options;
-  const std::vector<const ceres::Manifold*> manifolds(4, nullptr);
-  const ceres::GradientChecker checker(&f, &manifolds, options);
-  ceres::GradientChecker::ProbeResults results;
   const double* params[] = {c.b0, c.b1, &c.log_beta, &c.log_sigma};
-  EXPECT_FALSE(checker.Probe(params, kRelativePrecision, &results));
-  EXPECT_NEAR(results.maximum_relative_error, 1e-4, 1e-5);
+  int bad = 0;
+  ::testing::TestPartResultArray reported;
+  {
+    const ::testing::ScopedFakeTestPartResultReporter intercept(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &reported);
+    bad = BadJacobianEntries(f, std::vector<const ceres::Manifold*>(4, nullptr),
+                             {params[0], params[1], params[2], params[3]}, 0.0);
+  }
+  EXPECT_EQ(bad, 1);
+  ASSERT_EQ(reported.size(), 1);
+  // The log_beta column (block 2).
+  EXPECT_NE(std::string(reported.GetTestPartResult(0).message()).find("block 2 row 0 col 0"),
+            std::string::npos)
+      << reported.GetTestPartResult(0).message();
 }
 
 }  // namespace
