@@ -182,7 +182,7 @@ TEST_P(ImuSegmentTest, CovarianceAndSquareRootInformation) {
   auto s2 = Segment(x, NoHistory(), x.t + 2.0);
   ASSERT_TRUE(s1.ok() && s2.ok());
   for (const ImuSegment* s : {&*s1, &*s2}) {
-    EXPECT_EQ(s->Q, s->Q.transpose()) << "max asym " << (s->Q - s->Q.transpose()).cwiseAbs().maxCoeff() << " max " << s->Q.cwiseAbs().maxCoeff();
+    EXPECT_EQ(s->Q, s->Q.transpose());
     Eigen::SelfAdjointEigenSolver<NavMatrix> eig(s->Q);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
     // S Q S^T = I (the floor added before the factorisation is 1e-12 of the
@@ -277,9 +277,10 @@ TEST_P(ImuSegmentTest, PhiMatchesFiniteDifferencesOfThePropagation) {
 }
 
 // The residual's first-order change is Phi's: with x_j the exact
-// re-propagation of x_i = Plus(xbar_i, e) the residual is the Phi model
-// error, much smaller than the whitened change itself, and it vanishes
-// faster than e.
+// re-propagation of x_i = Plus(xbar_i, e) (e ~ NodeErrorSigma) the
+// residual is the Phi model error (1.2 % per column at the 0.1 s interval,
+// above) plus second-order terms: below 2 % of the whitened change itself,
+// and falling by more than half when e is divided by 10.
 TEST_P(ImuSegmentTest, ResidualChangeFollowsPhi) {
   const NavState<double> x = testing::BiasedTruth(truth_, 200);
   const double t_j = x.t + 1.5025;
