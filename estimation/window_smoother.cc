@@ -642,8 +642,8 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   for (int i = 0; i + 1 < n_nodes; ++i) {
     const NavState<double> xi = node_state(i);
     const double ti = nodes[i].b.t, tj = nodes[i + 1].b.t;
-    const ImuSample* begin = in.imu_begin;
-    while (begin < in.imu_end && begin->t <= ti) ++begin;
+    const ImuSample* begin = std::upper_bound(
+        in.imu_begin, in.imu_end, ti, [](double t, const ImuSample& s) { return t < s.t; });
     SpanImuSource source(begin, in.imu_end);
     ImuPropagator propagator(xi, &source);
     propagator.SetHistory(history_of(i));

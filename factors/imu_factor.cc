@@ -1,5 +1,7 @@
 #include "factors/imu_factor.h"
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 
 #include "core/imu_propagator.h"
@@ -17,7 +19,10 @@ StatusOr<ImuSegment> PropagateImuSegment(const NavState<double>& xbar_i,
   seg.t_i = xbar_i.t;
   seg.t_j = t_j;
   seg.xbar_i = xbar_i;
-  while (begin < end && begin->t <= xbar_i.t) ++begin;  // samples before t_i
+  // Skip the samples ending at or before t_i (binary search: every
+  // re-linearization calls this once per segment).
+  begin = std::upper_bound(begin, end, xbar_i.t,
+                           [](double t, const ImuSample& s) { return t < s.t; });
   // A sample straddling t_i is used for its part after t_i (the propagator).
   if (begin > end) begin = end;
   SpanImuSource source(begin, end);

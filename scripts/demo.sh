@@ -7,7 +7,8 @@
 # per-outage errors against the reference, and finally `bridgenav compare`
 # for one seed: a simulated 2-hour static log, identification by every
 # method, and `fs` with each identified 1GMP beside the SOEKF and EKF
-# baselines (the paper's Figure 11 for one drive).
+# baselines (the paper's Figure 11 for one drive), with the Ceres outage
+# smoother's rows (+smoother) in the same table.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh bridgenav
@@ -26,9 +27,9 @@ echo "== hybrid FIS-SOEKF (fs, static alignment, true noise model) on the simula
   --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
   --out "$OUT/nav_fs.csv" --minloglevel=2
 echo
-echo "== bridgenav compare, seed $SEED: static log -> identification -> fs per method, and the baselines"
+echo "== bridgenav compare, seed $SEED: static log -> identification -> fs per method, the baselines, and the Ceres outage smoother after fs and ekf-rw (+smoother rows)"
 "$BIN" compare --scenario freeway --seeds 1 --first_seed "$SEED" \
-  --solutions soekf,fs-acf6,fs-burg6,fs-ml,fs-true,soekf-gm-true,ekf-true,ekf-rw-true \
+  --solutions soekf,fs-acf6,fs-burg6,fs-ml,fs-true,soekf-gm-true,ekf-true,ekf-rw-true,fs-ml+smoother,fs-true+smoother,ekf-rw-true+smoother \
   --out "$OUT/compare" --minloglevel=2
 echo
 echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml, nav_fs.csv, compare/)"
