@@ -12,3 +12,11 @@ foreach(src ${bench_srcs})
     endif()
   endforeach()
 endforeach()
+
+# Diagnostic (not a benchmark): outage errors from the filter's state against
+# the true state at each outage start (bench/outage_oracle.cc).
+if(TARGET bridgenav_compare)
+  add_executable(outage_oracle ${CMAKE_SOURCE_DIR}/bench/outage_oracle.cc)
+  target_link_libraries(outage_oracle PRIVATE bridgenav_core bridgenav_sim bridgenav_filters
+                                              bridgenav_compare)
+endif()

@@ -241,8 +241,17 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f) {
 
 RunConfig SimulationRunConfig(const RunConfig& base, const SimulationSetup& setup) {
   RunConfig c = base;
-  for (int i = 0; i < 3; ++i)
-    c.sensor.lever_arm_m[i] = setup.gnss_profile.lever_arm_b_m[i];
+  const sim::GnssErrorProfile& g = setup.gnss_profile;
+  // The receiver model's split for gnss.error_states (used only when on;
+  // kept at the defaults for a profile without both parts).
+  const bool split = (g.gm_sigma_m.array() > 0.0).all() && (g.white_sigma_m.array() > 0.0).all();
+  for (int i = 0; i < 3; ++i) {
+    c.sensor.lever_arm_m[i] = g.lever_arm_b_m[i];
+    if (!split) continue;
+    c.gnss.error_gm_sigma_enu_m[i] = g.gm_sigma_m[i];
+    c.gnss.error_gm_correlation_time_s[i] = g.gm_tc_s[i];
+    c.gnss.error_white_sigma_enu_m[i] = g.white_sigma_m[i];
+  }
   c.init.mode = InitMode::kStatic;
   return c;
 }

@@ -113,8 +113,8 @@ struct DriveFiles {
 StatusOr<DriveData> LoadDrive(const DriveFiles& files);
 
 // The run configuration for simulated drives: `base` with the GNSS
-// profile's lever arm and static initialisation (the scenarios start at
-// rest).
+// profile's lever arm, its position-error split for gnss.error_states, and
+// static initialisation (the scenarios start at rest).
 RunConfig SimulationRunConfig(const RunConfig& base, const SimulationSetup& setup);
 
 struct CompareOptions {

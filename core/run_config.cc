@@ -131,6 +131,10 @@ void VisitSchema(Config& c, Visitor& v) {
   v("vertical_std_ratio", c.gnss.vertical_std_ratio);
   v("velocity_std_mps", c.gnss.velocity_std_mps);
   v("outages_file", c.gnss.outages_file);
+  v("error_states", c.gnss.error_states);
+  v("error_gm_sigma_enu_m", c.gnss.error_gm_sigma_enu_m);
+  v("error_gm_correlation_time_s", c.gnss.error_gm_correlation_time_s);
+  v("error_white_sigma_enu_m", c.gnss.error_white_sigma_enu_m);
   v.Section("sensor");
   v("lever_arm_m", c.sensor.lever_arm_m);
   v("mounting_rpy_deg", c.sensor.mounting_rpy_deg);
@@ -349,6 +353,9 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.gnss.uere_m, "gnss", "uere_m");
   k.Positive(c.gnss.vertical_std_ratio, "gnss", "vertical_std_ratio");
   k.Positive(c.gnss.velocity_std_mps, "gnss", "velocity_std_mps");
+  k.Positive(c.gnss.error_gm_sigma_enu_m, "gnss", "error_gm_sigma_enu_m");
+  k.Positive(c.gnss.error_gm_correlation_time_s, "gnss", "error_gm_correlation_time_s");
+  k.Positive(c.gnss.error_white_sigma_enu_m, "gnss", "error_white_sigma_enu_m");
   k.Finite(c.sensor.lever_arm_m, "sensor", "lever_arm_m");
   k.Finite(c.sensor.mounting_rpy_deg, "sensor", "mounting_rpy_deg");
   k.Require(std::isfinite(c.sensor.imu_time_offset_s), "sensor", "imu_time_offset_s",

@@ -125,6 +125,13 @@ struct RunConfig {
     double vertical_std_ratio = 1.5;
     double velocity_std_mps = 0.2;
     std::string outages_file;
+    // GNSS position-error 1GMP states (filters/ins_gnss_filter.h,
+    // GnssErrorStates): off by default; the u-blox-7-like split of the
+    // simulator (sim/gnss_model.h) otherwise.
+    bool error_states = false;
+    std::array<double, 3> error_gm_sigma_enu_m = {1.5, 1.5, 3.0};
+    std::array<double, 3> error_gm_correlation_time_s = {60.0, 60.0, 60.0};
+    std::array<double, 3> error_white_sigma_enu_m = {0.7, 0.7, 1.4};
   };
   struct Sensor {
     std::array<double, 3> lever_arm_m = {0.0, 0.0, 0.0};

@@ -53,6 +53,15 @@ AugStateMatrix InitialP(const InsGnssFilterOptions& o, const ErrorStateMatrix& P
   return P;
 }
 
+// The GNSS position-error 1GMP starts at 0 with its stationary variance.
+AugStateMatrix WithGnssErrorStates(const InsGnssFilterOptions& o, AugStateMatrix P) {
+  if (!o.gnss_error.enabled) return P;
+  for (int i = 0; i < 3; ++i) {
+    P(kGnssErr + i, kGnssErr + i) = o.gnss_error.gm_sigma_m[i] * o.gnss_error.gm_sigma_m[i];
+  }
+  return P;
+}
+
 NavState<double> WithoutBiases(NavState<double> x) {
   x.bg.setZero();
   x.ba.setZero();
@@ -61,6 +70,16 @@ NavState<double> WithoutBiases(NavState<double> x) {
 
 }  // namespace
 
+Status GnssErrorStates::Validate() const {
+  if (!enabled) return Status::Ok();
+  if (!(gm_sigma_m.array() > 0.0).all() || !(gm_tc_s.array() > 0.0).all() ||
+      !(white_sigma_m.array() > 0.0).all() || !gm_sigma_m.allFinite() ||
+      !gm_tc_s.allFinite() || !white_sigma_m.allFinite()) {
+    return Status::Error("GNSS error states: sigmas and correlation times must be positive");
+  }
+  return Status::Ok();
+}
+
 Status InsGnssFilterOptions::Validate() const {
   BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(noise, "noise model"));
   if (!lever_arm_b_m.allFinite()) return Status::Error("lever arm: not finite");
@@ -68,6 +87,7 @@ Status InsGnssFilterOptions::Validate() const {
       !(gnss_std.velocity_std_mps > 0.0)) {
     return Status::Error("GNSS std fallback: must be positive");
   }
+  BRIDGENAV_RETURN_IF_ERROR(gnss_error.Validate());
   if (!(gating_probability > 0.0 && gating_probability <= 1.0)) {
     return Status::Error("gating probability: must be in (0, 1]");
   }
@@ -87,7 +107,7 @@ InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState
                      HoldsTurnOnOffset(options) ? initial.ba : Eigen::Vector3d::Zero()),
       propagator_(HoldsTurnOnOffset(options) ? WithoutBiases(initial) : initial, &offset_source_,
                   PropagatorOptions(options)),
-      P_(InitialP(options, P0)),
+      P_(WithGnssErrorStates(options, InitialP(options, P0))),
       qc_(BiasPsd(options)),
       decay_(PropagatorOptions(options).bias_decay),
       eta_(options.process_noise_scale),
@@ -123,6 +143,17 @@ void InsGnssFilter::ResetFromFix(const GnssSample& g, const GnssMeasurement& m) 
   P_.block<3, 3>(kVel, kVel) = m.has_velocity
                                    ? Eigen::Matrix3d(m.R.bottomRightCorner<3, 3>())
                                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * 100.0);
+  if (options_.gnss_error.enabled) {
+    // The fix's whole error is in the position block (m.R is the reported
+    // one here): the GNSS error state restarts at 0, uncorrelated.
+    gnss_err_.setZero();
+    P_.middleRows<3>(kGnssErr).setZero();
+    P_.middleCols<3>(kGnssErr).setZero();
+    for (int i = 0; i < 3; ++i) {
+      P_(kGnssErr + i, kGnssErr + i) =
+          options_.gnss_error.gm_sigma_m[i] * options_.gnss_error.gm_sigma_m[i];
+    }
+  }
   UpdateTotalCovariance();
   ++stats_.resets;
   // User-facing: `run` prints the count and the output marks the epoch.
@@ -152,9 +183,9 @@ void InsGnssFilter::UpdateTotalCovariance() {
   // P15 = T P T^T, T = [I_15 | (0; I_6)]: the c rows and columns are added to
   // the bias rows and columns.
   Eigen::Matrix<double, kAugStateDim, kErrorStateDim> A = P_.leftCols<kErrorStateDim>();
-  A.rightCols<6>() += P_.rightCols<6>();
+  A.rightCols<6>() += P_.middleCols<6>(kTurnOnBg);
   P15_ = A.topRows<kErrorStateDim>();
-  P15_.bottomRows<6>() += A.bottomRows<6>();
+  P15_.bottomRows<6>() += A.middleRows<6>(kTurnOnBg);
 }
 
 void InsGnssFilter::FlushCovariance() {
@@ -191,6 +222,16 @@ void InsGnssFilter::FlushCovariance() {
     B.middleRows<6>(kBg).setZero();
     const double dt = interval_dt_;
     Phi21.block<kErrorStateDim, 6>(0, kTurnOnBg) = B * dt + model.F * B * (0.5 * dt * dt);
+  }
+  if (options_.gnss_error.enabled) {
+    // Exact 1GMP discretisation; the estimate decays with its mean.
+    for (int i = 0; i < 3; ++i) {
+      const double a = std::exp(-interval_dt_ / options_.gnss_error.gm_tc_s[i]);
+      const double sigma = options_.gnss_error.gm_sigma_m[i];
+      Phi21(kGnssErr + i, kGnssErr + i) = a;
+      Qd21(kGnssErr + i, kGnssErr + i) = sigma * sigma * (1.0 - a * a);
+      gnss_err_[i] *= a;
+    }
   }
   PropagateCovariance(Phi21, Qd21, &P_);
   UpdateTotalCovariance();
@@ -241,6 +282,18 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   const NavState<double> x = state();  // with the total bias, for w_ib
   GnssMeasurement m = BuildGnssMeasurement(x, CurrentBodyRate(), g, options_.lever_arm_b_m,
                                            options_.gnss_std, options_.use_velocity);
+  // GNSS error states: the position error is s (g + w); R keeps the white
+  // part, the prediction gets s g_hat and H the column -s (see the header).
+  Eigen::Vector3d s_gnss = Eigen::Vector3d::Zero();
+  const GnssErrorStates& ge = options_.gnss_error;
+  if (ge.enabled) {
+    for (int i = 0; i < 3; ++i) {
+      const double nominal = std::hypot(ge.gm_sigma_m[i], ge.white_sigma_m[i]);
+      s_gnss[i] = std::sqrt(m.R(i, i)) / nominal;
+      m.R(i, i) = s_gnss[i] * s_gnss[i] * ge.white_sigma_m[i] * ge.white_sigma_m[i];
+      m.z(i) -= s_gnss[i] * gnss_err_[i];
+    }
+  }
   if (r_scale.size() == m.dim) {
     for (int i = 0; i < m.dim; ++i) m.R(i, i) *= r_scale[i];
   }
@@ -255,10 +308,15 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
       for (int j = 0; j < t.rows; ++j) m.R(t.row[i], t.row[j]) += cov(i, j);
     }
   }
+  MeasJacobianN<kAugStateDim> H21 = MeasJacobianN<kAugStateDim>::Zero(m.dim, kAugStateDim);
+  H21.leftCols<kErrorStateDim>() = m.H;
+  H21.middleCols<6>(kTurnOnBg) = m.H.middleCols<6>(kBg);
+  for (int i = 0; i < 3; ++i) H21(i, kGnssErr + i) = -s_gnss[i];
   UpdateReport report;
   report.dim = m.dim;
   report.z = m.z;
-  report.S = InnovationCovariance(P15_, m.H, m.R);
+  report.S = ge.enabled ? InnovationCovariance(P_, H21, m.R)
+                        : InnovationCovariance(P15_, m.H, m.R);
   report.nis = m.z.dot(report.S.ldlt().solve(m.z));
   report.gate = gate_[m.dim];
   const bool rejected = !(report.nis <= report.gate);
@@ -270,6 +328,12 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   const bool after_gap = g.t - t_last_accepted_ > options_.divergence_gap_s;
   if (consecutive_divergent_ >=
       (after_gap ? options_.divergence_count_after_gap : options_.divergence_count)) {
+    if (ge.enabled) {
+      // Reset to the fix with its whole reported error.
+      for (int i = 0; i < 3; ++i) {
+        m.R(i, i) += s_gnss[i] * s_gnss[i] * ge.gm_sigma_m[i] * ge.gm_sigma_m[i];
+      }
+    }
     ResetFromFix(g, m);
     consecutive_divergent_ = 0;
     t_last_accepted_ = g.t;
@@ -281,13 +345,11 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
     VLOG(1) << "GNSS at " << g.t << " rejected: NIS " << report.nis << " > " << report.gate;
     return report;
   }
-  MeasJacobianN<kAugStateDim> H21(m.dim, kAugStateDim);
-  H21.leftCols<kErrorStateDim>() = m.H;
-  H21.rightCols<6>() = m.H.middleCols<6>(kBg);
   const AugState dx = KalmanUpdate(m.z, H21, m.R, report.S, &P_);
   UpdateTotalCovariance();
   propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
   offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
+  gnss_err_ -= dx.segment<3>(kGnssErr);
   interval_start_ = propagator_.state();
   report.accepted = true;
   t_last_accepted_ = g.t;

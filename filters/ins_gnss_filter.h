@@ -70,12 +70,34 @@ enum class BiasModel {
 };
 
 // The filter's augmented error state: the 15 of core/nav_state.h plus the
-// turn-on bias constants dc_g, dc_a (kGaussMarkov only).
+// turn-on bias constants dc_g, dc_a (kGaussMarkov only) and the GNSS
+// position-error 1GMP dg_gnss (GnssErrorStates, off by default). Unused
+// rows stay zero and cost only flops.
 constexpr int kTurnOnBg = kErrorStateDim;
 constexpr int kTurnOnBa = kErrorStateDim + 3;
-constexpr int kAugStateDim = kErrorStateDim + 6;
+constexpr int kGnssErr = kErrorStateDim + 6;
+constexpr int kAugStateDim = kErrorStateDim + 9;
 using AugStateMatrix = Eigen::Matrix<double, kAugStateDim, kAugStateDim>;
 using AugState = Eigen::Matrix<double, kAugStateDim, 1>;
+
+// GNSS POSITION-ERROR STATES. A standalone receiver's position error is
+// time-correlated (multipath, ionosphere, ephemeris: ~1.5 m over ~60 s for
+// u-blox-7-like, sim/gnss_model.h), and a filter that takes it as white
+// reads its slow wander as IMU error. With `enabled` the error is modelled as
+// e = s (g + w) per ENU axis, as the simulator generates it: g a 1GMP of
+// sigma gm_sigma_m and correlation time gm_tc_s (3 states, estimated), w
+// white of white_sigma_m, and s = reported std / sqrt(gm_sigma^2 +
+// white_sigma^2) the receiver's own inflation (s = 1 at the nominal std; a
+// format without a reported std gives the fallback std). The position rows
+// of H get -s on g and R keeps the white part s^2 white_sigma^2. Velocity
+// errors stay white.
+struct GnssErrorStates {
+  bool enabled = false;
+  Eigen::Vector3d gm_sigma_m = Eigen::Vector3d(1.5, 1.5, 3.0);     // ENU
+  Eigen::Vector3d gm_tc_s = Eigen::Vector3d::Constant(60.0);       // ENU
+  Eigen::Vector3d white_sigma_m = Eigen::Vector3d(0.7, 0.7, 1.4);  // ENU
+  Status Validate() const;
+};
 
 struct InsGnssFilterOptions {
   ImuNoiseModel noise;  // white noise + one 1GMP per axis (body RFU)
@@ -85,6 +107,7 @@ struct InsGnssFilterOptions {
   bool second_order = false;
   Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();  // l_ba_b, RFU [m]
   GnssStdFallback gnss_std;
+  GnssErrorStates gnss_error;
   bool use_velocity = true;           // GNSS velocity updates when the sample has one
   double gating_probability = 0.999;  // chi-square gate on the NIS; 1 = no gate
   double covariance_interval_s = 0.1; // 0 = every propagation step (10x slower)
@@ -142,8 +165,12 @@ class InsGnssFilter {
   NavState<double> state() const;
   // Covariance of the 15 error states of state() (total biases).
   const ErrorStateMatrix& covariance() const { return P15_; }
-  // The augmented covariance (turn-on constants in rows 15..20).
+  // The augmented covariance (turn-on constants in rows 15..20, the GNSS
+  // position-error states in rows 21..23).
   const AugStateMatrix& augmented_covariance() const { return P_; }
+  // The GNSS position-error estimate g (ENU, at the nominal std) [m]; zero
+  // without GnssErrorStates.
+  const Eigen::Vector3d& gnss_error_estimate() const { return gnss_err_; }
   const InsGnssFilterStats& stats() const { return stats_; }
   const ImuPropagatorStats& imu_stats() const { return propagator_.stats(); }
 
@@ -202,6 +229,7 @@ class InsGnssFilter {
   double dt_last_ = 0.0, dt_prev_ = 0.0;
   double gate_[kMaxMeasDim + 1];
   InsGnssFilterStats stats_;
+  Eigen::Vector3d gnss_err_ = Eigen::Vector3d::Zero();  // g of GnssErrorStates
 };
 
 }  // namespace bridgenav::filters

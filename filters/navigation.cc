@@ -58,6 +58,12 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   if (c.gnss.position_std_source == GnssStdSource::kHdop) {
     o.filter.gnss_std.hdop_uere_m = c.gnss.uere_m;
   }
+  o.filter.gnss_error.enabled = c.gnss.error_states;
+  for (int i = 0; i < 3; ++i) {
+    o.filter.gnss_error.gm_sigma_m[i] = c.gnss.error_gm_sigma_enu_m[i];
+    o.filter.gnss_error.gm_tc_s[i] = c.gnss.error_gm_correlation_time_s[i];
+    o.filter.gnss_error.white_sigma_m[i] = c.gnss.error_white_sigma_enu_m[i];
+  }
   o.filter.gating_probability = c.filter.gating_probability;
   o.filter.covariance_interval_s = c.filter.covariance_interval_s;
   o.filter.process_noise_scale = c.noise.process_noise_scale;

@@ -9,6 +9,13 @@
 // from a normal law whose sigma is the P0 of the turn-on states, no
 // quantisation, white GNSS errors whose std the fixes report, and an
 // initial error drawn from P0.
+//
+// GNSS position-error states (GnssErrorStates): with the receiver's
+// time-correlated error (1GMP 1.5/1.5/3 m, 60 s, plus white 0.7/0.7/1.4 m,
+// the u-blox-7-like split, reporting the total std), the filter with the
+// three 1GMP states stays consistent, and the filter that takes the error as
+// white with the reported std does not (its position averages the
+// correlated error away).
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -43,6 +50,17 @@ sim::GnssErrorProfile WhiteGnss() {
   return g;
 }
 
+sim::GnssErrorProfile GmGnss() {
+  sim::GnssErrorProfile g = sim::ZeroGnssErrorProfile();
+  g.gm_sigma_m = Eigen::Vector3d(1.5, 1.5, 3.0);
+  g.gm_tc_s = Eigen::Vector3d::Constant(60.0);
+  g.white_sigma_m = Eigen::Vector3d(0.7, 0.7, 1.4);
+  g.vel_white_sigma_mps = Eigen::Vector3d::Constant(0.05);
+  return g;
+}
+
+enum class GnssCase { kWhite, kGmWithStates, kGmTakenAsWhite };
+
 struct Epoch {
   double nees = 0.0;
   bool in_outage = false;
@@ -63,11 +81,13 @@ ErrorState Sample(const ErrorStateMatrix& P, std::mt19937_64* rng) {
   return e;
 }
 
-RunStats RunOnce(int seed, bool second_order) {
+RunStats RunOnce(int seed, bool second_order, GnssCase gnss_case) {
   const sim::ImuErrorProfile profile = MatchedProfile();
   const sim::Scenario scenario = sim::FreewayScenario();
-  const sim::SimulationResult r =
-      sim::RunSimulation(scenario, profile, WhiteGnss(), seed, /*keep_imu_error_components=*/true);
+  const sim::GnssErrorProfile gnss_profile =
+      gnss_case == GnssCase::kWhite ? WhiteGnss() : GmGnss();
+  const sim::SimulationResult r = sim::RunSimulation(scenario, profile, gnss_profile, seed,
+                                                     /*keep_imu_error_components=*/true);
   const sim::ImuErrorComponents& c = r.imu_errors;
   const double rate = r.truth.imu_rate_hz;
   const double t0 = r.truth.states.front().t;
@@ -86,6 +106,12 @@ RunStats RunOnce(int seed, bool second_order) {
   o.second_order = second_order;
   o.gating_probability = 1.0;  // no gate: every innovation counts in the NIS
   o.covariance_interval_s = 0.1;
+  if (gnss_case == GnssCase::kGmWithStates) {
+    o.gnss_error.enabled = true;
+    o.gnss_error.gm_sigma_m = gnss_profile.gm_sigma_m;
+    o.gnss_error.gm_tc_s = gnss_profile.gm_tc_s;
+    o.gnss_error.white_sigma_m = gnss_profile.white_sigma_m;
+  }
   ErrorState sigma;
   const double g_to = sim::TurnOnBiasSigma(profile, profile.gyro);
   const double a_to = sim::TurnOnBiasSigma(profile, profile.accel);
@@ -130,9 +156,9 @@ struct Summary {
   double frac_in_band = 0.0;  // epochs whose 50-run average NEES is in the band
 };
 
-Summary RunMonteCarlo(bool second_order) {
+Summary RunMonteCarlo(bool second_order, GnssCase gnss_case = GnssCase::kWhite) {
   std::vector<RunStats> runs;
-  for (int s = 1; s <= kRuns; ++s) runs.push_back(RunOnce(s, second_order));
+  for (int s = 1; s <= kRuns; ++s) runs.push_back(RunOnce(s, second_order, gnss_case));
   Summary sum;
   const size_t n_ep = runs.front().epochs.size();
   const double lo = ChiSquareQuantile(kRuns * kErrorStateDim, 0.025) / kRuns;
@@ -160,9 +186,10 @@ Summary RunMonteCarlo(bool second_order) {
     count += r.nis_count;
   }
   sum.anis = nis / count;
-  std::printf("%s over %d runs: ANEES %.2f with GNSS, %.2f in outages (band [%.2f, %.2f] per "
+  const char* kCase[] = {"white GNSS", "GM GNSS, error states", "GM GNSS taken as white"};
+  std::printf("%s, %s, over %d runs: ANEES %.2f with GNSS, %.2f in outages (band [%.2f, %.2f] per "
               "epoch), %.0f%% of epochs in the band; ANIS %.3f (dim %d)\n",
-              second_order ? "SOEKF" : "EKF", kRuns, sum.anees_gnss, sum.anees_outage, lo, hi,
+              second_order ? "SOEKF" : "EKF", kCase[static_cast<int>(gnss_case)], kRuns, sum.anees_gnss, sum.anees_outage, lo, hi,
               100.0 * sum.frac_in_band, sum.anis, runs.front().nis_dim);
   return sum;
 }
@@ -193,6 +220,17 @@ TEST(FilterConsistencyTest, EkfNeesAndNisInsideTheirBands) { ExpectConsistent(Ru
 
 TEST(FilterConsistencyTest, SoekfNeesAndNisInsideTheirBands) {
   ExpectConsistent(RunMonteCarlo(true));
+}
+
+TEST(FilterConsistencyTest, GnssErrorStatesConsistentWithCorrelatedGnssErrors) {
+  ExpectConsistent(RunMonteCarlo(false, GnssCase::kGmWithStates));
+}
+
+TEST(FilterConsistencyTest, CorrelatedGnssErrorTakenAsWhiteIsInconsistent) {
+  // The same drives without the states: the ANEES with GNSS leaves the band.
+  const Summary s = RunMonteCarlo(false, GnssCase::kGmTakenAsWhite);
+  const double hi = ChiSquareQuantile(kRuns * kErrorStateDim, 0.975) / kRuns;
+  EXPECT_GT(s.anees_gnss, hi);
 }
 
 }  // namespace
