@@ -16,8 +16,12 @@
 //   true-nav    the true position, velocity and attitude, the filter's biases;
 //   true-bias   the filter's position, velocity and attitude, the true total
 //               IMU bias at the outage start (turn-on + both coloured terms);
-//   oracle      the true state and the true bias at the start, held constant:
-//               the best any causal filter can start with;
+//   oracle-hold the true state and the true bias at the start, held constant;
+//   oracle      the true state, and the IMU corrected by the best causal
+//               prediction of the bias from its true value at the start: the
+//               turn-on bias plus each coloured term decaying with its own
+//               correlation time (the conditional mean of a 1GMP). What no
+//               causal filter can beat on average;
 //   white-only  the true state, the IMU corrected by the true bias history:
 //               the drift of the white noise (and quantisation) alone.
 // Printed: the horizontal RMSE over the outage [m] of the solution itself and
@@ -83,17 +87,34 @@ Eigen::Vector3d AttitudeError(const NavState<double>& est, const NavState<double
 
 // Free-inertial from `x0` over the IMU samples after x0.t up to t_end; the
 // horizontal RMSE against the truth at the samples' times (every 10th).
-// `bias_history` subtracts the true bias of every sample instead.
+// `bias_history` subtracts the true bias of every sample instead; with
+// `predict` the prediction from the sample at x0.t (k0) of the profile's
+// correlation times.
 StatusOr<double> FreeInertialRmse(const NavState<double>& x0, double t_end,
                                   const std::vector<ImuSample>& imu,
                                   const sim::SimulatedTruth& truth,
-                                  const sim::ImuErrorComponents* bias_history) {
+                                  const sim::ImuErrorComponents* bias_history,
+                                  const sim::ImuErrorProfile* predict = nullptr, size_t k0 = 0) {
   std::vector<ImuSample> seg;
   for (size_t k = 0; k < imu.size(); ++k) {
     if (imu[k].t <= x0.t + 1e-9) continue;
     if (imu[k].t > t_end + 1e-9) break;
     ImuSample s = imu[k];
-    if (bias_history) {
+    if (bias_history && predict) {
+      const sim::ImuErrorComponents& c = *bias_history;
+      const double dt = imu[k].t - imu[k0].t;
+      auto decay = [dt](const Eigen::Vector3d& tc) {
+        return Eigen::Vector3d((-dt / tc.array()).exp());
+      };
+      const Eigen::Vector3d bg =
+          c.gyro_turn_on + c.gyro_gm[k0].cwiseProduct(decay(predict->gyro.gm_tc_s)) +
+          c.gyro_gm2[k0].cwiseProduct(decay(predict->gyro.gm2_tc_s));
+      const Eigen::Vector3d ba =
+          c.accel_turn_on + c.accel_gm[k0].cwiseProduct(decay(predict->accel.gm_tc_s)) +
+          c.accel_gm2[k0].cwiseProduct(decay(predict->accel.gm2_tc_s));
+      s.dtheta -= bg * s.dt;
+      s.dvel -= ba * s.dt;
+    } else if (bias_history) {
       const Eigen::Vector3d bg = bias_history->gyro_turn_on + bias_history->gyro_gm[k] +
                                  bias_history->gyro_gm2[k];
       const Eigen::Vector3d ba = bias_history->accel_turn_on + bias_history->accel_gm[k] +
@@ -137,8 +158,9 @@ Status Run(const Args& a) {
   }
   config = compare::SimulationRunConfig(config, setup);
   const std::vector<TimeWindow> outages = scenario.AbsoluteOutages();
-  const char* kRows[] = {"solution", "filter", "true-nav", "true-bias", "oracle", "white-only"};
-  constexpr int kNumRows = 6;
+  const char* kRows[] = {"solution", "filter",  "true-nav",  "true-bias",
+                         "oracle-hold", "oracle", "white-only"};
+  constexpr int kNumRows = 7;
   std::vector<std::vector<double>> sums(kNumRows, std::vector<double>(outages.size(), 0.0));
   int seeds = 0;
   for (int seed = a.seed_first; seed <= a.seed_last; ++seed) {
@@ -165,9 +187,9 @@ Status Run(const Args& a) {
                                })
             .status());
     std::printf("seed %d\n", seed);
-    std::printf("%-3s %8s %8s %8s %8s %8s %8s | %6s %6s %6s %7s %7s %6s\n", "#",
-                kRows[0], kRows[1], kRows[2], kRows[3], kRows[4], kRows[5], "dv_h", "tilt",
-                "head", "dbg_h", "dbg_u", "dba_h");
+    std::printf("%-3s %8s %8s %8s %9s %11s %8s %10s | %6s %6s %6s %7s %7s %6s\n", "#",
+                kRows[0], kRows[1], kRows[2], kRows[3], kRows[4], kRows[5], kRows[6], "dv_h",
+                "tilt", "head", "dbg_h", "dbg_u", "dba_h");
     for (size_t i = 0; i < outages.size(); ++i) {
       const TimeWindow& w = outages[i];
       // Last accepted epoch before the outage and the filter state there.
@@ -224,14 +246,18 @@ Status Run(const Args& a) {
         BRIDGENAV_ASSIGN_OR_RETURN(rmse[j + 1],
                                    FreeInertialRmse(*starts[j], w.end, r.imu, r.truth, nullptr));
       }
-      BRIDGENAV_ASSIGN_OR_RETURN(rmse[5],
+      BRIDGENAV_ASSIGN_OR_RETURN(rmse[5], FreeInertialRmse(bare, w.end, r.imu, r.truth,
+                                                           &r.imu_errors, &setup.imu_profile, k));
+      BRIDGENAV_ASSIGN_OR_RETURN(rmse[6],
                                  FreeInertialRmse(bare, w.end, r.imu, r.truth, &r.imu_errors));
       for (int j = 0; j < kNumRows; ++j) sums[j][i] += rmse[j];
       const Eigen::Vector3d att = AttitudeError(xf, xt) * kRadToDeg;
       const Eigen::Vector3d dbg_n = xf.q_nb * (xf.bg - bg) * kRadToDeg * 3600.0;
       const Eigen::Vector3d dba_n = xf.q_nb * (xf.ba - ba) / kStandardGravity * 1e3;
-      std::printf("%-3zu %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f | %6.3f %6.3f %6.2f %7.2f %7.2f %6.2f\n",
-                  i + 1, rmse[0], rmse[1], rmse[2], rmse[3], rmse[4], rmse[5],
+      std::printf(
+          "%-3zu %8.1f %8.1f %8.1f %9.1f %11.1f %8.1f %10.1f | %6.3f %6.3f %6.2f %7.2f %7.2f "
+          "%6.2f\n",
+          i + 1, rmse[0], rmse[1], rmse[2], rmse[3], rmse[4], rmse[5], rmse[6],
                   (xf.v_n - xt.v_n).head<2>().norm(), att.head<2>().norm(), att[2],
                   dbg_n.head<2>().norm(), dbg_n[2], dba_n.head<2>().norm());
     }

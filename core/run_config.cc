@@ -156,6 +156,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("divergence_count", c.filter.divergence_count);
   v("divergence_count_after_gap", c.filter.divergence_count_after_gap);
   v("divergence_gap_s", c.filter.divergence_gap_s);
+  v("divergence_inflation_max", c.filter.divergence_inflation_max);
   v.Section("fis");
   v("window_epochs", c.fis.window_epochs);
   v("rule_file", c.fis.rule_file);
@@ -375,6 +376,7 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.AtLeast(c.filter.divergence_count, 1, "filter", "divergence_count");
   k.AtLeast(c.filter.divergence_count_after_gap, 1, "filter", "divergence_count_after_gap");
   k.Positive(c.filter.divergence_gap_s, "filter", "divergence_gap_s");
+  k.NonNegative(c.filter.divergence_inflation_max, "filter", "divergence_inflation_max");
   k.AtLeast(c.fis.window_epochs, 2, "fis", "window_epochs");
   k.Require(!c.fis.rule_file.empty(), "fis", "rule_file", "must not be empty");
   k.ScaleBounds(c.fis.mu_min, c.fis.mu_max, "fis", "mu_min", "mu_max");

@@ -156,6 +156,7 @@ struct RunConfig {
     int divergence_count = 10;
     int divergence_count_after_gap = 2;
     double divergence_gap_s = 10.0;
+    double divergence_inflation_max = 100.0;
   };
   struct Fis {
     int window_epochs = 20;

@@ -41,6 +41,12 @@ void PropagateCovariance(const SquareMatrix<N>& Phi, const SquareMatrix<N>& Qd,
   Symmetrize(P);
 }
 
+// P = lambda P (lambda >= 1): a fading factor that keeps every correlation.
+template <int N>
+void ScaleCovariance(double lambda, SquareMatrix<N>* P) {
+  *P *= lambda;
+}
+
 // Innovation covariance S = H P H^T + R.
 template <int N>
 MeasMatrix InnovationCovariance(const SquareMatrix<N>& P, const MeasJacobianN<N>& H,

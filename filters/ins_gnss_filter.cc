@@ -94,7 +94,8 @@ Status InsGnssFilterOptions::Validate() const {
   if (!(covariance_interval_s >= 0.0)) return Status::Error("covariance interval: must be >= 0");
   if (!(process_noise_scale > 0.0)) return Status::Error("process noise scale: must be > 0");
   if (!(divergence_nis_threshold > 0.0) || divergence_count < 1 ||
-      divergence_count_after_gap < 1 || !(divergence_gap_s > 0.0)) {
+      divergence_count_after_gap < 1 || !(divergence_gap_s > 0.0) ||
+      !(divergence_inflation_max >= 0.0)) {
     return Status::Error("divergence: threshold and gap must be > 0 and counts >= 1");
   }
   return Status::Ok();
@@ -326,8 +327,26 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
     consecutive_divergent_ = 0;
   }
   const bool after_gap = g.t - t_last_accepted_ > options_.divergence_gap_s;
-  if (consecutive_divergent_ >=
-      (after_gap ? options_.divergence_count_after_gap : options_.divergence_count)) {
+  const bool divergent =
+      consecutive_divergent_ >=
+      (after_gap ? options_.divergence_count_after_gap : options_.divergence_count);
+  const double lambda = report.nis / m.dim;
+  bool inflated = false;
+  if (divergent && after_gap && lambda <= options_.divergence_inflation_max) {
+    // After an outage the drift exceeded P: inflate P so this innovation is
+    // consistent (NIS ~ dim) and update, keeping the correlations between
+    // the position/velocity error and the attitude and biases that a reset
+    // would clear (see the header).
+    ScaleCovariance(lambda, &P_);
+    UpdateTotalCovariance();
+    report.S = ge.enabled ? InnovationCovariance(P_, H21, m.R)
+                          : InnovationCovariance(P15_, m.H, m.R);
+    consecutive_divergent_ = 0;
+    ++stats_.resets;
+    ++stats_.inflations;
+    report.reset = true;
+    inflated = true;
+  } else if (divergent) {
     if (ge.enabled) {
       // Reset to the fix with its whole reported error.
       for (int i = 0; i < 3; ++i) {
@@ -340,7 +359,7 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
     report.reset = true;
     return report;
   }
-  if (rejected) {
+  if (rejected && !inflated) {
     ++stats_.rejected;
     VLOG(1) << "GNSS at " << g.t << " rejected: NIS " << report.nis << " > " << report.gate;
     return report;

@@ -118,6 +118,10 @@ struct InsGnssFilterOptions {
   // consecutive divergent epochs declare divergence.
   int divergence_count_after_gap = 2;
   double divergence_gap_s = 10.0;
+  // Divergence after a gap: inflate P by lambda = NIS / dim and update when
+  // lambda <= divergence_inflation_max (stds x 10 at 100), else re-initialise
+  // from the fix; 0 = always re-initialise (the first version).
+  double divergence_inflation_max = 100.0;
   Status Validate() const;
 };
 
@@ -126,7 +130,8 @@ struct InsGnssFilterStats {
   int64_t updates = 0;      // accepted
   int64_t rejected = 0;     // failed the gate
   int64_t covariance_steps = 0;
-  int64_t resets = 0;       // re-initialisations after divergence
+  int64_t resets = 0;       // re-initialisations after divergence (inflations included)
+  int64_t inflations = 0;   // of which covariance inflations after an outage
   double max_accepted_nis = 0.0;
 };
 
@@ -142,6 +147,7 @@ struct UpdateReport {
 
 class InsGnssFilter {
  public:
+
   // `imu` is not owned; P0 in the error-state order of conventions.h (its
   // bias block is the turn-on uncertainty).
   InsGnssFilter(const InsGnssFilterOptions& options, const NavState<double>& initial,

@@ -71,6 +71,7 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.filter.divergence_count = c.filter.divergence_count;
   o.filter.divergence_count_after_gap = c.filter.divergence_count_after_gap;
   o.filter.divergence_gap_s = c.filter.divergence_gap_s;
+  o.filter.divergence_inflation_max = c.filter.divergence_inflation_max;
   BRIDGENAV_RETURN_IF_ERROR(o.filter.Validate());
   switch (c.init.mode) {
     case InitMode::kAuto: o.init.method = InitMethod::kAuto; break;

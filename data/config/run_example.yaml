@@ -48,6 +48,7 @@ filter:
   divergence_count: 10          # consecutive divergent epochs before a reset
   divergence_count_after_gap: 2 # the same after divergence_gap_s without an accepted update
   divergence_gap_s: 10          # [s]
+  divergence_inflation_max: 100 # after a gap: inflate P by NIS/dim up to this and update; 0 = reset
 
 fis:
   window_epochs: 20       # D, innovation window [epochs] (>= 2)

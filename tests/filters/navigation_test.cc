@@ -129,15 +129,19 @@ TEST(NavigationTest, DowntownDriveWithStaticAlignment) {
 // rejected epochs the filter re-initialises position and velocity from the
 // fix, counts it, marks the output epoch `filter-reset`, and then follows the
 // shifted fixes.
+// A jump whose NIS / dim after the 30 s gap lies in (gate / dim, 100].
+constexpr double kModerateJumpM = 30.0;
+
 struct DivergenceRun {
   NavigationSummary summary;
   std::vector<TrajectoryPoint> resets;
   double last_err = 0.0;
 };
 
-// From t_jump on every fix is 200 m north of the truth; fixes in
+// From t_jump on every fix is jump_m north of the truth; fixes in
 // [t_jump - gap_s, t_jump) are removed (an outage before the jump).
-DivergenceRun RunWithJump(double jump_after_s, double gap_s) {
+DivergenceRun RunWithJump(double jump_after_s, double gap_s, double jump_m = 200.0,
+                          double inflation_max = 100.0) {
   sim::Scenario sc = sim::FreewayScenario();
   sc.outages.clear();
   const sim::SimulationResult r = sim::RunSimulation(sc, sim::ZeroImuErrorProfile(),
@@ -150,7 +154,7 @@ DivergenceRun RunWithJump(double jump_after_s, double gap_s) {
   }
   gnss = kept;
   for (GnssSample& g : gnss) {
-    if (g.t >= t_jump) g.lla = OffsetLla(g.lla, Eigen::Vector3d(0.0, 200.0, 0.0));
+    if (g.t >= t_jump) g.lla = OffsetLla(g.lla, Eigen::Vector3d(0.0, jump_m, 0.0));
     g.pos_std = Eigen::Vector3d(0.5, 0.5, 1.0);
     g.vel_std = Eigen::Vector3d::Constant(0.05);
   }
@@ -158,6 +162,7 @@ DivergenceRun RunWithJump(double jump_after_s, double gap_s) {
   NavigationOptions o = SolutionOptions(Solution::kEkf, sim::TrueNoiseModel(sim::MicroIbbLikeProfile()));
   o.init.method = InitMethod::kReference;
   o.output_interval_s = 1.0;
+  o.filter.divergence_inflation_max = inflation_max;
   DivergenceRun out;
   std::vector<TrajectoryPoint>& resets = out.resets;
   double& last_err = out.last_err;
@@ -166,7 +171,7 @@ DivergenceRun RunWithJump(double jump_after_s, double gap_s) {
       RunNavigation(o, &src, gnss, &reference, [&](const TrajectoryPoint& p) {
         if (p.source == SolutionSource::kFilterReset) resets.push_back(p);
         const Eigen::Vector3d shifted =
-            OffsetLla(r.truth.Interpolate(p.state.t).lla, Eigen::Vector3d(0.0, 200.0, 0.0));
+            OffsetLla(r.truth.Interpolate(p.state.t).lla, Eigen::Vector3d(0.0, jump_m, 0.0));
         last_err = EnuDifference(shifted, p.state.lla).head<2>().norm();
         return Status::Ok();
       }).value();
@@ -192,6 +197,27 @@ TEST(NavigationTest, AfterAnOutageTwoDivergentEpochsReset) {
   ASSERT_EQ(d.resets.size(), 1u);
   EXPECT_NEAR(d.resets[0].state.t - d.summary.t_start, 300.0 + 1.0, 1.0);
   EXPECT_LT(d.last_err, 1.0);
+  // 200 m after 30 s: NIS / dim far above divergence_inflation_max.
+  EXPECT_EQ(d.summary.filter.inflations, 0);
+}
+
+// A smaller jump after the same outage: lambda = NIS / dim is at most
+// divergence_inflation_max, so the second divergent epoch inflates P and is
+// used (counted as a reset, marked in the output, no fix rejected after it),
+// and the solution then follows the shifted fixes. With inflation off the
+// same run re-initialises instead.
+TEST(NavigationTest, AfterAnOutageAModerateJumpInflatesTheCovariance) {
+  const DivergenceRun d = RunWithJump(300.0, 30.0, kModerateJumpM);
+  EXPECT_EQ(d.summary.filter.inflations, 1);
+  EXPECT_EQ(d.summary.filter.resets, 1);
+  EXPECT_EQ(d.summary.filter.rejected, 1);
+  ASSERT_EQ(d.resets.size(), 1u);
+  EXPECT_NEAR(d.resets[0].state.t - d.summary.t_start, 300.0 + 1.0, 1.0);
+  EXPECT_LT(d.last_err, 1.0);
+  const DivergenceRun off = RunWithJump(300.0, 30.0, kModerateJumpM, 0.0);
+  EXPECT_EQ(off.summary.filter.inflations, 0);
+  EXPECT_EQ(off.summary.filter.resets, 1);
+  EXPECT_LT(off.last_err, 1.0);
 }
 
 }  // namespace
