@@ -154,7 +154,7 @@ struct RunConfig {
     double covariance_interval_s = 0.1;
     double divergence_nis_threshold = 100.0;
     int divergence_count = 10;
-    int divergence_count_after_gap = 2;
+    int divergence_count_after_gap = 1;
     double divergence_gap_s = 10.0;
     double divergence_inflation_max = 100.0;
   };

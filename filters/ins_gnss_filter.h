@@ -18,7 +18,8 @@
 // b = c + g: a random constant c (the turn-on bias, initial estimate from the
 // alignment, covariance the P0 bias block) plus the 1GMP g of the noise
 // model (eq. 22; starts at 0 with its stationary variance sigma^2). The
-// filter carries both: 21 error states [dr dv psi dg_g dg_a dc_g dc_a], the
+// filter carries both: 21 error states [dr dv psi dg_g dg_a dc_g dc_a] (24
+// with the GNSS error states below), the
 // state the mechanization sees holds g and the IMU is compensated by c
 // before the propagator. Holding c fixed at the alignment value (the first
 // version) left the accelerometer turn-on bias unmodelled: on the simulated
@@ -41,11 +42,19 @@
 // divergent epochs the filter re-initialises position and velocity from the
 // GNSS fix (attitude and biases kept), with their covariance set from R and
 // their cross-covariances cleared, counts it and logs it. When no update was
-// accepted for divergence_gap_s (the first fixes after an outage)
-// divergence_count_after_gap (2) epochs suffice: on the simulated freeway,
+// accepted for divergence_gap_s (the first fixes after an outage) fewer,
+// divergence_count_after_gap, epochs suffice: on the simulated freeway,
 // seed 19, the 180 s outage ends 6 km off and the 10 rejected fixes before
-// the reset made the RMS outside outages 1075 m (478 m with 3, 335 m with 2;
-// two, so that one outlier after an outage does not move the solution).
+// the reset made the RMS outside outages 1075 m (478 m with 3, 335 m with 2).
+// The default is 1 with the fading factor below: rejecting the first fix
+// after a long outage costs a second at the full drift (the downtown drive,
+// docs/filters.md), and an outlier there moves an inflated P, not a reset.
+// After a gap the filter first tries a fading factor: when lambda = NIS / dim
+// <= divergence_inflation_max it multiplies P by lambda (ScaleCovariance,
+// every correlation kept) and uses the fix; the position/velocity error then
+// also corrects the attitude and biases through the cross-covariances a
+// reset clears. Beyond the bound (far outside the linear error model) it
+// re-initialises. Counted as a reset (stats().inflations of them).
 #ifndef BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 #define BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 
@@ -116,7 +125,7 @@ struct InsGnssFilterOptions {
   int divergence_count = 10;
   // After divergence_gap_s without an accepted update (an outage), fewer
   // consecutive divergent epochs declare divergence.
-  int divergence_count_after_gap = 2;
+  int divergence_count_after_gap = 1;
   double divergence_gap_s = 10.0;
   // Divergence after a gap: inflate P by lambda = NIS / dim and update when
   // lambda <= divergence_inflation_max (stds x 10 at 100), else re-initialise

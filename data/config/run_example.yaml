@@ -46,7 +46,7 @@ filter:
   covariance_interval_s: 0.1    # covariance propagation interval [s]; 0 = every IMU sample (10x slower, build/bench/filter_bench)
   divergence_nis_threshold: 100 # NIS above which an epoch counts as divergent
   divergence_count: 10          # consecutive divergent epochs before a reset
-  divergence_count_after_gap: 2 # the same after divergence_gap_s without an accepted update
+  divergence_count_after_gap: 1 # the same after divergence_gap_s without an accepted update
   divergence_gap_s: 10          # [s]
   divergence_inflation_max: 100 # after a gap: inflate P by NIS/dim up to this and update; 0 = reset
 

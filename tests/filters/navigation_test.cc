@@ -141,7 +141,7 @@ struct DivergenceRun {
 // From t_jump on every fix is jump_m north of the truth; fixes in
 // [t_jump - gap_s, t_jump) are removed (an outage before the jump).
 DivergenceRun RunWithJump(double jump_after_s, double gap_s, double jump_m = 200.0,
-                          double inflation_max = 100.0) {
+                          double inflation_max = 100.0, int count_after_gap = 2) {
   sim::Scenario sc = sim::FreewayScenario();
   sc.outages.clear();
   const sim::SimulationResult r = sim::RunSimulation(sc, sim::ZeroImuErrorProfile(),
@@ -163,6 +163,7 @@ DivergenceRun RunWithJump(double jump_after_s, double gap_s, double jump_m = 200
   o.init.method = InitMethod::kReference;
   o.output_interval_s = 1.0;
   o.filter.divergence_inflation_max = inflation_max;
+  o.filter.divergence_count_after_gap = count_after_gap;
   DivergenceRun out;
   std::vector<TrajectoryPoint>& resets = out.resets;
   double& last_err = out.last_err;
@@ -218,6 +219,14 @@ TEST(NavigationTest, AfterAnOutageAModerateJumpInflatesTheCovariance) {
   EXPECT_EQ(off.summary.filter.inflations, 0);
   EXPECT_EQ(off.summary.filter.resets, 1);
   EXPECT_LT(off.last_err, 1.0);
+  // The default divergence_count_after_gap = 1: the first fix after the gap
+  // is inflated and used, none rejected.
+  const DivergenceRun first = RunWithJump(300.0, 30.0, kModerateJumpM, 100.0, 1);
+  EXPECT_EQ(first.summary.filter.inflations, 1);
+  EXPECT_EQ(first.summary.filter.rejected, 0);
+  ASSERT_EQ(first.resets.size(), 1u);
+  EXPECT_NEAR(first.resets[0].state.t - first.summary.t_start, 300.0, 1.0);
+  EXPECT_LT(first.last_err, 1.0);
 }
 
 }  // namespace
