@@ -185,7 +185,11 @@ Status Run() {
   if (s.filter.resets > 0) {
     std::cerr << "warning: " << config.gnss.file << ": the filter diverged " << s.filter.resets
               << " time(s) (fixes rejected by the gate in a row) and was re-initialised from "
-                 "the GNSS fix; those output epochs have source=filter-reset\n";
+                 "the GNSS fix ("
+              << s.filter.inflations
+              << " of them after an outage by inflating its covariance, "
+                 "filter.divergence_inflation_max); those output epochs have "
+                 "source=filter-reset\n";
   }
   if (!reference.empty()) {
     // Per-outage errors against the reference.
