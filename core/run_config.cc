@@ -191,6 +191,10 @@ void VisitSchema(Config& c, Visitor& v) {
   v("vertical_std_ratio", c.gnss.vertical_std_ratio);
   v("velocity_std_mps", c.gnss.velocity_std_mps);
   v("outages_file", c.gnss.outages_file);
+  v("error_states", c.gnss.error_states);
+  v("error_gm_sigma_enu_m", c.gnss.error_gm_sigma_enu_m);
+  v("error_gm_correlation_time_s", c.gnss.error_gm_correlation_time_s);
+  v("error_white_sigma_enu_m", c.gnss.error_white_sigma_enu_m);
   v.Section("sensor");
   v("lever_arm_m", c.sensor.lever_arm_m);
   v("mounting_rpy_deg", c.sensor.mounting_rpy_deg);
@@ -212,6 +216,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("divergence_count", c.filter.divergence_count);
   v("divergence_count_after_gap", c.filter.divergence_count_after_gap);
   v("divergence_gap_s", c.filter.divergence_gap_s);
+  v("divergence_inflation_max", c.filter.divergence_inflation_max);
   v.Section("fis");
   v("window_epochs", c.fis.window_epochs);
   v("rule_file", c.fis.rule_file);
@@ -449,6 +454,9 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.gnss.uere_m, "gnss", "uere_m");
   k.Positive(c.gnss.vertical_std_ratio, "gnss", "vertical_std_ratio");
   k.Positive(c.gnss.velocity_std_mps, "gnss", "velocity_std_mps");
+  k.Positive(c.gnss.error_gm_sigma_enu_m, "gnss", "error_gm_sigma_enu_m");
+  k.Positive(c.gnss.error_gm_correlation_time_s, "gnss", "error_gm_correlation_time_s");
+  k.Positive(c.gnss.error_white_sigma_enu_m, "gnss", "error_white_sigma_enu_m");
   k.Finite(c.sensor.lever_arm_m, "sensor", "lever_arm_m");
   k.Finite(c.sensor.mounting_rpy_deg, "sensor", "mounting_rpy_deg");
   k.Require(std::isfinite(c.sensor.imu_time_offset_s), "sensor", "imu_time_offset_s",
@@ -468,6 +476,7 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.AtLeast(c.filter.divergence_count, 1, "filter", "divergence_count");
   k.AtLeast(c.filter.divergence_count_after_gap, 1, "filter", "divergence_count_after_gap");
   k.Positive(c.filter.divergence_gap_s, "filter", "divergence_gap_s");
+  k.NonNegative(c.filter.divergence_inflation_max, "filter", "divergence_inflation_max");
   k.AtLeast(c.fis.window_epochs, 2, "fis", "window_epochs");
   k.Require(!c.fis.rule_file.empty(), "fis", "rule_file", "must not be empty");
   k.ScaleBounds(c.fis.mu_min, c.fis.mu_max, "fis", "mu_min", "mu_max");

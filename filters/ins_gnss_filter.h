@@ -18,7 +18,8 @@
 // b = c + g: a random constant c (the turn-on bias, initial estimate from the
 // alignment, covariance the P0 bias block) plus the 1GMP g of the noise
 // model (eq. 22; starts at 0 with its stationary variance sigma^2). The
-// filter carries both: 21 error states [dr dv psi dg_g dg_a dc_g dc_a], the
+// filter carries both: 21 error states [dr dv psi dg_g dg_a dc_g dc_a] (24
+// with the GNSS error states below), the
 // state the mechanization sees holds g and the IMU is compensated by c
 // before the propagator. Holding c fixed at the alignment value (the first
 // version) left the accelerometer turn-on bias unmodelled: on the simulated
@@ -41,11 +42,19 @@
 // divergent epochs the filter re-initialises position and velocity from the
 // GNSS fix (attitude and biases kept), with their covariance set from R and
 // their cross-covariances cleared, counts it and logs it. When no update was
-// accepted for divergence_gap_s (the first fixes after an outage)
-// divergence_count_after_gap (2) epochs suffice: on the simulated freeway,
+// accepted for divergence_gap_s (the first fixes after an outage) fewer,
+// divergence_count_after_gap, epochs suffice: on the simulated freeway,
 // seed 19, the 180 s outage ends 6 km off and the 10 rejected fixes before
-// the reset made the RMS outside outages 1075 m (478 m with 3, 335 m with 2;
-// two, so that one outlier after an outage does not move the solution).
+// the reset made the RMS outside outages 1075 m (478 m with 3, 335 m with 2).
+// The default is 1 with the fading factor below: rejecting the first fix
+// after a long outage costs a second at the full drift (the downtown drive,
+// docs/filters.md), and an outlier there moves an inflated P, not a reset.
+// After a gap the filter first tries a fading factor: when lambda = NIS / dim
+// <= divergence_inflation_max it multiplies P by lambda (ScaleCovariance,
+// every correlation kept) and uses the fix; the position/velocity error then
+// also corrects the attitude and biases through the cross-covariances a
+// reset clears. Beyond the bound (far outside the linear error model) it
+// re-initialises. Counted as a reset (stats().inflations of them).
 #ifndef BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 #define BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 
@@ -70,12 +79,34 @@ enum class BiasModel {
 };
 
 // The filter's augmented error state: the 15 of core/nav_state.h plus the
-// turn-on bias constants dc_g, dc_a (kGaussMarkov only).
+// turn-on bias constants dc_g, dc_a (kGaussMarkov only) and the GNSS
+// position-error 1GMP dg_gnss (GnssErrorStates, off by default). Unused
+// rows stay zero and cost only flops.
 constexpr int kTurnOnBg = kErrorStateDim;
 constexpr int kTurnOnBa = kErrorStateDim + 3;
-constexpr int kAugStateDim = kErrorStateDim + 6;
+constexpr int kGnssErr = kErrorStateDim + 6;
+constexpr int kAugStateDim = kErrorStateDim + 9;
 using AugStateMatrix = Eigen::Matrix<double, kAugStateDim, kAugStateDim>;
 using AugState = Eigen::Matrix<double, kAugStateDim, 1>;
+
+// GNSS POSITION-ERROR STATES. A standalone receiver's position error is
+// time-correlated (multipath, ionosphere, ephemeris: ~1.5 m over ~60 s for
+// u-blox-7-like, sim/gnss_model.h), and a filter that takes it as white
+// reads its slow wander as IMU error. With `enabled` the error is modelled as
+// e = s (g + w) per ENU axis, as the simulator generates it: g a 1GMP of
+// sigma gm_sigma_m and correlation time gm_tc_s (3 states, estimated), w
+// white of white_sigma_m, and s = reported std / sqrt(gm_sigma^2 +
+// white_sigma^2) the receiver's own inflation (s = 1 at the nominal std; a
+// format without a reported std gives the fallback std). The position rows
+// of H get -s on g and R keeps the white part s^2 white_sigma^2. Velocity
+// errors stay white.
+struct GnssErrorStates {
+  bool enabled = false;
+  Eigen::Vector3d gm_sigma_m = Eigen::Vector3d(1.5, 1.5, 3.0);     // ENU
+  Eigen::Vector3d gm_tc_s = Eigen::Vector3d::Constant(60.0);       // ENU
+  Eigen::Vector3d white_sigma_m = Eigen::Vector3d(0.7, 0.7, 1.4);  // ENU
+  Status Validate() const;
+};
 
 struct InsGnssFilterOptions {
   ImuNoiseModel noise;  // white noise + one 1GMP per axis (body RFU)
@@ -85,6 +116,7 @@ struct InsGnssFilterOptions {
   bool second_order = false;
   Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();  // l_ba_b, RFU [m]
   GnssStdFallback gnss_std;
+  GnssErrorStates gnss_error;
   bool use_velocity = true;           // GNSS velocity updates when the sample has one
   double gating_probability = 0.999;  // chi-square gate on the NIS; 1 = no gate
   double covariance_interval_s = 0.1; // 0 = every propagation step (10x slower)
@@ -93,8 +125,12 @@ struct InsGnssFilterOptions {
   int divergence_count = 10;
   // After divergence_gap_s without an accepted update (an outage), fewer
   // consecutive divergent epochs declare divergence.
-  int divergence_count_after_gap = 2;
+  int divergence_count_after_gap = 1;
   double divergence_gap_s = 10.0;
+  // Divergence after a gap: inflate P by lambda = NIS / dim and update when
+  // lambda <= divergence_inflation_max (stds x 10 at 100), else re-initialise
+  // from the fix; 0 = always re-initialise (the first version).
+  double divergence_inflation_max = 100.0;
   Status Validate() const;
 };
 
@@ -103,7 +139,8 @@ struct InsGnssFilterStats {
   int64_t updates = 0;      // accepted
   int64_t rejected = 0;     // failed the gate
   int64_t covariance_steps = 0;
-  int64_t resets = 0;       // re-initialisations after divergence
+  int64_t resets = 0;       // re-initialisations after divergence (inflations included)
+  int64_t inflations = 0;   // of which covariance inflations after an outage
   double max_accepted_nis = 0.0;
 };
 
@@ -119,6 +156,7 @@ struct UpdateReport {
 
 class InsGnssFilter {
  public:
+
   // `imu` is not owned; P0 in the error-state order of conventions.h (its
   // bias block is the turn-on uncertainty).
   InsGnssFilter(const InsGnssFilterOptions& options, const NavState<double>& initial,
@@ -142,8 +180,12 @@ class InsGnssFilter {
   NavState<double> state() const;
   // Covariance of the 15 error states of state() (total biases).
   const ErrorStateMatrix& covariance() const { return P15_; }
-  // The augmented covariance (turn-on constants in rows 15..20).
+  // The augmented covariance (turn-on constants in rows 15..20, the GNSS
+  // position-error states in rows 21..23).
   const AugStateMatrix& augmented_covariance() const { return P_; }
+  // The GNSS position-error estimate g (ENU, at the nominal std) [m]; zero
+  // without GnssErrorStates.
+  const Eigen::Vector3d& gnss_error_estimate() const { return gnss_err_; }
   const InsGnssFilterStats& stats() const { return stats_; }
   // The turn-on bias estimates c (zero without 1GMP states): state() =
   // the 1GMP parts g plus these.
@@ -208,6 +250,7 @@ class InsGnssFilter {
   double dt_last_ = 0.0, dt_prev_ = 0.0;
   double gate_[kMaxMeasDim + 1];
   InsGnssFilterStats stats_;
+  Eigen::Vector3d gnss_err_ = Eigen::Vector3d::Zero();  // g of GnssErrorStates
 };
 
 }  // namespace bridgenav::filters
