@@ -311,7 +311,10 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
 
   // Prior on node 0.
   {
-    factors::PriorMatrix P = first.P;
+    // The filter's [dr dv psi dg c] block; its GNSS position-error states
+    // (filters/ins_gnss_filter.h, off by default) are not smoother states:
+    // their correlation with the rest is dropped (the marginal of the 21).
+    factors::PriorMatrix P = first.P.topLeftCorner<factors::kPriorDim, factors::kPriorDim>();
     if (!gm) {
       P.bottomRightCorner<6, 6>().setIdentity();
       P.bottomRows<6>().leftCols<15>().setZero();
