@@ -93,6 +93,17 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
           10.0 / beta);
       out.push_back(buf);
     }
+    // Issue 8: record-length honesty next to the estimate.
+    if (m.uncertainty && m.uncertainty->gm_beta_per_s.known() &&
+        m.uncertainty->gm_beta_per_s.hi95 > 1.5 * m.uncertainty->gm_beta_per_s.lo95) {
+      const AxisNoiseUncertainty& u = *m.uncertainty;
+      std::snprintf(buf, sizeof(buf),
+                    "%s: beta %.3g 1/s, 95%% interval [%.3g, %.3g] 1/s: the %.6g s record "
+                    "holds %.3g correlation times (Cramer-Rao bound of sd(beta)/beta %.0f %%)",
+                    label.c_str(), beta, u.gm_beta_per_s.lo95, u.gm_beta_per_s.hi95, T,
+                    u.record_correlation_times, 100.0 * u.gm_beta_crb_rel);
+      out.push_back(buf);
+    }
     if (beta * result.dt_s > 1.0) {
       std::snprintf(
           buf, sizeof(buf),

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 #include <glog/logging.h>
@@ -20,6 +21,8 @@ constexpr int kOldestVersion = 1;
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 constexpr char kUsedSection[] = "used_by_filters";
 constexpr char kInformativeSection[] = "informative";
+constexpr char kUncertaintySection[] = "uncertainty";
+constexpr double kZ975 = 1.959963984540054;  // 97.5% normal quantile
 
 // Per-sensor YAML key names (SI with unit suffixes).
 struct SensorKeys {
@@ -82,8 +85,78 @@ std::string CheckAxis(const AxisNoiseModel& a, const SensorKeys& keys, std::stri
       return bad(std::string(kInformativeSection) + "." + k, "must be finite and >= 0");
     }
   }
+  if (a.uncertainty) {
+    const AxisNoiseUncertainty& u = *a.uncertainty;
+    const std::string sec = std::string(kUncertaintySection) + ".";
+    const std::pair<const NoiseTermUncertainty*, std::string> terms[] = {
+        {&u.gm_beta_per_s, kBetaKey}, {&u.gm_sigma, keys.gm_sigma},
+        {&u.white_noise_density, keys.white}};
+    for (const auto& [t, k] : terms) {
+      if (!(t->se >= 0.0) || !std::isfinite(t->se)) {
+        return bad(sec + k + "_se", "must be finite and >= 0");
+      }
+      if (!(t->lo95 >= 0.0) || !(t->hi95 >= t->lo95) || !std::isfinite(t->hi95)) {
+        return bad(sec + k + "_ci95", "must be [lo, hi] with 0 <= lo <= hi, finite");
+      }
+    }
+    const std::pair<double, const char*> scalars[] = {
+        {u.gm_log_beta_sd, "gm_log_beta_sd"},
+        {u.record_correlation_times, "record_correlation_times"},
+        {u.gm_beta_crb_rel, "gm_beta_crb_rel"}};
+    for (const auto& [v, k] : scalars) {
+      if (!(v >= 0.0) || !std::isfinite(v)) return bad(sec + k, "must be finite and >= 0");
+    }
+  }
   if (a.lod < 0) return bad("lod", "must be >= 0");
   return "";
+}
+
+void EmitUncertainty(YAML::Emitter& out, const AxisNoiseUncertainty& u, const SensorKeys& keys) {
+  out << YAML::Key << kUncertaintySection << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "source" << YAML::Value << YAML::DoubleQuoted << u.source;
+  const std::pair<const NoiseTermUncertainty*, std::string> terms[] = {
+      {&u.gm_beta_per_s, kBetaKey}, {&u.gm_sigma, keys.gm_sigma},
+      {&u.white_noise_density, keys.white}};
+  for (const auto& [t, k] : terms) {
+    if (!t->known()) continue;
+    out << YAML::Key << k + "_se" << YAML::Value << t->se;
+    out << YAML::Key << k + "_ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << t->lo95
+        << t->hi95 << YAML::EndSeq;
+  }
+  if (u.gm_log_beta_sd > 0.0) {
+    out << YAML::Key << "gm_log_beta_sd" << YAML::Value << u.gm_log_beta_sd;
+  }
+  if (u.record_correlation_times > 0.0) {
+    out << YAML::Key << "record_correlation_times" << YAML::Value << u.record_correlation_times;
+  }
+  if (u.gm_beta_crb_rel > 0.0) {
+    out << YAML::Key << "gm_beta_crb_rel" << YAML::Value << u.gm_beta_crb_rel;
+  }
+  out << YAML::EndMap;
+}
+
+Status ReadUncertainty(io::YamlMap& map, const SensorKeys& keys, AxisNoiseUncertainty* u) {
+  BRIDGENAV_RETURN_IF_ERROR(map.Get("source", &u->source));
+  const std::pair<NoiseTermUncertainty*, std::string> terms[] = {
+      {&u->gm_beta_per_s, kBetaKey}, {&u->gm_sigma, keys.gm_sigma},
+      {&u->white_noise_density, keys.white}};
+  for (const auto& [t, k] : terms) {
+    const std::string se = k + "_se", ci = k + "_ci95";
+    if (map.Has(se) != map.Has(ci)) {
+      return map.Error(map.Has(se) ? se : ci, "give both " + se + " and " + ci + " or neither");
+    }
+    if (!map.Has(se)) continue;
+    BRIDGENAV_RETURN_IF_ERROR(map.Get(se, &t->se));
+    std::vector<double> v;
+    BRIDGENAV_RETURN_IF_ERROR(map.GetVector(ci, &v, 2));
+    t->lo95 = v[0];
+    t->hi95 = v[1];
+  }
+  BRIDGENAV_RETURN_IF_ERROR(map.GetOptional("gm_log_beta_sd", &u->gm_log_beta_sd));
+  BRIDGENAV_RETURN_IF_ERROR(
+      map.GetOptional("record_correlation_times", &u->record_correlation_times));
+  BRIDGENAV_RETURN_IF_ERROR(map.GetOptional("gm_beta_crb_rel", &u->gm_beta_crb_rel));
+  return map.CheckNoUnknownKeys();
 }
 
 void EmitAxis(YAML::Emitter& out, const AxisNoiseModel& a, const SensorKeys& keys) {
@@ -108,6 +181,7 @@ void EmitAxis(YAML::Emitter& out, const AxisNoiseModel& a, const SensorKeys& key
     }
     out << YAML::EndMap;
   }
+  if (a.uncertainty) EmitUncertainty(out, *a.uncertainty, keys);
   out << YAML::EndMap;
 }
 
@@ -158,6 +232,12 @@ Status ReadAxis(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
     BRIDGENAV_RETURN_IF_ERROR(ReadAllanTerms(*info, keys, &a->informative));
     BRIDGENAV_RETURN_IF_ERROR(info->CheckNoUnknownKeys());
   }
+  std::optional<io::YamlMap> unc;
+  if (map.Has(kUncertaintySection)) {
+    BRIDGENAV_ASSIGN_OR_RETURN(unc, map.Child(kUncertaintySection));
+    a->uncertainty.emplace();
+    BRIDGENAV_RETURN_IF_ERROR(ReadUncertainty(*unc, keys, &*a->uncertainty));
+  }
   BRIDGENAV_RETURN_IF_ERROR(map.CheckNoUnknownKeys());
   std::string key;
   const std::string problem = CheckAxis(*a, keys, &key);
@@ -167,13 +247,14 @@ Status ReadAxis(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
   if (dot == std::string::npos) return map.Error(key, problem);
   const std::string section = key.substr(0, dot), leaf = key.substr(dot + 1);
   if (section == kUsedSection) return used.Error(leaf, problem);
+  if (section == kUncertaintySection) return unc->Error(leaf, problem);
   return info ? info->Error(leaf, problem) : map.Error(key, problem);
 }
 
 // One axis of a version-1 file: every term flat; the Allan terms become
 // informative.
 Status ReadAxisVersion1(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
-  for (const char* section : {kUsedSection, kInformativeSection}) {
+  for (const char* section : {kUsedSection, kInformativeSection, kUncertaintySection}) {
     if (map.Has(section)) {
       return map.Error(section, "a version-2 section in a version-1 file: set version: 2 "
                                 "and axes (docs/identification.md)");
@@ -203,6 +284,16 @@ const char* NoiseModelAxesName(NoiseModelAxes axes) {
     case NoiseModelAxes::kUnrecorded: return "unrecorded";
   }
   return "unrecorded";
+}
+
+std::optional<double> GmLogBetaStdDev(const AxisNoiseModel& axis) {
+  if (!(axis.gm_beta_per_s > 0.0) || !axis.uncertainty) return std::nullopt;
+  const AxisNoiseUncertainty& u = *axis.uncertainty;
+  if (u.gm_log_beta_sd > 0.0) return u.gm_log_beta_sd;
+  const NoiseTermUncertainty& b = u.gm_beta_per_s;
+  if (b.known() && b.lo95 > 0.0) return (std::log(b.hi95) - std::log(b.lo95)) / (2.0 * kZ975);
+  if (b.se > 0.0) return b.se / axis.gm_beta_per_s;
+  return std::nullopt;
 }
 
 Status ValidateNoiseModel(const ImuNoiseModel& model, const std::string& context) {
@@ -368,6 +459,21 @@ StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
       }
       b.method = in[dominant].method;
       b.lod = in[dominant].lod;
+      if (in[dominant].uncertainty) {
+        // Exact under a permutation (the ratios are 1); else the dominant
+        // axis's relative widths (header comment).
+        AxisNoiseUncertainty u = *in[dominant].uncertainty;
+        auto scale = [](NoiseTermUncertainty* t, double mapped, double sensor) {
+          const double f = sensor > 0.0 ? mapped / sensor : 0.0;
+          t->se *= f;
+          t->lo95 *= f;
+          t->hi95 *= f;
+        };
+        scale(&u.gm_beta_per_s, b.gm_beta_per_s, in[dominant].gm_beta_per_s);
+        scale(&u.gm_sigma, b.gm_sigma, in[dominant].gm_sigma);
+        scale(&u.white_noise_density, b.white_noise_density, in[dominant].white_noise_density);
+        b.uncertainty = u;
+      }
     }
   }
   BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(out, "noise model in body axes"));

@@ -31,6 +31,17 @@
 //         bias_instability_rad_per_s: 2e-5             # optional (Allan B)
 //         rate_random_walk_rad_per_s_per_sqrt_s: 1e-6  # optional (Allan K)
 //         quantization_rad: 1e-6                       # optional (Allan Q)
+//       uncertainty:        # optional (issue 8): how well the record fixed the used terms
+//         source: "gm_white_ml"
+//         gm_beta_per_s_se: 0.004            # 1-sigma standard error
+//         gm_beta_per_s_ci95: [0.005, 0.02]  # 95% interval (profile likelihood)
+//         gm_sigma_rad_per_s_se: ...          # optional pair, same layout
+//         gm_sigma_rad_per_s_ci95: [lo, hi]
+//         white_noise_rad_per_s_per_sqrt_hz_se: ...      # optional pair
+//         white_noise_rad_per_s_per_sqrt_hz_ci95: [lo, hi]
+//         gm_log_beta_sd: 0.35               # optional: sd of ln(beta), prior width
+//         record_correlation_times: 24       # optional: record length x beta
+//         gm_beta_crb_rel: 0.33              # optional: Cramer-Rao bound of sd(beta)/beta
 //     y: ...
 //     z: ...
 //   accel:
@@ -45,6 +56,12 @@
 //         bias_instability_mps2: ...
 //         random_walk_mps2_per_sqrt_s: ...
 //         quantization_mps: ...
+//       uncertainty:  # keys as for the gyro with the accel unit suffixes:
+//         # gm_beta_per_s_*, gm_sigma_mps2_*, white_noise_mps2_per_sqrt_hz_*
+//
+// The `uncertainty` section is never used to change the filters' terms; the
+// smoother reads gm_log_beta_sd (GmLogBetaStdDev) as the width of its prior
+// on beta. Files without it (older ones) read as before.
 //
 // Reading is strict: unknown or missing keys, negative values and an
 // inconsistent 1GMP are errors naming file:line:key. Version-1 files (the
@@ -77,6 +94,25 @@ struct InformativeNoiseTerms {
   }
 };
 
+// A standard error and a 95% interval [lo95, hi95] of one term; all zero
+// when unknown (`known()` false).
+struct NoiseTermUncertainty {
+  double se = 0.0;
+  double lo95 = 0.0, hi95 = 0.0;
+  bool known() const { return hi95 > 0.0; }
+};
+
+// How well the identification record determined the used terms (issue 8).
+struct AxisNoiseUncertainty {
+  std::string source;  // e.g. "gm_white_ml"
+  NoiseTermUncertainty gm_beta_per_s;        // 1/s
+  NoiseTermUncertainty gm_sigma;             // rad/s, m/s^2
+  NoiseTermUncertainty white_noise_density;  // rad/s/sqrt(Hz), m/s^2/sqrt(Hz)
+  double gm_log_beta_sd = 0.0;        // sd of ln(beta); 0 = not given
+  double record_correlation_times = 0.0;  // T beta; 0 = not given
+  double gm_beta_crb_rel = 0.0;       // Cramer-Rao bound of sd(beta)/beta; 0 = not given
+};
+
 // One sensor axis. Units: gyro in rad, rad/s; accelerometer in m/s, m/s^2.
 struct AxisNoiseModel {
   // Used by the filters. White-noise PSD^(1/2): gyro rad/s/sqrt(Hz) (= angle
@@ -92,7 +128,14 @@ struct AxisNoiseModel {
   std::string method;  // e.g. "burg", "acf_lsq", "gm_white_ml", "allan"
   int lod = 0;         // wavelet level of decomposition used; 0 = none
   InformativeNoiseTerms informative;  // never used by the filters
+  std::optional<AxisNoiseUncertainty> uncertainty;  // never used by the filters
 };
+
+// The standard deviation of ln(beta) of an axis's 1GMP, the width of a
+// log-normal prior on beta (the smoother's): gm_log_beta_sd when the file
+// gives it, else (ln hi95 - ln lo95) / (2 * 1.959964) of the beta interval,
+// else se / beta. Empty when the axis has no 1GMP or no uncertainty.
+std::optional<double> GmLogBetaStdDev(const AxisNoiseModel& axis);
 
 // The axes the per-axis terms refer to.
 enum class NoiseModelAxes {
@@ -149,7 +192,10 @@ Status ValidateNoiseModel(const ImuNoiseModel& model, const std::string& context
 // rotation creates are dropped (the filters' Qc is diagonal); under a
 // permutation of the axes (90-degree mountings) the mapping is exact.
 // method/lod come from the sensor axis of largest weight; informative terms
-// are not carried over. The result has axes kBodyRfu.
+// are not carried over. The uncertainty is the dominant sensor axis's: exact
+// under a permutation; otherwise its intervals and standard errors are
+// scaled by (mapped value / sensor value) term by term (relative widths
+// kept, an approximation). The result has axes kBodyRfu.
 StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
                                              const Eigen::Matrix3d& C_bs);
 

@@ -159,6 +159,54 @@ LinearFit FitLinear(const Usable& u, const std::vector<int>& columns,
   return fit;
 }
 
+// Weighted fit of `columns`, with the profile search over Tc in
+// [tc_lo, tc_hi] when the 1GMP column is among them.
+struct ColumnsFit {
+  LinearFit lin;
+  double tc = 0.0;
+  double log_tc_sigma = 0.0;
+};
+
+ColumnsFit FitColumns(const Usable& u, const std::vector<int>& columns,
+                      const AllanFitOptions& options, double tc_lo, double tc_hi) {
+  ColumnsFit out;
+  const int reweight = options.reweight_iterations;
+  const bool with_gm = std::find(columns.begin(), columns.end(), kGm) != columns.end();
+  if (!with_gm) {
+    out.lin = FitLinear(u, columns, 1.0, reweight);
+    return out;
+  }
+  const double lo = std::log(tc_lo), hi = std::log(tc_hi);
+  auto chi2_at = [&](double log_tc) {
+    return FitLinear(u, columns, std::exp(log_tc), reweight).chi2;
+  };
+  const int g = options.gm_grid_points;
+  int best_i = 0;
+  double best_chi2 = std::numeric_limits<double>::infinity();
+  const double step = (hi - lo) / (g - 1);
+  for (int i = 0; i < g; ++i) {
+    const double c = chi2_at(lo + i * step);
+    if (c < best_chi2) {
+      best_chi2 = c;
+      best_i = i;
+    }
+  }
+  // Golden-section refinement on the bracketing grid interval.
+  const double a0 = lo + std::max(best_i - 1, 0) * step;
+  const double b0 = lo + std::min(best_i + 1, g - 1) * step;
+  const GoldenSectionResult gs = GoldenSectionMinimize(chi2_at, a0, b0, 1e-7, 60);
+  const double log_tc = 0.5 * (gs.bracket_lo + gs.bracket_hi);
+  out.tc = std::exp(log_tc);
+  out.lin = FitLinear(u, columns, out.tc, reweight);
+  // Profile curvature: chi2(log Tc) ~ chi2_min + (dlog / s)^2, so
+  // s = sqrt(2 / chi2''), central difference with h = 0.05.
+  const double h = 0.05;
+  const double d2 =
+      (chi2_at(log_tc + h) - 2.0 * out.lin.chi2 + chi2_at(log_tc - h)) / (h * h);
+  out.log_tc_sigma = d2 > 0.0 ? std::sqrt(2.0 / d2) : 0.0;
+  return out;
+}
+
 // Term = sqrt(coefficient / factor); sigma by first-order propagation
 // d sqrt(c) = dc / (2 sqrt(c)).
 void SetTerm(double coef, double coef_sigma, double* value, double* sigma) {
@@ -204,6 +252,9 @@ Status AllanFitOptions::Validate() const {
   if (gm_tc_min_s > 0.0 && gm_tc_max_s > 0.0 && gm_tc_max_s <= gm_tc_min_s) {
     return Status::Error("AllanFitOptions: gm_tc_max_s must exceed gm_tc_min_s");
   }
+  if (!(select_chi2 >= 0.0) || !(select_z >= 0.0)) {
+    return Status::Error("AllanFitOptions: select_chi2 and select_z must be >= 0");
+  }
   if (reweight_iterations < 0 || min_clusters < 2.0) {
     return Status::Error("AllanFitOptions: reweight_iterations >= 0, min_clusters >= 2");
   }
@@ -237,7 +288,27 @@ StatusOr<AllanNoiseTerms> FitAllanNoiseTerms(
     if (p.clusters >= options.min_clusters && p.avar > 0.0 && p.tau_s > 0.0) {
       u.tau.push_back(p.tau_s);
       u.avar.push_back(p.avar);
-      u.edf.push_back(std::max(p.edf, 1.0));
+      double edf = p.edf;
+      if (options.decorrelate_dense) {
+        // The fit's EDF model (e.g. the overlapping estimator's, NIST SP
+        // 1065 Table 12), not the one the curve was printed with.
+        const int64_t n = std::llround(p.clusters * static_cast<double>(p.m));
+        if (p.m >= 1 && n > 2 * p.m) edf = AllanEdf(options.edf_model, n, p.m);
+      }
+      u.edf.push_back(std::max(edf, 1.0));
+    }
+  }
+  if (options.decorrelate_dense && u.tau.size() >= 2) {
+    // Spacing of each point in octaves (header comment); the chi-square
+    // weight 1 / var = edf / (2 model^2) is scaled by it through the edf.
+    const size_t n = u.tau.size();
+    std::vector<double> l2(n);
+    for (size_t i = 0; i < n; ++i) l2[i] = std::log2(u.tau[i]);
+    for (size_t i = 0; i < n; ++i) {
+      const double left = i > 0 ? l2[i] - l2[i - 1] : l2[1] - l2[0];
+      const double right = i + 1 < n ? l2[i + 1] - l2[i] : l2[n - 1] - l2[n - 2];
+      u.edf[i] *= std::min(1.0, 0.5 * (left + right));
+      u.edf[i] = std::max(u.edf[i], 1e-3);
     }
   }
   std::vector<int> columns;
@@ -255,47 +326,68 @@ StatusOr<AllanNoiseTerms> FitAllanNoiseTerms(
                          std::to_string(columns.size() + extra) +
                          " parameters");
   }
-  const int reweight = options.reweight_iterations;
-  LinearFit best;
-  double best_tc = 0.0;
-  double log_tc_sigma = 0.0;
-  if (!options.fit_gauss_markov) {
-    best = FitLinear(u, columns, 1.0, reweight);
+  const double tau_min = *std::min_element(u.tau.begin(), u.tau.end());
+  const double tau_max = *std::max_element(u.tau.begin(), u.tau.end());
+  double tc_lo = options.gm_tc_min_s > 0.0 ? options.gm_tc_min_s : 3.0 * tau_min;
+  double tc_hi = options.gm_tc_max_s > 0.0 ? options.gm_tc_max_s : 10.0 * tau_max;
+  if (options.select_terms) tc_hi = std::min(tc_hi, 0.5 * tau_max);  // hump inside the curve
+  if (options.fit_gauss_markov && !(tc_hi > tc_lo)) {
+    return DataError("", 0, "curve",
+                     "the 1GMP Tc range is empty (tau_max / 2 = " + std::to_string(tc_hi) +
+                         " s <= Tc min " + std::to_string(tc_lo) + " s)");
+  }
+  ColumnsFit fit;
+  if (!options.select_terms) {
+    fit = FitColumns(u, columns, options, tc_lo, tc_hi);
   } else {
-    const double tau_min = *std::min_element(u.tau.begin(), u.tau.end());
-    const double tau_max = *std::max_element(u.tau.begin(), u.tau.end());
-    const double lo = std::log(options.gm_tc_min_s > 0.0 ? options.gm_tc_min_s
-                                                         : 3.0 * tau_min);
-    const double hi = std::log(options.gm_tc_max_s > 0.0 ? options.gm_tc_max_s
-                                                         : 10.0 * tau_max);
-    auto chi2_at = [&](double log_tc) {
-      return FitLinear(u, columns, std::exp(log_tc), reweight).chi2;
+    std::vector<int> current;
+    std::vector<int> candidates;
+    for (int c : columns) (c == kN ? current : candidates).push_back(c);
+    if (current.empty()) {  // no white term: start from the first enabled one
+      current.push_back(candidates.front());
+      candidates.erase(candidates.begin());
+    }
+    fit = FitColumns(u, current, options, tc_lo, tc_hi);
+    auto significant = [&](const ColumnsFit& f, int c) {
+      return f.lin.coef[c] > options.select_z * f.lin.coef_sigma[c];
     };
-    const int g = options.gm_grid_points;
-    int best_i = 0;
-    double best_chi2 = std::numeric_limits<double>::infinity();
-    const double step = (hi - lo) / (g - 1);
-    for (int i = 0; i < g; ++i) {
-      const double c = chi2_at(lo + i * step);
-      if (c < best_chi2) {
-        best_chi2 = c;
-        best_i = i;
+    while (!candidates.empty()) {
+      int best_k = -1;
+      double best_drop = options.select_chi2;
+      ColumnsFit best_fit;
+      for (size_t k = 0; k < candidates.size(); ++k) {
+        std::vector<int> trial = current;
+        trial.push_back(candidates[k]);
+        std::sort(trial.begin(), trial.end());
+        const ColumnsFit f = FitColumns(u, trial, options, tc_lo, tc_hi);
+        const double drop = fit.lin.chi2 - f.lin.chi2;
+        if (drop > best_drop && significant(f, candidates[k])) {
+          best_drop = drop;
+          best_k = static_cast<int>(k);
+          best_fit = f;
+        }
+      }
+      if (best_k < 0) break;
+      current.push_back(candidates[best_k]);
+      std::sort(current.begin(), current.end());
+      candidates.erase(candidates.begin() + best_k);
+      fit = best_fit;
+    }
+    // Backward: drop terms that lost their significance (never the first).
+    for (bool changed = true; changed && current.size() > 1;) {
+      changed = false;
+      for (size_t k = 0; k < current.size(); ++k) {
+        if (current[k] == kN || significant(fit, current[k])) continue;
+        current.erase(current.begin() + k);
+        fit = FitColumns(u, current, options, tc_lo, tc_hi);
+        changed = true;
+        break;
       }
     }
-    // Golden-section refinement on the bracketing grid interval.
-    const double a0 = lo + std::max(best_i - 1, 0) * step;
-    const double b0 = lo + std::min(best_i + 1, g - 1) * step;
-    const GoldenSectionResult gs = GoldenSectionMinimize(chi2_at, a0, b0, 1e-7, 60);
-    const double log_tc = 0.5 * (gs.bracket_lo + gs.bracket_hi);
-    best_tc = std::exp(log_tc);
-    best = FitLinear(u, columns, best_tc, reweight);
-    // Profile curvature: chi2(log Tc) ~ chi2_min + (dlog / s)^2, so
-    // s = sqrt(2 / chi2''), central difference with h = 0.05.
-    const double h = 0.05;
-    const double d2 =
-        (chi2_at(log_tc + h) - 2.0 * best.chi2 + chi2_at(log_tc - h)) / (h * h);
-    log_tc_sigma = d2 > 0.0 ? std::sqrt(2.0 / d2) : 0.0;
   }
+  const LinearFit& best = fit.lin;
+  const double best_tc = fit.tc;
+  const double log_tc_sigma = fit.log_tc_sigma;
   AllanNoiseTerms t;
   SetTerm(best.coef[kQ] , best.coef_sigma[kQ], &t.quantization,
           &t.quantization_sigma);

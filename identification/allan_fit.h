@@ -52,6 +52,28 @@ struct AllanFitOptions {
   // times.
   int reweight_iterations = 3;
   AllanEdfModel edf_model = AllanEdfModel::kIeee952;
+  // Issue 8 (robust fit; DefaultAllanFit of the pipeline turns all three on):
+  // * decorrelate_dense: the chi-square of each point is multiplied by
+  //   min(1, its spacing in octaves), (log2 tau_{i+1} - log2 tau_{i-1}) / 2:
+  //   points closer than an octave share most of their second differences,
+  //   so a dense curve counts as about as many independent points as an
+  //   octave curve. Used for the weights of the term selection and for the
+  //   reported uncertainties (which are otherwise too small by
+  //   ~sqrt(points per octave)).
+  // * select_terms: forward selection by significance. The model starts
+  //   from the white term (and the 1GMP when fit_gauss_markov); each other
+  //   enabled term (Q, B, K) enters only if it lowers the chi-square by more
+  //   than select_chi2 and its coefficient is more than select_z standard
+  //   errors from zero; afterwards any term with a coefficient below
+  //   select_z standard errors leaves again.
+  // * Physical constraint with the 1GMP: its Tc is limited to tau_max / 2
+  //   of the usable curve (the hump of its ADEV is at 1.89 Tc and must be
+  //   inside the curve to be seen), and B, which describes the same flat
+  //   region, is not fitted beside it unless significant.
+  bool decorrelate_dense = false;
+  bool select_terms = false;
+  double select_chi2 = 10.83;  // chi-square(1) at 0.999
+  double select_z = 2.0;
   Status Validate() const;
 };
 

@@ -192,6 +192,203 @@ std::vector<double> BlockMeans(const std::vector<double>& y, int64_t m,
   return z;
 }
 
+// 0.95 quantile of chi-square with 1 degree of freedom (1.959963984540054^2).
+constexpr double kChi2One95 = 3.841458820694124;
+constexpr double kZ975 = 1.959963984540054;
+
+// Kalman-filter innovation sums of the full-rate model at unit 1GMP
+// variance: x_k = phi x_{k-1} + w_k (Var w = 1 - phi^2), y_k = x_k + v_k
+// (Var v = r), x_0 ~ N(0, 1). Q = sum e_k^2 / s_k and D = sum log s_k with
+// s_k the innovation variances. Once the prior variance p has converged to
+// rounding (relative 1e-15) the steady-state gain is used: the recursion
+// y -> xhat is then one fused multiply-add per sample.
+InnovationSums KalmanSums(const std::vector<double>& y, double beta_dt, double r) {
+  InnovationSums s;
+  if (!(beta_dt > 0.0) || !(r >= 0.0) || !std::isfinite(beta_dt) || !std::isfinite(r)) {
+    return s;
+  }
+  const double phi = std::exp(-beta_dt);
+  const double qproc = -std::expm1(-2.0 * beta_dt);  // 1 - phi^2, no cancellation
+  const size_t n = y.size();
+  double p = 1.0, xp = 0.0, q = 0.0, d = 0.0;
+  // sum log s_k in blocks of 16 products (one log per block).
+  double prod = 1.0;
+  int in_prod = 0;
+  size_t k = 0;
+  for (; k < n; ++k) {
+    const double sk = p + r;
+    if (!(sk > 0.0)) return s;
+    const double e = y[k] - xp;
+    q += e * e / sk;
+    prod *= sk;
+    if (++in_prod == 16) {
+      d += std::log(prod);
+      prod = 1.0;
+      in_prod = 0;
+    }
+    const double gain = p / sk;
+    xp = phi * (xp + gain * e);
+    const double p_next = phi * phi * p * r / sk + qproc;
+    const bool converged = std::fabs(p_next - p) <= 1e-15 * p;
+    p = p_next;
+    if (converged) {
+      ++k;
+      break;
+    }
+  }
+  d += std::log(prod);
+  if (k < n) {
+    const double sk = p + r;
+    const double gain = p / sk;
+    const double a = phi * (1.0 - gain), b = phi * gain;
+    d += static_cast<double>(n - k) * std::log(sk);
+    // Two accumulators: the sum is not one long dependency chain.
+    double q0 = 0.0, q1 = 0.0;
+    for (; k + 1 < n; k += 2) {
+      const double e0 = y[k] - xp;
+      xp = a * xp + b * y[k];
+      const double e1 = y[k + 1] - xp;
+      xp = a * xp + b * y[k + 1];
+      q0 += e0 * e0;
+      q1 += e1 * e1;
+    }
+    for (; k < n; ++k) {
+      const double e = y[k] - xp;
+      xp = a * xp + b * y[k];
+      q0 += e * e;
+    }
+    q += (q0 + q1) / sk;
+  }
+  s.ok = true;
+  s.q = q;
+  s.d = d;
+  return s;
+}
+
+// Log-likelihood of n samples from innovation sums at scale sigma^2 = e^log_s2.
+double LogLikFromSums(const InnovationSums& s, size_t n_samples, double log_s2) {
+  if (!s.ok) return kNegInf;
+  const double n = static_cast<double>(n_samples);
+  return -0.5 * (n * std::log(2.0 * kPi) + n * log_s2 + s.d + s.q / std::exp(log_s2));
+}
+
+// Same with sigma^2 concentrated out (sigma^2 = Q / n); *sigma2 gets it.
+double ConcentratedFromSums(const InnovationSums& s, size_t n_samples, double* sigma2) {
+  if (!s.ok || !(s.q > 0.0)) return kNegInf;
+  const double n = static_cast<double>(n_samples);
+  const double s2 = s.q / n;
+  if (sigma2 != nullptr) *sigma2 = s2;
+  return -0.5 * (n * std::log(2.0 * kPi) + n * std::log(s2) + s.d + n);
+}
+
+// Newton ascent of a smooth function of two variables with central
+// differences (steps h) and step halving; each accepted step raises f.
+// Stops when the step is below `tol` in both coordinates. Returns the best
+// point found (x0 if nothing better).
+struct Newton2Result {
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  double f = kNegInf;
+  Eigen::Matrix2d hessian = Eigen::Matrix2d::Zero();
+  bool hessian_ok = false;  // negative definite at the returned point
+  int evaluations = 0;
+};
+
+Newton2Result NewtonMaximize2(const std::function<double(const Eigen::Vector2d&)>& f,
+                              const Eigen::Vector2d& x0, const Eigen::Vector2d& h,
+                              const Eigen::Vector2d& tol, int max_iterations) {
+  Newton2Result r;
+  r.x = x0;
+  r.f = f(x0);
+  r.evaluations = 1;
+  if (!std::isfinite(r.f)) return r;
+  for (int it = 0; it < max_iterations; ++it) {
+    Eigen::Vector2d g;
+    Eigen::Matrix2d hs;
+    double fp[2], fm[2];
+    for (int i = 0; i < 2; ++i) {
+      Eigen::Vector2d e = Eigen::Vector2d::Zero();
+      e[i] = h[i];
+      fp[i] = f(r.x + e);
+      fm[i] = f(r.x - e);
+      g[i] = (fp[i] - fm[i]) / (2.0 * h[i]);
+      hs(i, i) = (fp[i] - 2.0 * r.f + fm[i]) / (h[i] * h[i]);
+    }
+    const double fpp = f(r.x + h);
+    const double fmm = f(r.x - h);
+    r.evaluations += 6;
+    hs(0, 1) = hs(1, 0) =
+        (fpp + fmm - fp[0] - fm[0] - fp[1] - fm[1] + 2.0 * r.f) / (2.0 * h[0] * h[1]);
+    if (!g.allFinite() || !hs.allFinite()) break;
+    r.hessian = hs;
+    r.hessian_ok = hs(0, 0) < 0.0 && hs.determinant() > 0.0;
+    Eigen::Vector2d step;
+    if (r.hessian_ok) {
+      step = -hs.ldlt().solve(g);
+    } else {
+      // Not concave here: a gradient step scaled by the difference steps.
+      step = Eigen::Vector2d(g[0] * h[0] * h[0], g[1] * h[1] * h[1]);
+      const double len = std::max(std::fabs(step[0]) / h[0], std::fabs(step[1]) / h[1]);
+      if (len > 0.0) step *= 4.0 / len;
+    }
+    bool accepted = false;
+    for (int half = 0; half < 8 && !accepted; ++half, step *= 0.5) {
+      const double fn = f(r.x + step);
+      ++r.evaluations;
+      if (fn > r.f) {
+        r.x += step;
+        r.f = fn;
+        accepted = true;
+      }
+    }
+    if (!accepted) break;
+    if (std::fabs(step[0]) < tol[0] && std::fabs(step[1]) < tol[1]) break;
+  }
+  return r;
+}
+
+// One end of a likelihood interval: the point on the ray from x_hat in
+// direction `dir` (+1 / -1) where the profile falls to `threshold`, found by
+// stepping with `step` then bisection. `bound` limits the search; reaching
+// it sets *at_bound and returns it.
+double IntervalEnd(const std::function<double(double)>& profile, double x_hat, double dir,
+                   double step, double bound, double threshold, bool* at_bound) {
+  *at_bound = false;
+  double inside = x_hat;
+  double outside = x_hat;
+  bool found = false;
+  for (int k = 1; k <= 60; ++k) {
+    double x = x_hat + dir * step * k;
+    if ((x - bound) * dir >= 0.0) x = bound;
+    if (profile(x) < threshold) {
+      outside = x;
+      found = true;
+      break;
+    }
+    inside = x;
+    if (x == bound) break;
+  }
+  if (!found) {
+    *at_bound = true;
+    return inside;
+  }
+  for (int it = 0; it < 14; ++it) {
+    const double mid = 0.5 * (inside + outside);
+    (profile(mid) < threshold ? outside : inside) = mid;
+  }
+  return 0.5 * (inside + outside);
+}
+
+// log S(w) of the full-rate model (GmWhiteAsymptoticInformation), stable
+// for beta dt << 1: |1 - phi e^{-iw}|^2 = (1 - phi)^2 + 4 phi sin^2(w/2).
+double LogSpectrum(double log_beta, double log_s2, double sigma_v2, double dt, double w) {
+  const double bdt = std::exp(log_beta) * dt;
+  const double phi = std::exp(-bdt);
+  const double one_minus_phi = -std::expm1(-bdt);
+  const double sn = std::sin(0.5 * w);
+  const double den = one_minus_phi * one_minus_phi + 4.0 * phi * sn * sn;
+  return std::log(std::exp(log_s2) * -std::expm1(-2.0 * bdt) / den + sigma_v2);
+}
+
 }  // namespace
 
 BlockMeanAutocovariance GmWhiteBlockMeanAutocovariance(double sigma2,
@@ -225,6 +422,48 @@ double Arma11ExactLogLikelihood(const std::vector<double>& z, double gamma0,
   if (!s.ok) return kNegInf;
   const double n = static_cast<double>(z.size());
   return -0.5 * (n * std::log(2.0 * kPi) + s.d + s.q);
+}
+
+double GmWhiteFullRateLogLikelihood(const std::vector<double>& y, double sigma2,
+                                    double beta_per_s, double sigma_v2, double dt_s) {
+  if (!(sigma2 > 0.0) || !(sigma_v2 >= 0.0) || !std::isfinite(sigma2)) return kNegInf;
+  const InnovationSums s = KalmanSums(y, beta_per_s * dt_s, sigma_v2 / sigma2);
+  return LogLikFromSums(s, y.size(), std::log(sigma2));
+}
+
+Eigen::Matrix3d GmWhiteAsymptoticInformation(double sigma2, double beta_per_s,
+                                             double sigma_v2, double dt_s, int64_t n) {
+  const double lb = std::log(beta_per_s), ls2 = std::log(sigma2);
+  const int dim = sigma_v2 > 0.0 ? 3 : 2;
+  // Gradient of log S in (log beta, log sigma^2, log sigma_v^2).
+  auto grad = [&](double w) {
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    const double h = 1e-4;
+    g[0] = (LogSpectrum(lb + h, ls2, sigma_v2, dt_s, w) -
+            LogSpectrum(lb - h, ls2, sigma_v2, dt_s, w)) / (2.0 * h);
+    const double log_s = LogSpectrum(lb, ls2, sigma_v2, dt_s, w);
+    const double white_share = sigma_v2 / std::exp(log_s);
+    g[1] = 1.0 - white_share;  // sigma^2 g(w) / S
+    if (dim == 3) g[2] = white_share;
+    return g;
+  };
+  // Simpson's rule in u = log w over [w_lo, pi], w_lo = 1e-3 beta dt (the
+  // integrand is bounded; [0, w_lo] is added as a rectangle).
+  const double w_lo = 1e-3 * std::min(beta_per_s * dt_s, 1.0);
+  const double u0 = std::log(w_lo), u1 = std::log(kPi);
+  const int intervals = 4000;  // even
+  const double du = (u1 - u0) / intervals;
+  Eigen::Matrix3d acc = Eigen::Matrix3d::Zero();
+  for (int i = 0; i <= intervals; ++i) {
+    const double w = std::exp(u0 + i * du);
+    const Eigen::Vector3d g = grad(w);
+    const double c = (i == 0 || i == intervals) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0);
+    acc += c * w * (g * g.transpose());
+  }
+  acc *= du / 3.0;
+  const Eigen::Vector3d g_lo = grad(w_lo);
+  acc += w_lo * (g_lo * g_lo.transpose());
+  return static_cast<double>(n) / (2.0 * kPi) * acc;
 }
 
 Status GmWhiteMlOptions::Validate() const {
@@ -371,6 +610,125 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
       out.sigma_v_block_ml_se =
           0.5 * out.sigma_v_block_ml * std::sqrt(std::max(cov(2, 2), 0.0));
     }
+  }
+
+  // Full-rate polish (header comment).
+  if (options.full_rate) {
+    std::vector<double> yc(y.begin(), y.end());
+    if (options.demean) {
+      for (double& v : yc) v -= out.mean;
+    }
+    const size_t n = yc.size();
+    auto full = [&](const Eigen::Vector2d& x) {
+      if (!(x[1] >= kLogRatioMin && x[1] <= kLogRatioMax) || !std::isfinite(x[0])) {
+        return kNegInf;
+      }
+      return ConcentratedFromSums(KalmanSums(yc, std::exp(x[0]) * dt_s, std::exp(x[1])), n,
+                                  nullptr);
+    };
+    // Start: the block beta, and the white level of the first differences
+    // (precise) unless it is zero.
+    const double v2_start = out.sigma_v > 0.0 ? out.sigma_v * out.sigma_v : v2_block;
+    Eigen::Vector2d x0(pass.log_beta,
+                       std::clamp(std::log(v2_start / pass.sigma2), kLogRatioMin, kLogRatioMax));
+    const Newton2Result nr = NewtonMaximize2(full, x0, Eigen::Vector2d(0.02, 0.004),
+                                             Eigen::Vector2d(1e-4, 1e-5), 10);
+    if (std::isfinite(nr.f)) {
+      double s2 = 0.0;
+      ConcentratedFromSums(KalmanSums(yc, std::exp(nr.x[0]) * dt_s, std::exp(nr.x[1])), n, &s2);
+      out.full_rate_polished = true;
+      out.log_likelihood_full_rate = nr.f;
+      out.beta_per_s = std::exp(nr.x[0]);
+      out.tc_s = 1.0 / out.beta_per_s;
+      out.sigma = std::sqrt(s2);
+      out.sigma_v = std::sqrt(s2 * std::exp(nr.x[1]));
+      out.white_density = out.sigma_v * std::sqrt(dt_s);
+      const GaussMarkovDiscrete dd = DiscretizeGaussMarkov(out.sigma, out.beta_per_s, dt_s);
+      out.sigma_w = std::sqrt(dd.qd);
+      out.pole = std::exp(-out.beta_per_s * out.block_dt_s);
+    }
+  }
+
+  // Record length and the asymptotic Cramer-Rao bounds at the estimate.
+  out.correlation_times = out.beta_per_s * record_s;
+  out.beta_crb_rel_noise_free = std::sqrt(2.0 / out.correlation_times);
+  {
+    const double v2 = out.sigma_v * out.sigma_v;
+    const Eigen::Matrix3d info = GmWhiteAsymptoticInformation(
+        out.sigma * out.sigma, out.beta_per_s, v2, dt_s, n_samples);
+    const int d = v2 > 0.0 ? 3 : 2;
+    const Eigen::MatrixXd inf = info.topLeftCorner(d, d);
+    Eigen::LDLT<Eigen::MatrixXd> l(inf);
+    if (l.info() == Eigen::Success && l.isPositive()) {
+      const Eigen::MatrixXd c = l.solve(Eigen::MatrixXd::Identity(d, d));
+      out.beta_crb_rel = std::sqrt(std::max(c(0, 0), 0.0));
+      if (d == 3) {
+        // log density = log(sigma_v^2) / 2 + const.
+        const double sd_log = 0.5 * std::sqrt(std::max(c(2, 2), 0.0));
+        out.white_density_se = out.white_density * sd_log;
+        out.white_density_ci95.lo = out.white_density * std::exp(-kZ975 * sd_log);
+        out.white_density_ci95.hi = out.white_density * std::exp(kZ975 * sd_log);
+      }
+    }
+  }
+
+  // 95% profile-likelihood intervals of beta and sigma (block likelihood).
+  if (options.intervals) {
+    const double threshold = pass.loglik - 0.5 * kChi2One95;
+    const double lb_bound_lo = std::log(0.02 / record_s);
+    const double lb_bound_hi = std::log(20.0 / out.block_dt_s);
+    double ratio_guess = pass.log_ratio;
+    auto beta_profile = [&](double lb) {
+      const GoldenSectionResult g = lik.ProfileRatio(lb, ratio_guess);
+      ratio_guess = g.x;
+      return g.f;
+    };
+    const double sd_lb = out.beta_se > 0.0 ? out.beta_se / std::exp(pass.log_beta) : 0.3;
+    const double step_lb = std::clamp(sd_lb, 0.05, 1.0);
+    bool at = false;
+    const double lb_hi = IntervalEnd(beta_profile, pass.log_beta, +1.0, step_lb,
+                                     std::max(lb_bound_hi, pass.log_beta), threshold, &at);
+    out.beta_ci95.hi_at_bound = at;
+    ratio_guess = pass.log_ratio;
+    const double lb_lo = IntervalEnd(beta_profile, pass.log_beta, -1.0, step_lb,
+                                     std::min(lb_bound_lo, pass.log_beta), threshold, &at);
+    out.beta_ci95.lo_at_bound = at;
+    out.beta_ci95.lo = std::exp(lb_lo);
+    out.beta_ci95.hi = std::exp(lb_hi);
+
+    // sigma: maximise over (log beta, log ratio) at fixed log sigma^2.
+    Eigen::Vector2d warm(pass.log_beta, pass.log_ratio);
+    auto sigma_profile = [&](double ls2) {
+      auto f = [&](const Eigen::Vector2d& x) {
+        if (!(x[1] >= kLogRatioMin && x[1] <= kLogRatioMax)) return kNegInf;
+        return LogLikFromSums(lik.Sums(x[0], x[1]), lik.size(), ls2);
+      };
+      const Newton2Result r = NewtonMaximize2(f, warm, Eigen::Vector2d(0.02, 0.05),
+                                              Eigen::Vector2d(1e-4, 1e-3), 12);
+      warm = r.x;
+      return r.f;
+    };
+    const double ls2_hat = std::log(pass.sigma2);
+    const double sd_ls2 = out.sigma_se > 0.0 ? 2.0 * out.sigma_se / std::sqrt(pass.sigma2) : 0.3;
+    const double step_ls2 = std::clamp(sd_ls2, 0.02, 1.0);
+    const double ls2_hi = IntervalEnd(sigma_profile, ls2_hat, +1.0, step_ls2, ls2_hat + 10.0,
+                                      threshold, &at);
+    out.sigma_ci95.hi_at_bound = at;
+    warm = Eigen::Vector2d(pass.log_beta, pass.log_ratio);
+    const double ls2_lo = IntervalEnd(sigma_profile, ls2_hat, -1.0, step_ls2, ls2_hat - 10.0,
+                                      threshold, &at);
+    out.sigma_ci95.lo_at_bound = at;
+    out.sigma_ci95.lo = std::exp(0.5 * ls2_lo);
+    out.sigma_ci95.hi = std::exp(0.5 * ls2_hi);
+    // The intervals are of the block likelihood; the point estimate may be
+    // the full-rate one, a little apart: the interval always holds it.
+    out.beta_ci95.lo = std::min(out.beta_ci95.lo, out.beta_per_s);
+    out.beta_ci95.hi = std::max(out.beta_ci95.hi, out.beta_per_s);
+    out.sigma_ci95.lo = std::min(out.sigma_ci95.lo, out.sigma);
+    out.sigma_ci95.hi = std::max(out.sigma_ci95.hi, out.sigma);
+    out.log_beta_sd = (std::log(out.beta_ci95.hi) - std::log(out.beta_ci95.lo)) / (2.0 * kZ975);
+  } else {
+    out.log_beta_sd = out.beta_se / out.beta_per_s;
   }
   return out;
 }

@@ -35,12 +35,34 @@
 // sigma_v^2 / m) and from the full-rate first differences,
 // E[(y_{k+1} - y_k)^2] / 2 = sigma_v^2 + sigma^2 (1 - phi0) (precise; it
 // assumes nothing faster than the white noise and the 1GMP is present).
+//
+// Full rate (issue 8). The exact likelihood of the full-rate series is
+// evaluated in O(N) by a scalar Kalman filter (GmWhiteFullRateLogLikelihood:
+// state x, stationary start, switch to the steady-state gain once the
+// Riccati recursion has converged to rounding). With `full_rate` the block
+// estimate is polished on it: Newton steps in (log beta, log sigma_v^2 /
+// sigma^2) with sigma^2 concentrated out, accepted only if they raise the
+// full-rate likelihood (so the result is never below the block estimate in
+// full-rate likelihood). The white density of the result is then the
+// full-rate ML value, its standard error from the full-rate curvature.
+//
+// Uncertainties (issue 8). beta and sigma get 95% profile-likelihood
+// intervals {theta : 2 (l_max - l_p(theta)) <= 3.8415} of the block-mean
+// likelihood (the profile of log beta is skewed with 12-24 correlation
+// times: the curvature alone understates the upper side); the white density
+// a Wald interval in log (its profile is quadratic to O(N^-1/2)). Record
+// length: `correlation_times` = beta T, and the asymptotic Cramer-Rao bound
+// of sd(beta)/beta at the estimate, with the white noise (Whittle Fisher
+// information of the exact discrete spectrum, GmWhiteAsymptoticInformation)
+// and without it, sqrt(2 / (beta T)).
 #ifndef BRIDGENAV_IDENTIFICATION_GM_WHITE_ML_H_
 #define BRIDGENAV_IDENTIFICATION_GM_WHITE_ML_H_
 
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "core/status.h"
 
@@ -57,7 +79,17 @@ struct GmWhiteMlOptions {
   double beta_max_per_s = 0.0;
   int grid_points = 48;
   bool demean = true;  // remove the turn-on bias (mu) before blocking
+  bool full_rate = true;   // polish on the exact full-rate likelihood
+  bool intervals = true;   // 95% profile-likelihood intervals of beta, sigma
   Status Validate() const;
+};
+
+// A two-sided interval; `*_at_bound` = the profile did not fall below the
+// threshold inside the search range, so that end is the range's (a bound,
+// not an estimate).
+struct LikelihoodInterval {
+  double lo = 0.0, hi = 0.0;
+  bool lo_at_bound = false, hi_at_bound = false;
 };
 
 struct GmWhiteMlResult {
@@ -82,6 +114,19 @@ struct GmWhiteMlResult {
   double log_likelihood = 0.0;    // of the block means
   bool beta_at_range_edge = false;  // maximum on the profile boundary
   double mean = 0.0;              // removed mean (turn-on bias) [u]
+  // Issue 8. 95% intervals (header comment). Zero when not computed.
+  LikelihoodInterval beta_ci95;           // [1/s]
+  LikelihoodInterval sigma_ci95;          // [u]
+  LikelihoodInterval white_density_ci95;  // [u / sqrt(Hz)]
+  double white_density_se = 0.0;
+  // sd of log(beta) for a log-normal prior: (ln hi - ln lo) / (2 * 1.95996)
+  // of beta_ci95 (falls back to beta_se / beta without intervals).
+  double log_beta_sd = 0.0;
+  double correlation_times = 0.0;  // beta T, T = N dt
+  double beta_crb_rel = 0.0;       // asymptotic CRB of sd(beta)/beta, with white noise
+  double beta_crb_rel_noise_free = 0.0;  // sqrt(2 / (beta T))
+  bool full_rate_polished = false;  // the full-rate polish moved the estimate
+  double log_likelihood_full_rate = 0.0;  // at the result (0 without full_rate)
 };
 
 // Fits the model to one axis `y` sampled at dt_s. Errors: dt_s <= 0,
@@ -101,6 +146,22 @@ BlockMeanAutocovariance GmWhiteBlockMeanAutocovariance(double sigma2,
                                                        double beta_per_s,
                                                        double sigma_v2,
                                                        double dt_s, int64_t m);
+
+// Exact Gaussian log-likelihood of the zero-mean full-rate series y = x + v
+// (x a stationary 1GMP of variance sigma2 and rate beta at dt, v white of
+// variance sigma_v2) by the scalar Kalman filter, O(N). -inf for
+// non-positive or non-finite parameters.
+double GmWhiteFullRateLogLikelihood(const std::vector<double>& y, double sigma2,
+                                    double beta_per_s, double sigma_v2, double dt_s);
+
+// Asymptotic (Whittle) Fisher information of N full-rate samples in
+// (log beta, log sigma^2, log sigma_v^2):
+//   I_jk = N / (2 pi) int_0^pi d_j log S(w) d_k log S(w) dw,
+//   S(w) = sigma^2 (1 - phi0^2) / |1 - phi0 e^{-iw}|^2 + sigma_v^2,
+// the exact spectrum of the sampled model; sigma_v2 = 0 gives the 2 x 2
+// noise-free block (the third row and column are then zero).
+Eigen::Matrix3d GmWhiteAsymptoticInformation(double sigma2, double beta_per_s,
+                                             double sigma_v2, double dt_s, int64_t n);
 
 // Exact Gaussian log-likelihood of a zero-mean ARMA(1,1) series z with
 // autocovariances gamma0, gamma1 and gamma(h) = pole gamma(h-1), h >= 2.

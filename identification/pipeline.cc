@@ -528,6 +528,23 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
     } else {
       m.white_noise_density = ax.white_sigma_first_diff * std::sqrt(result.dt_s);
     }
+    // Issue 8: how well the record fixed the terms (ml only; the white
+    // density's only when it is the ml one).
+    if (choice.gm_method == IdentMethod::kMl && ax.has_ml) {
+      const GmWhiteMlResult& ml = ax.ml;
+      AxisNoiseUncertainty u;
+      u.source = "gm_white_ml";
+      u.gm_beta_per_s = {ml.beta_se, ml.beta_ci95.lo, ml.beta_ci95.hi};
+      u.gm_sigma = {ml.sigma_se, ml.sigma_ci95.lo, ml.sigma_ci95.hi};
+      if (m.white_noise_density == ml.white_density) {
+        u.white_noise_density = {ml.white_density_se, ml.white_density_ci95.lo,
+                                 ml.white_density_ci95.hi};
+      }
+      u.gm_log_beta_sd = ml.log_beta_sd;
+      u.record_correlation_times = ml.correlation_times;
+      u.gm_beta_crb_rel = ml.beta_crb_rel;
+      m.uncertainty = u;
+    }
     // The Allan B, K and Q describe the same low-frequency power as the 1GMP
     // (and Q the short-tau end): informative only, never used terms.
     if (allan_ok) {
@@ -617,6 +634,43 @@ std::string Table2Markdown(const IdentificationResult& r) {
   if (!raw_methods.empty()) {
     AppendTable(r, raw_methods, 0, "Raw series (no denoising): white noise modelled", &os);
   }
+  if (Has(o.methods, IdentMethod::kMl)) os << MlUncertaintyMarkdown(r);
+  return os.str();
+}
+
+std::string MlUncertaintyMarkdown(const IdentificationResult& r) {
+  std::ostringstream os;
+  const double T = static_cast<double>(r.n_samples) * r.dt_s;
+  os << "### ml: 95% intervals and record length\n\n"
+        "beta and sigma: profile-likelihood intervals; white density: Wald interval in log. "
+        "T/Tc = correlation times in the record; CRB = asymptotic Cramer-Rao bound of "
+        "sd(beta)/beta with the white noise (without it: sqrt(2/(beta T))). SI units.\n\n"
+        "| Axis | beta (1/s) [95%] | sigma [95%] | white density [95%] | T/Tc | "
+        "CRB sd(beta)/beta (noise-free) | sd(ln beta) |\n"
+        "|---|---|---|---|---:|---:|---:|\n";
+  char buf[512];
+  for (int a = 0; a < kNumAxes; ++a) {
+    const AxisIdentification& ax = r.axes[a];
+    if (!ax.has_ml) {
+      os << "| " << kAxisLabels[a] << " | n/a | n/a | n/a | n/a | n/a | n/a |\n";
+      continue;
+    }
+    const GmWhiteMlResult& m = ax.ml;
+    auto interval = [](const LikelihoodInterval& i) {
+      char b[96];
+      std::snprintf(b, sizeof(b), "[%s%.3g, %.3g%s]", i.lo_at_bound ? "<=" : "", i.lo, i.hi,
+                    i.hi_at_bound ? "+" : "");
+      return std::string(b);
+    };
+    std::snprintf(buf, sizeof(buf),
+                  "| %s | %.3g %s | %.3g %s | %.3g %s | %.1f | %.0f%% (%.0f%%) | %.2f |\n",
+                  kAxisLabels[a], m.beta_per_s, interval(m.beta_ci95).c_str(), m.sigma,
+                  interval(m.sigma_ci95).c_str(), m.white_density,
+                  interval(m.white_density_ci95).c_str(), m.beta_per_s * T,
+                  100.0 * m.beta_crb_rel, 100.0 * m.beta_crb_rel_noise_free, m.log_beta_sd);
+    os << buf;
+  }
+  os << "\n";
   return os.str();
 }
 

@@ -114,6 +114,11 @@ struct PipelineOptions {
     AllanFitOptions o;
     o.fit_gauss_markov = true;
     o.gm_tc_min_s = 1.0;
+    // Issue 8: the robust fit (allan_fit.h): terms by significance, the
+    // overlapping estimator's EDF, dense points decorrelated.
+    o.select_terms = true;
+    o.decorrelate_dense = true;
+    o.edf_model = AllanEdfModel::kWhiteNoiseOverlapping;
     return o;
   }
   Status Validate() const;
@@ -206,6 +211,10 @@ StatusOr<IdentMethod> DefaultNoiseModelMethod(const IdentificationResult& result
 // beta, beta printed in 1/s and as 1/Tc like the paper (e.g. "3.85e-04 =
 // 1/2600"). SI units.
 std::string Table2Markdown(const IdentificationResult& result);
+// The ml estimates' 95% intervals, correlation times in the record and
+// Cramer-Rao bounds (issue 8), one row per axis; part of Table2Markdown
+// when ml ran.
+std::string MlUncertaintyMarkdown(const IdentificationResult& result);
 // Long format: axis,method,lod,ok,sigma_w2,beta_per_s,tc_s,sigma2,a1; one
 // row per axis (gyr_x, gyr_y, gyr_z, acc_x, acc_y, acc_z, in this order) and
 // estimate (LOD methods x LODs, then ml, allan), lod "raw" for the raw-series

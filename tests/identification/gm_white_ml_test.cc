@@ -1,6 +1,7 @@
 #include "identification/gm_white_ml.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -103,6 +104,92 @@ TEST(GmWhiteMl, InnovationsLikelihoodEqualsDenseGaussian) {
   // Inadmissible covariance (|rho| of the MA part > 1/2).
   EXPECT_EQ(Arma11ExactLogLikelihood(z, 1.0, 2.0, 0.0),
             -std::numeric_limits<double>::infinity());
+}
+
+// Dense Gaussian log-likelihood -1/2 (n log 2pi + log det G + y' G^-1 y) of
+// y = 1GMP + white at full rate: G_ij = sigma2 phi0^|i-j| + sigma_v2 [i = j].
+double DenseFullRateLogLikelihood(const std::vector<double>& y, double sigma2, double beta,
+                                  double sigma_v2, double dt) {
+  // In long double: with beta dt = 1e-5 and no white noise the matrix is
+  // ill-conditioned enough for a double Cholesky to lose ~1e-11.
+  using MatL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using VecL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  const int n = static_cast<int>(y.size());
+  const long double phi0 = std::exp(-static_cast<long double>(beta) * dt);
+  MatL cov(n, n);
+  VecL yv(n);
+  for (int i = 0; i < n; ++i) {
+    yv[i] = y[i];
+    for (int j = 0; j < n; ++j) {
+      cov(i, j) = sigma2 * std::pow(phi0, std::abs(i - j)) + (i == j ? sigma_v2 : 0.0L);
+    }
+  }
+  Eigen::LLT<MatL> llt(cov);
+  EXPECT_EQ(llt.info(), Eigen::Success);
+  long double logdet = 0.0L;
+  for (int i = 0; i < n; ++i) logdet += 2.0L * std::log(llt.matrixL()(i, i));
+  const long double quad = yv.dot(llt.solve(yv));
+  return static_cast<double>(-0.5L * (n * std::log(2.0L * static_cast<long double>(kPi)) +
+                                      logdet + quad));
+}
+
+// Issue 8: the O(N) Kalman-filter likelihood of the full-rate series equals
+// the dense Gaussian likelihood to rounding, on short records, from white-
+// dominated to white-free, with beta dt from 1e-5 (the steady-state switch
+// happens late) to 0.5 (early), and so does the ARMA(1,1) innovations
+// likelihood at m = 1 (two independent O(N) implementations).
+TEST(GmWhiteMl, FullRateKalmanLikelihoodEqualsDenseGaussian) {
+  std::mt19937_64 gen(8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  struct Case {
+    int n;
+    double sigma2, beta, sigma_v2;
+  };
+  const double dt = 0.01;
+  for (const Case& c : {Case{300, 1.0, 1e-3, 0.0}, Case{300, 1.0, 1e-3, 1800.0},
+                        Case{400, 2.5, 0.3, 0.7}, Case{250, 0.01, 50.0, 0.02},
+                        Case{350, 1e-8, 2.0, 3e-6}}) {
+    std::vector<double> y(c.n);
+    const double phi0 = std::exp(-c.beta * dt);
+    double x = std::sqrt(c.sigma2) * normal(gen);
+    for (double& v : y) {
+      x = phi0 * x + std::sqrt(c.sigma2 * (1.0 - phi0 * phi0)) * normal(gen);
+      v = x + std::sqrt(c.sigma_v2) * normal(gen);
+    }
+    const double dense = DenseFullRateLogLikelihood(y, c.sigma2, c.beta, c.sigma_v2, dt);
+    const double kalman = GmWhiteFullRateLogLikelihood(y, c.sigma2, c.beta, c.sigma_v2, dt);
+    // Relative 1e-12: rounding of O(n) sums against a dense Cholesky.
+    EXPECT_NEAR(kalman, dense, 1e-12 * std::fabs(dense) + 1e-9)
+        << "n " << c.n << " beta " << c.beta << " v2 " << c.sigma_v2;
+    const BlockMeanAutocovariance g =
+        GmWhiteBlockMeanAutocovariance(c.sigma2, c.beta, c.sigma_v2, dt, 1);
+    EXPECT_NEAR(Arma11ExactLogLikelihood(y, g.gamma0, g.gamma1, g.pole), dense,
+                1e-10 * std::fabs(dense) + 1e-9);
+  }
+  std::vector<double> y(100, 1.0);
+  EXPECT_EQ(GmWhiteFullRateLogLikelihood(y, 0.0, 1.0, 1.0, dt),
+            -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(GmWhiteFullRateLogLikelihood(y, 1.0, -1.0, 1.0, dt),
+            -std::numeric_limits<double>::infinity());
+}
+
+// The asymptotic information without white noise gives the textbook
+// sd(log beta) = sqrt(2 / (beta T)) of a noise-free 1GMP (continuous-time
+// limit, beta dt << 1); white noise can only raise the bound.
+TEST(GmWhiteMl, AsymptoticInformationMatchesNoiseFreeBound) {
+  const double dt = 0.005, beta = 1.0 / 300.0;
+  const int64_t n = 1440000;
+  const Eigen::Matrix3d info0 = GmWhiteAsymptoticInformation(1e-4, beta, 0.0, dt, n);
+  const Eigen::Matrix2d c0 = info0.topLeftCorner<2, 2>().inverse();
+  const double theory = std::sqrt(2.0 / (beta * n * dt));
+  EXPECT_NEAR(std::sqrt(c0(0, 0)) / theory, 1.0, 0.01);
+  const Eigen::Matrix3d info = GmWhiteAsymptoticInformation(
+      1e-4, beta, std::pow(0.03, 2) / dt, dt, n);
+  const Eigen::Matrix3d c = info.inverse();
+  EXPECT_GT(std::sqrt(c(0, 0)), 1.05 * theory);
+  // White variance from N samples: sd(log sigma_v^2) >= sqrt(2 / N).
+  EXPECT_GT(std::sqrt(c(2, 2)), std::sqrt(2.0 / n));
+  EXPECT_LT(std::sqrt(c(2, 2)), 1.2 * std::sqrt(2.0 / n));
 }
 
 // Truth recovery with the micro-iBB-like gyro white noise (0.03 deg/s/sqrt(Hz)

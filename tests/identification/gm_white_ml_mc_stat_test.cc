@@ -1,0 +1,134 @@
+// Issue 8 Monte Carlo of the `ml` estimator (label: statistical): 2 h /
+// 200 Hz records of the issue's two sensor kinds (gyro: 1GMP sigma
+// 0.01 deg/s, Tc 300 s, white 0.03 deg/s/sqrt(Hz); accel: 1 mg, 600 s,
+// 220 ug/sqrt(Hz)) generated with gnss-ins-sim's recursion started at zero
+// (x_0 = 0, x_k = (1 - dt/Tc) x_{k-1} + sigma sqrt(1 - e^{-2 dt/Tc}) w_k).
+// Per record: the block-mean estimate (full_rate off), the full-rate one
+// (the default), and the oracle of the issue (Burg AR(1) on the noise-free
+// 1GMP path, beta = -ln(a1)/dt). Printed: the table of
+// docs/identification.md, section 9 (issue 8). Asserted: the full-rate
+// estimate is never worse than the block one (RMSE of beta and sigma), the
+// 95% intervals hold the truth in 90-99% of the records, and the reported
+// Cramer-Rao bound is below the empirical spread.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/units.h"
+#include "identification/ar_models.h"
+#include "identification/gm_white_ml.h"
+
+namespace bridgenav::identification {
+namespace {
+
+struct Kind {
+  const char* name;
+  double sigma, tc_s, density;
+};
+
+constexpr double kDt = 1.0 / 200.0;
+constexpr double kDuration = 7200.0;
+
+// The 1GMP path (gnss-ins-sim recursion from zero) and path + white noise.
+void Simulate(const Kind& k, std::mt19937_64* gen, std::vector<double>* path,
+              std::vector<double>* y) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int64_t n = std::llround(kDuration / kDt);
+  const double a = 1.0 - kDt / k.tc_s;
+  const double b = k.sigma * std::sqrt(1.0 - std::exp(-2.0 * kDt / k.tc_s));
+  const double white = k.density / std::sqrt(kDt);
+  path->assign(n, 0.0);
+  y->assign(n, 0.0);
+  double x = 0.0;
+  for (int64_t i = 0; i < n; ++i) {
+    if (i > 0) x = a * x + b * normal(*gen);
+    (*path)[i] = x;
+    (*y)[i] = x + white * normal(*gen);
+  }
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+double Rms(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s / v.size());
+}
+
+TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
+  const std::vector<Kind> kinds = {
+      {"gyro", DegToRad(0.01), 300.0, DegToRad(0.03)},
+      {"accel", MicroGToMps2(1000.0), 600.0, MicroGToMps2(220.0)},
+  };
+  const int runs = 100;
+  std::mt19937_64 gen(20261218);
+  std::printf("| kind | estimator | beta median bias | beta RMSE | sigma median bias | sigma RMSE |\n"
+              "|---|---|---|---|---|---|\n");
+  for (const Kind& k : kinds) {
+    std::vector<double> path, y;
+    std::vector<double> block_b, block_s, full_b, full_s, oracle_b, oracle_s;
+    int beta_in = 0, sigma_in = 0, white_in = 0;
+    double crb = 0.0, crb0 = 0.0, ntc = 0.0, log_beta_sd = 0.0;
+    const double beta = 1.0 / k.tc_s;
+    for (int r = 0; r < runs; ++r) {
+      Simulate(k, &gen, &path, &y);
+      GmWhiteMlOptions block_only;
+      block_only.full_rate = false;
+      block_only.intervals = false;
+      auto fb = FitGaussMarkovWhiteMl(y, kDt, block_only);
+      auto ff = FitGaussMarkovWhiteMl(y, kDt);
+      ASSERT_TRUE(fb.ok() && ff.ok());
+      auto oracle = GaussMarkovByAr1(path, kDt, ArMethod::kBurg);
+      ASSERT_TRUE(oracle.ok());
+      block_b.push_back(fb->beta_per_s / beta - 1.0);
+      block_s.push_back(fb->sigma / k.sigma - 1.0);
+      full_b.push_back(ff->beta_per_s / beta - 1.0);
+      full_s.push_back(ff->sigma / k.sigma - 1.0);
+      oracle_b.push_back(oracle->beta_per_s / beta - 1.0);
+      oracle_s.push_back(std::sqrt(oracle->sigma2) / k.sigma - 1.0);
+      beta_in += ff->beta_ci95.lo <= beta && beta <= ff->beta_ci95.hi;
+      sigma_in += ff->sigma_ci95.lo <= k.sigma && k.sigma <= ff->sigma_ci95.hi;
+      white_in += ff->white_density_ci95.lo <= k.density && k.density <= ff->white_density_ci95.hi;
+      crb += ff->beta_crb_rel / runs;
+      crb0 += ff->beta_crb_rel_noise_free / runs;
+      ntc += ff->correlation_times / runs;
+      log_beta_sd += ff->log_beta_sd / runs;
+    }
+    std::printf("| %s | ml full rate (default) | %+.0f%% | %.0f%% | %+.1f%% | %.1f%% |\n"
+                "| %s | ml block means only | %+.0f%% | %.0f%% | %+.1f%% | %.1f%% |\n"
+                "| %s | oracle: Burg AR(1) on the noise-free path | %+.0f%% | %.0f%% | %+.1f%% | "
+                "%.1f%% |\n",
+                k.name, 100 * Median(full_b), 100 * Rms(full_b), 100 * Median(full_s),
+                100 * Rms(full_s), k.name, 100 * Median(block_b), 100 * Rms(block_b),
+                100 * Median(block_s), 100 * Rms(block_s), k.name, 100 * Median(oracle_b),
+                100 * Rms(oracle_b), 100 * Median(oracle_s), 100 * Rms(oracle_s));
+    std::printf("| %s | coverage of the 95%% intervals: beta %d%%, sigma %d%%, white %d%% | "
+                "mean T/Tc-hat %.1f | mean CRB sd(beta)/beta %.0f%% (noise-free %.0f%%) | "
+                "mean sd(log beta) reported %.2f |\n",
+                k.name, 100 * beta_in / runs, 100 * sigma_in / runs, 100 * white_in / runs, ntc,
+                100 * crb, 100 * crb0, log_beta_sd);
+    // Never worse than the block-mean estimate. The two are computed on the
+    // same records; 2% (relative) is the allowance for the polish trading
+    // a little beta for the likelihood (never seen above 1% here).
+    EXPECT_LE(Rms(full_b), 1.02 * Rms(block_b)) << k.name;
+    EXPECT_LE(Rms(full_s), 1.02 * Rms(block_s)) << k.name;
+    // Coverage 90-99% (binomial sd 2.2% at 95% over 100 records).
+    for (int in : {beta_in, sigma_in, white_in}) {
+      EXPECT_GE(in, 90) << k.name;
+      EXPECT_LE(in, 99) << k.name;
+    }
+    // The bound is a lower bound on the spread.
+    EXPECT_LT(crb, Rms(full_b)) << k.name;
+  }
+}
+
+}  // namespace
+}  // namespace bridgenav::identification
