@@ -49,6 +49,10 @@ DEFINE_string(wavelet_mode, "symmetric", "Wavelet boundary mode: symmetric | per
 DEFINE_string(allan_convention, "allantools", "Allan convention: allantools | matlab | smac_mo");
 DEFINE_int32(allan_per_decade, 10, "Allan tau points per decade (0 = octave spacing)");
 DEFINE_int32(identify_threads, 2, "Worker threads (over axes)");
+DEFINE_bool(ml_two_components, false,
+            "With ml: also fit white + two 1GMPs per axis and choose one or two components by "
+            "BIC (identification/gm2_white_ml.h); when two win, the noise model's "
+            "used_by_filters holds the dominant one and second_gm the other");
 
 namespace bridgenav::apps {
 namespace {
@@ -161,6 +165,7 @@ StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
       identification::ParseAllanConvention(FLAGS_allan_convention).WithContext("--allan_convention"));
   options.allan_per_decade = FLAGS_allan_per_decade;
   options.threads = FLAGS_identify_threads;
+  options.ml_two_components = FLAGS_ml_two_components;
   return options;
 }
 

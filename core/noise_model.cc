@@ -22,6 +22,7 @@ constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 constexpr char kUsedSection[] = "used_by_filters";
 constexpr char kInformativeSection[] = "informative";
 constexpr char kUncertaintySection[] = "uncertainty";
+constexpr char kSecondGmSection[] = "second_gm";
 constexpr double kZ975 = 1.959963984540054;  // 97.5% normal quantile
 
 // Per-sensor YAML key names (SI with unit suffixes).
@@ -107,6 +108,15 @@ std::string CheckAxis(const AxisNoiseModel& a, const SensorKeys& keys, std::stri
       if (!(v >= 0.0) || !std::isfinite(v)) return bad(sec + k, "must be finite and >= 0");
     }
   }
+  if (a.second_gm) {
+    const std::string sec = std::string(kSecondGmSection) + ".";
+    if (!(a.second_gm->gm_sigma > 0.0) || !std::isfinite(a.second_gm->gm_sigma)) {
+      return bad(sec + keys.gm_sigma, "must be finite and > 0");
+    }
+    if (!(a.second_gm->gm_beta_per_s > 0.0) || !std::isfinite(a.second_gm->gm_beta_per_s)) {
+      return bad(sec + kBetaKey, "must be finite and > 0");
+    }
+  }
   if (a.lod < 0) return bad("lod", "must be >= 0");
   return "";
 }
@@ -182,6 +192,12 @@ void EmitAxis(YAML::Emitter& out, const AxisNoiseModel& a, const SensorKeys& key
     out << YAML::EndMap;
   }
   if (a.uncertainty) EmitUncertainty(out, *a.uncertainty, keys);
+  if (a.second_gm) {
+    out << YAML::Key << kSecondGmSection << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << keys.gm_sigma << YAML::Value << a.second_gm->gm_sigma;
+    out << YAML::Key << kBetaKey << YAML::Value << a.second_gm->gm_beta_per_s;
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
 }
 
@@ -238,6 +254,14 @@ Status ReadAxis(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
     a->uncertainty.emplace();
     BRIDGENAV_RETURN_IF_ERROR(ReadUncertainty(*unc, keys, &*a->uncertainty));
   }
+  std::optional<io::YamlMap> second;
+  if (map.Has(kSecondGmSection)) {
+    BRIDGENAV_ASSIGN_OR_RETURN(second, map.Child(kSecondGmSection));
+    a->second_gm.emplace();
+    BRIDGENAV_RETURN_IF_ERROR(second->Get(keys.gm_sigma, &a->second_gm->gm_sigma));
+    BRIDGENAV_RETURN_IF_ERROR(second->Get(kBetaKey, &a->second_gm->gm_beta_per_s));
+    BRIDGENAV_RETURN_IF_ERROR(second->CheckNoUnknownKeys());
+  }
   BRIDGENAV_RETURN_IF_ERROR(map.CheckNoUnknownKeys());
   std::string key;
   const std::string problem = CheckAxis(*a, keys, &key);
@@ -248,13 +272,15 @@ Status ReadAxis(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
   const std::string section = key.substr(0, dot), leaf = key.substr(dot + 1);
   if (section == kUsedSection) return used.Error(leaf, problem);
   if (section == kUncertaintySection) return unc->Error(leaf, problem);
+  if (section == kSecondGmSection) return second->Error(leaf, problem);
   return info ? info->Error(leaf, problem) : map.Error(key, problem);
 }
 
 // One axis of a version-1 file: every term flat; the Allan terms become
 // informative.
 Status ReadAxisVersion1(io::YamlMap& map, const SensorKeys& keys, AxisNoiseModel* a) {
-  for (const char* section : {kUsedSection, kInformativeSection, kUncertaintySection}) {
+  for (const char* section :
+       {kUsedSection, kInformativeSection, kUncertaintySection, kSecondGmSection}) {
     if (map.Has(section)) {
       return map.Error(section, "a version-2 section in a version-1 file: set version: 2 "
                                 "and axes (docs/identification.md)");
@@ -474,6 +500,7 @@ StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
         scale(&u.white_noise_density, b.white_noise_density, in[dominant].white_noise_density);
         b.uncertainty = u;
       }
+      if (w(i, dominant) > 1.0 - 1e-12) b.second_gm = in[dominant].second_gm;
     }
   }
   BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(out, "noise model in body axes"));

@@ -42,6 +42,9 @@
 //         gm_log_beta_sd: 0.35               # optional: sd of ln(beta), prior width
 //         record_correlation_times: 24       # optional: record length x beta
 //         gm_beta_crb_rel: 0.33              # optional: Cramer-Rao bound of sd(beta)/beta
+//       second_gm:          # optional (issue 8): the other 1GMP of a two-component fit
+//         gm_sigma_rad_per_s: 1e-4   # (accel: gm_sigma_mps2)
+//         gm_beta_per_s: 0.05
 //     y: ...
 //     z: ...
 //   accel:
@@ -61,7 +64,11 @@
 //
 // The `uncertainty` section is never used to change the filters' terms; the
 // smoother reads gm_log_beta_sd (GmLogBetaStdDev) as the width of its prior
-// on beta. Files without it (older ones) read as before.
+// on beta. `second_gm`: when identification selected two coloured
+// components ("white + 1GMP + 1GMP", identification/gm2_white_ml.h),
+// used_by_filters holds the dominant one (larger variance) and second_gm
+// the other; the filters, which model one 1GMP per axis, do not read it.
+// Files without these sections (older ones) read as before.
 //
 // Reading is strict: unknown or missing keys, negative values and an
 // inconsistent 1GMP are errors naming file:line:key. Version-1 files (the
@@ -129,6 +136,13 @@ struct AxisNoiseModel {
   int lod = 0;         // wavelet level of decomposition used; 0 = none
   InformativeNoiseTerms informative;  // never used by the filters
   std::optional<AxisNoiseUncertainty> uncertainty;  // never used by the filters
+  // The other component of a two-component fit (sigma > 0, beta > 0); never
+  // used by the filters.
+  struct SecondGaussMarkov {
+    double gm_sigma = 0.0;
+    double gm_beta_per_s = 0.0;
+  };
+  std::optional<SecondGaussMarkov> second_gm;
 };
 
 // The standard deviation of ln(beta) of an axis's 1GMP, the width of a
@@ -195,7 +209,9 @@ Status ValidateNoiseModel(const ImuNoiseModel& model, const std::string& context
 // are not carried over. The uncertainty is the dominant sensor axis's: exact
 // under a permutation; otherwise its intervals and standard errors are
 // scaled by (mapped value / sensor value) term by term (relative widths
-// kept, an approximation). The result has axes kBodyRfu.
+// kept, an approximation). second_gm is carried over from the dominant
+// axis under a permutation only (dropped otherwise). The result has axes
+// kBodyRfu.
 StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
                                              const Eigen::Matrix3d& C_bs);
 

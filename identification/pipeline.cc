@@ -215,6 +215,16 @@ AxisIdentification ProcessAxis(int axis, const std::vector<double>& y, double dt
     } else {
       out.estimates.push_back(Failed(IdentMethod::kMl, 0, ml.status()));
     }
+    if (o.ml_two_components) {
+      const StatusOr<TwoGmWhiteMlResult> two =
+          FitTwoGaussMarkovWhiteMl(y, dt_s, o.ml2, ml.ok() ? ml->beta_per_s : 0.0);
+      if (two.ok()) {
+        out.has_ml2 = true;
+        out.ml2 = *two;
+      } else {
+        out.ml2_error = two.status().message();
+      }
+    }
     progress->Step(label + " ml");
   }
   if (Has(o.methods, IdentMethod::kAllan)) {
@@ -378,6 +388,7 @@ Status PipelineOptions::Validate() const {
   }
   if (threads < 1) return FieldError("threads", "must be >= 1");
   if (const Status s = ml.Validate(); !s.ok()) return FieldError("ml", s.message());
+  if (const Status s = ml2.Validate(); !s.ok()) return FieldError("ml2", s.message());
   if (const Status s = allan.Validate(); !s.ok()) return FieldError("allan", s.message());
   if (const Status s = allan_fit.Validate(); !s.ok())
     return FieldError("allan_fit", s.message());
@@ -543,6 +554,24 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
       u.gm_log_beta_sd = ml.log_beta_sd;
       u.record_correlation_times = ml.correlation_times;
       u.gm_beta_crb_rel = ml.beta_crb_rel;
+      if (ax.has_ml2 && ax.ml2.two_selected) {
+        // Two components: the dominant one is used, the other carried.
+        const TwoGmWhiteMlResult& two = ax.ml2;
+        const bool slow_dominant = two.slow.sigma2 >= two.fast.sigma2;
+        const GmComponent& used = slow_dominant ? two.slow : two.fast;
+        const GmComponent& other = slow_dominant ? two.fast : two.slow;
+        m.gm_sigma = std::sqrt(used.sigma2);
+        m.gm_beta_per_s = used.beta_per_s;
+        m.second_gm = AxisNoiseModel::SecondGaussMarkov{std::sqrt(other.sigma2),
+                                                        other.beta_per_s};
+        m.method = "gm2_white_ml";
+        u.gm_beta_per_s = {};
+        u.gm_sigma = {};
+        u.gm_log_beta_sd = 0.0;
+        u.gm_beta_crb_rel = 0.0;
+        u.record_correlation_times =
+            used.beta_per_s * static_cast<double>(result.n_samples) * result.dt_s;
+      }
       m.uncertainty = u;
     }
     // The Allan B, K and Q describe the same low-frequency power as the 1GMP
@@ -635,6 +664,35 @@ std::string Table2Markdown(const IdentificationResult& r) {
     AppendTable(r, raw_methods, 0, "Raw series (no denoising): white noise modelled", &os);
   }
   if (Has(o.methods, IdentMethod::kMl)) os << MlUncertaintyMarkdown(r);
+  if (Has(o.methods, IdentMethod::kMl) && o.ml_two_components) os << TwoComponentMarkdown(r);
+  return os.str();
+}
+
+std::string TwoComponentMarkdown(const IdentificationResult& r) {
+  std::ostringstream os;
+  os << "### ml: one or two coloured components (BIC)\n\n"
+        "Exact likelihood of block means (gm2_white_ml.h); LR = 2 (l_two - l_one); two "
+        "components when BIC_two < BIC_one. beta in 1/s, sigma in SI.\n\n"
+        "| Axis | one: beta, sigma | two: slow beta, sigma | two: fast beta, sigma | LR | "
+        "BIC_one - BIC_two | choice |\n"
+        "|---|---|---|---|---:|---:|---|\n";
+  char buf[512];
+  for (int a = 0; a < kNumAxes; ++a) {
+    const AxisIdentification& ax = r.axes[a];
+    if (!ax.has_ml2) {
+      os << "| " << kAxisLabels[a] << " | n/a | n/a | n/a | n/a | n/a | "
+         << (ax.ml2_error.empty() ? "n/a" : ax.ml2_error) << " |\n";
+      continue;
+    }
+    const TwoGmWhiteMlResult& t = ax.ml2;
+    std::snprintf(buf, sizeof(buf),
+                  "| %s | %.3g, %.3g | %.3g, %.3g | %.3g, %.3g | %.1f | %.1f | %s |\n",
+                  kAxisLabels[a], t.one.beta_per_s, std::sqrt(t.one.sigma2), t.slow.beta_per_s,
+                  std::sqrt(t.slow.sigma2), t.fast.beta_per_s, std::sqrt(t.fast.sigma2),
+                  t.lr_statistic, t.bic_one - t.bic_two, t.two_selected ? "two" : "one");
+    os << buf;
+  }
+  os << "\n";
   return os.str();
 }
 

@@ -44,6 +44,7 @@
 #include "identification/allan.h"
 #include "identification/allan_fit.h"
 #include "identification/ar_models.h"
+#include "identification/gm2_white_ml.h"
 #include "identification/gm_white_ml.h"
 #include "identification/wavelet.h"
 
@@ -94,6 +95,11 @@ struct PipelineOptions {
   // (statsmodels "mle"); Burg's noise variance per ArOptions.
   ArOptions ar;
   GmWhiteMlOptions ml;
+  // Issue 8: with ml, also fit white + two 1GMPs (gm2_white_ml.h) and choose
+  // one or two components per axis by BIC. Off by default (0.3-0.7 s per
+  // axis on a 2 h / 200 Hz record).
+  bool ml_two_components = false;
+  TwoGmWhiteMlOptions ml2;
   // Allan: convention, cluster sizes (dense per decade; <= 0: octave) and
   // fit. The fit of the correlated term is on by default, with Tc >= 1 s:
   // a bias process. With Tc free down to the shortest tau, the 1GMP term
@@ -143,6 +149,9 @@ struct AxisIdentification {
   std::vector<MethodEstimate> estimates;  // methods x LODs (LOD methods) + raw methods
   bool has_ml = false;
   GmWhiteMlResult ml;
+  bool has_ml2 = false;  // ml_two_components ran and succeeded
+  TwoGmWhiteMlResult ml2;
+  std::string ml2_error;
   bool has_allan = false;
   std::vector<AllanPoint> allan_curve;
   AllanNoiseTerms allan_terms;
@@ -185,6 +194,11 @@ double RecordRateHz(const ImuData& imu);
 StatusOr<IdentificationResult> IdentifyImu(const ImuData& imu, double dt_s,
                                            const PipelineOptions& options);
 
+// One or two coloured components per axis (ml_two_components): both fits,
+// the likelihood-ratio statistic, the BICs and the choice; empty when it did
+// not run.
+std::string TwoComponentMarkdown(const IdentificationResult& result);
+
 // Which estimate feeds the noise model's 1GMP. The white-noise density and
 // the Allan terms (bias instability, random walk, quantisation) come from
 // the Allan fit when it ran and found them; otherwise the white density is
@@ -194,6 +208,10 @@ struct NoiseModelChoice {
   int lod = 0;  // for LOD methods
   std::string imu_name = "imu";
 };
+// With ml and ml_two_components, an axis where two components were
+// selected gets the dominant one (larger variance) in used_by_filters and
+// the other as second_gm; its uncertainty then has no beta/sigma entries
+// (the intervals are of the one-component fit).
 // Errors: the chosen method/LOD was not run, or failed on some axis. An
 // Allan fit that succeeded without a correlated term gives that axis no
 // 1GMP (gm_sigma = gm_beta = 0).

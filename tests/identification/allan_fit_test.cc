@@ -1,6 +1,7 @@
 #include "identification/allan_fit.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <string>
@@ -241,6 +242,69 @@ TEST(AllanFit, RejectsTooFewPointsAndBadOptions) {
   EXPECT_FALSE(valid.ok());
   EXPECT_NE(valid.message().find("no term enabled"), std::string::npos)
       << valid.message();
+}
+
+}  // namespace
+}  // namespace bridgenav::identification
+
+namespace bridgenav::identification {
+namespace {
+
+// Issue 8: on 2 h / 200 Hz records whose truth is white + one 1GMP (the
+// issue's gyro 0.01 deg/s, Tc 300 s, 0.03 deg/s/sqrt(Hz) and accel 1 mg,
+// 600 s, 220 ug/sqrt(Hz); seeds 1-6), the fit of every term (Q, N, B, K and
+// the 1GMP with Tc >= 1 s, as the pipeline ran it before) is compared with
+// the robust fit (PipelineOptions::DefaultAllanFit: selection by
+// significance, overlapping EDF, dense points decorrelated). Asserted for
+// the robust fit on every record: the 1GMP is found with Tc within a factor
+// 2.5 and sigma within 50% of the truth (12-24 correlation times: the ML's
+// own 95% intervals are that wide), and no random-walk or quantisation term
+// is kept. The unselected fit is printed (it collapses on some records).
+TEST(AllanFitRobust, WhitePlusOneGaussMarkovDoesNotCollapse) {
+  struct Case {
+    double sigma, tc, density;
+  };
+  const double dt = 0.005;
+  const Case gyro{DegToRad(0.01), 300.0, DegToRad(0.03)};
+  const Case accel{MicroGToMps2(1000.0), 600.0, MicroGToMps2(220.0)};
+  AllanFitOptions all_terms;
+  all_terms.fit_gauss_markov = true;
+  all_terms.gm_tc_min_s = 1.0;
+  AllanFitOptions robust = all_terms;
+  robust.select_terms = true;
+  robust.decorrelate_dense = true;
+  robust.edf_model = AllanEdfModel::kWhiteNoiseOverlapping;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    const Case& c = seed <= 3 ? gyro : accel;
+    std::mt19937_64 gen(seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const double phi = std::exp(-dt / c.tc);
+    const double white = c.density / std::sqrt(dt);
+    double x = 0.0;  // started at zero, as gnss-ins-sim does
+    std::vector<double> y(1440000);
+    for (double& v : y) {
+      x = phi * x + c.sigma * std::sqrt(1.0 - phi * phi) * normal(gen);
+      v = x + white * normal(gen);
+    }
+    auto curve = OverlappingAllanVariance(y, dt, DenseClusterSizes(y.size(), 10));
+    ASSERT_TRUE(curve.ok());
+    auto old_fit = FitAllanNoiseTerms(*curve, all_terms);
+    auto fit = FitAllanNoiseTerms(*curve, robust);
+    ASSERT_TRUE(old_fit.ok() && fit.ok()) << fit.status().message();
+    std::printf("seed %d all terms: Tc %.3g s sigma %+.2f K %.2g Q %.2g B %.2g | robust: Tc %.3g s "
+                "(+-%.2g) sigma %+.2f N %+.3f K %.2g Q %.2g B %.2g\n",
+                static_cast<int>(seed), old_fit->gm_tc_s, old_fit->gm_sigma / c.sigma - 1.0,
+                old_fit->rate_random_walk, old_fit->quantization, old_fit->bias_instability,
+                fit->gm_tc_s, fit->gm_tc_sigma_s, fit->gm_sigma / c.sigma - 1.0,
+                fit->white / c.density - 1.0, fit->rate_random_walk, fit->quantization,
+                fit->bias_instability);
+    EXPECT_GT(fit->gm_tc_s, c.tc / 2.5) << seed;
+    EXPECT_LT(fit->gm_tc_s, c.tc * 2.5) << seed;
+    EXPECT_NEAR(fit->gm_sigma / c.sigma, 1.0, 0.5) << seed;
+    EXPECT_NEAR(fit->white / c.density, 1.0, 0.02) << seed;
+    EXPECT_EQ(fit->rate_random_walk, 0.0) << seed;
+    EXPECT_EQ(fit->quantization, 0.0) << seed;
+  }
 }
 
 }  // namespace
