@@ -458,5 +458,125 @@ TEST(NoiseModelAxesTest, BodyModelIsKeptAndUnrecordedAxesNeedIdentityMounting) {
   EXPECT_THAT(b.status().message(), HasSubstr("axes: sensor"));
 }
 
+// Issue 8: the optional uncertainty and second_gm sections.
+ImuNoiseModel WithUncertainty() {
+  ImuNoiseModel m = Anisotropic();
+  AxisNoiseUncertainty u;
+  u.source = "gm_white_ml";
+  u.gm_beta_per_s = {0.0011, 1.0 / 900.0, 1.0 / 130.0};
+  u.gm_sigma = {1e-5, 1.5e-4, 2.5e-4};
+  u.white_noise_density = {1e-7, 5.2e-4, 5.3e-4};
+  u.gm_log_beta_sd = 0.4123456789012345;
+  u.record_correlation_times = 24.0;
+  u.gm_beta_crb_rel = 0.3333333333333333;
+  m.gyro[0].uncertainty = u;
+  AxisNoiseUncertainty beta_only;
+  beta_only.source = "gm_white_ml";
+  beta_only.gm_beta_per_s = {2e-4, 1e-3, 4e-3};
+  m.accel[1].uncertainty = beta_only;
+  m.gyro[0].second_gm = AxisNoiseModel::SecondGaussMarkov{1e-4, 0.05};
+  return m;
+}
+
+TEST(NoiseModelUncertaintyTest, RoundTripIsExact) {
+  const TempDir temp_dir("bridgenav_noise");
+  const ImuNoiseModel m = WithUncertainty();
+  const std::string path = temp_dir.File("noise_unc.yaml");
+  ASSERT_TRUE(WriteNoiseModel(m, path).ok());
+  const auto back = ReadNoiseModel(path);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  ASSERT_TRUE(back->gyro[0].uncertainty.has_value());
+  const AxisNoiseUncertainty& u = *back->gyro[0].uncertainty;
+  const AxisNoiseUncertainty& w = *m.gyro[0].uncertainty;
+  EXPECT_EQ(u.source, w.source);
+  for (const auto& [a, b] : {std::pair{&u.gm_beta_per_s, &w.gm_beta_per_s},
+                             std::pair{&u.gm_sigma, &w.gm_sigma},
+                             std::pair{&u.white_noise_density, &w.white_noise_density}}) {
+    EXPECT_EQ(a->se, b->se);
+    EXPECT_EQ(a->lo95, b->lo95);
+    EXPECT_EQ(a->hi95, b->hi95);
+  }
+  EXPECT_EQ(u.gm_log_beta_sd, w.gm_log_beta_sd);
+  EXPECT_EQ(u.record_correlation_times, w.record_correlation_times);
+  EXPECT_EQ(u.gm_beta_crb_rel, w.gm_beta_crb_rel);
+  ASSERT_TRUE(back->accel[1].uncertainty.has_value());
+  EXPECT_FALSE(back->accel[1].uncertainty->gm_sigma.known());
+  EXPECT_EQ(back->accel[1].uncertainty->gm_beta_per_s.hi95, 4e-3);
+  EXPECT_FALSE(back->gyro[1].uncertainty.has_value());
+  ASSERT_TRUE(back->gyro[0].second_gm.has_value());
+  EXPECT_EQ(back->gyro[0].second_gm->gm_sigma, 1e-4);
+  EXPECT_EQ(back->gyro[0].second_gm->gm_beta_per_s, 0.05);
+  const std::string text = NoiseModelToYaml(m);
+  EXPECT_THAT(text, HasSubstr("gm_beta_per_s_ci95: ["));
+  EXPECT_THAT(text, HasSubstr("gm_sigma_rad_per_s_se"));
+  EXPECT_THAT(text, HasSubstr("white_noise_mps2_per_sqrt_hz") );
+  EXPECT_THAT(text, HasSubstr("second_gm:"));
+}
+
+// The smoother's prior width: the file's value first, then the interval,
+// then the standard error; nothing without an uncertainty or a 1GMP.
+TEST(NoiseModelUncertaintyTest, LogBetaStdDevAccessor) {
+  ImuNoiseModel m = WithUncertainty();
+  EXPECT_EQ(GmLogBetaStdDev(m.gyro[0]), 0.4123456789012345);
+  const auto from_ci = GmLogBetaStdDev(m.accel[1]);
+  ASSERT_TRUE(from_ci.has_value());
+  EXPECT_NEAR(*from_ci, std::log(4.0) / (2.0 * 1.959963984540054), 1e-15);
+  m.accel[1].uncertainty->gm_beta_per_s.lo95 = 0.0;
+  m.accel[1].uncertainty->gm_beta_per_s.hi95 = 0.0;
+  const auto from_se = GmLogBetaStdDev(m.accel[1]);
+  ASSERT_TRUE(from_se.has_value());
+  EXPECT_NEAR(*from_se, 2e-4 / m.accel[1].gm_beta_per_s, 1e-15);
+  EXPECT_FALSE(GmLogBetaStdDev(m.gyro[1]).has_value());
+  AxisNoiseModel no_gm = m.gyro[0];
+  no_gm.gm_sigma = no_gm.gm_beta_per_s = 0.0;
+  EXPECT_FALSE(GmLogBetaStdDev(no_gm).has_value());
+}
+
+TEST(NoiseModelUncertaintyTest, BadSectionsAreErrorsNamingFieldAndLine) {
+  const TempDir temp_dir("bridgenav_noise");
+  const std::string good = NoiseModelToYaml(WithUncertainty());
+  struct Edit {
+    std::string from, to, field, what;
+  };
+  const std::vector<Edit> edits = {
+      {"gm_beta_per_s_ci95: [", "gm_beta_per_s_ci95: [0.5, 0.1]", "gm_beta_per_s_ci95",
+       "lo <= hi"},
+      {"gm_sigma_rad_per_s_ci95", "gm_sigma_rad_per_s_ci_typo: [1e-4, 2e-4]",
+       "gm_sigma_rad_per_s_se", "give both"},
+      {"record_correlation_times: 24", "record_correlation_times: -24",
+       "record_correlation_times", "must be finite and >= 0"},
+      {"gm_beta_per_s: 0.050", "gm_beta_per_s: -0.05", "second_gm.gm_beta_per_s", "> 0"},
+  };
+  for (const Edit& e : edits) {
+    std::string text = good;
+    const size_t pos = text.find(e.from);
+    ASSERT_NE(pos, std::string::npos) << e.from;
+    // The edit replaces `from` up to the end of its line.
+    const size_t eol = text.find('\n', pos);
+    text.replace(pos, eol - pos, e.to);
+    const std::string path = temp_dir.File("noise_bad_unc.yaml");
+    WriteText(path, text);
+    const auto r = ReadNoiseModel(path);
+    ASSERT_FALSE(r.ok()) << e.from;
+    EXPECT_THAT(r.status().message(), HasSubstr(path + ":")) << e.from;
+    EXPECT_THAT(r.status().message(), HasSubstr(e.field)) << r.status().message();
+    EXPECT_THAT(r.status().message(), HasSubstr(e.what)) << r.status().message();
+  }
+}
+
+TEST(NoiseModelUncertaintyTest, NinetyDegreeMountingCarriesItExactly) {
+  const ImuNoiseModel m = WithUncertainty();
+  const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, 0.0, DegToRad(90.0));
+  const auto b = NoiseModelInBodyAxes(m, C_bs);
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  int j = 0;  // the body axis that sees sensor gyro x
+  C_bs.col(0).cwiseAbs().maxCoeff(&j);
+  ASSERT_TRUE(b->gyro[j].uncertainty.has_value());
+  EXPECT_NEAR(b->gyro[j].uncertainty->gm_beta_per_s.hi95, 1.0 / 130.0, 1e-15);
+  EXPECT_NEAR(*GmLogBetaStdDev(b->gyro[j]), 0.4123456789012345, 1e-15);
+  ASSERT_TRUE(b->gyro[j].second_gm.has_value());
+  EXPECT_EQ(b->gyro[j].second_gm->gm_beta_per_s, 0.05);
+}
+
 }  // namespace
 }  // namespace bridgenav

@@ -1,0 +1,72 @@
+// Issue 8 (label: statistical): how often BIC picks two coloured components
+// (gm2_white_ml.h) on 2 h / 200 Hz records with one and with two 1GMPs,
+// white 0.03 deg/s/sqrt(Hz), 20 records per case, seed 808. Printed: the
+// table of docs/identification.md (issue 8 section). Asserted: on one-
+// component records two are chosen in at most 2 of 20 (BIC's false-alarm
+// rate at n = 4000 blocks is well below 5%); on the separable pair in at
+// least 18 of 20. The micro-iBB-like pair is only reported.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/units.h"
+#include "identification/gm2_white_ml.h"
+
+namespace bridgenav::identification {
+namespace {
+
+struct Case {
+  const char* name;
+  double s1, tc1, s2, tc2;  // s2 = 0: one component
+};
+
+TEST(TwoGmWhiteMlStat, SelectionRates) {
+  const double dt = 0.005;
+  const double white = DegToRad(0.03) / std::sqrt(dt);
+  const std::vector<Case> cases = {
+      {"one 1GMP: 0.01 deg/s, Tc 300 s", DegToRad(0.01), 300.0, 0.0, 1.0},
+      {"separable pair: 0.02 deg/s at 60 s + 0.03 deg/s at 3 s", DegToRad(0.02), 60.0,
+       DegToRad(0.03), 3.0},
+      {"micro-iBB-like gyro x: 0.010 deg/s at 1700 s + 0.006 deg/s at 20 s", DegToRad(0.010),
+       1700.0, DegToRad(0.006), 20.0},
+  };
+  const int runs = 20;
+  std::mt19937_64 gen(808);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::printf("| record (2 h, 200 Hz) | two chosen | median LR | median fast beta / truth |\n"
+              "|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    int two = 0;
+    std::vector<double> lr, fast;
+    for (int r = 0; r < runs; ++r) {
+      const double p1 = std::exp(-dt / c.tc1), p2 = std::exp(-dt / c.tc2);
+      double x1 = c.s1 * normal(gen), x2 = c.s2 * normal(gen);
+      std::vector<double> y(1440000);
+      for (double& v : y) {
+        x1 = p1 * x1 + c.s1 * std::sqrt(1 - p1 * p1) * normal(gen);
+        x2 = p2 * x2 + c.s2 * std::sqrt(1 - p2 * p2) * normal(gen);
+        v = x1 + x2 + white * normal(gen);
+      }
+      auto fit = FitTwoGaussMarkovWhiteMl(y, dt);
+      ASSERT_TRUE(fit.ok()) << fit.status().message();
+      two += fit->two_selected;
+      lr.push_back(fit->lr_statistic);
+      fast.push_back(c.s2 > 0.0 ? fit->fast.beta_per_s * c.tc2 : 0.0);
+    }
+    std::sort(lr.begin(), lr.end());
+    std::sort(fast.begin(), fast.end());
+    std::printf("| %s | %d / %d | %.1f | %s |\n", c.name, two, runs, lr[runs / 2],
+                c.s2 > 0.0 ? std::to_string(fast[runs / 2]).c_str() : "-");
+    if (c.s2 == 0.0) {
+      EXPECT_LE(two, 2) << c.name;
+    } else if (c.tc1 < 100.0) {
+      EXPECT_GE(two, 18) << c.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bridgenav::identification
