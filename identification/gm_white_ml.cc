@@ -23,14 +23,20 @@ constexpr double kLogRatioMax = 30.0;
 // Innovations of the ARMA(1,1) (Brockwell & Davis 1991, eq. 5.2.7 with the
 // transformed process W_1 = z_1, W_t = z_t - Phi z_{t-1}): returns
 // Q = sum e_j^2 / v_j and D = sum log v_j with v_j the innovation variances.
+// With `restricted` the same linear recursion also runs on the all-ones
+// series (innovations e1_j): Q1 = sum e1_j^2 / v_j = 1' R^-1 1 and
+// C = sum e_j e1_j / v_j = 1' R^-1 z, for the restricted likelihood.
 struct InnovationSums {
   bool ok = false;
+  bool restricted = false;
   double q = 0.0;
   double d = 0.0;
+  double q1 = 0.0;
+  double c = 0.0;
 };
 
 InnovationSums Innovations(const std::vector<double>& z, double gamma0,
-                           double gamma1, double pole) {
+                           double gamma1, double pole, bool restricted = false) {
   InnovationSums s;
   // W_t = z_t - Phi z_{t-1} is MA(1): Gamma0 = sa2 (1 + theta^2),
   // Gamma1 = sa2 theta.
@@ -45,8 +51,8 @@ InnovationSums Innovations(const std::vector<double>& z, double gamma0,
   const double sa2 = g0 / (1.0 + theta * theta);
   const double th2 = theta * theta;
   double r = gamma0 / sa2;  // v_0 / sa2
-  double zhat = 0.0;
-  double q = 0.0, d = 0.0;
+  double zhat = 0.0, ohat = 0.0;
+  double q = 0.0, d = 0.0, q1 = 0.0, c = 0.0;
   const double log_sa2 = std::log(sa2);
   const size_t n = z.size();
   size_t j = 0;
@@ -56,6 +62,12 @@ InnovationSums Innovations(const std::vector<double>& z, double gamma0,
     d += std::log(r);
     // Prediction of z_{j+1}: Phi z_j + theta_{j,1} e_j, theta_{j,1} = theta / r.
     zhat = pole * z[j] + theta / r * e;
+    if (restricted) {
+      const double e1 = 1.0 - ohat;
+      q1 += e1 * e1 / r;
+      c += e * e1 / r;
+      ohat = pole + theta / r * e1;
+    }
     const double r_next = 1.0 + th2 - th2 / r;
     if (std::fabs(r_next - 1.0) < 1e-15) {
       ++j;
@@ -63,48 +75,87 @@ InnovationSums Innovations(const std::vector<double>& z, double gamma0,
     }
     r = r_next;
   }
-  for (; j < n; ++j) {  // steady state r = 1
-    const double e = z[j] - zhat;
-    q += e * e;
-    zhat = pole * z[j] + theta * e;
+  if (restricted) {
+    for (; j < n; ++j) {  // steady state r = 1
+      const double e = z[j] - zhat;
+      const double e1 = 1.0 - ohat;
+      q += e * e;
+      q1 += e1 * e1;
+      c += e * e1;
+      zhat = pole * z[j] + theta * e;
+      ohat = pole + theta * e1;
+    }
+  } else {
+    for (; j < n; ++j) {  // steady state r = 1
+      const double e = z[j] - zhat;
+      q += e * e;
+      zhat = pole * z[j] + theta * e;
+    }
   }
   s.ok = true;
+  s.restricted = restricted;
   s.q = q / sa2;
+  s.q1 = q1 / sa2;
+  s.c = c / sa2;
   s.d = d + static_cast<double>(n) * log_sa2;
   return s;
+}
+
+// Log-likelihood of n observations from innovation sums at scale
+// sigma^2 = e^log_s2. Restricted (REML, Harville 1974): the likelihood of
+// the contrasts free of the unknown mean,
+//   -1/2 [(n-1) log 2pi + (n-1) log s2 + D + log Q1 + (Q - C^2/Q1) / s2].
+double LogLikFromSums(const InnovationSums& s, size_t n_obs, double log_s2) {
+  if (!s.ok) return kNegInf;
+  const double n = static_cast<double>(n_obs);
+  if (!s.restricted) {
+    return -0.5 * (n * std::log(2.0 * kPi) + n * log_s2 + s.d + s.q / std::exp(log_s2));
+  }
+  if (!(s.q1 > 0.0)) return kNegInf;
+  const double qp = s.q - s.c * s.c / s.q1;
+  return -0.5 * ((n - 1.0) * (std::log(2.0 * kPi) + log_s2) + s.d + std::log(s.q1) +
+                 qp / std::exp(log_s2));
+}
+
+// Same with sigma^2 concentrated out; *sigma2 gets it.
+double ConcentratedFromSums(const InnovationSums& s, size_t n_obs, double* sigma2) {
+  if (!s.ok) return kNegInf;
+  const double n = static_cast<double>(n_obs);
+  double dof = n, qp = s.q, extra = 0.0;
+  if (s.restricted) {
+    if (!(s.q1 > 0.0)) return kNegInf;
+    dof = n - 1.0;
+    qp = s.q - s.c * s.c / s.q1;
+    extra = std::log(s.q1);
+  }
+  if (!(qp > 0.0) || !(dof > 0.0)) return kNegInf;
+  const double s2 = qp / dof;
+  if (sigma2 != nullptr) *sigma2 = s2;
+  return -0.5 * (dof * std::log(2.0 * kPi) + dof * std::log(s2) + s.d + extra + dof);
 }
 
 // The likelihood machinery for one set of block means.
 class BlockLikelihood {
  public:
-  BlockLikelihood(std::vector<double> z, double dt, int64_t m)
-      : z_(std::move(z)), dt_(dt), m_(m) {}
+  BlockLikelihood(std::vector<double> z, double dt, int64_t m, bool restricted)
+      : z_(std::move(z)), dt_(dt), m_(m), restricted_(restricted) {}
 
   // Innovation sums at unit GMP variance, ratio = sigma_v^2 / sigma^2.
   InnovationSums Sums(double log_beta, double log_ratio) const {
     const BlockMeanAutocovariance g = GmWhiteBlockMeanAutocovariance(
         1.0, std::exp(log_beta), std::exp(log_ratio), dt_, m_);
-    return Innovations(z_, g.gamma0, g.gamma1, g.pole);
+    return Innovations(z_, g.gamma0, g.gamma1, g.pole, restricted_);
   }
 
   // Log-likelihood with sigma^2 concentrated out; *sigma2 gets its value.
   double Concentrated(double log_beta, double log_ratio,
                       double* sigma2 = nullptr) const {
-    const InnovationSums s = Sums(log_beta, log_ratio);
-    if (!s.ok || !(s.q > 0.0)) return kNegInf;
-    const double n = static_cast<double>(z_.size());
-    const double s2 = s.q / n;
-    if (sigma2 != nullptr) *sigma2 = s2;
-    return -0.5 * (n * std::log(2.0 * kPi) + n * std::log(s2) + s.d + n);
+    return ConcentratedFromSums(Sums(log_beta, log_ratio), z_.size(), sigma2);
   }
 
   // Full log-likelihood in (log beta, log sigma^2, log sigma_v^2).
   double Full(double log_beta, double log_s2, double log_v2) const {
-    const InnovationSums s = Sums(log_beta, log_v2 - log_s2);
-    if (!s.ok) return kNegInf;
-    const double n = static_cast<double>(z_.size());
-    return -0.5 * (n * std::log(2.0 * kPi) + n * log_s2 + s.d +
-                   s.q / std::exp(log_s2));
+    return LogLikFromSums(Sums(log_beta, log_v2 - log_s2), z_.size(), log_s2);
   }
 
   // Maximum over log_ratio, warm-started near `guess`.
@@ -125,6 +176,7 @@ class BlockLikelihood {
   std::vector<double> z_;
   double dt_;
   int64_t m_;
+  bool restricted_;
 };
 
 struct PassResult {
@@ -202,7 +254,8 @@ constexpr double kZ975 = 1.959963984540054;
 // s_k the innovation variances. Once the prior variance p has converged to
 // rounding (relative 1e-15) the steady-state gain is used: the recursion
 // y -> xhat is then one fused multiply-add per sample.
-InnovationSums KalmanSums(const std::vector<double>& y, double beta_dt, double r) {
+InnovationSums KalmanSums(const std::vector<double>& y, double beta_dt, double r,
+                          bool restricted = false) {
   InnovationSums s;
   if (!(beta_dt > 0.0) || !(r >= 0.0) || !std::isfinite(beta_dt) || !std::isfinite(r)) {
     return s;
@@ -211,6 +264,7 @@ InnovationSums KalmanSums(const std::vector<double>& y, double beta_dt, double r
   const double qproc = -std::expm1(-2.0 * beta_dt);  // 1 - phi^2, no cancellation
   const size_t n = y.size();
   double p = 1.0, xp = 0.0, q = 0.0, d = 0.0;
+  double op = 0.0, q1 = 0.0, c = 0.0;  // the all-ones series (restricted)
   // sum log s_k in blocks of 16 products (one log per block).
   double prod = 1.0;
   int in_prod = 0;
@@ -228,6 +282,12 @@ InnovationSums KalmanSums(const std::vector<double>& y, double beta_dt, double r
     }
     const double gain = p / sk;
     xp = phi * (xp + gain * e);
+    if (restricted) {
+      const double e1 = 1.0 - op;
+      q1 += e1 * e1 / sk;
+      c += e * e1 / sk;
+      op = phi * (op + gain * e1);
+    }
     const double p_next = phi * phi * p * r / sk + qproc;
     const bool converged = std::fabs(p_next - p) <= 1e-15 * p;
     p = p_next;
@@ -242,43 +302,46 @@ InnovationSums KalmanSums(const std::vector<double>& y, double beta_dt, double r
     const double gain = p / sk;
     const double a = phi * (1.0 - gain), b = phi * gain;
     d += static_cast<double>(n - k) * std::log(sk);
-    // Two accumulators: the sum is not one long dependency chain.
-    double q0 = 0.0, q1 = 0.0;
-    for (; k + 1 < n; k += 2) {
-      const double e0 = y[k] - xp;
-      xp = a * xp + b * y[k];
-      const double e1 = y[k + 1] - xp;
-      xp = a * xp + b * y[k + 1];
-      q0 += e0 * e0;
-      q1 += e1 * e1;
+    if (restricted) {
+      double o = op, qq = 0.0, s1 = 0.0, sc = 0.0;
+      for (; k < n; ++k) {
+        const double e = y[k] - xp;
+        const double e1 = 1.0 - o;
+        xp = a * xp + b * y[k];
+        o = a * o + b;
+        qq += e * e;
+        s1 += e1 * e1;
+        sc += e * e1;
+      }
+      q += qq / sk;
+      q1 += s1 / sk;
+      c += sc / sk;
+    } else {
+      // Two accumulators: the sum is not one long dependency chain.
+      double qa = 0.0, qb = 0.0;
+      for (; k + 1 < n; k += 2) {
+        const double e0 = y[k] - xp;
+        xp = a * xp + b * y[k];
+        const double e1 = y[k + 1] - xp;
+        xp = a * xp + b * y[k + 1];
+        qa += e0 * e0;
+        qb += e1 * e1;
+      }
+      for (; k < n; ++k) {
+        const double e = y[k] - xp;
+        xp = a * xp + b * y[k];
+        qa += e * e;
+      }
+      q += (qa + qb) / sk;
     }
-    for (; k < n; ++k) {
-      const double e = y[k] - xp;
-      xp = a * xp + b * y[k];
-      q0 += e * e;
-    }
-    q += (q0 + q1) / sk;
   }
   s.ok = true;
+  s.restricted = restricted;
   s.q = q;
   s.d = d;
+  s.q1 = q1;
+  s.c = c;
   return s;
-}
-
-// Log-likelihood of n samples from innovation sums at scale sigma^2 = e^log_s2.
-double LogLikFromSums(const InnovationSums& s, size_t n_samples, double log_s2) {
-  if (!s.ok) return kNegInf;
-  const double n = static_cast<double>(n_samples);
-  return -0.5 * (n * std::log(2.0 * kPi) + n * log_s2 + s.d + s.q / std::exp(log_s2));
-}
-
-// Same with sigma^2 concentrated out (sigma^2 = Q / n); *sigma2 gets it.
-double ConcentratedFromSums(const InnovationSums& s, size_t n_samples, double* sigma2) {
-  if (!s.ok || !(s.q > 0.0)) return kNegInf;
-  const double n = static_cast<double>(n_samples);
-  const double s2 = s.q / n;
-  if (sigma2 != nullptr) *sigma2 = s2;
-  return -0.5 * (n * std::log(2.0 * kPi) + n * std::log(s2) + s.d + n);
 }
 
 // Newton ascent of a smooth function of two variables with central
@@ -431,6 +494,16 @@ double GmWhiteFullRateLogLikelihood(const std::vector<double>& y, double sigma2,
   return LogLikFromSums(s, y.size(), std::log(sigma2));
 }
 
+double GmWhiteBlockRestrictedLogLikelihood(const std::vector<double>& z, double sigma2,
+                                           double beta_per_s, double sigma_v2, double dt_s,
+                                           int64_t m) {
+  if (!(sigma2 > 0.0) || !(beta_per_s > 0.0) || !(sigma_v2 >= 0.0) || m < 1) return kNegInf;
+  const BlockMeanAutocovariance g =
+      GmWhiteBlockMeanAutocovariance(sigma2, beta_per_s, sigma_v2, dt_s, m);
+  // Sums at the given scale: LogLikFromSums with log_s2 = 0.
+  return LogLikFromSums(Innovations(z, g.gamma0, g.gamma1, g.pole, true), z.size(), 0.0);
+}
+
 Eigen::Matrix3d GmWhiteAsymptoticInformation(double sigma2, double beta_per_s,
                                              double sigma_v2, double dt_s, int64_t n) {
   const double lb = std::log(beta_per_s), ls2 = std::log(sigma2);
@@ -512,7 +585,7 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
 
   auto run_pass = [&](int64_t m, double lb_lo, double lb_hi, int grid,
                       PassResult* pass) -> BlockLikelihood {
-    BlockLikelihood lik(BlockMeans(y, m, options.demean), dt_s, m);
+    BlockLikelihood lik(BlockMeans(y, m, options.demean), dt_s, m, options.restricted);
     *pass = ProfileFit(lik, lb_lo, lb_hi, grid);
     return lik;
   };
@@ -623,7 +696,7 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
       if (!(x[1] >= kLogRatioMin && x[1] <= kLogRatioMax) || !std::isfinite(x[0])) {
         return kNegInf;
       }
-      return ConcentratedFromSums(KalmanSums(yc, std::exp(x[0]) * dt_s, std::exp(x[1])), n,
+      return ConcentratedFromSums(KalmanSums(yc, std::exp(x[0]) * dt_s, std::exp(x[1]), options.restricted), n,
                                   nullptr);
     };
     // Start: the block beta, and the white level of the first differences
@@ -635,7 +708,7 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
                                              Eigen::Vector2d(1e-4, 1e-5), 10);
     if (std::isfinite(nr.f)) {
       double s2 = 0.0;
-      ConcentratedFromSums(KalmanSums(yc, std::exp(nr.x[0]) * dt_s, std::exp(nr.x[1])), n, &s2);
+      ConcentratedFromSums(KalmanSums(yc, std::exp(nr.x[0]) * dt_s, std::exp(nr.x[1]), options.restricted), n, &s2);
       out.full_rate_polished = true;
       out.log_likelihood_full_rate = nr.f;
       out.beta_per_s = std::exp(nr.x[0]);
@@ -663,8 +736,14 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
       const Eigen::MatrixXd c = l.solve(Eigen::MatrixXd::Identity(d, d));
       out.beta_crb_rel = std::sqrt(std::max(c(0, 0), 0.0));
       if (d == 3) {
-        // log density = log(sigma_v^2) / 2 + const.
-        const double sd_log = 0.5 * std::sqrt(std::max(c(2, 2), 0.0));
+        // log density = log(sigma_v^2) / 2 + const. Without the full-rate
+        // fit the density is the first-difference one, whose variance is
+        // 3/2 of the bound: Var(d_k^2 / 2) = 2 sigma_v^4 plus twice the
+        // lag-1 covariance sigma_v^4 / 2 (d_k = y_{k+1} - y_k of white noise).
+        const double var_log_v2 =
+            out.full_rate_polished ? std::max(c(2, 2), 0.0)
+                                   : std::max(c(2, 2), 3.0 / static_cast<double>(n_samples));
+        const double sd_log = 0.5 * std::sqrt(var_log_v2);
         out.white_density_se = out.white_density * sd_log;
         out.white_density_ci95.lo = out.white_density * std::exp(-kZ975 * sd_log);
         out.white_density_ci95.hi = out.white_density * std::exp(kZ975 * sd_log);

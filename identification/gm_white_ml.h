@@ -39,12 +39,22 @@
 // Full rate (issue 8). The exact likelihood of the full-rate series is
 // evaluated in O(N) by a scalar Kalman filter (GmWhiteFullRateLogLikelihood:
 // state x, stationary start, switch to the steady-state gain once the
-// Riccati recursion has converged to rounding). With `full_rate` the block
+// Riccati recursion has converged to rounding). With `full_rate` (opt-in,
+// see the option) the block
 // estimate is polished on it: Newton steps in (log beta, log sigma_v^2 /
 // sigma^2) with sigma^2 concentrated out, accepted only if they raise the
 // full-rate likelihood (so the result is never below the block estimate in
 // full-rate likelihood). The white density of the result is then the
 // full-rate ML value, its standard error from the full-rate curvature.
+//
+// Restricted likelihood (issue 8, `restricted`, default on). With the mean
+// subtracted the likelihood treats the record's own mean as known and beta
+// comes out too large by O(4 / (beta T)) (+25-40% at 12-24 correlation
+// times). The restricted likelihood of the contrasts (Harville 1974),
+//   l_R = l(theta; y) with mu at its GLS value - 1/2 log(1' Sigma^-1 1),
+// integrates the mean out; both recursions (block innovations and the
+// full-rate Kalman filter) also run on the all-ones series to get
+// 1' Sigma^-1 1 and 1' Sigma^-1 y in the same O(N) pass.
 //
 // Uncertainties (issue 8). beta and sigma get 95% profile-likelihood
 // intervals {theta : 2 (l_max - l_p(theta)) <= 3.8415} of the block-mean
@@ -79,7 +89,16 @@ struct GmWhiteMlOptions {
   double beta_max_per_s = 0.0;
   int grid_points = 48;
   bool demean = true;  // remove the turn-on bias (mu) before blocking
-  bool full_rate = true;   // polish on the exact full-rate likelihood
+  // Polish on the exact full-rate likelihood. Off by default: on the
+  // issue-8 Monte Carlo it changes nothing (block means of m = N/4000 keep
+  // the information about beta), and on a record with quantisation (not
+  // white at full rate) it biased 2 sigma^2 beta by -18% (docs/
+  // identification.md, section 9, issue 8).
+  bool full_rate = false;
+  // Restricted (REML) likelihood: the mean (turn-on bias) is integrated out
+  // instead of subtracted, which removes most of the small-sample bias of
+  // beta with few correlation times (header comment).
+  bool restricted = true;
   bool intervals = true;   // 95% profile-likelihood intervals of beta, sigma
   Status Validate() const;
 };
@@ -153,6 +172,15 @@ BlockMeanAutocovariance GmWhiteBlockMeanAutocovariance(double sigma2,
 // non-positive or non-finite parameters.
 double GmWhiteFullRateLogLikelihood(const std::vector<double>& y, double sigma2,
                                     double beta_per_s, double sigma_v2, double dt_s);
+
+// Restricted (REML) log-likelihood of block means z of m samples (the mean
+// of z unknown and integrated out):
+//   -1/2 [(n-1) log 2pi + log det G + log(1' G^-1 1) + z' P z],
+//   P = G^-1 - G^-1 1 (1' G^-1 1)^-1 1' G^-1,
+// G the ARMA(1,1) covariance of GmWhiteBlockMeanAutocovariance; O(n).
+double GmWhiteBlockRestrictedLogLikelihood(const std::vector<double>& z, double sigma2,
+                                           double beta_per_s, double sigma_v2, double dt_s,
+                                           int64_t m);
 
 // Asymptotic (Whittle) Fisher information of N full-rate samples in
 // (log beta, log sigma^2, log sigma_v^2):

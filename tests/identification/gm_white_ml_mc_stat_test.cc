@@ -3,12 +3,14 @@
 // 0.01 deg/s, Tc 300 s, white 0.03 deg/s/sqrt(Hz); accel: 1 mg, 600 s,
 // 220 ug/sqrt(Hz)) generated with gnss-ins-sim's recursion started at zero
 // (x_0 = 0, x_k = (1 - dt/Tc) x_{k-1} + sigma sqrt(1 - e^{-2 dt/Tc}) w_k).
-// Per record: the block-mean estimate (full_rate off), the full-rate one
-// (the default), and the oracle of the issue (Burg AR(1) on the noise-free
-// 1GMP path, beta = -ln(a1)/dt). Printed: the table of
-// docs/identification.md, section 9 (issue 8). Asserted: the full-rate
-// estimate is never worse than the block one (RMSE of beta and sigma), the
-// 95% intervals hold the truth in 90-99% of the records, and the reported
+// Per record: the default `ml` (exact restricted likelihood of block
+// means, intervals), the issue-3 estimator (plain likelihood of the
+// demeaned block means), the full-rate polish (`full_rate`), and the oracle
+// of the issue (Burg AR(1) on the noise-free 1GMP path, beta =
+// -ln(a1)/dt). Printed: the table of docs/identification.md, section 9
+// (issue 8). Asserted: neither the default nor the full-rate estimate is
+// worse than the issue-3 one (RMSE of beta and sigma), the default's 95%
+// intervals hold the truth in 90-99% of the records, and the reported
 // Cramer-Rao bound is below the empirical spread.
 #include <algorithm>
 #include <cmath>
@@ -74,24 +76,31 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
               "|---|---|---|---|---|---|\n");
   for (const Kind& k : kinds) {
     std::vector<double> path, y;
-    std::vector<double> block_b, block_s, full_b, full_s, oracle_b, oracle_s;
+    std::vector<double> block_b, block_s, full_b, full_s, def_b, def_s, oracle_b, oracle_s;
     int beta_in = 0, sigma_in = 0, white_in = 0;
     double crb = 0.0, crb0 = 0.0, ntc = 0.0, log_beta_sd = 0.0;
     const double beta = 1.0 / k.tc_s;
     for (int r = 0; r < runs; ++r) {
       Simulate(k, &gen, &path, &y);
-      GmWhiteMlOptions block_only;
-      block_only.full_rate = false;
-      block_only.intervals = false;
-      auto fb = FitGaussMarkovWhiteMl(y, kDt, block_only);
+      GmWhiteMlOptions issue3;
+      issue3.full_rate = false;
+      issue3.restricted = false;
+      issue3.intervals = false;
+      GmWhiteMlOptions full;
+      full.full_rate = true;
+      full.intervals = false;
+      auto fb = FitGaussMarkovWhiteMl(y, kDt, issue3);
+      auto fr = FitGaussMarkovWhiteMl(y, kDt, full);
       auto ff = FitGaussMarkovWhiteMl(y, kDt);
-      ASSERT_TRUE(fb.ok() && ff.ok());
+      ASSERT_TRUE(fb.ok() && fr.ok() && ff.ok());
       auto oracle = GaussMarkovByAr1(path, kDt, ArMethod::kBurg);
       ASSERT_TRUE(oracle.ok());
       block_b.push_back(fb->beta_per_s / beta - 1.0);
       block_s.push_back(fb->sigma / k.sigma - 1.0);
-      full_b.push_back(ff->beta_per_s / beta - 1.0);
-      full_s.push_back(ff->sigma / k.sigma - 1.0);
+      full_b.push_back(fr->beta_per_s / beta - 1.0);
+      full_s.push_back(fr->sigma / k.sigma - 1.0);
+      def_b.push_back(ff->beta_per_s / beta - 1.0);
+      def_s.push_back(ff->sigma / k.sigma - 1.0);
       oracle_b.push_back(oracle->beta_per_s / beta - 1.0);
       oracle_s.push_back(std::sqrt(oracle->sigma2) / k.sigma - 1.0);
       beta_in += ff->beta_ci95.lo <= beta && beta <= ff->beta_ci95.hi;
@@ -102,8 +111,14 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
       ntc += ff->correlation_times / runs;
       log_beta_sd += ff->log_beta_sd / runs;
     }
-    std::printf("| %s | ml full rate (default) | %+.0f%% | %.0f%% | %+.1f%% | %.1f%% |\n"
-                "| %s | ml block means only | %+.0f%% | %.0f%% | %+.1f%% | %.1f%% |\n"
+    std::printf("| %s | ml (default: restricted likelihood of block means) | %+.0f%% | %.0f%% | "
+                "%+.1f%% | %.1f%% |\n",
+                k.name, 100 * Median(def_b), 100 * Rms(def_b), 100 * Median(def_s),
+                100 * Rms(def_s));
+    std::printf("| %s | ml with full_rate (restricted, Kalman polish) | %+.0f%% | %.0f%% | "
+                "%+.1f%% | %.1f%% |\n"
+                "| %s | issue-3 ml (block means, mean subtracted) | %+.0f%% | %.0f%% | %+.1f%% | "
+                "%.1f%% |\n"
                 "| %s | oracle: Burg AR(1) on the noise-free path | %+.0f%% | %.0f%% | %+.1f%% | "
                 "%.1f%% |\n",
                 k.name, 100 * Median(full_b), 100 * Rms(full_b), 100 * Median(full_s),
@@ -115,9 +130,11 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
                 "mean sd(log beta) reported %.2f |\n",
                 k.name, 100 * beta_in / runs, 100 * sigma_in / runs, 100 * white_in / runs, ntc,
                 100 * crb, 100 * crb0, log_beta_sd);
-    // Never worse than the block-mean estimate. The two are computed on the
-    // same records; 2% (relative) is the allowance for the polish trading
-    // a little beta for the likelihood (never seen above 1% here).
+    // Never worse than the issue-3 block-mean estimate, on the same records;
+    // 2% (relative) is the allowance for Monte Carlo noise between two
+    // estimators of nearly equal spread.
+    EXPECT_LE(Rms(def_b), 1.02 * Rms(block_b)) << k.name;
+    EXPECT_LE(Rms(def_s), 1.02 * Rms(block_s)) << k.name;
     EXPECT_LE(Rms(full_b), 1.02 * Rms(block_b)) << k.name;
     EXPECT_LE(Rms(full_s), 1.02 * Rms(block_s)) << k.name;
     // Coverage 90-99% (binomial sd 2.2% at 95% over 100 records).
@@ -126,7 +143,7 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
       EXPECT_LE(in, 99) << k.name;
     }
     // The bound is a lower bound on the spread.
-    EXPECT_LT(crb, Rms(full_b)) << k.name;
+    EXPECT_LT(crb, Rms(def_b)) << k.name;
   }
 }
 

@@ -106,6 +106,14 @@ TEST(GmWhiteMl, InnovationsLikelihoodEqualsDenseGaussian) {
             -std::numeric_limits<double>::infinity());
 }
 
+std::vector<double> RandomNormals(int n, uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> z(n);
+  for (double& v : z) v = 0.3 + normal(gen);
+  return z;
+}
+
 // Dense Gaussian log-likelihood -1/2 (n log 2pi + log det G + y' G^-1 y) of
 // y = 1GMP + white at full rate: G_ij = sigma2 phi0^|i-j| + sigma_v2 [i = j].
 double DenseFullRateLogLikelihood(const std::vector<double>& y, double sigma2, double beta,
@@ -171,6 +179,41 @@ TEST(GmWhiteMl, FullRateKalmanLikelihoodEqualsDenseGaussian) {
             -std::numeric_limits<double>::infinity());
   EXPECT_EQ(GmWhiteFullRateLogLikelihood(y, 1.0, -1.0, 1.0, dt),
             -std::numeric_limits<double>::infinity());
+}
+
+// The restricted likelihood equals its dense definition and does not
+// depend on the mean of z (it is a likelihood of contrasts).
+TEST(GmWhiteMl, RestrictedLikelihoodEqualsDenseDefinitionAndIgnoresTheMean) {
+  std::vector<double> z = RandomNormals(300, 21);
+  for (double v2 : {0.0, 0.4}) {
+    for (int64_t m : {1, 9}) {
+      const double s2 = 1.3, beta = 0.04, dt = 0.5;
+      const BlockMeanAutocovariance g = GmWhiteBlockMeanAutocovariance(s2, beta, v2, dt, m);
+      const int n = static_cast<int>(z.size());
+      Eigen::MatrixXd cov(n, n);
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          const int h = std::abs(i - j);
+          cov(i, j) = h == 0 ? g.gamma0 : g.gamma1 * std::pow(g.pole, h - 1);
+        }
+      }
+      Eigen::LLT<Eigen::MatrixXd> llt(cov);
+      ASSERT_EQ(llt.info(), Eigen::Success);
+      const Eigen::Map<const Eigen::VectorXd> zv(z.data(), n);
+      const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+      const Eigen::VectorXd gi1 = llt.solve(ones), giz = llt.solve(zv);
+      const double logdet = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+      const double o = ones.dot(gi1), c = ones.dot(giz);
+      const double dense =
+          -0.5 * ((n - 1) * std::log(2.0 * kPi) + logdet + std::log(o) + zv.dot(giz) - c * c / o);
+      const double fast = GmWhiteBlockRestrictedLogLikelihood(z, s2, beta, v2, dt, m);
+      EXPECT_NEAR(fast, dense, 1e-10 * std::fabs(dense)) << "m " << m << " v2 " << v2;
+      std::vector<double> shifted = z;
+      for (double& v : shifted) v += 7.5;
+      EXPECT_NEAR(GmWhiteBlockRestrictedLogLikelihood(shifted, s2, beta, v2, dt, m), fast,
+                  1e-9 * std::fabs(fast));
+    }
+  }
 }
 
 // The asymptotic information without white noise gives the textbook
