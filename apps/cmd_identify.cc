@@ -49,6 +49,9 @@ DEFINE_string(wavelet_mode, "symmetric", "Wavelet boundary mode: symmetric | per
 DEFINE_string(allan_convention, "allantools", "Allan convention: allantools | matlab | smac_mo");
 DEFINE_int32(allan_per_decade, 10, "Allan tau points per decade (0 = octave spacing)");
 DEFINE_int32(identify_threads, 2, "Worker threads (over axes)");
+DEFINE_bool(ml_full_rate, false,
+            "With ml: polish the block-mean estimate on the exact full-rate likelihood (Kalman "
+            "filter); off by default, see docs/identification.md (issue 8)");
 DEFINE_bool(ml_two_components, false,
             "With ml: also fit white + two 1GMPs per axis and choose one or two components by "
             "BIC (identification/gm2_white_ml.h); when two win, the noise model's "
@@ -166,6 +169,7 @@ StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
   options.allan_per_decade = FLAGS_allan_per_decade;
   options.threads = FLAGS_identify_threads;
   options.ml_two_components = FLAGS_ml_two_components;
+  options.ml.full_rate = FLAGS_ml_full_rate;
   return options;
 }
 

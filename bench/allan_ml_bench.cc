@@ -89,10 +89,21 @@ void BM_GmWhiteMlSixAxes(benchmark::State& state) {
 }
 BENCHMARK(BM_GmWhiteMlSixAxes)->Unit(benchmark::kMillisecond);
 
+void BM_GmWhiteMlSixAxesFullRate(benchmark::State& state) {
+  const auto& axes = SixAxes();
+  GmWhiteMlOptions o;
+  o.full_rate = true;
+  for (auto _ : state) {
+    for (const auto& y : axes) benchmark::DoNotOptimize(FitGaussMarkovWhiteMl(y, 0.005, o).ok());
+  }
+}
+BENCHMARK(BM_GmWhiteMlSixAxesFullRate)->Unit(benchmark::kMillisecond);
+
 void BM_GmWhiteMlSixAxesBlockOnly(benchmark::State& state) {
   const auto& axes = SixAxes();
   GmWhiteMlOptions o;
   o.full_rate = false;
+  o.restricted = false;
   o.intervals = false;
   for (auto _ : state) {
     for (const auto& y : axes) benchmark::DoNotOptimize(FitGaussMarkovWhiteMl(y, 0.005, o).ok());

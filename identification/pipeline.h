@@ -20,8 +20,10 @@
 //            wavelet reconstruction), then AR(1) at full rate and eq. 17,
 //            beta = -ln(a1)/dt (ar_models.h, GaussMarkovByAr1).
 //   ml       the statistically sound variant: exact Gaussian ML of the
-//            block means of 1GMP + white noise (gm_white_ml.h) on the RAW
-//            series; it models the white noise, so no denoising (LOD "raw").
+//            block means of 1GMP + white noise (gm_white_ml.h; since issue
+//            8 the restricted likelihood, with 95% intervals and the
+//            record-length bounds) on the RAW series; it models the white
+//            noise, so no denoising (LOD "raw").
 //   allan    overlapping Allan variance of the raw series and the weighted
 //            fit of quantisation, white, bias instability, rate random walk
 //            and a correlated 1GMP term (allan.h, allan_fit.h); LOD "raw".
