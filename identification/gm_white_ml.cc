@@ -696,7 +696,8 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
       if (!(x[1] >= kLogRatioMin && x[1] <= kLogRatioMax) || !std::isfinite(x[0])) {
         return kNegInf;
       }
-      return ConcentratedFromSums(KalmanSums(yc, std::exp(x[0]) * dt_s, std::exp(x[1]), options.restricted), n,
+      return ConcentratedFromSums(
+          KalmanSums(yc, std::exp(x[0]) * dt_s, std::exp(x[1]), options.restricted), n,
                                   nullptr);
     };
     // Start: the block beta, and the white level of the first differences
@@ -708,7 +709,9 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
                                              Eigen::Vector2d(1e-4, 1e-5), 10);
     if (std::isfinite(nr.f)) {
       double s2 = 0.0;
-      ConcentratedFromSums(KalmanSums(yc, std::exp(nr.x[0]) * dt_s, std::exp(nr.x[1]), options.restricted), n, &s2);
+      ConcentratedFromSums(
+          KalmanSums(yc, std::exp(nr.x[0]) * dt_s, std::exp(nr.x[1]), options.restricted), n,
+          &s2);
       out.full_rate_polished = true;
       out.log_likelihood_full_rate = nr.f;
       out.beta_per_s = std::exp(nr.x[0]);

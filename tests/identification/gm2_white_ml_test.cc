@@ -76,9 +76,10 @@ TEST(GmSumWhiteBlock, TwoComponentsEqualDenseGaussian) {
 // (the micro-iBB-like gyro white noise). Two components are selected (the
 // likelihood-ratio statistic is 39 on this record, the BIC threshold
 // 2 ln(4000) = 16.6) and the fast one (2400 correlation times) is recovered
-// within 20%; the slow one trades variance with it (within a factor 2). (The micro-iBB-like profile's own pair, 0.006 deg/s
-// at 20 s beside 0.010 deg/s at 1700 s, is much harder to separate in 2 h:
-// the selection rates are in gm2_white_ml_stat_test.cc.)
+// within 20%; the slow one trades variance with it (within a factor 2).
+// (The micro-iBB-like profile's own pair, 0.006 deg/s at 20 s beside
+// 0.010 deg/s at 1700 s, is much harder to separate in 2 h: the selection
+// rates are in gm2_white_ml_stat_test.cc.)
 TEST(TwoGmWhiteMl, SelectsTwoComponentsAndRecoversTheFastOne) {
   const double dt = 0.005;
   std::mt19937_64 gen(5);

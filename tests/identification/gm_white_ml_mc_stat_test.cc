@@ -72,8 +72,9 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
   };
   const int runs = 100;
   std::mt19937_64 gen(20261218);
-  std::printf("| kind | estimator | beta median bias | beta RMSE | sigma median bias | sigma RMSE |\n"
-              "|---|---|---|---|---|---|\n");
+  std::printf(
+      "| kind | estimator | beta median bias | beta RMSE | sigma median bias | sigma RMSE |\n"
+      "|---|---|---|---|---|---|\n");
   for (const Kind& k : kinds) {
     std::vector<double> path, y;
     std::vector<double> block_b, block_s, full_b, full_s, def_b, def_s, oracle_b, oracle_s;

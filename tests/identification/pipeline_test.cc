@@ -262,5 +262,58 @@ TEST(Pipeline, BadInputIsAnError) {
   EXPECT_EQ(*lods, (std::vector<int>{2, 6, 8}));
 }
 
+// Issue 8: the ml uncertainty table, the uncertainty section of the model
+// and (with ml_two_components) the two-component table and second_gm.
+TEST(Pipeline, MlUncertaintyAndTwoComponentsReachTableAndModel) {
+  const double dt = 0.01;
+  PipelineOptions o;
+  o.methods = {IdentMethod::kMl};
+  o.ml_two_components = true;
+  auto r = IdentifyRateSeries(SmallRecord(17, dt), dt, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const std::string table = Table2Markdown(*r);
+  EXPECT_NE(table.find("### ml: 95% intervals and record length"), std::string::npos);
+  EXPECT_NE(table.find("### ml: one or two coloured components (BIC)"), std::string::npos);
+  NoiseModelChoice choice;
+  choice.gm_method = IdentMethod::kMl;
+  auto model = BuildNoiseModel(*r, choice);
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  for (int a = 0; a < kNumAxes; ++a) {
+    const AxisIdentification& ax = r->axes[a];
+    ASSERT_TRUE(ax.has_ml2) << ax.ml2_error;
+    const AxisNoiseModel& m = (IsGyroAxis(a) ? model->gyro : model->accel)[SensorComponent(a)];
+    ASSERT_TRUE(m.uncertainty.has_value()) << a;
+    EXPECT_EQ(m.uncertainty->source, "gm_white_ml");
+    EXPECT_NEAR(m.uncertainty->record_correlation_times,
+                m.gm_beta_per_s * static_cast<double>(r->n_samples) * dt, 1e-9);
+    if (ax.ml2.two_selected) {
+      ASSERT_TRUE(m.second_gm.has_value());
+      EXPECT_EQ(m.method, "gm2_white_ml");
+      EXPECT_FALSE(GmLogBetaStdDev(m).has_value());
+      continue;
+    }
+    // One component (the record has one): the ml estimate and its interval.
+    EXPECT_FALSE(m.second_gm.has_value());
+    EXPECT_EQ(m.gm_beta_per_s, ax.ml.beta_per_s);
+    const NoiseTermUncertainty& b = m.uncertainty->gm_beta_per_s;
+    EXPECT_LE(b.lo95, m.gm_beta_per_s);
+    EXPECT_GE(b.hi95, m.gm_beta_per_s);
+    EXPECT_GT(b.hi95, b.lo95);
+    EXPECT_LE(m.uncertainty->gm_sigma.lo95, m.gm_sigma);
+    EXPECT_GE(m.uncertainty->gm_sigma.hi95, m.gm_sigma);
+    const auto sd = GmLogBetaStdDev(m);
+    ASSERT_TRUE(sd.has_value());
+    EXPECT_NEAR(*sd, std::log(b.hi95 / b.lo95) / (2.0 * 1.959963984540054), 1e-12);
+    // 33-82 correlation times: sd(ln beta) between the noise-free bound and 1.
+    EXPECT_GT(*sd, 0.5 * ax.ml.beta_crb_rel_noise_free);
+    EXPECT_LT(*sd, 1.0);
+    EXPECT_GE(ax.ml.beta_crb_rel, ax.ml.beta_crb_rel_noise_free);
+  }
+  // The white + one 1GMP record: two components chosen on at most one axis.
+  int two = 0;
+  for (const AxisIdentification& ax : r->axes) two += ax.ml2.two_selected;
+  EXPECT_LE(two, 1);
+}
+
 }  // namespace
 }  // namespace bridgenav::identification
