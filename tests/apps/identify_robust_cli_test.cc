@@ -142,9 +142,12 @@ TEST_F(IdentifyRobustCliTest, AllanOnlyNoiseModelWithoutCorrelatedTermOnSomeAxis
   const auto model = bridgenav::ReadNoiseModel(Path("allan.yaml"));
   ASSERT_TRUE(model.ok()) << model.status().message();
   // Seed 3, 200 s: the Allan fit of gyro x has no 1GMP term (sigma 0, beta 0).
+  // Since the robust fit (issue 8: terms by significance, Tc <= tau_max / 2)
+  // no gyro keeps one on this 200 s record (their true long Tc is 800-1700 s);
+  // accelerometer x does.
   EXPECT_EQ(model->gyro[0].gm_sigma, 0.0);
   EXPECT_EQ(model->gyro[0].gm_beta_per_s, 0.0);
-  EXPECT_GT(model->gyro[1].gm_sigma, 0.0);
+  EXPECT_GT(model->accel[0].gm_sigma, 0.0);
   EXPECT_THAT(r.output, HasSubstr("Gyr x 1GMP (allan): no correlated term found"));
 }
 
