@@ -5,9 +5,11 @@
 // component records two are chosen in at most 2 of 20 (BIC's false-alarm
 // rate at n = 4000 blocks is well below 5%); on the separable pair in at
 // least 18 of 20. The micro-iBB-like pair is only reported.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>

@@ -1,7 +1,9 @@
 #include "identification/gm2_white_ml.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
