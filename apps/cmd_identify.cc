@@ -49,6 +49,13 @@ DEFINE_string(wavelet_mode, "symmetric", "Wavelet boundary mode: symmetric | per
 DEFINE_string(allan_convention, "allantools", "Allan convention: allantools | matlab | smac_mo");
 DEFINE_int32(allan_per_decade, 10, "Allan tau points per decade (0 = octave spacing)");
 DEFINE_int32(identify_threads, 2, "Worker threads (over axes)");
+DEFINE_bool(ml_full_rate, false,
+            "With ml: polish the block-mean estimate on the exact full-rate likelihood (Kalman "
+            "filter); off by default, see docs/identification.md (issue 8)");
+DEFINE_bool(ml_two_components, false,
+            "With ml: also fit white + two 1GMPs per axis and choose one or two components by "
+            "BIC (identification/gm2_white_ml.h); when two win, the noise model's "
+            "used_by_filters holds the dominant one and second_gm the other");
 
 namespace bridgenav::apps {
 namespace {
@@ -91,6 +98,17 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
           "asymptotics); use a record of at least 10 Tc = %.6g s",
           label.c_str(), T, beta * T, 1.0 / beta, 100.0 * std::sqrt(2.0 / (beta * T)),
           10.0 / beta);
+      out.push_back(buf);
+    }
+    // Issue 8: record-length honesty next to the estimate.
+    if (m.uncertainty && m.uncertainty->gm_beta_per_s.known() &&
+        m.uncertainty->gm_beta_per_s.hi95 > 1.5 * m.uncertainty->gm_beta_per_s.lo95) {
+      const AxisNoiseUncertainty& u = *m.uncertainty;
+      std::snprintf(buf, sizeof(buf),
+                    "%s: beta %.3g 1/s, 95%% interval [%.3g, %.3g] 1/s: the %.6g s record "
+                    "holds %.3g correlation times (Cramer-Rao bound of sd(beta)/beta %.0f %%)",
+                    label.c_str(), beta, u.gm_beta_per_s.lo95, u.gm_beta_per_s.hi95, T,
+                    u.record_correlation_times, 100.0 * u.gm_beta_crb_rel);
       out.push_back(buf);
     }
     if (beta * result.dt_s > 1.0) {
@@ -150,6 +168,8 @@ StatusOr<identification::PipelineOptions> PipelineOptionsFromFlags() {
       identification::ParseAllanConvention(FLAGS_allan_convention).WithContext("--allan_convention"));
   options.allan_per_decade = FLAGS_allan_per_decade;
   options.threads = FLAGS_identify_threads;
+  options.ml_two_components = FLAGS_ml_two_components;
+  options.ml.full_rate = FLAGS_ml_full_rate;
   return options;
 }
 

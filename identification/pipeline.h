@@ -20,8 +20,10 @@
 //            wavelet reconstruction), then AR(1) at full rate and eq. 17,
 //            beta = -ln(a1)/dt (ar_models.h, GaussMarkovByAr1).
 //   ml       the statistically sound variant: exact Gaussian ML of the
-//            block means of 1GMP + white noise (gm_white_ml.h) on the RAW
-//            series; it models the white noise, so no denoising (LOD "raw").
+//            block means of 1GMP + white noise (gm_white_ml.h; since issue
+//            8 the restricted likelihood, with 95% intervals and the
+//            record-length bounds) on the RAW series; it models the white
+//            noise, so no denoising (LOD "raw").
 //   allan    overlapping Allan variance of the raw series and the weighted
 //            fit of quantisation, white, bias instability, rate random walk
 //            and a correlated 1GMP term (allan.h, allan_fit.h); LOD "raw".
@@ -44,6 +46,7 @@
 #include "identification/allan.h"
 #include "identification/allan_fit.h"
 #include "identification/ar_models.h"
+#include "identification/gm2_white_ml.h"
 #include "identification/gm_white_ml.h"
 #include "identification/wavelet.h"
 
@@ -94,6 +97,11 @@ struct PipelineOptions {
   // (statsmodels "mle"); Burg's noise variance per ArOptions.
   ArOptions ar;
   GmWhiteMlOptions ml;
+  // Issue 8: with ml, also fit white + two 1GMPs (gm2_white_ml.h) and choose
+  // one or two components per axis by BIC. Off by default (0.3-0.7 s per
+  // axis on a 2 h / 200 Hz record).
+  bool ml_two_components = false;
+  TwoGmWhiteMlOptions ml2;
   // Allan: convention, cluster sizes (dense per decade; <= 0: octave) and
   // fit. The fit of the correlated term is on by default, with Tc >= 1 s:
   // a bias process. With Tc free down to the shortest tau, the 1GMP term
@@ -114,6 +122,11 @@ struct PipelineOptions {
     AllanFitOptions o;
     o.fit_gauss_markov = true;
     o.gm_tc_min_s = 1.0;
+    // Issue 8: the robust fit (allan_fit.h): terms by significance, the
+    // overlapping estimator's EDF, dense points decorrelated.
+    o.select_terms = true;
+    o.decorrelate_dense = true;
+    o.edf_model = AllanEdfModel::kWhiteNoiseOverlapping;
     return o;
   }
   Status Validate() const;
@@ -138,6 +151,9 @@ struct AxisIdentification {
   std::vector<MethodEstimate> estimates;  // methods x LODs (LOD methods) + raw methods
   bool has_ml = false;
   GmWhiteMlResult ml;
+  bool has_ml2 = false;  // ml_two_components ran and succeeded
+  TwoGmWhiteMlResult ml2;
+  std::string ml2_error;
   bool has_allan = false;
   std::vector<AllanPoint> allan_curve;
   AllanNoiseTerms allan_terms;
@@ -180,6 +196,11 @@ double RecordRateHz(const ImuData& imu);
 StatusOr<IdentificationResult> IdentifyImu(const ImuData& imu, double dt_s,
                                            const PipelineOptions& options);
 
+// One or two coloured components per axis (ml_two_components): both fits,
+// the likelihood-ratio statistic, the BICs and the choice; empty when it did
+// not run.
+std::string TwoComponentMarkdown(const IdentificationResult& result);
+
 // Which estimate feeds the noise model's 1GMP. The white-noise density and
 // the Allan terms (bias instability, random walk, quantisation) come from
 // the Allan fit when it ran and found them; otherwise the white density is
@@ -189,6 +210,10 @@ struct NoiseModelChoice {
   int lod = 0;  // for LOD methods
   std::string imu_name = "imu";
 };
+// With ml and ml_two_components, an axis where two components were
+// selected gets the dominant one (larger variance) in used_by_filters and
+// the other as second_gm; its uncertainty then has no beta/sigma entries
+// (the intervals are of the one-component fit).
 // Errors: the chosen method/LOD was not run, or failed on some axis. An
 // Allan fit that succeeded without a correlated term gives that axis no
 // 1GMP (gm_sigma = gm_beta = 0).
@@ -206,6 +231,10 @@ StatusOr<IdentMethod> DefaultNoiseModelMethod(const IdentificationResult& result
 // beta, beta printed in 1/s and as 1/Tc like the paper (e.g. "3.85e-04 =
 // 1/2600"). SI units.
 std::string Table2Markdown(const IdentificationResult& result);
+// The ml estimates' 95% intervals, correlation times in the record and
+// Cramer-Rao bounds (issue 8), one row per axis; part of Table2Markdown
+// when ml ran.
+std::string MlUncertaintyMarkdown(const IdentificationResult& result);
 // Long format: axis,method,lod,ok,sigma_w2,beta_per_s,tc_s,sigma2,a1; one
 // row per axis (gyr_x, gyr_y, gyr_z, acc_x, acc_y, acc_z, in this order) and
 // estimate (LOD methods x LODs, then ml, allan), lod "raw" for the raw-series
