@@ -493,7 +493,8 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
           new factors::GmLogDetFactor(dts, lb0 - kLogParamRange, ls0 - kLogParamRange), nullptr,
           &log_beta[a], &log_sigma[a]);
       mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
-                                 new factors::LogParameterPrior(lb0, o.log_beta_prior_sd)),
+                                 new factors::LogParameterPrior(
+                                     lb0, GmLogBetaStdDev(m).value_or(o.log_beta_prior_sd))),
                              nullptr, &log_beta[a]);
       mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
                                  new factors::LogParameterPrior(ls0, o.log_sigma_prior_sd)),

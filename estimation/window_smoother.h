@@ -78,8 +78,9 @@ struct SmootherOptions {
   // to em_iterations EM steps between the state solves.
   bool estimate_stochastic = true;
   int em_iterations = 1;
-  // Prior standard deviations of log(beta) and log(sigma) where the noise
-  // model gives none (0.5: a factor e^0.5 = 1.65 at 1 sigma, the +-50% of
+  // Prior standard deviations of log(beta) (where the noise model has no
+  // uncertainty for the axis, GmLogBetaStdDev of core/noise_model.h: the
+  // identification's 95% interval) and of log(sigma) (0.5: a factor e^0.5 = 1.65 at 1 sigma, the +-50% of
   // beta that identification from a 2 h record allows, issue 8).
   double log_beta_prior_sd = 0.5;
   double log_sigma_prior_sd = 0.5;

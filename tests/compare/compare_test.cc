@@ -43,14 +43,23 @@ std::vector<SolutionSpec> Specs(const std::string& list) {
   return s.ok() ? *s : std::vector<SolutionSpec>{};
 }
 
-TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselines) {
+TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSmootherRows) {
   std::vector<std::string> names;
   for (const SolutionSpec& s : AllSolutions()) names.push_back(s.name);
   EXPECT_EQ(names, (std::vector<std::string>{
                        "SOEKF", "FS(ACF2)", "FS(ACF6)", "FS(MCOV-ARP2)", "FS(MCOV-ARP6)",
                        "FS(MCOV-ARP8)", "FS(YW-ARP2)", "FS(YW-ARP6)", "FS(YW-ARP8)",
                        "FS(BURG-ARP2)", "FS(BURG-ARP6)", "FS(BURG-ARP8)", "FS(ML)",
-                       "SOEKF-GM(true)", "EKF(true)", "EKF-RW(true)", "FS(true)"}));
+                       "SOEKF-GM(true)", "EKF(true)", "EKF-RW(true)", "FS(true)",
+                       "FS(BURG-ARP6)+smoother", "FS(ML)+smoother", "FS(true)+smoother",
+                       "SOEKF-GM(true)+smoother", "EKF-RW(true)+smoother", "FS(ML)+full",
+                       "FS(true)+full"}));
+  EXPECT_EQ(AllSolutions()[17].id, "fs-burg6+smoother");
+  EXPECT_EQ(AllSolutions()[17].backend, Backend::kOutageSmoother);
+  EXPECT_EQ(AllSolutions()[17].method, identification::IdentMethod::kBurg);
+  EXPECT_EQ(AllSolutions()[23].id, "fs-true+full");
+  EXPECT_EQ(AllSolutions()[23].backend, Backend::kFullSmoother);
+  EXPECT_EQ(AllSolutions()[16].backend, Backend::kFilter);
   const SolutionSpec& burg6 = AllSolutions()[10];
   EXPECT_EQ(burg6.id, "fs-burg6");
   EXPECT_EQ(burg6.solution, Solution::kFs);
@@ -67,7 +76,7 @@ TEST(SolutionListTest, ListsTakeIdsOrNamesInTableOrder) {
   EXPECT_EQ(s[0].name, "SOEKF");
   EXPECT_EQ(s[1].name, "FS(BURG-ARP6)");
   EXPECT_EQ(s[2].name, "EKF-RW(true)");
-  EXPECT_EQ(Specs("all").size(), 17u);
+  EXPECT_EQ(Specs("all").size(), 24u);
   EXPECT_FALSE(NeedsIdentification(Specs("ekf-true,ekf-rw-true")));
   EXPECT_TRUE(NeedsIdentification(Specs("ekf-true,soekf")));
   EXPECT_THAT(ParseSolutionList("ekf-true,kalman").status().message(),

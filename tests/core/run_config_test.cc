@@ -230,6 +230,7 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
                                                    {"output_rate_hz", "10"},
                                                    {"debug_out", "dbg"},
                                                    {"outages", "cut.yaml"},
+                                                   {"backend", "full-smoother"},
                                                    {"format", "kfgins"},
                                                    {"rate", "200"},
                                                    {"gps_week", "2370"},
@@ -246,6 +247,7 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
                                                    {"imu_axes", "y,x,-z"}};
   ASSERT_EQ(flat.size(), FlatSettingNames().size());
   ASSERT_TRUE(ApplyFlatSettings(flat, &*c).ok());
+  EXPECT_EQ(c->smoother.backend, Backend::kFullSmoother);
   EXPECT_EQ(c->imu.file, "imu.txt");
   EXPECT_EQ(c->imu.format, ImuFormat::kKfGins);
   EXPECT_EQ(c->gnss.file, "gnss.nmea");
