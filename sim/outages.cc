@@ -92,6 +92,11 @@ StatusOr<OutageSchedule> LoadOutageSchedule(const std::string& path) {
   }
   // Top-level keys: only the two above (YamlMap cannot mark a list consumed).
   for (const auto& kv : m.node()) {
+    // A complex key ("? - {...}", a sequence or mapping) has no string form:
+    // as<std::string>() would throw (found by fuzz_outage_schedule).
+    if (!kv.first.IsScalar()) {
+      return DataError(path, kv.first.Mark().line + 1, "outages", "a key must be a plain name");
+    }
     const std::string key = kv.first.as<std::string>();
     if (key != "relative_to_first_epoch" && key != "outages") {
       return DataError(path, kv.first.Mark().line + 1, key, "unknown key");

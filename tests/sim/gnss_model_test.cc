@@ -296,3 +296,21 @@ TEST(Outages, ScheduleFileRoundTripAndStrictErrors) {
 
 }  // namespace
 }  // namespace bridgenav::sim
+
+namespace bridgenav::sim {
+namespace {
+
+// fuzz_outage_schedule (std::terminate): a complex key ("? - {...}") at the
+// top level made as<std::string>() throw YAML::TypedBadConversion. Now an
+// error at its line.
+TEST(OutageScheduleTest, ComplexKeyIsAnErrorNotACrash) {
+  const std::string path = std::string(BRIDGENAV_SOURCE_DIR) +
+                           "/tests/data/fuzz_regressions/outage_schedule_complex_key.yaml";
+  const StatusOr<OutageSchedule> s = LoadOutageSchedule(path);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find(path + ":3:"), std::string::npos) << s.status().message();
+  EXPECT_NE(s.status().message().find("a key must be a plain name"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bridgenav::sim
