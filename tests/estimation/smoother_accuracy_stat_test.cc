@@ -11,7 +11,7 @@
 // #2 (110 s), 10.8 m against a filter that happened to end at 24.6 m
 // (0.44x); the 0.4x is therefore asserted as 0.5x there, and the
 // miss is reported in docs/results.md. Freeway geometric
-// mean 0.147x; there the 30 s outages #1 and #5 are the exception: the
+// mean 0.144x; there the 30 s outages #1 and #5 are the exception: the
 // filter's error over them is 1.3-9 m, near the GNSS error on both sides of
 // the outage (a 1GMP of 1.5 m per axis, 60 s correlation, plus 0.7 m white:
 // 2.2 m horizontal RMS), which the smoother inherits and cannot remove (its
