@@ -120,6 +120,15 @@ struct AxisNoiseUncertainty {
   double gm_beta_crb_rel = 0.0;       // Cramer-Rao bound of sd(beta)/beta; 0 = not given
 };
 
+// A second, weaker 1GMP of an axis (AxisNoiseModel::second_gm). At namespace
+// scope: nested in AxisNoiseModel, clang 14 takes it as not default-
+// constructible inside the enclosing class (std::optional::emplace() failed
+// to compile in the fuzz build).
+struct SecondGaussMarkovTerm {
+  double gm_sigma = 0.0;
+  double gm_beta_per_s = 0.0;
+};
+
 // One sensor axis. Units: gyro in rad, rad/s; accelerometer in m/s, m/s^2.
 struct AxisNoiseModel {
   // Used by the filters. White-noise PSD^(1/2): gyro rad/s/sqrt(Hz) (= angle
@@ -138,10 +147,7 @@ struct AxisNoiseModel {
   std::optional<AxisNoiseUncertainty> uncertainty;  // never used by the filters
   // The other component of a two-component fit (sigma > 0, beta > 0); never
   // used by the filters.
-  struct SecondGaussMarkov {
-    double gm_sigma = 0.0;
-    double gm_beta_per_s = 0.0;
-  };
+  using SecondGaussMarkov = SecondGaussMarkovTerm;
   std::optional<SecondGaussMarkov> second_gm;
 };
 
