@@ -85,6 +85,15 @@ std::vector<Node> MakeNodes(const SmootherOptions& o, const WindowInput& in) {
   return nodes;
 }
 
+// Indices 0, s, 2s, ... below n with the smallest stride s that keeps at most
+// `max_count` of them (the subsample of the marginal covariances).
+std::vector<int> EvenlySpaced(int n, int max_count) {
+  const int stride = std::max(1, (n + max_count - 1) / std::max(1, max_count));
+  std::vector<int> v;
+  for (int i = 0; i < n; i += stride) v.push_back(i);
+  return v;
+}
+
 }  // namespace
 
 Status SmootherOptions::Validate() const {
@@ -437,10 +446,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     // evenly spaced, each standing for `stride` of them (the posterior
     // covariance is the expensive part: ceres::Covariance, sparse QR).
     const int n_trans = n_nodes - 1;
-    const int stride = std::max(1, (n_trans + o.max_covariance_nodes - 1) /
-                                       std::max(1, o.max_covariance_nodes));
-    std::vector<int> sampled;
-    for (int i = 0; i < n_trans; i += stride) sampled.push_back(i);
+    const std::vector<int> sampled = EvenlySpaced(n_trans, o.max_covariance_nodes);
     std::vector<std::pair<const double*, const double*>> blocks;
     for (int i : sampled) {
       for (double* b : {nodes[i].b.bg, nodes[i].b.ba}) blocks.emplace_back(b, b);
@@ -604,10 +610,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     ceres::Covariance covariance(co);
     // At most max_covariance_nodes nodes (evenly spaced, always the first
     // and last); the others interpolate linearly in time between them.
-    std::vector<int> at;
-    const int stride = std::max(1, (n_nodes + o.max_covariance_nodes - 1) /
-                                       std::max(1, o.max_covariance_nodes));
-    for (int i = 0; i < n_nodes; i += stride) at.push_back(i);
+    std::vector<int> at = EvenlySpaced(n_nodes, o.max_covariance_nodes);
     if (at.back() != n_nodes - 1) at.push_back(n_nodes - 1);
     std::vector<std::pair<const double*, const double*>> blocks;
     for (int i : at) {
