@@ -242,6 +242,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("loss_scale", c.smoother.loss_scale);
   v("min_outage_s", c.smoother.min_outage_s);
   v("max_relinearizations", c.smoother.max_relinearizations);
+  v("relinearize_scale", c.smoother.relinearize_scale);
   v("estimate_stochastic", c.smoother.estimate_stochastic);
   v("log_beta_prior_sd", c.smoother.log_beta_prior_sd);
   v("log_sigma_prior_sd", c.smoother.log_sigma_prior_sd);
@@ -494,6 +495,7 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.smoother.loss_scale, "smoother", "loss_scale");
   k.Positive(c.smoother.min_outage_s, "smoother", "min_outage_s");
   k.AtLeast(c.smoother.max_relinearizations, 1, "smoother", "max_relinearizations");
+  k.NonNegative(c.smoother.relinearize_scale, "smoother", "relinearize_scale");
   k.Positive(c.smoother.log_beta_prior_sd, "smoother", "log_beta_prior_sd");
   k.Positive(c.smoother.log_sigma_prior_sd, "smoother", "log_sigma_prior_sd");
   k.NonNegative(c.smoother.ar_weight, "smoother", "ar_weight");

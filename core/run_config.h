@@ -100,6 +100,8 @@
 //     loss_scale: 1            loss scale on the whitened residual [sigma] (> 0)
 //     min_outage_s: 3          a gap between valid fixes longer than this is an outage [s] (> 0)
 //     max_relinearizations: 5  re-propagate and solve again up to this often (>= 1)
+//     relinearize_scale: 1     scale on the re-linearization thresholds (>= 0; 0 = every
+//                              segment after every solve)
 //     estimate_stochastic: true  refine the 1GMP beta and sigma per axis
 //     log_beta_prior_sd: 0.5   prior 1-sigma of log(beta) (> 0)
 //     log_sigma_prior_sd: 0.5  prior 1-sigma of log(sigma) (> 0)
@@ -238,6 +240,7 @@ struct RunConfig {
     double loss_scale = 1.0;
     double min_outage_s = 3.0;
     int max_relinearizations = 5;
+    double relinearize_scale = 1.0;
     bool estimate_stochastic = true;
     double log_beta_prior_sd = 0.5;
     double log_sigma_prior_sd = 0.5;

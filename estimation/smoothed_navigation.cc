@@ -255,6 +255,7 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.max_solver_time_s = c.smoother.max_solver_time_s;
   s.num_threads = c.smoother.num_threads;
   s.max_relinearizations = c.smoother.max_relinearizations;
+  s.relinearize_scale = c.smoother.relinearize_scale;
   s.estimate_stochastic = c.smoother.estimate_stochastic;
   s.log_beta_prior_sd = c.smoother.log_beta_prior_sd;
   s.log_sigma_prior_sd = c.smoother.log_sigma_prior_sd;

@@ -152,7 +152,7 @@ double InnovationChi2(const Eigen::VectorXd& z, const GnssSample& g, const Smoot
 std::string WindowSummaryCsvHeader() {
   std::string h =
       "window,t0_s,t_end_s,status,reason,nodes,gnss_epochs,imu_steps,iterations,"
-      "relinearizations,initial_cost,final_cost,termination,solve_time_s,total_time_s,"
+      "relinearizations,relinearized_segments,initial_cost,final_cost,termination,solve_time_s,total_time_s,"
       "gnss_chi2_filter,gnss_chi2_smoother";
   for (const char* q : {"beta_id", "beta", "sigma_id", "sigma"}) {
     for (const char* a : {"gx", "gy", "gz", "ax", "ay", "az"}) {
@@ -178,7 +178,8 @@ std::string WindowSummaryCsvRow(int index, const WindowResult& r) {
                     (r.ok ? "smoother" : "filter-fallback") + "," + reason + "," +
                     std::to_string(r.nodes) + "," + std::to_string(r.gnss_epochs) + "," +
                     std::to_string(r.imu_steps) + "," + std::to_string(r.iterations) + "," +
-                    std::to_string(r.relinearizations) + "," + num(r.initial_cost) + "," +
+                    std::to_string(r.relinearizations) + "," +
+                    std::to_string(r.relinearized_segments) + "," + num(r.initial_cost) + "," +
                     num(r.final_cost) + "," + r.termination + "," + num(r.solve_time_s) + "," +
                     num(r.total_time_s) + "," + num(r.gnss_chi2_filter) + "," +
                     num(r.gnss_chi2_smoother);
@@ -289,6 +290,40 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   auto history_of = [&](int i) {
     return i == 0 ? first.history : segments[i - 1].history_j;
   };
+  // Re-propagates the segments whose start moved from their linearization
+  // point by more than the thresholds (all with relinearize_scale 0);
+  // counts them in *n.
+  const RelinearizeThresholds th;
+  const double scale = o.relinearize_scale;
+  auto needs_relinearization = [&](int i) {
+    if (scale <= 0.0) return true;
+    const ErrorState d = Minus(node_state(i), segments[i].xbar_i);
+    return d.segment<3>(kPos).norm() > scale * th.position_m ||
+           d.segment<3>(kVel).norm() > scale * th.velocity_mps ||
+           d.segment<3>(kAtt).norm() > scale * th.attitude_rad ||
+           d.segment<3>(kBg).norm() > scale * th.gyro_bias_radps ||
+           d.segment<3>(kBa).norm() > scale * th.accel_bias_mps2;
+  };
+  auto relinearize_moved = [&](int* n) -> Status {
+    *n = 0;
+    if (VLOG_IS_ON(2)) {
+      ErrorState worst = ErrorState::Zero();
+      for (int i = 0; i + 1 < n_nodes; ++i) {
+        worst = worst.cwiseMax(Minus(node_state(i), segments[i].xbar_i).cwiseAbs());
+      }
+      VLOG(2) << "window " << in.index << ": largest move from the linearization points "
+              << worst.transpose();
+    }
+    for (int i = 0; i + 1 < n_nodes; ++i) {
+      if (!needs_relinearization(i)) continue;
+      ++*n;
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          segments[i], factors::PropagateImuSegment(node_state(i), history_of(i), in.imu_begin,
+                                                    in.imu_end, nodes[i + 1].b.t, qc,
+                                                    o.covariance_interval_s));
+    }
+    return Status::Ok();
+  };
   auto relinearize = [&]() -> Status {
     for (int i = 0; i + 1 < n_nodes; ++i) {
       BRIDGENAV_ASSIGN_OR_RETURN(
@@ -350,9 +385,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   // IMU factors.
   for (int i = 0; i + 1 < n_nodes; ++i) {
     problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<factors::ImuFactor, 9, 3, 3, 4, 3, 3, 3, 3, 3, 3, 4>(
-            new factors::ImuFactor(&segments[i])),
-        nullptr, nodes[i].b.lla, nodes[i].b.v, nodes[i].b.q, bg_of(i), ba_of(i), cg, ca,
+        new factors::ImuCostFunction(&segments[i]), nullptr, nodes[i].b.lla, nodes[i].b.v, nodes[i].b.q, bg_of(i), ba_of(i), cg, ca,
         nodes[i + 1].b.lla, nodes[i + 1].b.v, nodes[i + 1].b.q);
   }
   // GNSS factors (not at node 0: its fix is in the prior).
@@ -555,8 +588,6 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   ceres::Solver::Summary summary;
   double time_left = o.max_solver_time_s;
   for (int r = 0; r < o.max_relinearizations; ++r) {
-    std::vector<NodeBlocks> before(n_nodes);
-    for (int i = 0; i < n_nodes; ++i) before[i] = nodes[i].b;
     so.max_solver_time_in_seconds = std::max(time_left, 1e-3);
     ceres::Solve(so, &problem, &summary);
     time_left -= summary.total_time_in_seconds;
@@ -566,18 +597,15 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     res.final_cost = summary.final_cost;
     res.relinearizations = r + 1;
     if (!summary.IsSolutionUsable()) break;
-    double max_dp = 0.0, max_da = 0.0;
-    for (int i = 0; i < n_nodes; ++i) {
-      const ErrorState d = Minus(factors::NodeState(nodes[i].b, cg, ca),
-                                 factors::NodeState(before[i], cg, ca));
-      max_dp = std::max(max_dp, d.segment<3>(kPos).norm());
-      max_da = std::max(max_da, d.segment<3>(kAtt).norm());
-    }
     const bool em = gm && o.estimate_stochastic && r < o.em_iterations;
     if (em && !em_step()) LOG(WARNING) << "smoother window " << in.index << ": EM step skipped "
                                        << "(no covariance of the bias states)";
-    if (Status s = relinearize(); !s.ok()) return fail("IMU propagation: " + s.message());
-    if (!em && max_dp < 1e-3 && max_da < 1e-6) break;
+    int moved = 0;
+    if (Status s = relinearize_moved(&moved); !s.ok()) {
+      return fail("IMU propagation: " + s.message());
+    }
+    res.relinearized_segments += moved;
+    if (!em && moved == 0) break;
     if (time_left <= 0.0) break;
   }
   res.termination = ceres::TerminationTypeToString(summary.termination_type);

@@ -23,9 +23,16 @@
 //     model, the filter's ekf-rw), c = 0 held;
 //   kConstant: one bias block for the window (the soekf's random constants).
 // SOLVE: Levenberg-Marquardt with the configured linear solver, then every
-// IMU segment is re-propagated from the new estimate (re-linearization) and
-// solved again, until a solve moves no node by more than 1 mm / 1e-6 rad or
-// max_relinearizations is reached. With estimate_stochastic, beta and sigma
+// IMU segment whose start node moved from its linearization point by more
+// than the re-linearization thresholds (RelinearizeThresholds, times
+// relinearize_scale) is re-propagated from the new estimate and the problem
+// solved again, until no segment needs it or max_relinearizations is
+// reached. Below the thresholds the factor's first-order error in d_i is
+// negligible (the dominant second-order term, the specific force rotated by
+// the attitude change, is |f| |psi|^2 / 2 per second: 2e-7 m/s at the
+// 2e-4 rad threshold, against a white-noise velocity sigma of ~1e-3 m/s per
+// 1 s segment). relinearize_scale 0 re-propagates every segment after every
+// solve (and stops only at max_relinearizations). With estimate_stochastic, beta and sigma
 // are constant in those solves and an EM step after each of the first
 // em_iterations solves re-estimates them (factors/gm_bias_factor.h).
 //
@@ -58,6 +65,16 @@ namespace bridgenav::estimation {
 
 enum class SmootherBiasModel { kGaussMarkov, kRandomWalk, kConstant };
 
+// A segment is re-linearized when Minus(node state, segment's xbar_i)
+// exceeds one of these (header comment; norms of the 3-vectors).
+struct RelinearizeThresholds {
+  double position_m = 0.05;
+  double velocity_mps = 5e-3;
+  double attitude_rad = 2e-4;
+  double gyro_bias_radps = 1e-5;
+  double accel_bias_mps2 = 1e-3;
+};
+
 struct SmootherOptions {
   ImuNoiseModel noise;  // body axes, as the filter's
   SmootherBiasModel bias_model = SmootherBiasModel::kGaussMarkov;
@@ -74,6 +91,7 @@ struct SmootherOptions {
   double max_solver_time_s = 60.0;
   int num_threads = 1;
   int max_relinearizations = 5;
+  double relinearize_scale = 1.0;  // on RelinearizeThresholds; 0 = every segment, every solve
   // 1GMP parameters: refine beta and sigma per axis (kGaussMarkov) by up
   // to em_iterations EM steps between the state solves.
   bool estimate_stochastic = true;
@@ -123,6 +141,7 @@ struct WindowResult {
   double t0 = 0.0, t_end = 0.0;
   int nodes = 0, gnss_epochs = 0, imu_steps = 0;
   int iterations = 0, relinearizations = 0, em_steps = 0;
+  int relinearized_segments = 0;  // re-propagations after the first (all solves)
   double initial_cost = 0.0, final_cost = 0.0;
   std::string termination;
   double solve_time_s = 0.0, total_time_s = 0.0;

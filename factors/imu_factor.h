@@ -15,7 +15,7 @@
 //         P <- Phi P Phi^T + Qd from P = 0). The bias driving noise is the
 //         1GMP factor's (gm_bias_factor.h), not this factor's.
 //
-// RESIDUAL (9, autodiff). With x_i the node state from its blocks,
+// RESIDUAL (9). With x_i the node state from its blocks,
 //   d_i  = Minus(x_i, xbar_i)                  (15: dr dv psi dbg dba)
 //   pred = Plus(xhat_j, Phi d_i)
 //   r    = S Minus(x_j, pred)[dr dv psi],      S^T S = Q^-1.
@@ -27,10 +27,25 @@
 //
 // BLOCKS: lla_i [3], v_i [3], q_i [4], bg_i [3], ba_i [3], cg [3], ca [3],
 //         lla_j [3], v_j [3], q_j [4] (factors/nav_blocks.h).
+//
+// JACOBIANS. ImuFactor is the templated residual (the definition, and an
+// AutoDiffCostFunction reference in the tests); ImuCostFunction, which the
+// smoother uses, evaluates the same residual in double with analytic
+// Jacobians from core/nav_state.h's tangent-space MinusJacobians and
+// PlusJacobians (every block in the error-state tangent e):
+//   dr/de_i = S [Jx(x_j, pred) Jd(xhat_j, Phi d_i) Phi Jy(x_i, xbar_i)]_(9 x 15)
+//   dr/de_j = S [Jy(x_j, pred)]_(9 x 9)
+// (Jy, Jx of Minus; Jd of Plus). Ceres multiplies the ambient Jacobian by the
+// manifold's PlusJacobian P (ambient x tangent), so the ambient Jacobian
+// written is J_tangent M, with M = dMinus(y, x)/dy at y = x the manifold's
+// left inverse (M P = I): for lla, rows ENU of [0 s_e 0; s_n 0 0; 0 0 1];
+// for q = [qv qw], 2 [-qw I - [qv x] | qv]. About 10x cheaper than the
+// 32-dimensional Jets of the autodiff version (bench/smoother_bench).
 #ifndef BRIDGENAV_FACTORS_IMU_FACTOR_H_
 #define BRIDGENAV_FACTORS_IMU_FACTOR_H_
 
 #include <Eigen/Core>
+#include <ceres/sized_cost_function.h>
 
 #include "core/error_state_model.h"
 #include "core/mechanization.h"
@@ -95,6 +110,18 @@ class ImuFactor {
     r = seg_->sqrt_info.template cast<T>() * e.template head<9>();
     return true;
   }
+
+ private:
+  const ImuSegment* seg_;
+};
+
+// The smoother's IMU factor: ImuFactor's residual with analytic Jacobians
+// (header comment). Same segment ownership rule as ImuFactor.
+class ImuCostFunction : public ceres::SizedCostFunction<9, 3, 3, 4, 3, 3, 3, 3, 3, 3, 4> {
+ public:
+  explicit ImuCostFunction(const ImuSegment* segment) : seg_(segment) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
  private:
   const ImuSegment* seg_;
