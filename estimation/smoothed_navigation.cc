@@ -46,6 +46,19 @@ FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& r, const SmootherOpt
   return e;
 }
 
+FilterEpoch MakeStartEpoch(const filters::InsGnssFilter& f) {
+  FilterEpoch e;
+  e.state = f.state();
+  e.fix.t = e.state.t;
+  e.fix.lla = e.state.lla;
+  e.used = false;  // not a fix: the first node's prior only
+  e.turn_on_bg = f.turn_on_gyro_bias();
+  e.turn_on_ba = f.turn_on_accel_bias();
+  e.P = f.augmented_covariance();
+  e.history = f.last_increment();
+  return e;
+}
+
 namespace {
 
 // Solves the window [epochs from first_epoch_t, t_end] and replaces the
@@ -161,6 +174,15 @@ StatusOr<SmoothedNavigationSummary> RunOutageSmoother(
   };
 
   filters::NavigationOptions nav = o.nav;
+  const auto user_start = nav.on_start;
+  nav.on_start = [&](const filters::InsGnssFilter& f) -> Status {
+    if (user_start) BRIDGENAV_RETURN_IF_ERROR(user_start(f));
+    // The initial state anchors a window over an outage that starts before
+    // the first GNSS update (drive_0708 outage 1).
+    epochs.push_back(MakeStartEpoch(f));
+    t_last_fix = f.state().t;
+    return Status::Ok();
+  };
   const auto user_epoch = nav.on_gnss_epoch;
   nav.on_gnss_epoch = [&](const filters::GnssEpochRecord& r) -> Status {
     if (user_epoch) BRIDGENAV_RETURN_IF_ERROR(user_epoch(r));
@@ -202,6 +224,12 @@ StatusOr<SmoothedNavigationSummary> RunFullSmoother(
   std::deque<FilterEpoch> epochs;
   std::vector<TrajectoryPoint> points;
   filters::NavigationOptions nav = o.nav;
+  const auto user_start = nav.on_start;
+  nav.on_start = [&](const filters::InsGnssFilter& f) -> Status {
+    if (user_start) BRIDGENAV_RETURN_IF_ERROR(user_start(f));
+    epochs.push_back(MakeStartEpoch(f));  // the drive from the initial state on
+    return Status::Ok();
+  };
   const auto user_epoch = nav.on_gnss_epoch;
   nav.on_gnss_epoch = [&](const filters::GnssEpochRecord& r) -> Status {
     if (user_epoch) BRIDGENAV_RETURN_IF_ERROR(user_epoch(r));

@@ -65,6 +65,9 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& config,
                                                     const filters::NavigationOptions& nav);
 
 // The window's view of the filter at one GNSS epoch (after its update).
+// The filter's initial state as a window's first epoch (no fix: used = false).
+FilterEpoch MakeStartEpoch(const filters::InsGnssFilter& filter);
+
 FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& record,
                             const SmootherOptions& options);
 

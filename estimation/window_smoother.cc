@@ -15,6 +15,7 @@
 #include "core/imu_propagator.h"
 #include "core/imu_source.h"
 #include "core/time.h"
+#include "estimation/chain_covariance.h"
 #include "factors/gm_bias_factor.h"
 #include "factors/gnss_factor.h"
 #include "factors/imu_factor.h"
@@ -87,13 +88,6 @@ std::vector<Node> MakeNodes(const SmootherOptions& o, const WindowInput& in) {
 
 // Indices 0, s, 2s, ... below n with the smallest stride s that keeps at most
 // `max_count` of them (the subsample of the marginal covariances).
-std::vector<int> EvenlySpaced(int n, int max_count) {
-  const int stride = std::max(1, (n + max_count - 1) / std::max(1, max_count));
-  std::vector<int> v;
-  for (int i = 0; i < n; i += stride) v.push_back(i);
-  return v;
-}
-
 }  // namespace
 
 Status SmootherOptions::Validate() const {
@@ -470,27 +464,30 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   // axis a small problem over (log beta, log sigma): ExpectedGmFactor per
   // transition, GmLogDetFactor, the AR(1) noise-fit residuals on the
   // smoothed bias means (ArFitFactor) and the identification priors.
-  auto em_step = [&]() -> bool {
-    ceres::Covariance::Options co;
-    co.num_threads = o.num_threads;
-    co.algorithm_type = ceres::SPARSE_QR;
-    ceres::Covariance covariance(co);
-    // The E-step statistics on at most max_covariance_nodes transitions,
-    // evenly spaced, each standing for `stride` of them (the posterior
-    // covariance is the expensive part: ceres::Covariance, sparse QR).
-    const int n_trans = n_nodes - 1;
-    const std::vector<int> sampled = EvenlySpaced(n_trans, o.max_covariance_nodes);
-    std::vector<std::pair<const double*, const double*>> blocks;
-    for (int i : sampled) {
-      for (double* b : {nodes[i].b.bg, nodes[i].b.ba}) blocks.emplace_back(b, b);
-      for (double* b : {nodes[i + 1].b.bg, nodes[i + 1].b.ba}) blocks.emplace_back(b, b);
-      blocks.emplace_back(nodes[i].b.bg, nodes[i + 1].b.bg);
-      blocks.emplace_back(nodes[i].b.ba, nodes[i + 1].b.ba);
+  // The posterior covariance of the nodes at the current solution: the
+  // problem is a chain of nodes with the turn-on constants (or the constant
+  // bias) as border (chain_covariance.h); stage i = [dr dv psi dbg dba] of
+  // node i (without the bias blocks for kConstant).
+  auto node_covariance = [&]() -> StatusOr<ChainCovariance> {
+    std::vector<std::vector<double*>> stages;
+    std::vector<double*> border = {cg, ca};
+    for (Node& n : nodes) {
+      stages.push_back({n.b.lla, n.b.v, n.b.q});
+      if (!constant_bias) {
+        stages.back().push_back(n.b.bg);
+        stages.back().push_back(n.b.ba);
+      }
     }
-    std::sort(blocks.begin(), blocks.end());
-    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
-    if (!covariance.Compute(blocks, &problem)) return false;
-    const double weight = static_cast<double>(n_trans) / static_cast<double>(sampled.size());
+    if (constant_bias) {
+      border.push_back(nodes[0].b.bg);
+      border.push_back(nodes[0].b.ba);
+    }
+    return ComputeChainCovariance(&problem, stages, border);
+  };
+
+  auto em_step = [&]() -> Status {
+    const StatusOr<ChainCovariance> cov = node_covariance();
+    if (!cov.ok()) return cov.status();
     for (int a = 0; a < 6; ++a) {
       const AxisNoiseModel& m = Axis(o.noise, a);
       const double lb0 = std::log(m.gm_beta_per_s), ls0 = std::log(m.gm_sigma);
@@ -499,18 +496,16 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       mo.cost_function_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem mstep(mo);
       std::vector<double> dts;
-      for (int i : sampled) {
+      const int k = (a < 3 ? kBg : kBa) + c;  // the axis in the node's stage
+      for (int i = 0; i + 1 < n_nodes; ++i) {
         const double dt = nodes[i + 1].b.t - nodes[i].b.t;
-        double* b0 = a < 3 ? nodes[i].b.bg : nodes[i].b.ba;
-        double* b1 = a < 3 ? nodes[i + 1].b.bg : nodes[i + 1].b.ba;
-        double P00[9], P01[9], P11[9];
-        covariance.GetCovarianceBlock(b0, b0, P00);
-        covariance.GetCovarianceBlock(b0, b1, P01);
-        covariance.GetCovarianceBlock(b1, b1, P11);
+        const double* b0 = a < 3 ? nodes[i].b.bg : nodes[i].b.ba;
+        const double* b1 = a < 3 ? nodes[i + 1].b.bg : nodes[i + 1].b.ba;
         mstep.AddResidualBlock(
             new ceres::AutoDiffCostFunction<factors::ExpectedGmFactor, 1, 1, 1>(
-                new factors::ExpectedGmFactor(b0[c], b1[c], P00[4 * c], P01[4 * c], P11[4 * c],
-                                              dt, weight)),
+                new factors::ExpectedGmFactor(b0[c], b1[c], cov->diagonal[i](k, k),
+                                              cov->next[i](k, k), cov->diagonal[i + 1](k, k),
+                                              dt, 1.0)),
             nullptr, &log_beta[a], &log_sigma[a]);
       }
       for (int i = 0; i + 1 < n_nodes; ++i) {
@@ -564,7 +559,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       }
     }
     ++res.em_steps;
-    return true;
+    return Status::Ok();
   };
 
   ceres::Solver::Options so;
@@ -598,8 +593,12 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     res.relinearizations = r + 1;
     if (!summary.IsSolutionUsable()) break;
     const bool em = gm && o.estimate_stochastic && r < o.em_iterations;
-    if (em && !em_step()) LOG(WARNING) << "smoother window " << in.index << ": EM step skipped "
-                                       << "(no covariance of the bias states)";
+    if (em) {
+      if (Status s = em_step(); !s.ok()) {
+        LOG(WARNING) << "smoother window " << in.index << ": EM step skipped (" << s.message()
+                     << ")";
+      }
+    }
     int moved = 0;
     if (Status s = relinearize_moved(&moved); !s.ok()) {
       return fail("IMU propagation: " + s.message());
@@ -632,43 +631,17 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   // Marginal covariances of the nodes (tangent space = error-state units).
   std::vector<ErrorStateMatrix> node_cov(n_nodes, ErrorStateMatrix::Constant(kNaN));
   if (o.compute_covariance) {
-    ceres::Covariance::Options co;
-    co.num_threads = o.num_threads;
-    co.algorithm_type = ceres::SPARSE_QR;
-    ceres::Covariance covariance(co);
-    // At most max_covariance_nodes nodes (evenly spaced, always the first
-    // and last); the others interpolate linearly in time between them.
-    std::vector<int> at = EvenlySpaced(n_nodes, o.max_covariance_nodes);
-    if (at.back() != n_nodes - 1) at.push_back(n_nodes - 1);
-    std::vector<std::pair<const double*, const double*>> blocks;
-    for (int i : at) {
-      const Node& n = nodes[i];
-      blocks.emplace_back(n.b.lla, n.b.lla);
-      blocks.emplace_back(n.b.v, n.b.v);
-      blocks.emplace_back(n.b.q, n.b.q);
-    }
-    if (covariance.Compute(blocks, &problem)) {
+    const StatusOr<ChainCovariance> cov = node_covariance();
+    if (cov.ok()) {
       res.covariance_ok = true;
-      for (int i : at) {
-        Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c;
-        ErrorStateMatrix& P = node_cov[i];
-        P.setZero();
-        covariance.GetCovarianceBlockInTangentSpace(nodes[i].b.lla, nodes[i].b.lla, c.data());
-        P.block<3, 3>(kPos, kPos) = c;
-        covariance.GetCovarianceBlockInTangentSpace(nodes[i].b.v, nodes[i].b.v, c.data());
-        P.block<3, 3>(kVel, kVel) = c;
-        covariance.GetCovarianceBlockInTangentSpace(nodes[i].b.q, nodes[i].b.q, c.data());
-        P.block<3, 3>(kAtt, kAtt) = c;
-      }
-      for (size_t k = 0; k + 1 < at.size(); ++k) {
-        const int i0 = at[k], i1 = at[k + 1];
-        for (int i = i0 + 1; i < i1; ++i) {
-          const double w = (nodes[i].b.t - nodes[i0].b.t) / (nodes[i1].b.t - nodes[i0].b.t);
-          node_cov[i] = (1.0 - w) * node_cov[i0] + w * node_cov[i1];
-        }
+      for (int i = 0; i < n_nodes; ++i) {
+        // Navigation block (the bias rows stay NaN for kConstant).
+        const Eigen::MatrixXd& S = cov->diagonal[i];
+        node_cov[i].topLeftCorner(S.rows(), S.cols()) = S;
       }
     } else {
-      LOG(WARNING) << "smoother window " << in.index << ": covariance not computed";
+      LOG(WARNING) << "smoother window " << in.index
+                   << ": covariance not computed: " << cov.status().message();
     }
   }
 

@@ -104,9 +104,6 @@ struct SmootherOptions {
   double log_sigma_prior_sd = 0.5;
   double ar_weight = 1.0;  // weight of the AR(1) noise-fit residuals; 0 = off
   bool compute_covariance = true;
-  // Marginal covariances (output std columns, EM statistics) at no more
-  // than this many nodes, evenly spaced; the rest interpolate.
-  int max_covariance_nodes = 60;
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;

@@ -108,6 +108,7 @@ StatusOr<NavigationSummary> RunNavigation(
     }
   }
   InsGnssFilter filter(options.filter, summary.init.state, P0, imu);
+  if (options.on_start) BRIDGENAV_RETURN_IF_ERROR(options.on_start(filter));
   std::optional<FisAdapter> fis;
   if (options.use_fis) {
     BRIDGENAV_ASSIGN_OR_RETURN(FisAdapter created, FisAdapter::Create(options.fis));

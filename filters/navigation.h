@@ -42,6 +42,10 @@ struct NavigationOptions {
   FisOptions fis;
   // Called after every GNSS epoch offered to the filter (optional).
   std::function<Status(const GnssEpochRecord&)> on_gnss_epoch;
+  // Called once with the initialised filter, before its first IMU step
+  // (optional): the outage smoother's prior for an outage that starts
+  // before the filter's first GNSS update.
+  std::function<Status(const InsGnssFilter&)> on_start;
 };
 
 struct NavigationSummary {

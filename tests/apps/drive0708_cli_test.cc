@@ -74,6 +74,48 @@ TEST_P(Drive0708SolutionTest, ProtocolV1MeanOutageRmseBelowTarget) {
   EXPECT_LT(outside, 2.0) << r.output;
 }
 
+// Issue 9 on the same protocol: the outage smoother after fs. Target: mean
+// outage RMSE at most 2.5 m (the anchor, rtklibexplorer GNSS_IMU's
+// non-causal default mode, 5.51 m). Measured (docs/results.md): 0.98 m, every
+// outage below the filter's (fs 7.53 m mean), outage 1 (which starts one
+// second after the filter's first epoch, anchored by its initial state)
+// 1.66 m against 3.30 m; 8 windows, none kept the filter's segment. Limits:
+// the target; every outage below the filter's; 2 m outside (as above).
+TEST_F(Drive0708CliTest, OutageSmootherProtocolV1BelowTargetAndTheFilter) {
+  const std::string d = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
+  if (!std::filesystem::exists(d + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
+    GTEST_SKIP() << "shared data absent: " << d;
+  }
+  const std::string src = BRIDGENAV_SOURCE_DIR;
+  std::vector<double> rmse[2];
+  double outside[2] = {-1.0, -1.0};
+  const char* backends[2] = {"filter", "outage-smoother"};
+  for (int b = 0; b < 2; ++b) {
+    const std::string nav = Path(std::string(backends[b]) + ".csv");
+    CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
+                         " --imu " + d + "/imu_1934.csv --gnss " + d +
+                         "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + nav +
+                         " --backend " + backends[b] + " --minloglevel=1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    if (b == 1) {
+      EXPECT_NE(r.output.find("8 window(s), 8 smoothed, 0 kept"), std::string::npos) << r.output;
+    }
+    r = RunCli("evaluate --solution " + nav + " --reference " + d +
+               "/gnss_1934_sf.pos --outages " + d +
+               "/protocol_v1/outages.yaml --lever_arm_m -0.05,0,0 --minloglevel=1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    ParseTable(r.output, &rmse[b], &outside[b]);
+    ASSERT_EQ(rmse[b].size(), 8u) << r.output;
+  }
+  double mean = 0.0;
+  for (size_t k = 0; k < 8; ++k) {
+    mean += rmse[1][k] / 8.0;
+    EXPECT_LT(rmse[1][k], rmse[0][k]) << "outage " << k + 1;
+  }
+  EXPECT_LT(mean, 2.5);
+  EXPECT_LT(outside[1], 2.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Solutions, Drive0708SolutionTest, ::testing::Values("fs", "ekf-rw"),
                          [](const ::testing::TestParamInfo<const char*>& info) {
                            return std::string(info.param == std::string("fs") ? "fs" : "ekf_rw");

@@ -66,10 +66,12 @@ TEST(SmootherParametersTest, BetaStartedThreeTimesOffMovesTowardTheTruth) {
   }
   std::printf("mean log(refined / truth) %.3f (start log 3 = %.3f)\n", mean_log_ratio,
               std::log(3.0));
-  // Seed 11: gyro 0.93, 1.09, 1.83 x the truth; accel 6.13 (x, lateral: its
-  // bias hides behind the roll and the turn-on constant), 2.37, 1.32. Five
-  // of the six axes move toward the truth, the gyros more than half way on
-  // average (in log beta), all axes 46% of the way.
+  // Seed 11 (E-step over every transition, estimation/chain_covariance.h):
+  // gyro 1.03, 1.24, 1.86 x the truth; accel 2.99 and 2.92 (x and y, the
+  // horizontal axes: their biases hide behind roll, pitch and the turn-on
+  // constants, so the data hardly move them), 1.07 (z). Every axis moves
+  // toward the truth, the gyros more than half way on average (in log
+  // beta), all axes 53% of the way (mean log ratio 0.518 of 1.099).
   EXPECT_GE(toward, 5);
   EXPECT_LT(gyro_mean_log_ratio, 0.5 * std::log(3.0));
   EXPECT_LT(mean_log_ratio, 0.65 * std::log(3.0));
