@@ -50,6 +50,10 @@ DEFINE_string(backend, "",
               "filter | outage-smoother (the filter, and a Ceres window over each GNSS "
               "outage) | full-smoother (offline, the whole drive) [smoother.backend]");
 
+DEFINE_string(constraints, "",
+              "Land-vehicle constraints: nhc,zupt,zaru (any subset) | none (the default; "
+              "docs/constraints.md) [constraints.enabled]");
+
 namespace bridgenav::apps {
 namespace {
 
@@ -226,6 +230,16 @@ Status Run() {
               static_cast<long long>(s.filter.rejected),
               static_cast<long long>(s.imu.gaps_bridged), config.output.file.c_str(),
               static_cast<long long>(writer.written()));
+  if (options.constraints.any()) {
+    const filters::ConstraintStats& c = s.constraints;
+    std::printf("constraints %s: NHC %lld updates (%lld gated out), ZUPT %lld (%lld), ZARU "
+                "%lld (%lld); %zu stationary interval(s), %.1f s at rest\n",
+                filters::ConstraintListName(options.constraints).c_str(),
+                static_cast<long long>(c.nhc_updates), static_cast<long long>(c.nhc_rejected),
+                static_cast<long long>(c.zupt_updates), static_cast<long long>(c.zupt_rejected),
+                static_cast<long long>(c.zaru_updates), static_cast<long long>(c.zaru_rejected),
+                c.stationary.size(), c.stationary_s());
+  }
   if (config.smoother.backend != Backend::kFilter) {
     std::printf("%s: %d window(s), %d smoothed, %d kept the filter's segment "
                 "(source=filter-fallback), %.2f s in the smoother\n",

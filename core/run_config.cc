@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -249,6 +250,16 @@ void VisitSchema(Config& c, Visitor& v) {
   v("ar_weight", c.smoother.ar_weight);
   v("compute_covariance", c.smoother.compute_covariance);
   v("summary_file", c.smoother.summary_file);
+  v.Section("constraints");
+  v("enabled", c.constraints.enabled);
+  v("nhc_interval_s", c.constraints.nhc_interval_s);
+  v("nhc_std_mps", c.constraints.nhc_std_mps);
+  v("nhc_lever_arm_m", c.constraints.nhc_lever_arm_m);
+  v("zupt_window_s", c.constraints.zupt_window_s);
+  v("zupt_threshold_scale", c.constraints.zupt_threshold_scale);
+  v("zupt_std_mps", c.constraints.zupt_std_mps);
+  v("zupt_max_speed_mps", c.constraints.zupt_max_speed_mps);
+  v("zaru_std_scale", c.constraints.zaru_std_scale);
   v.Section("output");
   v("file", c.output.file);
   v("rate_hz", c.output.rate_hz);
@@ -499,6 +510,25 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.smoother.log_beta_prior_sd, "smoother", "log_beta_prior_sd");
   k.Positive(c.smoother.log_sigma_prior_sd, "smoother", "log_sigma_prior_sd");
   k.NonNegative(c.smoother.ar_weight, "smoother", "ar_weight");
+  if (c.constraints.enabled != "none") {
+    std::stringstream list(c.constraints.enabled);
+    std::string item;
+    bool any = false;
+    while (std::getline(list, item, ',')) {
+      any = true;
+      k.Require(item == "nhc" || item == "zupt" || item == "zaru", "constraints", "enabled",
+                "unknown constraint '" + item + "' (nhc, zupt, zaru, comma separated, or none)");
+    }
+    k.Require(any, "constraints", "enabled", "empty (give none or nhc,zupt,zaru)");
+  }
+  k.Positive(c.constraints.nhc_interval_s, "constraints", "nhc_interval_s");
+  k.Positive(c.constraints.nhc_std_mps, "constraints", "nhc_std_mps");
+  k.Finite(c.constraints.nhc_lever_arm_m, "constraints", "nhc_lever_arm_m");
+  k.Positive(c.constraints.zupt_window_s, "constraints", "zupt_window_s");
+  k.Positive(c.constraints.zupt_threshold_scale, "constraints", "zupt_threshold_scale");
+  k.Positive(c.constraints.zupt_std_mps, "constraints", "zupt_std_mps");
+  k.Positive(c.constraints.zupt_max_speed_mps, "constraints", "zupt_max_speed_mps");
+  k.Positive(c.constraints.zaru_std_scale, "constraints", "zaru_std_scale");
   k.NonNegative(c.output.rate_hz, "output", "rate_hz");
   return k.status();
 }
@@ -588,7 +618,7 @@ const std::vector<const char*>& FlatSettingNames() {
                                       "noise_model", "solution",       "init",
                                       "reference",   "lever_arm_m",    "mounting_rpy_deg",
                                       "out",         "output_rate_hz", "debug_out",
-                                      "outages",     "backend"};
+                                      "outages",     "backend",        "constraints"};
     names.insert(names.end(), ImuInputFlagNames().begin(), ImuInputFlagNames().end());
     return names;
   }();
@@ -607,7 +637,8 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
       {"debug_out", &c.output.debug_out},
       {"outages", &c.gnss.outages_file},
       {"tag", &c.imu.tag_file},
-      {"imu_axes", &c.imu.axes}};
+      {"imu_axes", &c.imu.axes},
+      {"constraints", &c.constraints.enabled}};
   const std::map<std::string, int*> ints = {
       {"gps_week", &c.imu.gps_week},
       {"columns_header_lines", &c.imu.columns_header_lines},

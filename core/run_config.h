@@ -108,6 +108,16 @@
 //     ar_weight: 1             weight of the AR(1) noise-fit residuals (>= 0; 0 = off)
 //     compute_covariance: true std columns from ceres::Covariance (NaN when off)
 //     summary_file: ""         per-window summary CSV; "" = none
+//   constraints:               land-vehicle pseudo-measurements (docs/constraints.md)
+//     enabled: none            nhc,zupt,zaru (any subset, comma separated) | none
+//     nhc_interval_s: 1        NHC (and ZUPT) update spacing [s] (> 0)
+//     nhc_std_mps: 0.5         NHC lateral and vertical velocity sigma [m/s] (> 0)
+//     nhc_lever_arm_m: [0, 0, 0]  IMU to the rear axle, body RFU [m]
+//     zupt_window_s: 0.5       stationary-detector window [s] (> 0)
+//     zupt_threshold_scale: 1  on the detector's chi-square threshold (> 0)
+//     zupt_std_mps: 0.02       ZUPT velocity sigma [m/s] (> 0)
+//     zupt_max_speed_mps: 1    stationary only when the filter's speed is below this (> 0)
+//     zaru_std_scale: 3        ZARU sigma over the window mean's white-noise sigma (> 0)
 //   output:
 //     file: ""                 trajectory CSV (required by `run`)
 //     rate_hz: 0               output rate [Hz]; 0 = IMU rate (>= 0)
@@ -263,6 +273,18 @@ struct RunConfig {
   Fis fis;
   Init init;
   Smoother smoother;
+  struct Constraints {
+    std::string enabled = "none";  // nhc,zupt,zaru (any subset) | none
+    double nhc_interval_s = 1.0;
+    double nhc_std_mps = 0.5;
+    std::array<double, 3> nhc_lever_arm_m = {0.0, 0.0, 0.0};
+    double zupt_window_s = 0.5;
+    double zupt_threshold_scale = 1.0;
+    double zupt_std_mps = 0.02;
+    double zupt_max_speed_mps = 1.0;
+    double zaru_std_scale = 3.0;
+  };
+  Constraints constraints;
   Output output;
 
   // Ranges and cross-field rules of the table above (not file existence:

@@ -377,4 +377,26 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   return report;
 }
 
+UpdateReport InsGnssFilter::UpdatePseudo(const PseudoMeasurement& m) {
+  FlushCovariance();
+  MeasJacobianN<kAugStateDim> H21 = MeasJacobianN<kAugStateDim>::Zero(m.dim, kAugStateDim);
+  H21.leftCols<kErrorStateDim>() = m.H;
+  H21.middleCols<6>(kTurnOnBg) = m.H.middleCols<6>(kBg);
+  UpdateReport report;
+  report.dim = m.dim;
+  report.z = m.z;
+  report.S = InnovationCovariance(P_, H21, m.R);
+  report.nis = m.z.dot(report.S.ldlt().solve(m.z));
+  report.gate = gate_[m.dim];
+  if (!(report.nis <= report.gate)) return report;
+  const AugState dx = KalmanUpdate(m.z, H21, m.R, report.S, &P_);
+  UpdateTotalCovariance();
+  propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
+  offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
+  gnss_err_ -= dx.segment<3>(kGnssErr);
+  interval_start_ = propagator_.state();
+  report.accepted = true;
+  return report;
+}
+
 }  // namespace bridgenav::filters

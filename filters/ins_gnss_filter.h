@@ -66,6 +66,7 @@
 #include "core/noise_model.h"
 #include "core/status.h"
 #include "core/types.h"
+#include "filters/constraints.h"
 #include "filters/covariance.h"
 #include "filters/gnss_measurement.h"
 
@@ -172,6 +173,15 @@ class InsGnssFilter {
   // 1 us). `r_scale` multiplies R per measurement component (the FIS mu;
   // empty = 1).
   UpdateReport Update(const GnssSample& g, const MeasVector& r_scale = MeasVector());
+
+  // A pseudo-measurement at the current time (filters/constraints.h: NHC,
+  // ZUPT, ZARU): the first-order EKF update with the same chi-square gate
+  // as GNSS (the SOEKF's second-order terms are not applied: the
+  // constraints are linear in v and nearly so in psi), no divergence
+  // logic. Rejected when NIS exceeds the gate (a skid, a false stop).
+  UpdateReport UpdatePseudo(const PseudoMeasurement& m);
+  // The bias-corrected body rate at the current time [rad/s].
+  Eigen::Vector3d body_rate() const { return CurrentBodyRate(); }
 
   // Process-noise multiplier from now on (the FIS eta).
   void SetProcessNoiseScale(double eta) { eta_ = eta; }

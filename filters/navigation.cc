@@ -6,6 +6,7 @@
 
 #include <glog/logging.h>
 
+#include "core/earth.h"
 #include "core/outages.h"
 #include "core/sensor_setup.h"
 
@@ -83,9 +84,91 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.init.min_speed_mps = c.init.min_speed_mps;
   o.init.lever_arm_b_m = sensor.l_ba_b;
   o.P0 = InitialCovariance(sensor);
+  BRIDGENAV_RETURN_IF_ERROR(ParseConstraintList(c.constraints.enabled, &o.constraints));
+  o.constraints.nhc_interval_s = c.constraints.nhc_interval_s;
+  o.constraints.nhc_std_mps = c.constraints.nhc_std_mps;
+  o.constraints.nhc_lever_arm_b_m = Eigen::Vector3d(c.constraints.nhc_lever_arm_m[0],
+                                                    c.constraints.nhc_lever_arm_m[1],
+                                                    c.constraints.nhc_lever_arm_m[2]);
+  o.constraints.zupt_window_s = c.constraints.zupt_window_s;
+  o.constraints.zupt_threshold_scale = c.constraints.zupt_threshold_scale;
+  o.constraints.zupt_std_mps = c.constraints.zupt_std_mps;
+  o.constraints.zupt_max_speed_mps = c.constraints.zupt_max_speed_mps;
+  o.constraints.zaru_std_scale = c.constraints.zaru_std_scale;
+  BRIDGENAV_RETURN_IF_ERROR(o.constraints.Validate());
   o.output_interval_s = c.output.rate_hz > 0.0 ? 1.0 / c.output.rate_hz : 0.0;
   return o;
 }
+
+namespace {
+
+// Applies the land-vehicle constraints after every IMU step
+// (filters/constraints.h): NHC every nhc_interval_s; while the detector and
+// the filter's speed say stationary, ZUPT at the same spacing and ZARU once
+// per detector window (non-overlapping windows: independent means).
+class ConstraintRunner {
+ public:
+  ConstraintRunner(const NavigationOptions& o, InsGnssFilter* f, ConstraintStats* stats)
+      : c_(o.constraints), noise_(o.filter.noise), filter_(f), stats_(stats) {}
+
+  Status Step() {
+    if (!c_.any()) return Status::Ok();
+    const ImuIncrement<double>& inc = filter_->last_increment();
+    const NavState<double> x = filter_->state();
+    const double t = x.t;
+    if ((c_.zupt || c_.zaru) && inc.dt > 0.0) {
+      if (!detector_) {
+        detector_.emplace(noise_, std::round(1.0 / inc.dt), c_.zupt_window_s,
+                          c_.zupt_threshold_scale);
+        detector_->SetGravity(NormalGravity<double>(x.lla.x(), x.lla.z()));
+      }
+      detector_->Push(inc.dvel / inc.dt, inc.dtheta / inc.dt);
+      const bool still = detector_->stationary() && x.v_n.norm() < c_.zupt_max_speed_mps;
+      if (still && !still_) still_from_ = t - c_.zupt_window_s;
+      if (!still && still_) stats_->stationary.emplace_back(still_from_, t_prev_);
+      still_ = still;
+      if (still && c_.zupt && t >= next_zupt_) {
+        Count(filter_->UpdatePseudo(ZuptMeasurement(filter_->state(), c_.zupt_std_mps)),
+              &stats_->zupt_updates, &stats_->zupt_rejected);
+        next_zupt_ = t + c_.nhc_interval_s - 1e-9;
+      }
+      if (still && c_.zaru && t >= next_zaru_) {
+        const double sd = c_.zaru_std_scale * detector_->rate_sigma() /
+                          std::sqrt(static_cast<double>(detector_->window_samples()));
+        Count(filter_->UpdatePseudo(ZaruMeasurement(filter_->state(), detector_->mean_rate(), sd)),
+              &stats_->zaru_updates, &stats_->zaru_rejected);
+        next_zaru_ = t + c_.zupt_window_s - 1e-9;
+      }
+    }
+    if (c_.nhc && t >= next_nhc_) {
+      Count(filter_->UpdatePseudo(NhcMeasurement(filter_->state(), filter_->body_rate(),
+                                                 c_.nhc_lever_arm_b_m, c_.nhc_std_mps)),
+            &stats_->nhc_updates, &stats_->nhc_rejected);
+      next_nhc_ = t + c_.nhc_interval_s - 1e-9;
+    }
+    t_prev_ = t;
+    return Status::Ok();
+  }
+  void Finish() {
+    if (still_) stats_->stationary.emplace_back(still_from_, t_prev_);
+    still_ = false;
+  }
+
+ private:
+  static void Count(const UpdateReport& r, int64_t* accepted, int64_t* rejected) {
+    ++*(r.accepted ? accepted : rejected);
+  }
+  const ConstraintOptions& c_;
+  const ImuNoiseModel& noise_;
+  InsGnssFilter* filter_;
+  ConstraintStats* stats_;
+  std::optional<StationaryDetector> detector_;
+  bool still_ = false;
+  double still_from_ = 0.0, t_prev_ = 0.0;
+  double next_nhc_ = -1e300, next_zupt_ = -1e300, next_zaru_ = -1e300;
+};
+
+}  // namespace
 
 StatusOr<NavigationSummary> RunNavigation(
     const NavigationOptions& options, ImuSource* imu, const std::vector<GnssSample>& gnss,
@@ -145,6 +228,7 @@ StatusOr<NavigationSummary> RunNavigation(
     filter.SetProcessNoiseScale(options.filter.process_noise_scale * eta);
     return Status::Ok();
   };
+  ConstraintRunner constraints(options, &filter, &summary.constraints);
   summary.t_start = filter.state().t;
   double last_output_t = -1e300;
   auto emit = [&](bool force) -> Status {
@@ -172,11 +256,13 @@ StatusOr<NavigationSummary> RunNavigation(
     const double t_limit = next < gnss.size() ? gnss[next].t : 1e300;
     BRIDGENAV_ASSIGN_OR_RETURN(more, filter.StepUntil(t_limit));
     if (!more) break;
+    BRIDGENAV_RETURN_IF_ERROR(constraints.Step());
     const bool at_fix = next < gnss.size() && std::abs(filter.state().t - t_limit) < 1e-9;
     if (at_fix) BRIDGENAV_RETURN_IF_ERROR(update(gnss[next]));
     BRIDGENAV_RETURN_IF_ERROR(emit(false));
   }
   if (last_output_t < filter.state().t) BRIDGENAV_RETURN_IF_ERROR(emit(true));
+  constraints.Finish();
   summary.filter = filter.stats();
   summary.imu = filter.imu_stats();
   summary.final_eta = eta;

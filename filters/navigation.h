@@ -40,6 +40,8 @@ struct NavigationOptions {
   // the innovation windows; a divergence reset empties them.
   bool use_fis = false;
   FisOptions fis;
+  // Land-vehicle constraints (filters/constraints.h; none by default).
+  ConstraintOptions constraints;
   // Called after every GNSS epoch offered to the filter (optional).
   std::function<Status(const GnssEpochRecord&)> on_gnss_epoch;
   // Called once with the initialised filter, before its first IMU step
@@ -55,6 +57,7 @@ struct NavigationSummary {
   int64_t outputs = 0;
   double final_eta = 1.0;     // FIS Q scale at the end (1 without FIS)
   int64_t fis_rejected = 0;   // epochs the FIS could not use
+  ConstraintStats constraints;
   double t_start = 0.0, t_end = 0.0;
 };
 

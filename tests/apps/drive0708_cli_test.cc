@@ -93,6 +93,7 @@ TEST_F(Drive0708CliTest, OutageSmootherProtocolV1BelowTargetAndTheFilter) {
   for (int b = 0; b < 2; ++b) {
     const std::string nav = Path(std::string(backends[b]) + ".csv");
     CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
+                         " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
                          " --imu " + d + "/imu_1934.csv --gnss " + d +
                          "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + nav +
                          " --backend " + backends[b] + " --minloglevel=1");

@@ -231,6 +231,7 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
                                                    {"debug_out", "dbg"},
                                                    {"outages", "cut.yaml"},
                                                    {"backend", "full-smoother"},
+                                                   {"constraints", "nhc,zaru"},
                                                    {"format", "kfgins"},
                                                    {"rate", "200"},
                                                    {"gps_week", "2370"},
@@ -248,6 +249,7 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
   ASSERT_EQ(flat.size(), FlatSettingNames().size());
   ASSERT_TRUE(ApplyFlatSettings(flat, &*c).ok());
   EXPECT_EQ(c->smoother.backend, Backend::kFullSmoother);
+  EXPECT_EQ(c->constraints.enabled, "nhc,zaru");
   EXPECT_EQ(c->imu.file, "imu.txt");
   EXPECT_EQ(c->imu.format, ImuFormat::kKfGins);
   EXPECT_EQ(c->gnss.file, "gnss.nmea");

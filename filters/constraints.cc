@@ -1,0 +1,163 @@
+#include "filters/constraints.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/earth.h"
+#include "core/rotation.h"
+#include "core/types.h"
+#include "filters/chi_square.h"
+
+namespace bridgenav::filters {
+
+Status ConstraintOptions::Validate() const {
+  if (!(nhc_interval_s > 0.0)) return Status::Error("constraints: nhc_interval_s must be > 0");
+  if (!(nhc_std_mps > 0.0)) return Status::Error("constraints: nhc_std_mps must be > 0");
+  if (!nhc_lever_arm_b_m.allFinite()) {
+    return Status::Error("constraints: nhc_lever_arm_m must be finite");
+  }
+  if (!(zupt_window_s > 0.0)) return Status::Error("constraints: zupt_window_s must be > 0");
+  if (!(zupt_threshold_scale > 0.0)) {
+    return Status::Error("constraints: zupt_threshold_scale must be > 0");
+  }
+  if (!(zupt_std_mps > 0.0)) return Status::Error("constraints: zupt_std_mps must be > 0");
+  if (!(zupt_max_speed_mps > 0.0)) {
+    return Status::Error("constraints: zupt_max_speed_mps must be > 0");
+  }
+  if (!(zaru_std_scale > 0.0)) return Status::Error("constraints: zaru_std_scale must be > 0");
+  return Status::Ok();
+}
+
+Status ParseConstraintList(const std::string& list, ConstraintOptions* o) {
+  o->nhc = o->zupt = o->zaru = false;
+  if (list == "none" || list.empty()) return Status::Ok();
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item == "nhc") {
+      o->nhc = true;
+    } else if (item == "zupt") {
+      o->zupt = true;
+    } else if (item == "zaru") {
+      o->zaru = true;
+    } else {
+      return Status::Error("constraints: unknown constraint '" + item +
+                           "' (nhc, zupt, zaru, comma separated, or none)");
+    }
+  }
+  return Status::Ok();
+}
+
+std::string ConstraintListName(const ConstraintOptions& o) {
+  std::string s;
+  auto add = [&](bool on, const char* name) {
+    if (!on) return;
+    if (!s.empty()) s += ",";
+    s += name;
+  };
+  add(o.nhc, "nhc");
+  add(o.zupt, "zupt");
+  add(o.zaru, "zaru");
+  return s.empty() ? "none" : s;
+}
+
+PseudoMeasurement NhcMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
+                                 const Eigen::Vector3d& lever_b, double std_mps) {
+  const Eigen::Matrix3d C_bn = x.q_nb.conjugate().toRotationMatrix();
+  const Eigen::Vector3d v_axle = C_bn * x.v_n + w_b.cross(lever_b);
+  PseudoMeasurement m;
+  m.dim = 2;
+  m.z.resize(2);
+  m.H = MeasJacobian::Zero(2, kErrorStateDim);
+  m.R = MeasMatrix::Identity(2, 2) * (std_mps * std_mps);
+  const int rows[2] = {0, 2};  // body x (right) and z (up)
+  const Eigen::Matrix3d Hv = C_bn;
+  const Eigen::Matrix3d Hpsi = -C_bn * Skew<double>(x.v_n);
+  const Eigen::Matrix3d Hbg = Skew<double>(lever_b);
+  for (int i = 0; i < 2; ++i) {
+    m.z(i) = v_axle(rows[i]);
+    m.H.block<1, 3>(i, kVel) = Hv.row(rows[i]);
+    m.H.block<1, 3>(i, kAtt) = Hpsi.row(rows[i]);
+    m.H.block<1, 3>(i, kBg) = Hbg.row(rows[i]);
+  }
+  return m;
+}
+
+PseudoMeasurement ZuptMeasurement(const NavState<double>& x, double std_mps) {
+  PseudoMeasurement m;
+  m.dim = 3;
+  m.z = x.v_n;
+  m.H = MeasJacobian::Zero(3, kErrorStateDim);
+  m.H.block<3, 3>(0, kVel).setIdentity();
+  m.R = MeasMatrix::Identity(3, 3) * (std_mps * std_mps);
+  return m;
+}
+
+PseudoMeasurement ZaruMeasurement(const NavState<double>& x, const Eigen::Vector3d& mean_rate_b,
+                                  double std_radps) {
+  const Eigen::Matrix3d C_bn = x.q_nb.conjugate().toRotationMatrix();
+  const Eigen::Vector3d w_ie_n = EarthRateEnu<double>(x.lla.x());
+  PseudoMeasurement m;
+  m.dim = 3;
+  m.z = mean_rate_b - C_bn * w_ie_n;
+  m.H = MeasJacobian::Zero(3, kErrorStateDim);
+  m.H.block<3, 3>(0, kBg) = -Eigen::Matrix3d::Identity();
+  m.H.block<3, 3>(0, kAtt) = C_bn * Skew<double>(w_ie_n);
+  m.R = MeasMatrix::Identity(3, 3) * (std_radps * std_radps);
+  return m;
+}
+
+StationaryDetector::StationaryDetector(const ImuNoiseModel& noise, double rate_hz,
+                                       double window_s, double threshold_scale) {
+  n_ = std::max(2, static_cast<int>(std::lround(window_s * rate_hz)));
+  double nf = 0.0, nw = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    nf = std::max(nf, noise.accel[i].white_noise_density);
+    nw = std::max(nw, noise.gyro[i].white_noise_density);
+  }
+  sigma_f_ = nf * std::sqrt(rate_hz);
+  sigma_w_ = nw * std::sqrt(rate_hz);
+  threshold_ = threshold_scale * ChiSquareQuantile(6 * n_, 0.99) / n_;
+}
+
+void StationaryDetector::Push(const Eigen::Vector3d& f_b, const Eigen::Vector3d& w_b) {
+  f_.push_back(f_b);
+  w_.push_back(w_b);
+  sum_f_ += f_b;
+  sum_w_ += w_b;
+  if (static_cast<int>(f_.size()) > n_) {
+    sum_f_ -= f_.front();
+    sum_w_ -= w_.front();
+    f_.pop_front();
+    w_.pop_front();
+  }
+}
+
+void StationaryDetector::SetGravity(double g) { gravity_ = g; }
+
+double StationaryDetector::statistic() const {
+  if (!full() || !(sigma_f_ > 0.0) || !(sigma_w_ > 0.0)) return kNaN;
+  const Eigen::Vector3d mean_f = sum_f_ / n_;
+  const double norm = mean_f.norm();
+  if (!(norm > 0.0)) return kNaN;
+  const Eigen::Vector3d g_u = gravity_ * mean_f / norm;
+  double t = 0.0;
+  for (int k = 0; k < n_; ++k) {
+    t += (f_[k] - g_u).squaredNorm() / (sigma_f_ * sigma_f_) +
+         w_[k].squaredNorm() / (sigma_w_ * sigma_w_);
+  }
+  return t / n_;
+}
+
+Eigen::Vector3d StationaryDetector::mean_rate() const {
+  return f_.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sum_w_ / f_.size());
+}
+
+double ConstraintStats::stationary_s() const {
+  double s = 0.0;
+  for (const auto& iv : stationary) s += iv.second - iv.first;
+  return s;
+}
+
+}  // namespace bridgenav::filters

@@ -1,0 +1,128 @@
+// Land-vehicle constraints as filter pseudo-measurements (issue 11, first
+// part: the online filter; docs/constraints.md): the non-holonomic
+// constraint (NHC), the zero-velocity update (ZUPT) and the zero angular-rate
+// update (ZARU), with a stationary detector on the IMU.
+//
+// CONVENTIONS. As every filter measurement (filters/covariance.h): the
+// innovation z = h(x_hat) - y ~ H dx + n, dx = Minus(x_hat, x_true) the 15
+// error states [dr dv psi dbg dba] of core/nav_state.h, C_nb_hat =
+// Exp(-psi) C_nb (so C_bn_hat = C_bn (I + [psi x]) to first order).
+//
+// NHC. The vehicle frame is the body frame (RFU: x right, y forward, z up)
+// after the mounting rotation that `run` applies to the IMU data. At the
+// point where the constraint holds (the rear axle, lever arm l from the IMU
+// in body axes) the lateral and vertical velocity are zero:
+//   h = S (C_bn v_n + w x l),  y = 0,  S = rows x and z,
+//   w = the bias-corrected body rate (w_nb ~ w_ib: the transport and Earth
+//       rates, ~1e-4 rad/s, are dropped, 1e-4 m/s per metre of lever arm),
+//   H_v = S C_bn,  H_psi = -S C_bn [v_n x],  H_bg = S [l x]
+// (w = w_raw - bg: d(w x l) = -dbg x l = [l x] dbg).
+// ZUPT (stationary): h = v_n, y = 0, H_v = I.
+// ZARU (stationary): the mean bias-corrected rate over the detector window
+// equals the Earth rate: h = w_mean - C_bn w_ie_n, y = 0,
+//   H_bg = -I,  H_psi = C_bn [w_ie_n x]
+// (w_mean = w_raw - bg; w_ie_n = (0, W cos lat, W sin lat) ENU).
+//
+// STATIONARY DETECTOR (the SHOE / GLRT test of Skog et al. 2010 on the
+// bias-corrected specific force f_k and rate w_k of the last N samples):
+//   T = (1/N) sum_k ( |f_k - g u|^2 / sigma_f^2 + |w_k|^2 / sigma_w^2 ),
+//   u = mean(f) / |mean(f)|,
+// sigma_f, sigma_w the per-sample white noise of the noise model (density x
+// sqrt(rate)). At rest with white noise only, N T is chi-square with about
+// 6N degrees of freedom; the detector declares rest when T is below
+// threshold_scale x ChiSquareQuantile(6N, 0.99) / N. threshold_scale > 1
+// admits vibration the noise model does not hold (an idling engine).
+// A vehicle cruising at constant velocity on a smooth road gives the IMU the
+// same signal as standing still (the simulator has no road vibration), so
+// the filter also requires its speed estimate below zupt_max_speed_mps
+// (filters/navigation.cc).
+#ifndef BRIDGENAV_FILTERS_CONSTRAINTS_H_
+#define BRIDGENAV_FILTERS_CONSTRAINTS_H_
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/nav_state.h"
+#include "core/noise_model.h"
+#include "core/status.h"
+#include "filters/covariance.h"
+
+namespace bridgenav::filters {
+
+struct ConstraintOptions {
+  bool nhc = false, zupt = false, zaru = false;
+  double nhc_interval_s = 1.0;              // NHC (and ZUPT) update spacing [s]
+  double nhc_std_mps = 0.5;                 // lateral and vertical [m/s] (docs/constraints.md)
+  Eigen::Vector3d nhc_lever_arm_b_m = Eigen::Vector3d::Zero();  // IMU -> rear axle, body RFU
+  double zupt_window_s = 0.5;               // detector window [s]
+  double zupt_threshold_scale = 1.0;        // on the chi-square threshold (>= 1 for vibration)
+  double zupt_std_mps = 0.02;               // ZUPT noise [m/s]
+  double zupt_max_speed_mps = 1.0;          // the filter's speed must be below this
+  double zaru_std_scale = 3.0;              // on the window mean's white-noise sigma
+  bool any() const { return nhc || zupt || zaru; }
+  Status Validate() const;
+};
+
+// "nhc,zupt,zaru" (any subset, comma separated) or "none"; an error names
+// the unknown item.
+Status ParseConstraintList(const std::string& list, ConstraintOptions* o);
+std::string ConstraintListName(const ConstraintOptions& o);
+
+// A pseudo-measurement (z = h(x_hat) - y, H over the 15 error states).
+struct PseudoMeasurement {
+  int dim = 0;
+  MeasVector z;
+  MeasJacobian H;
+  MeasMatrix R;
+};
+
+PseudoMeasurement NhcMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
+                                 const Eigen::Vector3d& lever_b, double std_mps);
+PseudoMeasurement ZuptMeasurement(const NavState<double>& x, double std_mps);
+PseudoMeasurement ZaruMeasurement(const NavState<double>& x, const Eigen::Vector3d& mean_rate_b,
+                                  double std_radps);
+
+// The stationary detector over a sliding window of bias-corrected IMU
+// increments (header comment).
+class StationaryDetector {
+ public:
+  // sigma per sample from the noise model's white-noise densities at the
+  // nominal rate.
+  StationaryDetector(const ImuNoiseModel& noise, double rate_hz, double window_s,
+                     double threshold_scale);
+  void Push(const Eigen::Vector3d& f_b, const Eigen::Vector3d& w_b);
+  // The local gravity magnitude [m/s^2] (NormalGravity at the position).
+  void SetGravity(double g);
+  bool full() const { return static_cast<int>(f_.size()) == n_; }
+  // The test statistic T of the current window (NaN until full).
+  double statistic() const;
+  double threshold() const { return threshold_; }
+  bool stationary() const { return full() && statistic() < threshold_; }
+  Eigen::Vector3d mean_rate() const;
+  int window_samples() const { return n_; }
+  // White-noise sigma of one rate sample (mean over the window: / sqrt(N)).
+  double rate_sigma() const { return sigma_w_; }
+
+ private:
+  int n_;
+  double sigma_f_, sigma_w_, threshold_;
+  double gravity_ = 9.80665;
+  std::deque<Eigen::Vector3d> f_, w_;
+  Eigen::Vector3d sum_f_ = Eigen::Vector3d::Zero(), sum_w_ = Eigen::Vector3d::Zero();
+};
+
+struct ConstraintStats {
+  int64_t nhc_updates = 0, nhc_rejected = 0;
+  int64_t zupt_updates = 0, zupt_rejected = 0;
+  int64_t zaru_updates = 0, zaru_rejected = 0;
+  // Detected stationary intervals [t_start, t_end] (GPS time).
+  std::vector<std::pair<double, double>> stationary;
+  double stationary_s() const;
+};
+
+}  // namespace bridgenav::filters
+
+#endif  // BRIDGENAV_FILTERS_CONSTRAINTS_H_

@@ -1,0 +1,141 @@
+// The land-vehicle pseudo-measurements (filters/constraints.h): Jacobians
+// against central differences through Plus (the error-state convention),
+// the list parser, and the stationary detector on white noise and motion.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/earth.h"
+#include "core/rotation.h"
+#include "filters/constraints.h"
+
+namespace bridgenav::filters {
+namespace {
+
+NavState<double> TestState() {
+  NavState<double> x;
+  x.lla = Eigen::Vector3d(0.79, -1.28, 35.0);
+  x.v_n = Eigen::Vector3d(12.0, -7.5, 0.4);
+  x.q_nb = QuaternionExp<double>(Eigen::Vector3d(0.05, -0.08, 2.1));
+  x.bg = Eigen::Vector3d(1e-3, -2e-3, 5e-4);
+  x.ba = Eigen::Vector3d(0.02, -0.01, 0.03);
+  return x;
+}
+
+// H against (h(Plus(x, +d e_k)) - h(Plus(x, -d e_k))) / 2d, per column; the
+// measurement is rebuilt from the perturbed state by `make`.
+template <typename Make>
+void ExpectJacobianMatches(const NavState<double>& x, const Make& make) {
+  const PseudoMeasurement m = make(x);
+  const double steps[5] = {1e-3, 1e-4, 1e-6, 1e-7, 1e-8};  // dr dv psi dbg dba
+  for (int k = 0; k < kErrorStateDim; ++k) {
+    const double d = steps[k / 3];
+    ErrorState e = ErrorState::Zero();
+    e(k) = d;
+    const PseudoMeasurement plus = make(Plus(x, e));
+    e(k) = -d;
+    const PseudoMeasurement minus = make(Plus(x, e));
+    for (int i = 0; i < m.dim; ++i) {
+      const double fd = (plus.z(i) - minus.z(i)) / (2.0 * d);
+      // Central differences: truncation O(d^2) of entries O(10); the
+      // round-off of z (|z| ~ 10) over 2d is ~1e-15 * 10 / d.
+      const double tol = 1e-6 * (1.0 + std::abs(fd)) + 1e-14 * 20.0 / d;
+      EXPECT_NEAR(m.H(i, k), fd, tol) << "row " << i << " column " << k;
+    }
+  }
+}
+
+TEST(ConstraintsTest, NhcJacobianWithLeverArm) {
+  const Eigen::Vector3d w_raw(0.02, -0.05, 0.3);  // a turn
+  const Eigen::Vector3d lever(0.1, -1.4, -0.3);
+  ExpectJacobianMatches(TestState(), [&](const NavState<double>& s) {
+    return NhcMeasurement(s, w_raw - s.bg, lever, 0.1);
+  });
+}
+
+TEST(ConstraintsTest, NhcIsZeroForAVehicleMovingAlongItsForwardAxis) {
+  NavState<double> x = TestState();
+  x.v_n = x.q_nb * Eigen::Vector3d(0.0, 17.0, 0.0);  // forward in RFU
+  const PseudoMeasurement m = NhcMeasurement(x, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                             0.1);
+  ASSERT_EQ(m.dim, 2);
+  EXPECT_NEAR(m.z(0), 0.0, 1e-12);
+  EXPECT_NEAR(m.z(1), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(m.R(0, 0), 0.01);
+  // A 1 m/s side slip shows in the lateral row with the sign of body x.
+  x.v_n += x.q_nb * Eigen::Vector3d(1.0, 0.0, 0.0);
+  EXPECT_NEAR(NhcMeasurement(x, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.1).z(0), 1.0,
+              1e-12);
+}
+
+TEST(ConstraintsTest, ZuptJacobian) {
+  ExpectJacobianMatches(TestState(),
+                        [](const NavState<double>& s) { return ZuptMeasurement(s, 0.02); });
+}
+
+TEST(ConstraintsTest, ZaruJacobianAndTheEarthRate) {
+  const NavState<double> x = TestState();
+  // The gyro of a vehicle at rest reads the Earth rate plus the bias.
+  const Eigen::Vector3d w_raw =
+      x.q_nb.conjugate() * EarthRateEnu<double>(x.lla.x()) + Eigen::Vector3d(3e-4, 0, 0);
+  ExpectJacobianMatches(
+      x, [&](const NavState<double>& s) { return ZaruMeasurement(s, w_raw - s.bg, 1e-4); });
+  NavState<double> right_bias = x;
+  right_bias.bg = Eigen::Vector3d(3e-4, 0, 0);
+  const PseudoMeasurement m = ZaruMeasurement(right_bias, w_raw - right_bias.bg, 1e-4);
+  EXPECT_LT(m.z.norm(), 1e-15);
+}
+
+TEST(ConstraintsTest, ParsesTheListAndNamesAnUnknownItem) {
+  ConstraintOptions o;
+  ASSERT_TRUE(ParseConstraintList("zaru,nhc", &o).ok());
+  EXPECT_TRUE(o.nhc && o.zaru && !o.zupt);
+  EXPECT_EQ(ConstraintListName(o), "nhc,zaru");
+  ASSERT_TRUE(ParseConstraintList("none", &o).ok());
+  EXPECT_FALSE(o.any());
+  const Status s = ParseConstraintList("nhc,odo", &o);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("'odo'"), std::string::npos) << s.message();
+}
+
+// At rest with the noise model's white noise, T averages about 6 (two
+// chi-square(3) terms per sample) and stays below the 99% threshold; a
+// 2 m/s^2 acceleration (|f| 0.2 m/s^2 above g: 7 sigma per sample) or a
+// 2 deg/s turn put T far above it. A constant acceleration is seen only
+// through |f| - g: 0.5 m/s^2 changes |f| by 0.013 m/s^2, half a sample
+// sigma, and passes as rest (so the filter also checks its speed).
+TEST(ConstraintsTest, DetectorSeparatesRestFromMotion) {
+  ImuNoiseModel noise;
+  for (int i = 0; i < 3; ++i) {
+    noise.gyro[i].white_noise_density = 1e-3;   // rad/s/sqrt(Hz)
+    noise.accel[i].white_noise_density = 2e-3;  // m/s^2/sqrt(Hz)
+  }
+  const double rate = 200.0;
+  std::mt19937 gen(3);
+  std::normal_distribution<double> n01;
+  const double sf = 2e-3 * std::sqrt(rate), sw = 1e-3 * std::sqrt(rate);
+  auto run = [&](const Eigen::Vector3d& f, const Eigen::Vector3d& w, int windows) {
+    StationaryDetector d(noise, rate, 0.5, 1.0);
+    d.SetGravity(9.81);
+    int still = 0, total = 0;
+    for (int k = 0; k < windows * d.window_samples(); ++k) {
+      d.Push(f + sf * Eigen::Vector3d(n01(gen), n01(gen), n01(gen)),
+             w + sw * Eigen::Vector3d(n01(gen), n01(gen), n01(gen)));
+      if (d.full() && (k + 1) % d.window_samples() == 0) {
+        ++total;
+        still += d.stationary() ? 1 : 0;
+      }
+    }
+    return static_cast<double>(still) / total;
+  };
+  const Eigen::Vector3d g(0.0, 0.0, 9.81), zero = Eigen::Vector3d::Zero();
+  // 200 independent windows: the 99% threshold lets ~1% through as motion.
+  EXPECT_GE(run(g, zero, 200), 0.96);
+  EXPECT_EQ(run(g + Eigen::Vector3d(0.0, 2.0, 0.0), zero, 50), 0.0);
+  EXPECT_GE(run(g + Eigen::Vector3d(0.0, 0.5, 0.0), zero, 50), 0.5);
+  EXPECT_EQ(run(g, Eigen::Vector3d(0.0, 0.0, 0.035), 50), 0.0);
+}
+
+}  // namespace
+}  // namespace bridgenav::filters
