@@ -61,8 +61,10 @@ endif()
 
 # One target per top-level folder; dependencies are one-way:
 # core <- identification, filters, evaluation, factors <- estimation <- apps;
-# sim, identification, filters, evaluation <- compare <- apps.
-set(BRIDGENAV_DIRS core sim identification filters evaluation compare factors estimation apps bench)
+# sim, identification, filters, evaluation <- compare <- apps;
+# identification, filters, evaluation <- report <- apps.
+set(BRIDGENAV_DIRS core sim identification filters evaluation compare factors estimation report
+    apps bench)
 if(BRIDGENAV_FUZZ)
   set(BRIDGENAV_DIRS core sim fuzz)
 endif()

@@ -20,6 +20,9 @@
 #include "core/io/text_util.h"
 #include "evaluation/comparison.h"
 #include "identification/heap_tuning.h"
+#include "report/comparison_report.h"
+#include "report/html_document.h"
+#include "report/progress.h"
 
 DEFINE_int32(seeds, 1, "Number of seeds (simulated scenarios)");
 DEFINE_int32(first_seed, 1,
@@ -50,6 +53,14 @@ namespace {
 
 double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Commits the --report page (when opened) and says so.
+Status CommitReport(io::AtomicFileWriter* file) {
+  if (FLAGS_report.empty()) return Status::Ok();
+  BRIDGENAV_RETURN_IF_ERROR(file->Commit());
+  std::fprintf(stderr, "bridgenav compare: wrote %s\n", FLAGS_report.c_str());
+  return Status::Ok();
 }
 
 Status Compare() {
@@ -110,6 +121,8 @@ Status Compare() {
   // fails here, before the work).
   io::StagedDirectory staged;
   if (!FLAGS_out.empty()) BRIDGENAV_RETURN_IF_ERROR(staged.Open(FLAGS_out));
+  io::AtomicFileWriter report_file;  // --report: opened now, a bad path fails before the work
+  if (!FLAGS_report.empty()) BRIDGENAV_RETURN_IF_ERROR(report_file.Open(FLAGS_report));
 
   std::vector<evaluation::SolutionRuns> runs(solutions.size());
   for (size_t k = 0; k < solutions.size(); ++k) runs[k].name = solutions[k].name;
@@ -118,6 +131,11 @@ Status Compare() {
   std::vector<std::vector<std::vector<compare::SmootherWindowRow>>> windows;  // per seed
   std::optional<ImuNoiseModel> true_noise;
   const int n = user_data ? 1 : FLAGS_seeds;
+  // Progress: per seed the data, the identification (when needed) and each solution.
+  const int steps_per_seed =
+      1 + (compare::NeedsIdentification(solutions) ? 1 : 0) + static_cast<int>(solutions.size());
+  report::Progress progress("bridgenav compare", static_cast<double>(n * steps_per_seed));
+  options.on_step_done = [&progress](const std::string& step) { progress.Step(step); };
   for (int i = 0; i < n; ++i) {
     const int seed = FLAGS_first_seed + i;  // simulated scenarios only
     const auto t0 = std::chrono::steady_clock::now();
@@ -133,6 +151,7 @@ Status Compare() {
                                      compare::NeedsIdentification(solutions));
     }
     const double t_data = Since(t0);
+    progress.Step(user_data ? "data read" : "seed " + std::to_string(seed) + " simulated");
     BRIDGENAV_ASSIGN_OR_RETURN(const compare::DriveResult r,
                                compare::CompareOnDrive(drive, solutions, options));
     for (size_t k = 0; k < solutions.size(); ++k) runs[k].runs.push_back(r.runs[k]);
@@ -140,12 +159,14 @@ Status Compare() {
     windows.push_back(r.windows);
     true_noise = drive.true_noise;
     if (!user_data) seeds.push_back(seed);
-    std::fprintf(
-        stderr,
-        "bridgenav compare: %s %d/%d: data %.1f s, identify + %zu solutions %.1f s\n",
-        user_data ? "drive" : "seed", i + 1, n, t_data, solutions.size(),
-        Since(t0) - t_data);
+    char line[160];
+    std::snprintf(line, sizeof(line),
+                  "bridgenav compare: %s %d/%d: data %.1f s, identify + %zu solutions %.1f s",
+                  user_data ? "drive" : "seed", i + 1, n, t_data, solutions.size(),
+                  Since(t0) - t_data);
+    progress.Message(line);
   }
+  progress.Finish();
   BRIDGENAV_ASSIGN_OR_RETURN(
       const evaluation::ComparisonSummary summary,
       evaluation::SummarizeComparison(runs, compare::kBaselineName, seeds));
@@ -155,7 +176,12 @@ Status Compare() {
                                            std::to_string(FLAGS_first_seed + n - 1);
   const std::string md = evaluation::ComparisonMarkdown(summary, what, interval);
   std::cout << md << std::flush;
-  if (FLAGS_out.empty()) return Status::Ok();
+  if (!FLAGS_report.empty()) {
+    report::HtmlDocument doc("bridgenav compare: " + what);
+    report::AppendComparisonSections(summary, what, interval, &doc);
+    report_file.stream() << doc.Html();
+  }
+  if (FLAGS_out.empty()) return CommitReport(&report_file);
   const std::string extra = "\"data\": " + evaluation::JsonString(what);
   BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(staged.Path("compare.md"), md));
   BRIDGENAV_RETURN_IF_ERROR(io::WriteFileAtomically(staged.Path("summary.csv"),
@@ -172,6 +198,7 @@ Status Compare() {
       compare::SmootherWindowsCsv(solutions, user_data ? std::vector<int>{0} : seeds, windows,
                                   true_noise)));
   BRIDGENAV_RETURN_IF_ERROR(staged.CommitAll());
+  BRIDGENAV_RETURN_IF_ERROR(CommitReport(&report_file));
   std::fprintf(stderr,
                "bridgenav compare: wrote compare.md, summary.csv, runs.csv, "
                "compare.json, noise_models.csv, smoother_windows.csv in %s\n",
@@ -187,14 +214,14 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "seeds: per-outage tables with intervals",
     "bridgenav compare --scenario freeway|downtown --seeds N "
     "[--first_seed S] [--solutions "
-    "list] [--out DIR] [--threads 2] [--run_config run.yaml] "
+    "list] [--out DIR] [--report compare.html] [--threads 2] [--run_config run.yaml] "
     "| --imu F [--format F ...] --gnss F --reference F "
     "--static_imu F [--outages S.yaml] [--true_noise_model "
     "nm.yaml] [--lever_arm_m x,y,z]",
     "cmd_compare.cc",
     &RunCompare,
     {BRIDGENAV_IMU_INPUT_FLAGS, "out", "scenario", "run_config", "gnss", "reference",
-     "outages", "lever_arm_m", "eval_rate_hz"}});
+     "outages", "lever_arm_m", "eval_rate_hz", "report"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -1,7 +1,7 @@
 // bridgenav convert: reads IMU, GNSS and reference files in any supported
 // format and writes them in the project's CSV formats (docs/formats.md),
 // optionally also as KF-GINS text (to run the same data through KF-GINS side
-// by side) and KML. Thin: readers and writers are in core/io.
+// by side), KML and GeoJSON. Thin: readers and writers are in core/io.
 #include <cstdio>
 #include <string>
 
@@ -15,6 +15,8 @@
 
 DEFINE_bool(to_kfgins, false, "Also write KF-GINS imu.txt, gnss.txt, truth.nav");
 DEFINE_bool(to_kml, false, "Also write reference.kml (and gnss.kml) for viewing");
+DEFINE_bool(to_geojson, false,
+            "Also write reference.geojson (and gnss.geojson), RFC 7946, for web maps and GIS");
 
 namespace bridgenav::apps {
 namespace {
@@ -101,6 +103,10 @@ Status Convert() {
       BRIDGENAV_RETURN_IF_ERROR(
           staged.InTarget(io::WriteKml(out + "gnss.kml", AsTrajectory(gnss), "gnss")));
     }
+    if (FLAGS_to_geojson) {
+      BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(
+          io::WriteGeoJson(out + "gnss.geojson", AsTrajectory(gnss), "gnss")));
+    }
   }
   if (!FLAGS_reference.empty()) {
     std::printf("reference: %zu epochs%s%s\n", ref.size(),
@@ -114,6 +120,9 @@ Status Convert() {
     if (FLAGS_to_kml)
       BRIDGENAV_RETURN_IF_ERROR(
           staged.InTarget(io::WriteKml(out + "reference.kml", ref, "reference")));
+    if (FLAGS_to_geojson)
+      BRIDGENAV_RETURN_IF_ERROR(
+          staged.InTarget(io::WriteGeoJson(out + "reference.geojson", ref, "reference")));
   }
   BRIDGENAV_RETURN_IF_ERROR(staged.InTarget(staged.CommitAll()));
   std::printf("written to %s\n", FLAGS_out.c_str());
@@ -125,12 +134,12 @@ int RunConvert() { return ExitCode("convert", Convert()); }
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "convert",
     "convert IMU/GNSS/reference files of any supported format to the project CSV "
-    "(+KF-GINS, KML)",
+    "(+KF-GINS, KML, GeoJSON)",
     "bridgenav convert [--imu F --format csv|kfgins|drive0708|columns|adis16405 "
     "[--tag F.tag] "
     "[--gps_week W] [--columns_* ... --imu_time_tag end|start --imu_axes y,x,-z]] "
     "[--gnss F.pos|.nmea|.csv] [--reference F.csv|.pos|.nav|.asc] --out DIR "
-    "[--to_kfgins] [--to_kml]",
+    "[--to_kfgins] [--to_kml] [--to_geojson]",
     "cmd_convert.cc",
     &RunConvert,
     {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out", "kfgins_gnss_columns"}});

@@ -26,32 +26,6 @@ namespace bridgenav::apps {
 namespace {
 
 
-Status ParseLeverArm(const std::string& text, Eigen::Vector3d* l_b) {
-  std::vector<std::string_view> fields;
-  io::SplitDelimited(text, ',', &fields);
-  if (fields.size() != 3) {
-    return Status::Error("--lever_arm_m: expected x,y,z [m], got '" + text + "'");
-  }
-  for (int k = 0; k < 3; ++k) {
-    BRIDGENAV_RETURN_IF_ERROR(
-        io::ParseDouble(fields[k], "--lever_arm_m", 0, "", &(*l_b)[k]));
-  }
-  return Status::Ok();
-}
-
-StatusOr<std::vector<TimeWindow>> Outages(double reference_start_t) {
-  GnssData gnss;
-  if (!FLAGS_gnss.empty()) {
-    BRIDGENAV_ASSIGN_OR_RETURN(gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
-  }
-  if (FLAGS_outages.empty()) return DetectOutages(gnss, kMinOutageDurationS);  // none w/o GNSS
-  BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
-                             sim::LoadOutageSchedule(FLAGS_outages));
-  // Relative windows count from the first --gnss epoch, else the first reference epoch.
-  return sim::AbsoluteWindows(
-      schedule, gnss.samples.empty() ? reference_start_t : gnss.samples.front().t);
-}
-
 Status WriteIfRequested(const std::string& path, const std::string& content) {
   return path.empty() ? Status::Ok() : io::WriteFileAtomically(path, content);
 }
@@ -63,7 +37,7 @@ Status Evaluate() {
   evaluation::AlignmentOptions options;
   options.eval_rate_hz = FLAGS_eval_rate_hz;
   if (!FLAGS_lever_arm_m.empty()) {
-    BRIDGENAV_RETURN_IF_ERROR(ParseLeverArm(FLAGS_lever_arm_m, &options.lever_arm_b_m));
+    BRIDGENAV_RETURN_IF_ERROR(ParseLeverArmFlag(FLAGS_lever_arm_m, &options.lever_arm_b_m));
   }
   BRIDGENAV_RETURN_IF_ERROR(options.Validate().WithContext("--eval_rate_hz"));
   BRIDGENAV_ASSIGN_OR_RETURN(const Trajectory solution,
@@ -72,8 +46,9 @@ Status Evaluate() {
       const Trajectory reference,
       io::ReadTrajectoryAnyFormat(FLAGS_reference, FlagInputLog()));
   if (reference.empty()) return Status::Error(FLAGS_reference + ": no epochs");
+  GnssData gnss;
   BRIDGENAV_ASSIGN_OR_RETURN(const std::vector<TimeWindow> outages,
-                             Outages(reference.front().state.t));
+                             OutagesFromFlags(reference.front().state.t, &gnss));
   BRIDGENAV_ASSIGN_OR_RETURN(
       const evaluation::Alignment alignment,
       evaluation::AlignToReference(solution, reference, options)

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -27,6 +28,9 @@
 #include "core/noise_model.h"
 #include "identification/heap_tuning.h"
 #include "identification/pipeline.h"
+#include "report/html_document.h"
+#include "report/noise_report.h"
+#include "report/progress.h"
 
 DEFINE_string(lod, "2,6,8", "Wavelet levels of decomposition for the denoised methods");
 DEFINE_string(methods, "acf,yw,burg,mcov,allan,ml",
@@ -193,7 +197,8 @@ Status Identify() {
        {std::pair<const char*, const std::string&>{"out", FLAGS_out},
         {"table", FLAGS_table},
         {"table_csv", FLAGS_table_csv},
-        {"allan_csv", FLAGS_allan_csv}}) {
+        {"allan_csv", FLAGS_allan_csv},
+        {"report", FLAGS_report}}) {
     BRIDGENAV_RETURN_IF_ERROR(CheckOutputDirectory(flag, path));
   }
 
@@ -224,12 +229,14 @@ Status Identify() {
             << " rows read, " << st.duplicates_dropped << " duplicate and "
             << st.out_of_order_dropped << " out-of-order rows dropped, "
             << st.partial_lines_skipped << " partial lines skipped\n";
-  options.progress = [](const std::string& stage, double fraction) {
-    std::fprintf(stderr, "bridgenav identify: [%3.0f%%] %s\n", 100.0 * fraction, stage.c_str());
+  report::Progress progress("bridgenav identify", 1.0);
+  options.progress = [&progress](const std::string& stage, double fraction) {
+    progress.Update(fraction, stage);
   };
   BRIDGENAV_ASSIGN_OR_RETURN(
       const identification::IdentificationResult result,
       identification::IdentifyImu(imu, dt_s, options).WithContext(FLAGS_imu));
+  progress.Finish();
 
   const std::string table = identification::Table2Markdown(result);
   const bool has_allan = result.axes[0].has_allan;
@@ -249,6 +256,7 @@ Status Identify() {
     writers.push_back(std::move(w));
     return Status::Ok();
   };
+  std::optional<ImuNoiseModel> written_model;
   if (!FLAGS_out.empty()) {
     if (auto_model) {
       BRIDGENAV_ASSIGN_OR_RETURN(
@@ -265,6 +273,7 @@ Status Identify() {
       marks += "# warning: " + w + "\n";
     }
     BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_out, marks + NoiseModelToYaml(model)));
+    written_model = model;
   }
   if (!FLAGS_table.empty())
     BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_table, table + allan_terms));
@@ -276,6 +285,12 @@ Status Identify() {
   if (!allan_csv.empty()) {
     if (!has_allan) return FieldError("allan_csv", "needs the allan method in --methods");
     BRIDGENAV_RETURN_IF_ERROR(stage(allan_csv, identification::AllanCurvesCsv(result)));
+  }
+  if (!FLAGS_report.empty()) {
+    report::HtmlDocument doc("bridgenav identify: " + FLAGS_imu);
+    report::AppendIdentificationSections(result, identification::RateSeriesFromImu(imu),
+                                         written_model ? &*written_model : nullptr, &doc);
+    BRIDGENAV_RETURN_IF_ERROR(stage(FLAGS_report, doc.Html()));
   }
   for (auto& w : writers) {
     BRIDGENAV_RETURN_IF_ERROR(w->Commit());
@@ -296,10 +311,10 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "bridgenav identify --imu FILE [--format F ...] [--rate HZ] --lod "
     "2,6,8 "
     "--methods acf,yw,burg,mcov,allan,ml --out noise_model.yaml --table table2.md "
-    "[--allan_csv allan.csv]",
+    "[--allan_csv allan.csv] [--report identify.html]",
     "cmd_identify.cc",
     &RunIdentify,
-    {BRIDGENAV_IMU_INPUT_FLAGS, "out"}});
+    {BRIDGENAV_IMU_INPUT_FLAGS, "out", "report"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -5,6 +5,7 @@
 // are common flags (apps/common_flags.cc), shared with `evaluate`.
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +17,7 @@
 
 #include "apps/common_flags.h"
 #include "apps/subcommand.h"
+#include "core/conventions.h"
 #include "core/imu_source.h"
 #include "core/io/atomic_file.h"
 #include "core/io/imu_input.h"
@@ -29,6 +31,7 @@
 #include "evaluation/report.h"
 #include "estimation/smoothed_navigation.h"
 #include "filters/navigation.h"
+#include "report/progress.h"
 #include "sim/outages.h"
 
 DEFINE_bool(print_config, false,
@@ -37,8 +40,6 @@ DEFINE_string(
     imu_format, "",
     "IMU format, the same as --format (kept for older flat configs): csv | kfgins "
     "| drive0708 | columns | adis16405 [imu.format]");
-DEFINE_string(noise_model, "",
-              "IMU noise-model YAML written by `bridgenav identify` [noise.model_file]");
 DEFINE_string(init, "", "Initialisation: auto | static | moving | reference [init.mode]");
 DEFINE_string(mounting_rpy_deg, "",
               "IMU mounting roll,pitch,yaw of the sensor in the body frame [deg] "
@@ -82,12 +83,21 @@ class GnssEpochCsv {
     std::ostream& o = out_.stream();
     o << "# bridgenav run --debug_out: one row per GNSS epoch; innovation z = measured - "
          "predicted (ENU m, m/s), S = its predicted covariance diagonal, mu = R scales, "
-         "eta = Q scale (FIS)\n";
+         "eta = Q scale (FIS); bg, ba = total bias estimates after the update (body axes) "
+         "with their 1-sigma std_*\n";
     o << "t_s,dim,accepted,reset,nis,gate";
     for (const char* n : {"z", "S", "mu"}) {
       for (const char* a : {"e", "n", "u", "ve", "vn", "vu"}) o << "," << n << "_" << a;
     }
-    o << ",eta\n";
+    o << ",eta";
+    for (const char* pre : {"", "std_"}) {
+      for (const char* b : {"bg", "ba"}) {
+        for (const char* a : {"x", "y", "z"}) {
+          o << "," << pre << b << "_" << a << (b[1] == 'g' ? "_rad_per_s" : "_mps2");
+        }
+      }
+    }
+    o << "\n";
     return Status::Ok();
   }
   Status Append(const filters::GnssEpochRecord& r) {
@@ -100,7 +110,17 @@ class GnssEpochCsv {
     for (int i = 0; i < 6; ++i) o << "," << (i < u.dim ? u.z[i] : std::nan(""));
     for (int i = 0; i < 6; ++i) o << "," << (i < u.dim ? u.S(i, i) : std::nan(""));
     for (int i = 0; i < 6; ++i) o << "," << (i < r.mu.size() ? r.mu[i] : std::nan(""));
-    o << "," << r.eta << "\n";
+    o << "," << r.eta;
+    Eigen::Matrix<double, 6, 1> bias = Eigen::Matrix<double, 6, 1>::Constant(std::nan(""));
+    Eigen::Matrix<double, 6, 1> bias_std = bias;
+    if (r.filter != nullptr) {
+      const NavState<double> x = r.filter->state();
+      bias << x.bg, x.ba;
+      bias_std = r.filter->covariance().diagonal().segment<6>(kBg).cwiseMax(0.0).cwiseSqrt();
+    }
+    for (int i = 0; i < 6; ++i) o << "," << bias[i];
+    for (int i = 0; i < 6; ++i) o << "," << bias_std[i];
+    o << "\n";
     return Status::Ok();
   }
   Status Commit() { return out_.Commit(); }
@@ -208,12 +228,20 @@ Status Run() {
       return windows.Append(r);
     };
   }
+  // Progress over the GNSS record's span (the IMU's is known only at its end).
+  const double t_first_fix = gnss.samples.empty() ? 0.0 : gnss.samples.front().t;
+  const double span_s = gnss.samples.empty() ? 1.0 : gnss.samples.back().t - t_first_fix;
+  report::Progress progress("bridgenav run (GNSS span, s)", std::max(span_s, 1.0));
   BRIDGENAV_ASSIGN_OR_RETURN(
       const estimation::SmoothedNavigationSummary run,
       InFile(estimation::RunSmoothedNavigation(
                  smoothed, &imu, gnss.samples, reference.empty() ? nullptr : &reference,
-                 [&writer](const TrajectoryPoint& p) { return writer.Append(p); }),
+                 [&writer, &progress, t_first_fix](const TrajectoryPoint& p) {
+                   progress.Update(p.state.t - t_first_fix);
+                   return writer.Append(p);
+                 }),
              config.imu.file));
+  progress.Finish();
   const filters::NavigationSummary& s = run.nav;
   BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
   if (!config.output.debug_out.empty()) BRIDGENAV_RETURN_IF_ERROR(debug.Commit());
@@ -271,7 +299,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "cmd_run.cc",
     &RunRun,
     {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out", "solution", "lever_arm_m",
-     "outages", "run_config"}});
+     "outages", "run_config", "noise_model"}});
 
 }  // namespace
 }  // namespace bridgenav::apps

@@ -6,7 +6,10 @@
 #include <vector>
 
 #include "core/io/imu_input.h"
+#include "core/io/readers.h"
+#include "core/io/text_util.h"
 #include "core/run_config.h"
+#include "sim/outages.h"
 
 DEFINE_string(out, "", "Output file or directory (meaning per subcommand)");
 DEFINE_string(config, "",
@@ -87,6 +90,13 @@ DEFINE_string(outages, "",
 DEFINE_string(run_config, "",
               "Nested run-configuration YAML (docs/configuration.md); run: the flags win over "
               "it; compare: the filter settings of every solution");
+DEFINE_string(noise_model, "",
+              "IMU noise-model YAML written by `bridgenav identify`; run: the filter's model "
+              "[noise.model_file]; report: its Allan deviation, terms and autocorrelation");
+DEFINE_string(report, "",
+              "Also write a self-contained HTML page with plots to this file (identify: Allan "
+              "deviation, autocovariance, Table 2; compare: the Figure-11 panels); "
+              "docs/report.md");
 DEFINE_double(eval_rate_hz, 10.0, "Evaluation rate [Hz]; 0 = every solution epoch");
 DEFINE_string(scenario, "freeway",
               "Scenario: freeway | downtown | static (compare: freeway | downtown)");
@@ -148,6 +158,30 @@ void PrintInputSummary() {
   for (const std::string& line : FlagInputLog()->Summary()) {
     std::cerr << "warning: " << line << "\n";
   }
+}
+
+Status ParseLeverArmFlag(const std::string& text, Eigen::Vector3d* l_b) {
+  std::vector<std::string_view> fields;
+  io::SplitDelimited(text, ',', &fields);
+  if (fields.size() != 3) {
+    return Status::Error("--lever_arm_m: expected x,y,z [m], got '" + text + "'");
+  }
+  for (int k = 0; k < 3; ++k) {
+    BRIDGENAV_RETURN_IF_ERROR(io::ParseDouble(fields[k], "--lever_arm_m", 0, "", &(*l_b)[k]));
+  }
+  return Status::Ok();
+}
+
+StatusOr<std::vector<TimeWindow>> OutagesFromFlags(double reference_start_t, GnssData* gnss) {
+  if (!FLAGS_gnss.empty()) {
+    BRIDGENAV_ASSIGN_OR_RETURN(*gnss, io::ReadGnssAnyFormat(FLAGS_gnss, FlagInputLog()));
+  }
+  if (FLAGS_outages.empty()) return DetectOutages(*gnss, kMinOutageDurationS);  // none w/o GNSS
+  BRIDGENAV_ASSIGN_OR_RETURN(const sim::OutageSchedule schedule,
+                             sim::LoadOutageSchedule(FLAGS_outages));
+  // Relative windows count from the first --gnss epoch, else the first reference epoch.
+  return sim::AbsoluteWindows(
+      schedule, gnss->samples.empty() ? reference_start_t : gnss->samples.front().t);
 }
 
 int Fail(const char* subcommand, const Status& status) {

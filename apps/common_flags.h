@@ -10,7 +10,12 @@
 #include <string>
 #include <utility>
 
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "core/imu_source.h"
+#include "core/outages.h"
 #include "core/io/input_log.h"
 #include "core/run_config.h"
 #include "core/status.h"
@@ -28,6 +33,8 @@ DECLARE_string(solution);
 DECLARE_string(lever_arm_m);
 DECLARE_string(outages);
 DECLARE_string(run_config);
+DECLARE_string(noise_model);
+DECLARE_string(report);
 DECLARE_double(eval_rate_hz);
 DECLARE_string(scenario);
 DECLARE_bool(strict_input);
@@ -82,6 +89,14 @@ StatusOr<ImuData> ReadImuFromFlags();
 // file passes a quiet log so as not to warn twice).
 StatusOr<std::unique_ptr<ImuSource>> OpenImuFromFlags(ImuData* held,
                                                       io::InputLog* log = nullptr);
+
+// --lever_arm_m x,y,z [m] into *l_b (error names the flag).
+Status ParseLeverArmFlag(const std::string& text, Eigen::Vector3d* l_b);
+// The outage windows of an evaluation (`evaluate`, `report`), GPS time:
+// --outages' schedule (relative windows from the first --gnss epoch, else
+// from reference_start_t), or without a schedule the outages detected in
+// --gnss (none without it). --gnss is read into *gnss when given.
+StatusOr<std::vector<TimeWindow>> OutagesFromFlags(double reference_start_t, GnssData* gnss);
 
 // "warning: <file>: skipped N line(s): ..." per file with skips (stderr);
 // main() calls it after the subcommand.

@@ -366,6 +366,7 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
       } else {
         result.identification_error = "identification: " + r.status().message();
       }
+      if (options.on_step_done) options.on_step_done("identification");
     }
   }
   // 2. Each solution's noise model (or why it has none).
@@ -399,7 +400,10 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
   RunConfig config = options.config;
   config.output.rate_hz = options.alignment.eval_rate_hz;
   ParallelFor(n, options.threads, [&](int i) {
-    if (!result.noise_models[i]) return;
+    if (!result.noise_models[i]) {
+      if (options.on_step_done) options.on_step_done(solutions[i].name);
+      return;
+    }
     RunConfig c = config;
     c.filter.solution = solutions[i].solution;
     c.smoother.backend = solutions[i].backend;
@@ -412,6 +416,7 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
     } else {
       run.error = report.status().message();
     }
+    if (options.on_step_done) options.on_step_done(solutions[i].name);
   });
   return result;
 }

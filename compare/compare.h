@@ -21,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -141,6 +142,10 @@ struct CompareOptions {
   evaluation::AlignmentOptions alignment;
   evaluation::MetricsOptions metrics;
   int threads = 1;  // solutions in parallel (and identification threads)
+  // Called once after the identification (when it ran, "identification")
+  // and once per solution when it is done (its name), from the worker
+  // threads, possibly concurrently: for a progress display (optional).
+  std::function<void(const std::string& step)> on_step_done;
   Status Validate() const;
 };
 

@@ -35,3 +35,7 @@ if(TARGET bridgenav_factors)
   bridgenav_test_suite(NAME factors_tests DIR tests/factors
     DEPS bridgenav_factors bridgenav_sim Ceres::ceres)
 endif()
+if(TARGET bridgenav_report)
+  bridgenav_test_suite(NAME report_tests DIR tests/report
+    DEPS bridgenav_report bridgenav_sim)
+endif()

@@ -221,6 +221,12 @@ StatusOr<ImuColumnsOptions> ImuColumnsPreset(const std::string& name);
 
 // ---- Writers for viewing ------------------------------------------------------
 Status WriteKml(const std::string& path, const Trajectory& trajectory, const std::string& name);
+// GeoJSON (RFC 7946): a FeatureCollection with one Feature, a LineString of
+// [longitude, latitude, ellipsoidal height] (RFC 7946 section 4: WGS 84,
+// height above the ellipsoid) and the properties name, source (of the first
+// epoch), epochs, t_start_gps_s and t_end_gps_s. At least 2 finite points.
+Status WriteGeoJson(const std::string& path, const Trajectory& trajectory,
+                    const std::string& name);
 
 }  // namespace bridgenav::io
 

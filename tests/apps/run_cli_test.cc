@@ -178,11 +178,12 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
     if (line.empty() || line[0] == '#') continue;
     if (line.rfind("t_s,dim,accepted", 0) == 0) continue;
     ++epochs;
-    // The last column is eta; mu_e is column 18 (0-based).
+    // eta is column 24, mu_e column 18 (0-based); then the bias estimates
+    // bg, ba and their std (12 columns).
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-    ASSERT_EQ(f.size(), 25u) << line;
+    ASSERT_EQ(f.size(), 37u) << line;
     EXPECT_EQ(f[1], "6");  // position and velocity at every simulated fix
     off_neutral += std::abs(std::stod(f[18]) - 1.0) > 1e-6;
   }
