@@ -8,7 +8,8 @@
 # for one seed: a simulated 2-hour static log, identification by every
 # method, and `fs` with each identified 1GMP beside the SOEKF and EKF
 # baselines (the paper's Figure 11 for one drive), with the Ceres outage
-# smoother's rows (+smoother) in the same table.
+# smoother's rows (+smoother) in the same table; at the end the HTML report
+# of the fs run (out/report.html) and of the comparison (compare.html).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh bridgenav
@@ -25,11 +26,18 @@ echo
 echo "== hybrid FIS-SOEKF (fs, static alignment, true noise model) on the simulated MEMS IMU and GNSS"
 "$BIN" run --imu "$OUT/imu.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
   --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
-  --out "$OUT/nav_fs.csv" --minloglevel=2
+  --out "$OUT/nav_fs.csv" --debug_out "$OUT/debug_fs" --minloglevel=2
 echo
 echo "== bridgenav compare, seed $SEED: static log -> identification -> fs per method, the baselines, and the Ceres outage smoother after fs and ekf-rw (+smoother rows)"
 "$BIN" compare --scenario freeway --seeds 1 --first_seed "$SEED" \
   --solutions soekf,fs-acf6,fs-burg6,fs-ml,fs-true,soekf-gm-true,ekf-true,ekf-rw-true,fs-ml+smoother,fs-true+smoother,ekf-rw-true+smoother \
-  --out "$OUT/compare" --minloglevel=2
+  --out "$OUT/compare" --report "$OUT/compare.html" --minloglevel=2
 echo
-echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml, nav_fs.csv, compare/)"
+echo "== bridgenav report: the fs run as one self-contained HTML page (docs/report.md)"
+REPORT=${REPORT:-out/report.html}
+"$BIN" report --solution "$OUT/nav_fs.csv" --names "FS (true noise)" --debug_dirs "$OUT/debug_fs" \
+  --reference "$OUT/reference.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
+  --title "bridgenav demo: freeway, seed $SEED" --out "$REPORT"
+echo
+echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml, nav_fs.csv, debug_fs/, compare/, compare.html)"
+echo "report: $REPORT (open it in a browser; no network needed)"

@@ -9,6 +9,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libgeographiclib-dev libfuzzylite-dev libyaml-cpp-dev zlib1g-dev
   clang-14 libclang-rt-14-dev bc  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
+  chromium  # the report's real-browser test (tests/apps/report_cli_test.cc) and screenshots
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
