@@ -118,7 +118,7 @@ void AddMapContent(const NavigationReportInput& in, const LocalEnu& enu, double 
     s.opacity = 0.55;
     p->AddLine(o.e, o.n, s, "reference in GNSS outages");
   }
-  if (!gnss.t.empty()) p->AddDots(gnss.e, gnss.n, kGrey, 1.6, "GNSS epochs", 0.8);
+  if (!gnss.t.empty()) p->AddDots(gnss.e, gnss.n, kGrey, 2.2, "GNSS epochs", 0.9);
   LineStyle rs;
   rs.color = kBlack;
   rs.width_px = 1.6;
@@ -192,6 +192,13 @@ void ErrorSections(const NavigationReportInput& in, const std::vector<Evaluated>
     p.y().include_zero = true;
     ShadeOutages(in.outages, t0, &p);
     const std::vector<double> t = Times(a, t0);
+    // The axis is set by the error; a band far above it (a long outage's
+    // covariance) is clipped at the top instead of flattening the error.
+    double max_error = 0.0;
+    for (const evaluation::AlignedEpoch& e : a.epochs) {
+      if (std::isfinite(e.horizontal_error())) max_error = std::max(max_error, e.horizontal_error());
+    }
+    if (max_error > 0.0) p.y().max = NiceTicks(0.0, 1.25 * max_error).back();
     const std::vector<double> zero(t.size(), 0.0);
     const std::vector<double> band = Map(a, [](const evaluation::AlignedEpoch& e) {
       return 3.0 * std::hypot(e.pos_std.x(), e.pos_std.y());
@@ -202,7 +209,8 @@ void ErrorSections(const NavigationReportInput& in, const std::vector<Evaluated>
     s.color = SeriesColor(static_cast<int>(k));
     p.AddLine(t, Map(a, [](const evaluation::AlignedEpoch& e) { return e.horizontal_error(); }),
               s, "horizontal error");
-    doc->Figure(p);
+    doc->Figure(p, "The y axis reaches 1.25 x the largest error; the 3-sigma band is clipped "
+                   "above it.");
   }
 
   doc->Heading(2, "Per-outage errors");

@@ -143,8 +143,9 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
     lo -= m;
     hi += m;
   }
-  const double range = NiceNumber(hi - lo, false);
-  const double step = NiceNumber(range / std::max(1, target - 1), true);
+  // Heckbert rounds the range first; rounding (hi - lo) / target directly
+  // wastes less of the axis (0..120 s: step 20 up to 120, not 50 up to 150).
+  const double step = NiceNumber((hi - lo) / std::max(1, target), true);
   const double first = std::floor(lo / step) * step;
   const double last = std::ceil(hi / step) * step;
   std::vector<double> ticks;

@@ -41,7 +41,7 @@ const char* SeriesColor(int i);
 
 // Ticks at 1, 2 or 5 x 10^k steps covering [lo, hi] with about `target`
 // intervals (Heckbert's loose labelling: the first tick <= lo, the last >=
-// hi). lo == hi is widened by one unit of its magnitude. Both finite.
+// hi; the step is the nice number nearest (hi - lo) / target). lo == hi is widened by one unit of its magnitude. Both finite.
 std::vector<double> NiceTicks(double lo, double hi, int target = 5);
 // Powers of ten covering [lo, hi] (0 < lo <= hi): 10^floor(log10 lo) ..
 // 10^ceil(log10 hi).

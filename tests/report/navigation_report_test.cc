@@ -37,12 +37,12 @@ Eigen::Vector3d CircleEnu(double t) {
 // East error of the solution [m]: 1 outside, 1 + (t - 40) during [40, 70).
 double EastError(double t) { return t >= 40 && t < 70 ? 1.0 + (t - 40.0) : 1.0; }
 
-struct Run {
+struct SyntheticRun {
   NavigationReportInput in;
 };
 
-Run MakeRun() {
-  Run r;
+SyntheticRun MakeRun() {
+  SyntheticRun r;
   const LocalEnu enu(kOrigin);
   for (int k = 0; k <= 1200; ++k) {
     const double t = 0.1 * k;
@@ -79,14 +79,14 @@ std::string Page(const NavigationReportInput& in) {
 }
 
 TEST(NavigationReportTest, OutageIsDetectedAsConstructed) {
-  const Run r = MakeRun();
+  const SyntheticRun r = MakeRun();
   ASSERT_EQ(r.in.outages.size(), 1u);
   EXPECT_NEAR(r.in.outages[0].start - kT0, 40.0, 1e-6);  // last fix 39 s + 1 s
   EXPECT_NEAR(r.in.outages[0].end - kT0, 70.0, 1e-6);
 }
 
 TEST(NavigationReportTest, PageHasTheExpectedFiguresWithMatchingRanges) {
-  const Run r = MakeRun();
+  const SyntheticRun r = MakeRun();
   const std::string html = Page(r.in);
   const std::vector<std::string> svgs = SvgElements(html);
   // map, 1 zoomed outage, horizontal error, 3 per-outage bars, heading,
@@ -136,12 +136,12 @@ TEST(NavigationReportTest, PageHasTheExpectedFiguresWithMatchingRanges) {
 }
 
 TEST(NavigationReportTest, SameInputSameBytes) {
-  const Run r = MakeRun();
+  const SyntheticRun r = MakeRun();
   EXPECT_EQ(Page(r.in), Page(r.in));
 }
 
 TEST(NavigationReportTest, ErrorsNameWhatIsWrong) {
-  Run r = MakeRun();
+  SyntheticRun r = MakeRun();
   HtmlDocument doc("t");
   NavigationReportInput none = r.in;
   none.solutions.clear();

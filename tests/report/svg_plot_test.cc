@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -22,14 +21,15 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 TEST(NiceTicksTest, OneTwoFiveSteps) {
-  // Heckbert's loose labelling: range 0..97 -> step 20 covering 0..100.
+  // Loose labelling, step the nice number nearest range / 5: 0..97 -> 20.
   EXPECT_THAT(NiceTicks(0, 97), ElementsAre(0, 20, 40, 60, 80, 100));
   EXPECT_THAT(NiceTicks(3, 47), ElementsAre(0, 10, 20, 30, 40, 50));
+  EXPECT_THAT(NiceTicks(0, 120), ElementsAre(0, 20, 40, 60, 80, 100, 120));
   const std::vector<double> t = NiceTicks(-0.013, 0.021);
   ASSERT_GE(t.size(), 3u);
   EXPECT_LE(t.front(), -0.013);
   EXPECT_GE(t.back(), 0.021);
-  EXPECT_NEAR(t[1] - t[0], 0.01, 1e-15);
+  EXPECT_NEAR(t[1] - t[0], 0.005, 1e-15);  // 0.034 / 5 = 0.0068 -> 0.005
   // A flat range is widened by one unit of its magnitude.
   const std::vector<double> flat = NiceTicks(5, 5);
   EXPECT_LT(flat.front(), 5);
@@ -120,7 +120,7 @@ TEST(PlotTest, LongSeriesAreThinnedPerPixelColumnKeepingTheExtremes) {
   EXPECT_GT(py.size(), 670u);
   const double y0 = SvgAttr(svg, "data-y-min"), y1 = SvgAttr(svg, "data-y-max");
   EXPECT_GE(y1, spike);  // the spike sets the range ...
-  EXPECT_LT(y1, spike + 10.0);  // ... within one tick (step 10)
+  EXPECT_LT(y1, spike + 10.0);  // ... within one tick (-10, 0, .., 60: step 10)
   // ... and is drawn: plot area from y = 30 px (top) to 260 px (bottom).
   const double spike_px = 30.0 + (y1 - spike) / (y1 - y0) * 230.0;
   EXPECT_NEAR(*std::min_element(py.begin(), py.end()), spike_px, 0.051);

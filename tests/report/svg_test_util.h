@@ -7,7 +7,7 @@
 
 #include <cctype>
 #include <cstdlib>
-#include <regex>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -38,18 +38,28 @@ inline std::vector<std::string> SvgElements(const std::string& html) {
 }
 
 // Every geometric attribute value (points, d, x, y, widths, data-*) is made
-// of numbers only: no "nan", no "inf".
+// of numbers only: no "nan", no "inf". (A hand scanner: std::regex recurses
+// per character and overflows the stack on a long points list.)
 inline void ExpectNoNonFiniteCoordinates(const std::string& svg) {
-  static const std::regex attr(
-      "\\s(points|d|x|y|x1|x2|y1|y2|cx|cy|r|width|height|stroke-width|transform|"
-      "data-[a-z-]+)=\"([^\"]*)\"");
+  static const std::vector<std::string> kNames = {
+      "points", "d",  "x",  "y", "x1",    "x2",     "y1",           "y2",
+      "cx",     "cy", "r", "width", "height", "stroke-width", "transform"};
   size_t checked = 0;
-  for (std::sregex_iterator it(svg.begin(), svg.end(), attr), end; it != end; ++it) {
-    std::string v = (*it)[2].str();
+  for (size_t eq = svg.find("=\""); eq != std::string::npos; eq = svg.find("=\"", eq + 2)) {
+    size_t b = eq;
+    while (b > 0 && (std::isalnum(static_cast<unsigned char>(svg[b - 1])) || svg[b - 1] == '-')) {
+      --b;
+    }
+    const std::string name = svg.substr(b, eq - b);
+    const bool geometric = name.rfind("data-", 0) == 0 ||
+                           std::find(kNames.begin(), kNames.end(), name) != kNames.end();
+    if (!geometric || b == 0 || svg[b - 1] != ' ') continue;
+    const size_t end = svg.find('"', eq + 2);
+    std::string v = svg.substr(eq + 2, end - eq - 2);
     for (char& c : v) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     ++checked;
-    EXPECT_EQ(v.find("nan"), std::string::npos) << (*it)[0].str();
-    EXPECT_EQ(v.find("inf"), std::string::npos) << (*it)[0].str();
+    EXPECT_EQ(v.find("nan"), std::string::npos) << name << "=\"" << v.substr(0, 200);
+    EXPECT_EQ(v.find("inf"), std::string::npos) << name << "=\"" << v.substr(0, 200);
   }
   EXPECT_GT(checked, 0u);
 }
