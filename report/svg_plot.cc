@@ -87,6 +87,22 @@ int LegendRows(const std::vector<LegendItem>& items, double width) {
   return rows;
 }
 
+// The opening <svg> element of a figure with its `class`, `data` attributes
+// (" data-...=\"...\"" text), white background, title and legend.
+std::string SvgOpen(const char* cls, const std::string& id, int width, int height,
+                    const std::string& data, const std::string& title,
+                    const std::vector<LegendItem>& legend, double left, double legend_w) {
+  int rows = 0;
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"" + std::string(cls) + "\" id=\"" +
+         id + "\" width=\"" + std::to_string(width) + "\" height=\"" + std::to_string(height) +
+         "\" viewBox=\"0 0 " + std::to_string(width) + " " + std::to_string(height) + "\"" +
+         data + " font-family=\"sans-serif\" font-size=\"11\"><title>" + XmlEscape(title) +
+         "</title><rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/><text x=\"" +
+         Num(left) + "\" y=\"16\" font-size=\"13\" font-weight=\"bold\">" + XmlEscape(title) +
+         "</text><g class=\"bn-legend\">" +
+         LegendSvg(legend, left, kTitleHeight + 4, legend_w, &rows) + "</g>";
+}
+
 // Indices of a monotone-x pixel series to draw: per pixel column the first,
 // lowest, highest and last point (M4 aggregation, Jugel et al. 2014).
 std::vector<size_t> ThinMonotone(const std::vector<double>& px, const std::vector<double>& py,
@@ -412,19 +428,10 @@ std::string Plot::Svg(const std::string& id) const {
   auto oky = [&](double v) { return std::isfinite(v) && (!y_.log || v > 0); };
 
   std::string s;
-  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"bn-plot\" id=\"" + id +
-       "\" width=\"" + std::to_string(width_px_) + "\" height=\"" + std::to_string(height) +
-       "\" viewBox=\"0 0 " + std::to_string(width_px_) + " " + std::to_string(height) +
-       "\" data-x-min=\"" + Attr(r.x0) + "\" data-x-max=\"" + Attr(r.x1) +
-       "\" data-y-min=\"" + Attr(r.y0) + "\" data-y-max=\"" + Attr(r.y1) +
-       "\" font-family=\"sans-serif\" font-size=\"11\">";
-  s += "<title>" + XmlEscape(title_) + "</title>";
-  s += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>";
-  s += "<text x=\"" + Num(pl) + "\" y=\"16\" font-size=\"13\" font-weight=\"bold\">" +
-       XmlEscape(title_) + "</text>";
-  int rows = 0;
-  s += "<g class=\"bn-legend\">" + LegendSvg(legend, pl, kTitleHeight + 4, legend_w, &rows) +
-       "</g>";
+  s += SvgOpen("bn-plot", id, width_px_, height,
+               " data-x-min=\"" + Attr(r.x0) + "\" data-x-max=\"" + Attr(r.x1) +
+                   "\" data-y-min=\"" + Attr(r.y0) + "\" data-y-max=\"" + Attr(r.y1) + "\"",
+               title_, legend, pl, legend_w);
   s += "<defs><clipPath id=\"" + id + "-clip\"><rect x=\"" + Num(pl) + "\" y=\"" + Num(pt) +
        "\" width=\"" + Num(pr - pl) + "\" height=\"" + Num(pb - pt) +
        "\"/></clipPath></defs>";
@@ -660,18 +667,9 @@ std::string BarChart::Svg(const std::string& id) const {
   const double ystep = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
 
   std::string s;
-  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"bn-bars\" id=\"" + id +
-       "\" width=\"" + std::to_string(width_px_) + "\" height=\"" + std::to_string(height) +
-       "\" viewBox=\"0 0 " + std::to_string(width_px_) + " " + std::to_string(height) +
-       "\" data-y-min=\"" + Attr(y0) + "\" data-y-max=\"" + Attr(y1) +
-       "\" font-family=\"sans-serif\" font-size=\"11\">";
-  s += "<title>" + XmlEscape(title_) + "</title>";
-  s += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>";
-  s += "<text x=\"" + Num(pl) + "\" y=\"16\" font-size=\"13\" font-weight=\"bold\">" +
-       XmlEscape(title_) + "</text>";
-  int rows = 0;
-  s += "<g class=\"bn-legend\">" + LegendSvg(legend, pl, kTitleHeight + 4, legend_w, &rows) +
-       "</g>";
+  s += SvgOpen("bn-bars", id, width_px_, height,
+               " data-y-min=\"" + Attr(y0) + "\" data-y-max=\"" + Attr(y1) + "\"", title_,
+               legend, pl, legend_w);
   s += "<g class=\"bn-axes\" stroke=\"#e4e4e4\">";
   for (double v : ticks) {
     if (v > y1 + 1e-9 * ystep) continue;

@@ -48,11 +48,13 @@ TEST_F(IdentifyCliTest, SimulatedStaticLogGivesTableAllanCurvesAndNoiseModel) {
                           " --table_csv " + Path("table2.csv") + " --allan_csv " +
                           Path("allan.csv") + " --imu_name sim_static");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Table 2 on stdout, progress on stderr.
+  // Table 2 on stdout. Progress goes to stderr, and not at all for a run
+  // this short when stderr is not a terminal (report/progress.h).
   for (const char* s : {"2 LODs of WDT", "6 LODs of WDT", "8 LODs of WDT", "YW-ARP-based",
-                        "Gyr z", "ML 1GMP+white", "[100%]"}) {
+                        "Gyr z", "ML 1GMP+white"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
+  EXPECT_EQ(r.output.find("elapsed, ETA"), std::string::npos) << r.output;
   EXPECT_NE(ReadText(Path("table2.md")).find("8 LODs of WDT"), std::string::npos);
   EXPECT_NE(ReadText(Path("table2.csv")).find("gyr_z,mcov,8,"), std::string::npos);
   EXPECT_NE(ReadText(Path("allan.csv")).find("\nacc_x,"), std::string::npos);
