@@ -9,6 +9,7 @@
 #include "core/earth.h"
 #include "core/outages.h"
 #include "core/sensor_setup.h"
+#include "core/time.h"
 
 namespace bridgenav::filters {
 
@@ -155,8 +156,11 @@ class ConstraintRunner {
   }
 
  private:
-  static void Count(const UpdateReport& r, int64_t* accepted, int64_t* rejected) {
+  void Count(const UpdateReport& r, int64_t* accepted, int64_t* rejected) const {
     ++*(r.accepted ? accepted : rejected);
+    VLOG(3) << "constraint at " << FormatGpst(filter_->state().t) << ": dim " << r.dim << " z "
+            << r.z.transpose() << " sqrt(S) " << r.S.diagonal().cwiseSqrt().transpose()
+            << (r.accepted ? "" : " gated out");
   }
   const ConstraintOptions& c_;
   const ImuNoiseModel& noise_;
