@@ -117,6 +117,37 @@ TEST_F(Drive0708CliTest, OutageSmootherProtocolV1BelowTargetAndTheFilter) {
   EXPECT_LT(outside[1], 2.0);
 }
 
+// Issue 11 on the same protocol: fs with nhc,zupt,zaru (docs/constraints.md).
+// Target: mean outage RMSE at most 7.5 m. Measured: 3.36 m (NHC alone 3.38 m;
+// unconstrained 7.53 m), 8 stationary intervals, 35.6 s at rest. Limits: the
+// target, and 2 m outside the outages as for the filter.
+TEST_F(Drive0708CliTest, ConstrainedFilterProtocolV1BelowTarget) {
+  const std::string d = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
+  if (!std::filesystem::exists(d + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
+    GTEST_SKIP() << "shared data absent: " << d;
+  }
+  const std::string src = BRIDGENAV_SOURCE_DIR;
+  CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
+                       " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
+                       " --imu " + d + "/imu_1934.csv --gnss " + d +
+                       "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + Path("nav.csv") +
+                       " --constraints nhc,zupt,zaru --minloglevel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("constraints nhc,zupt,zaru: NHC"), std::string::npos) << r.output;
+  r = RunCli("evaluate --solution " + Path("nav.csv") + " --reference " + d +
+             "/gnss_1934_sf.pos --outages " + d +
+             "/protocol_v1/outages.yaml --lever_arm_m -0.05,0,0 --minloglevel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<double> rmse;
+  double outside = -1.0;
+  ParseTable(r.output, &rmse, &outside);
+  ASSERT_EQ(rmse.size(), 8u) << r.output;
+  double mean = 0.0;
+  for (double v : rmse) mean += v / rmse.size();
+  EXPECT_LT(mean, 7.5) << r.output;
+  EXPECT_LT(outside, 2.0) << r.output;
+}
+
 INSTANTIATE_TEST_SUITE_P(Solutions, Drive0708SolutionTest, ::testing::Values("fs", "ekf-rw"),
                          [](const ::testing::TestParamInfo<const char*>& info) {
                            return std::string(info.param == std::string("fs") ? "fs" : "ekf_rw");
