@@ -137,6 +137,29 @@ const std::vector<SolutionSpec>& AllSolutions() {
       with_backend(id, Backend::kOutageSmoother);
     }
     for (const char* id : {"fs-ml", "fs-true"}) with_backend(id, Backend::kFullSmoother);
+    // Constrained rows (issue 11): the filter with NHC, ZUPT and ZARU; the
+    // paper's rows above stay unconstrained.
+    auto constrained = [&v](const std::string& id, Backend b) {
+      for (size_t k = 0; k < v.size(); ++k) {
+        if (v[k].id != id) continue;
+        SolutionSpec s = v[k];
+        s.id += "+nhc+zupt+zaru";
+        s.name += "+nhc+zupt+zaru";
+        s.constraints = "nhc,zupt,zaru";
+        if (b == Backend::kOutageSmoother) {
+          s.id += "+smoother";
+          s.name += "+smoother";
+        }
+        s.backend = b;
+        v.push_back(s);
+        return;
+      }
+    };
+    constrained("fs-ml", Backend::kFilter);
+    constrained("fs-true", Backend::kFilter);
+    constrained("ekf-rw-true", Backend::kFilter);
+    constrained("fs-ml", Backend::kOutageSmoother);
+    constrained("fs-true", Backend::kOutageSmoother);
     return v;
   }();
   return kAll;
@@ -407,6 +430,7 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
     RunConfig c = config;
     c.filter.solution = solutions[i].solution;
     c.smoother.backend = solutions[i].backend;
+    c.constraints.enabled = solutions[i].constraints;
     StatusOr<evaluation::EvaluationReport> report =
         NavigateAndEvaluate(drive, c, *result.noise_models[i], options, &result.windows[i]);
     evaluation::SolutionRun& run = result.runs[i];

@@ -58,6 +58,9 @@ struct SolutionSpec {
   // filter, or the solution's filter followed by the outage smoother
   // ("+smoother" rows) or the offline refinement ("+full" rows).
   Backend backend = Backend::kFilter;
+  // Land-vehicle constraints of the filter (docs/constraints.md): "none" for
+  // the paper's solutions, "nhc,zupt,zaru" for the "+nhc+zupt+zaru" rows.
+  std::string constraints = "none";
 };
 
 // Name of the baseline of the improvement columns (the paper's SOEKF).

@@ -53,7 +53,17 @@ TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSm
                        "SOEKF-GM(true)", "EKF(true)", "EKF-RW(true)", "FS(true)",
                        "FS(BURG-ARP6)+smoother", "FS(ML)+smoother", "FS(true)+smoother",
                        "SOEKF-GM(true)+smoother", "EKF-RW(true)+smoother", "FS(ML)+full",
-                       "FS(true)+full"}));
+                       "FS(true)+full", "FS(ML)+nhc+zupt+zaru", "FS(true)+nhc+zupt+zaru",
+                       "EKF-RW(true)+nhc+zupt+zaru", "FS(ML)+nhc+zupt+zaru+smoother",
+                       "FS(true)+nhc+zupt+zaru+smoother"}));
+  // The paper's rows are unconstrained; the constrained rows carry the set.
+  for (size_t k = 0; k < 24; ++k) EXPECT_EQ(AllSolutions()[k].constraints, "none") << k;
+  EXPECT_EQ(AllSolutions()[24].id, "fs-ml+nhc+zupt+zaru");
+  EXPECT_EQ(AllSolutions()[24].constraints, "nhc,zupt,zaru");
+  EXPECT_EQ(AllSolutions()[24].backend, Backend::kFilter);
+  EXPECT_EQ(AllSolutions()[28].id, "fs-true+nhc+zupt+zaru+smoother");
+  EXPECT_EQ(AllSolutions()[28].backend, Backend::kOutageSmoother);
+  EXPECT_EQ(AllSolutions()[26].solution, Solution::kEkfRw);
   EXPECT_EQ(AllSolutions()[17].id, "fs-burg6+smoother");
   EXPECT_EQ(AllSolutions()[17].backend, Backend::kOutageSmoother);
   EXPECT_EQ(AllSolutions()[17].method, identification::IdentMethod::kBurg);
@@ -76,7 +86,7 @@ TEST(SolutionListTest, ListsTakeIdsOrNamesInTableOrder) {
   EXPECT_EQ(s[0].name, "SOEKF");
   EXPECT_EQ(s[1].name, "FS(BURG-ARP6)");
   EXPECT_EQ(s[2].name, "EKF-RW(true)");
-  EXPECT_EQ(Specs("all").size(), 24u);
+  EXPECT_EQ(Specs("all").size(), 29u);
   EXPECT_FALSE(NeedsIdentification(Specs("ekf-true,ekf-rw-true")));
   EXPECT_TRUE(NeedsIdentification(Specs("ekf-true,soekf")));
   EXPECT_THAT(ParseSolutionList("ekf-true,kalman").status().message(),
