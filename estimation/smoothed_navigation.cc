@@ -284,6 +284,10 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.num_threads = c.smoother.num_threads;
   s.max_relinearizations = c.smoother.max_relinearizations;
   s.relinearize_scale = c.smoother.relinearize_scale;
+  if (nav.constraints.nhc) {
+    s.nhc_std_mps = nav.constraints.nhc_std_mps;
+    s.nhc_lever_arm_b_m = nav.constraints.nhc_lever_arm_b_m;
+  }
   s.estimate_stochastic = c.smoother.estimate_stochastic;
   s.log_beta_prior_sd = c.smoother.log_beta_prior_sd;
   s.log_sigma_prior_sd = c.smoother.log_sigma_prior_sd;

@@ -20,6 +20,7 @@
 #include "factors/gnss_factor.h"
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
+#include "factors/nhc_factor.h"
 #include "factors/prior_factor.h"
 #include "factors/stochastic_factors.h"
 #include "filters/navigation.h"
@@ -92,6 +93,7 @@ std::vector<Node> MakeNodes(const SmootherOptions& o, const WindowInput& in) {
 
 Status SmootherOptions::Validate() const {
   if (!(node_spacing_s > 0.0)) return Status::Error("smoother: node_spacing_s must be > 0");
+  if (!(nhc_std_mps >= 0.0)) return Status::Error("smoother: nhc_std_mps must be >= 0");
   if (!(covariance_interval_s >= 0.0)) {
     return Status::Error("smoother: covariance_interval_s must be >= 0");
   }
@@ -416,6 +418,22 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     }
     gnss_nodes.push_back(i);
     res.gnss_epochs++;
+  }
+  // Non-holonomic constraint at every node (the body rate of the segment
+  // ending there; node 0: the filter's last increment).
+  if (o.nhc_std_mps > 0.0) {
+    for (int i = 0; i < n_nodes; ++i) {
+      Eigen::Vector3d w = Eigen::Vector3d::Zero();
+      if (i > 0) {
+        w = segments[i - 1].rate_j;
+      } else if (first.history.dt > 0.0) {
+        w = first.history.dtheta / first.history.dt;
+      }
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::NhcFactor, 2, 3, 4>(
+              new factors::NhcFactor(o.nhc_std_mps, o.nhc_lever_arm_b_m, w)),
+          nullptr, nodes[i].b.v, nodes[i].b.q);
+    }
   }
   // Bias models. The 1GMP parameters are constant blocks of the state
   // problem; the EM step below re-estimates them between solves.

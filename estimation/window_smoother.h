@@ -104,6 +104,10 @@ struct SmootherOptions {
   double log_sigma_prior_sd = 0.5;
   double ar_weight = 1.0;  // weight of the AR(1) noise-fit residuals; 0 = off
   bool compute_covariance = true;
+  // Non-holonomic constraint factor at every node (factors/nhc_factor.h):
+  // its sigma [m/s] (0 = off) and the IMU-to-rear-axle lever arm (body RFU).
+  double nhc_std_mps = 0.0;
+  Eigen::Vector3d nhc_lever_arm_b_m = Eigen::Vector3d::Zero();
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;

@@ -43,6 +43,7 @@
 #include "factors/gnss_factor.h"
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
+#include "factors/nhc_factor.h"
 #include "factors/prior_factor.h"
 #include "factors/stochastic_factors.h"
 #include "tests/factors/factor_test_data.h"
@@ -254,6 +255,41 @@ TEST_F(ImuFactorGradientTest, JacobiansMatchAtZeroResidual) {
   x_j.bg.setZero();
   x_j.ba.setZero();
   Probe(seg_.xbar_i, x_j);
+}
+
+// ------------------------------------------------------------------ NHC
+
+TEST(NhcFactorGradientTest, JacobiansMatchWithLeverArmAndTurnRate) {
+  std::mt19937 gen{77};
+  const Eigen::Vector3d lever(0.2, -1.3, -0.4);
+  const Eigen::Vector3d w_nb(0.01, -0.02, 0.25);
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> x = RandomState(0.6, &gen);
+    NodeBlocks b;
+    SetNodeBlocks(x, &b);
+    ceres::AutoDiffCostFunction<NhcFactor, 2, 3, 4> f(new NhcFactor(0.1, lever, w_nb));
+    const AttitudeManifold att;
+    ExpectNavJacobiansMatch(f, {nullptr, &att}, {b.v, b.q});
+  }
+}
+
+TEST(NhcFactorGradientTest, ZeroForMotionAlongTheForwardAxis) {
+  std::mt19937 gen{78};
+  NavState<double> x = RandomState(0.6, &gen);
+  x.v_n = x.q_nb * Eigen::Vector3d(0.0, 21.0, 0.0);
+  NodeBlocks b;
+  SetNodeBlocks(x, &b);
+  const NhcFactor f(0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  double r[2];
+  ASSERT_TRUE(f(b.v, b.q, r));
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_NEAR(r[1], 0.0, 1e-12);
+  // A 0.3 m/s side slip: 3 sigma in the lateral row.
+  x.v_n += x.q_nb * Eigen::Vector3d(0.3, 0.0, 0.0);
+  SetNodeBlocks(x, &b);
+  ASSERT_TRUE(f(b.v, b.q, r));
+  EXPECT_NEAR(r[0], 3.0, 1e-9);
 }
 
 // ----------------------------------------------------------------- GNSS
