@@ -1,5 +1,6 @@
 #include "filters/navigation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -125,7 +126,10 @@ class ConstraintRunner {
       }
       detector_->Push(inc.dvel / inc.dt, inc.dtheta / inc.dt);
       const bool still = detector_->stationary() && x.v_n.norm() < c_.zupt_max_speed_mps;
-      if (still && !still_) still_from_ = t - c_.zupt_window_s;
+      // The interval starts a window back (the detector's evidence), but not
+      // before the previous interval ended: intervals never overlap.
+      if (still && !still_) still_from_ = std::max(t - c_.zupt_window_s, last_end_);
+      if (!still && still_) last_end_ = t_prev_;
       if (!still && still_) stats_->stationary.emplace_back(still_from_, t_prev_);
       still_ = still;
       if (still && c_.zupt && t >= next_zupt_) {
@@ -168,7 +172,7 @@ class ConstraintRunner {
   ConstraintStats* stats_;
   std::optional<StationaryDetector> detector_;
   bool still_ = false;
-  double still_from_ = 0.0, t_prev_ = 0.0;
+  double still_from_ = 0.0, t_prev_ = 0.0, last_end_ = -1e300;
   double next_nhc_ = -1e300, next_zupt_ = -1e300, next_zaru_ = -1e300;
 };
 

@@ -1,0 +1,148 @@
+// The land-vehicle constraints on the simulated downtown drive (stop and
+// go: 54% of it at rest), seed 1, fs with the true noise model, static
+// alignment (filters/constraints.h, docs/constraints.md):
+//  - the stationary detector against the truth, per IMU epoch;
+//  - ZARU makes the vertical gyro bias converge.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/sensor_setup.h"
+#include "core/imu_source.h"
+#include "filters/navigation.h"
+#include "sim/scenarios.h"
+#include "sim/simulation.h"
+
+namespace bridgenav::filters {
+namespace {
+
+struct NavRun {
+  NavigationSummary summary;
+  double bgz = 0.0, bgz_std = 0.0, t_last = 0.0;  // at the last GNSS epoch
+};
+
+NavRun Navigate(const sim::SimulationResult& r, const sim::ImuErrorProfile& imu,
+             const sim::GnssErrorProfile& gnss, const std::string& constraints,
+             double gnss_until = 1e300) {
+  RunConfig c;
+  c.filter.solution = Solution::kFs;
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  c.constraints.enabled = constraints;
+  NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
+  o.filter.lever_arm_b_m = gnss.lever_arm_b_m;
+  o.init.method = InitMethod::kStatic;
+  o.init.lever_arm_b_m = gnss.lever_arm_b_m;
+  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
+  o.output_interval_s = 1.0;
+  NavRun run;
+  // The bias and its sigma at the last output (the filter seen through
+  // on_start, alive for the whole run).
+  const InsGnssFilter* filter = nullptr;
+  o.on_start = [&filter](const InsGnssFilter& f) {
+    filter = &f;
+    return Status::Ok();
+  };
+  std::vector<GnssSample> fixes;
+  for (const GnssSample& g : r.gnss.data.samples) {
+    if (g.t <= gnss_until) fixes.push_back(g);
+  }
+  VectorImuSource src(r.imu);
+  run.summary = RunNavigation(o, &src, fixes, nullptr, [&](const TrajectoryPoint& p) {
+                  run.bgz = filter->state().bg.z();
+                  run.bgz_std = std::sqrt(filter->covariance()(kBg + 2, kBg + 2));
+                  run.t_last = p.state.t;
+                  return Status::Ok();
+                }).value();
+  return run;
+}
+
+class DowntownConstraintsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    imu_ = new sim::ImuErrorProfile(sim::MicroIbbLikeProfile());
+    gnss_ = new sim::GnssErrorProfile(sim::Ublox7LikeProfile());
+    r_ = new sim::SimulationResult(
+        sim::RunSimulation(sim::DowntownScenario(), *imu_, *gnss_, 1, true));
+  }
+  static void TearDownTestSuite() {
+    delete r_;
+    delete imu_;
+    delete gnss_;
+  }
+  // The true vertical gyro bias at time t: turn-on plus both coloured parts.
+  static double TrueBgz(double t) {
+    const auto& e = r_->imu_errors;
+    const double t0 = r_->imu.front().t;
+    const size_t k = std::min(e.gyro_gm.size() - 1,
+                              static_cast<size_t>(std::max(0.0, (t - t0) * 200.0)));
+    return e.gyro_turn_on.z() + e.gyro_gm[k].z() + e.gyro_gm2[k].z();
+  }
+  static sim::ImuErrorProfile* imu_;
+  static sim::GnssErrorProfile* gnss_;
+  static sim::SimulationResult* r_;
+};
+sim::ImuErrorProfile* DowntownConstraintsTest::imu_ = nullptr;
+sim::GnssErrorProfile* DowntownConstraintsTest::gnss_ = nullptr;
+sim::SimulationResult* DowntownConstraintsTest::r_ = nullptr;
+
+// Precision: of the time the detector calls rest, the share the truth is at
+// rest (speed < 0.05 m/s); recall: of the true rest after the alignment, the
+// share the detector found.
+TEST_F(DowntownConstraintsTest, DetectorPrecisionAndRecall) {
+  const NavRun run = Navigate(*r_, *imu_, *gnss_, "nhc,zupt,zaru");
+  const auto& iv = run.summary.constraints.stationary;
+  ASSERT_FALSE(iv.empty());
+  size_t j = 0;
+  double detected = 0.0, both = 0.0, truth_rest = 0.0;
+  const double dt = 1.0 / r_->truth.imu_rate_hz;
+  const double t_from = run.summary.t_start;
+  for (const NavState<double>& s : r_->truth.states) {
+    if (s.t < t_from) continue;
+    while (j < iv.size() && iv[j].second < s.t) ++j;
+    const bool det = j < iv.size() && iv[j].first <= s.t && s.t <= iv[j].second;
+    const bool rest = s.v_n.norm() < 0.05;
+    detected += det ? dt : 0.0;
+    truth_rest += rest ? dt : 0.0;
+    both += det && rest ? dt : 0.0;
+  }
+  const double precision = both / detected, recall = both / truth_rest;
+  std::printf("detector: %zu intervals, %.0f s detected, %.0f s at rest in the truth, "
+              "precision %.3f, recall %.3f\n",
+              iv.size(), detected, truth_rest, precision, recall);
+  // Measured: 1382 intervals, 1584 s detected, 1594 s at rest, precision
+  // 1.000, recall 0.993 (the detector needs a window of evidence at each
+  // stop's start). Limits: 0.98 and 0.97.
+  EXPECT_GE(precision, 0.98);
+  EXPECT_GE(recall, 0.97);
+}
+
+// GNSS only for the first 120 s after the alignment, then 47 minutes of stop
+// and go without it. Without constraints the vertical gyro bias keeps the
+// sigma it had when GNSS ended (plus the 1GMP's growth); with
+// nhc,zupt,zaru the stops are found (NHC keeps the dead-reckoned speed below
+// the detector's 1 m/s speed check) and ZARU at every stop shrinks it.
+// Measured: without 7.289e-3 +- 2.49e-4 rad/s, with 7.547e-3 +- 1.10e-4
+// (truth 7.555e-3: 0.1 sigma), 2941 ZARU updates. Limits: sigma at most
+// 0.6x the unconstrained one and below 1.5e-4 rad/s (0.009 deg/s; the
+// simulated bias itself wanders by ~1e-4 rad/s over 50 s through its second,
+// unmodelled coloured component), the estimate within 3 sigma. Without NHC
+// (zupt,zaru only) the speed check misses most stops: 109 ZARU updates.
+TEST_F(DowntownConstraintsTest, ZaruMakesTheVerticalGyroBiasConverge) {
+  const double until = r_->imu.front().t + 60.0 + 120.0;
+  const NavRun none = Navigate(*r_, *imu_, *gnss_, "none", until);
+  const NavRun with = Navigate(*r_, *imu_, *gnss_, "nhc,zupt,zaru", until);
+  const double truth = TrueBgz(with.t_last);
+  std::printf("vertical gyro bias at the end: truth %.3e rad/s; without constraints %.3e +- "
+              "%.2e, with nhc,zupt,zaru %.3e +- %.2e (ZARU updates %lld)\n",
+              truth, none.bgz, none.bgz_std, with.bgz, with.bgz_std,
+              static_cast<long long>(with.summary.constraints.zaru_updates));
+  EXPECT_LE(with.bgz_std, 0.6 * none.bgz_std);
+  EXPECT_LT(with.bgz_std, 1.5e-4);
+  EXPECT_LT(std::abs(with.bgz - truth), 3.0 * with.bgz_std);
+}
+
+}  // namespace
+}  // namespace bridgenav::filters
