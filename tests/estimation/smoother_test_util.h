@@ -26,8 +26,10 @@ struct DriveRun {
 inline SmoothedNavigationOptions DriveOptions(Solution solution, Backend backend,
                                               const ImuNoiseModel& noise,
                                               const sim::ImuErrorProfile& imu,
-                                              const sim::GnssErrorProfile& gnss) {
+                                              const sim::GnssErrorProfile& gnss,
+                                              const std::string& constraints = "none") {
   RunConfig c;
+  c.constraints.enabled = constraints;
   c.filter.solution = solution;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   c.smoother.backend = backend;
