@@ -288,6 +288,12 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
     s.nhc_std_mps = nav.constraints.nhc_std_mps;
     s.nhc_lever_arm_b_m = nav.constraints.nhc_lever_arm_b_m;
   }
+  if (nav.constraints.zupt) {
+    s.zupt_std_mps = nav.constraints.zupt_std_mps;
+    s.zupt_window_s = nav.constraints.zupt_window_s;
+    s.zupt_threshold_scale = nav.constraints.zupt_threshold_scale;
+    s.zupt_max_speed_mps = nav.constraints.zupt_max_speed_mps;
+  }
   s.estimate_stochastic = c.smoother.estimate_stochastic;
   s.log_beta_prior_sd = c.smoother.log_beta_prior_sd;
   s.log_sigma_prior_sd = c.smoother.log_sigma_prior_sd;

@@ -11,6 +11,7 @@
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
+#include "core/earth.h"
 #include "core/error_state_model.h"
 #include "core/imu_propagator.h"
 #include "core/imu_source.h"
@@ -21,6 +22,8 @@
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
 #include "factors/nhc_factor.h"
+#include "factors/zupt_factor.h"
+#include "filters/constraints.h"
 #include "factors/prior_factor.h"
 #include "factors/stochastic_factors.h"
 #include "filters/navigation.h"
@@ -94,6 +97,7 @@ std::vector<Node> MakeNodes(const SmootherOptions& o, const WindowInput& in) {
 Status SmootherOptions::Validate() const {
   if (!(node_spacing_s > 0.0)) return Status::Error("smoother: node_spacing_s must be > 0");
   if (!(nhc_std_mps >= 0.0)) return Status::Error("smoother: nhc_std_mps must be >= 0");
+  if (!(zupt_std_mps >= 0.0)) return Status::Error("smoother: zupt_std_mps must be >= 0");
   if (!(covariance_interval_s >= 0.0)) {
     return Status::Error("smoother: covariance_interval_s must be >= 0");
   }
@@ -148,7 +152,7 @@ double InnovationChi2(const Eigen::VectorXd& z, const GnssSample& g, const Smoot
 std::string WindowSummaryCsvHeader() {
   std::string h =
       "window,t0_s,t_end_s,status,reason,nodes,gnss_epochs,imu_steps,iterations,"
-      "relinearizations,relinearized_segments,initial_cost,final_cost,termination,solve_time_s,total_time_s,"
+      "relinearizations,relinearized_segments,zupt_nodes,initial_cost,final_cost,termination,solve_time_s,total_time_s,"
       "gnss_chi2_filter,gnss_chi2_smoother";
   for (const char* q : {"beta_id", "beta", "sigma_id", "sigma"}) {
     for (const char* a : {"gx", "gy", "gz", "ax", "ay", "az"}) {
@@ -175,7 +179,8 @@ std::string WindowSummaryCsvRow(int index, const WindowResult& r) {
                     std::to_string(r.nodes) + "," + std::to_string(r.gnss_epochs) + "," +
                     std::to_string(r.imu_steps) + "," + std::to_string(r.iterations) + "," +
                     std::to_string(r.relinearizations) + "," +
-                    std::to_string(r.relinearized_segments) + "," + num(r.initial_cost) + "," +
+                    std::to_string(r.relinearized_segments) + "," +
+                    std::to_string(r.zupt_nodes) + "," + num(r.initial_cost) + "," +
                     num(r.final_cost) + "," + r.termination + "," + num(r.solve_time_s) + "," +
                     num(r.total_time_s) + "," + num(r.gnss_chi2_filter) + "," +
                     num(r.gnss_chi2_smoother);
@@ -433,6 +438,31 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
           new ceres::AutoDiffCostFunction<factors::NhcFactor, 2, 3, 4>(
               new factors::NhcFactor(o.nhc_std_mps, o.nhc_lever_arm_b_m, w)),
           nullptr, nodes[i].b.v, nodes[i].b.q);
+    }
+  }
+  // Zero-velocity factors at the nodes found at rest.
+  if (o.zupt_std_mps > 0.0) {
+    for (int i = 0; i < n_nodes; ++i) {
+      const NavState<double> x = node_state(i);
+      if (!(x.v_n.norm() < o.zupt_max_speed_mps)) continue;
+      const double t = nodes[i].b.t;
+      const ImuSample* end = std::upper_bound(
+          in.imu_begin, in.imu_end, t, [](double a, const ImuSample& s) { return a < s.t; });
+      if (end == in.imu_begin) continue;
+      const double dt = (end - 1)->dt;
+      if (!(dt > 0.0)) continue;
+      filters::StationaryDetector detector(o.noise, std::round(1.0 / dt), o.zupt_window_s,
+                                           o.zupt_threshold_scale);
+      detector.SetGravity(NormalGravity<double>(x.lla.x(), x.lla.z()));
+      const ImuSample* begin = std::max(in.imu_begin, end - detector.window_samples());
+      for (const ImuSample* s = begin; s < end; ++s) {
+        detector.Push(s->dvel / s->dt - x.ba, s->dtheta / s->dt - x.bg);
+      }
+      if (!detector.stationary()) continue;
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::ZuptFactor, 3, 3>(
+                                   new factors::ZuptFactor(o.zupt_std_mps)),
+                               nullptr, nodes[i].b.v);
+      ++res.zupt_nodes;
     }
   }
   // Bias models. The 1GMP parameters are constant blocks of the state

@@ -108,6 +108,15 @@ struct SmootherOptions {
   // its sigma [m/s] (0 = off) and the IMU-to-rear-axle lever arm (body RFU).
   double nhc_std_mps = 0.0;
   Eigen::Vector3d nhc_lever_arm_b_m = Eigen::Vector3d::Zero();
+  // Zero-velocity factor (factors/zupt_factor.h) at every node the
+  // stationary detector of filters/constraints.h marks as at rest on the
+  // window's IMU samples before it (bias-corrected by the node's initial
+  // estimate; the node's initial speed below zupt_max_speed_mps): its sigma
+  // [m/s] (0 = off) and the detector settings.
+  double zupt_std_mps = 0.0;
+  double zupt_window_s = 0.5;
+  double zupt_threshold_scale = 1.0;
+  double zupt_max_speed_mps = 1.0;
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;
@@ -143,6 +152,7 @@ struct WindowResult {
   int nodes = 0, gnss_epochs = 0, imu_steps = 0;
   int iterations = 0, relinearizations = 0, em_steps = 0;
   int relinearized_segments = 0;  // re-propagations after the first (all solves)
+  int zupt_nodes = 0;             // nodes with a zero-velocity factor
   double initial_cost = 0.0, final_cost = 0.0;
   std::string termination;
   double solve_time_s = 0.0, total_time_s = 0.0;

@@ -10,9 +10,9 @@
 // Measured (this printout; `bridgenav compare --scenario S --seeds 5
 // --solutions fs-true,fs-true+nhc+zupt+zaru,fs-true+smoother,
 // fs-true+nhc+zupt+zaru+smoother` gives the same comparison against the
-// reference): freeway 160.8 -> 43.3 m (3.71x), smoother 7.14 -> 5.16 m;
-// downtown 878.6 -> 43.2 m (20.4x), smoother 23.8 -> 8.2 m; every outage's
-// mean lower for the smoother on both.
+// reference): freeway 160.8 -> 43.3 m (3.71x), smoother 7.14 -> 5.10 m;
+// downtown 878.6 -> 43.2 m (20.4x), smoother 23.8 -> 6.8 m (with the NHC and
+// ZUPT smoother factors); every outage's mean lower for the smoother on both.
 #include <cmath>
 #include <cstdio>
 #include <string>

@@ -44,6 +44,7 @@
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
 #include "factors/nhc_factor.h"
+#include "factors/zupt_factor.h"
 #include "factors/prior_factor.h"
 #include "factors/stochastic_factors.h"
 #include "tests/factors/factor_test_data.h"
@@ -290,6 +291,16 @@ TEST(NhcFactorGradientTest, ZeroForMotionAlongTheForwardAxis) {
   SetNodeBlocks(x, &b);
   ASSERT_TRUE(f(b.v, b.q, r));
   EXPECT_NEAR(r[0], 3.0, 1e-9);
+}
+
+TEST(ZuptFactorGradientTest, JacobianIsTheInverseSigma) {
+  double v[3] = {0.3, -0.2, 0.05};
+  ceres::AutoDiffCostFunction<ZuptFactor, 3, 3> f(new ZuptFactor(0.02));
+  ExpectNavJacobiansMatch(f, {nullptr}, {v});
+  double r[3];
+  const double* p[] = {v};
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  EXPECT_NEAR(r[0], 15.0, 1e-12);  // 0.3 m/s at 0.02 m/s: 15 sigma
 }
 
 // ----------------------------------------------------------------- GNSS
