@@ -26,6 +26,8 @@
 #include "core/outages.h"
 #include "core/run_config.h"
 #include "core/sensor_setup.h"
+#include "core/time.h"
+#include "core/units.h"
 #include "evaluation/alignment.h"
 #include "evaluation/metrics.h"
 #include "evaluation/report.h"
@@ -267,6 +269,19 @@ Status Run() {
                 static_cast<long long>(c.zupt_updates), static_cast<long long>(c.zupt_rejected),
                 static_cast<long long>(c.zaru_updates), static_cast<long long>(c.zaru_rejected),
                 c.stationary.size(), c.stationary_s());
+    if (options.constraints.auto_mounting) {
+      if (c.mounting_t > 0.0) {
+        std::printf("auto mounting at %s: body pitch %.2f +- %.2f deg, heading %.2f +- %.2f deg "
+                    "in the vehicle frame (--mounting_rpy_deg 0,%.2f,%.2f applies it)\n",
+                    FormatGpst(c.mounting_t).c_str(), RadToDeg(c.mounting_pitch),
+                    RadToDeg(c.mounting_pitch_std), RadToDeg(c.mounting_yaw),
+                    RadToDeg(c.mounting_yaw_std), RadToDeg(c.mounting_pitch),
+                    RadToDeg(c.mounting_yaw));
+      } else {
+        std::cerr << "warning: auto mounting: not enough straight driving above 5 m/s ("
+                  << options.constraints.auto_mounting_s << " s needed); no NHC applied\n";
+      }
+    }
   }
   if (config.smoother.backend != Backend::kFilter) {
     std::printf("%s: %d window(s), %d smoothed, %d kept the filter's segment "

@@ -260,6 +260,8 @@ void VisitSchema(Config& c, Visitor& v) {
   v("zupt_std_mps", c.constraints.zupt_std_mps);
   v("zupt_max_speed_mps", c.constraints.zupt_max_speed_mps);
   v("zaru_std_scale", c.constraints.zaru_std_scale);
+  v("auto_mounting", c.constraints.auto_mounting);
+  v("auto_mounting_s", c.constraints.auto_mounting_s);
   v.Section("output");
   v("file", c.output.file);
   v("rate_hz", c.output.rate_hz);
@@ -529,6 +531,7 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.constraints.zupt_std_mps, "constraints", "zupt_std_mps");
   k.Positive(c.constraints.zupt_max_speed_mps, "constraints", "zupt_max_speed_mps");
   k.Positive(c.constraints.zaru_std_scale, "constraints", "zaru_std_scale");
+  k.Positive(c.constraints.auto_mounting_s, "constraints", "auto_mounting_s");
   k.NonNegative(c.output.rate_hz, "output", "rate_hz");
   return k.status();
 }

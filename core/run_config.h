@@ -118,6 +118,9 @@
 //     zupt_std_mps: 0.02       ZUPT velocity sigma [m/s] (> 0)
 //     zupt_max_speed_mps: 1    stationary only when the filter's speed is below this (> 0)
 //     zaru_std_scale: 3        ZARU sigma over the window mean's white-noise sigma (> 0)
+//     auto_mounting: false     estimate the body's pitch and heading in the vehicle frame
+//                              from the first minutes of driving; NHC starts then
+//     auto_mounting_s: 120     straight driving (above 5 m/s) used for it [s] (> 0)
 //   output:
 //     file: ""                 trajectory CSV (required by `run`)
 //     rate_hz: 0               output rate [Hz]; 0 = IMU rate (>= 0)
@@ -283,6 +286,8 @@ struct RunConfig {
     double zupt_std_mps = 0.02;
     double zupt_max_speed_mps = 1.0;
     double zaru_std_scale = 3.0;
+    bool auto_mounting = false;
+    double auto_mounting_s = 120.0;
   };
   Constraints constraints;
   Output output;

@@ -26,6 +26,7 @@ Status ConstraintOptions::Validate() const {
     return Status::Error("constraints: zupt_max_speed_mps must be > 0");
   }
   if (!(zaru_std_scale > 0.0)) return Status::Error("constraints: zaru_std_scale must be > 0");
+  if (!(auto_mounting_s > 0.0)) return Status::Error("constraints: auto_mounting_s must be > 0");
   return Status::Ok();
 }
 
@@ -63,18 +64,19 @@ std::string ConstraintListName(const ConstraintOptions& o) {
 }
 
 PseudoMeasurement NhcMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
-                                 const Eigen::Vector3d& lever_b, double std_mps) {
+                                 const Eigen::Vector3d& lever_b, double std_mps,
+                                 const Eigen::Matrix3d& C_vb) {
   const Eigen::Matrix3d C_bn = x.q_nb.conjugate().toRotationMatrix();
-  const Eigen::Vector3d v_axle = C_bn * x.v_n + w_b.cross(lever_b);
+  const Eigen::Vector3d v_axle = C_vb * (C_bn * x.v_n + w_b.cross(lever_b));
   PseudoMeasurement m;
   m.dim = 2;
   m.z.resize(2);
   m.H = MeasJacobian::Zero(2, kErrorStateDim);
   m.R = MeasMatrix::Identity(2, 2) * (std_mps * std_mps);
   const int rows[2] = {0, 2};  // body x (right) and z (up)
-  const Eigen::Matrix3d Hv = C_bn;
-  const Eigen::Matrix3d Hpsi = -C_bn * Skew<double>(x.v_n);
-  const Eigen::Matrix3d Hbg = Skew<double>(lever_b);
+  const Eigen::Matrix3d Hv = C_vb * C_bn;
+  const Eigen::Matrix3d Hpsi = -C_vb * C_bn * Skew<double>(x.v_n);
+  const Eigen::Matrix3d Hbg = C_vb * Skew<double>(lever_b);
   for (int i = 0; i < 2; ++i) {
     m.z(i) = v_axle(rows[i]);
     m.H.block<1, 3>(i, kVel) = Hv.row(rows[i]);
@@ -153,6 +155,44 @@ double StationaryDetector::statistic() const {
 Eigen::Vector3d StationaryDetector::mean_rate() const {
   return f_.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sum_w_ / f_.size());
 }
+
+void MountingEstimator::Add(const Eigen::Vector3d& v_b) {
+  const double s = v_b.norm();
+  if (!(s > 0.0)) return;
+  const Eigen::Vector3d u = v_b / s;
+  sum_u_ += u;
+  const double p = std::atan2(-u.z(), u.y());
+  const double y = std::atan2(-u.x(), std::hypot(u.y(), u.z()));
+  sum_p_ += p;
+  sum_p2_ += p * p;
+  sum_y_ += y;
+  sum_y2_ += y * y;
+  ++n_;
+}
+
+double MountingEstimator::pitch() const {
+  const Eigen::Vector3d u = sum_u_.normalized();
+  return std::atan2(-u.z(), u.y());
+}
+
+double MountingEstimator::yaw() const {
+  const Eigen::Vector3d u = sum_u_.normalized();
+  return std::atan2(-u.x(), std::hypot(u.y(), u.z()));
+}
+
+namespace {
+double StandardError(double sum, double sum2, int n) {
+  if (n < 2) return kNaN;
+  const double mean = sum / n;
+  const double var = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
+  return std::sqrt(var / std::max(1.0, n / 10.0));
+}
+}  // namespace
+
+double MountingEstimator::pitch_std() const { return StandardError(sum_p_, sum_p2_, n_); }
+double MountingEstimator::yaw_std() const { return StandardError(sum_y_, sum_y2_, n_); }
+
+Eigen::Matrix3d MountingEstimator::C_vb() const { return AttitudeToCnb(0.0, pitch(), yaw()); }
 
 double ConstraintStats::stationary_s() const {
   double s = 0.0;

@@ -62,6 +62,15 @@ struct ConstraintOptions {
   double zupt_std_mps = 0.02;               // ZUPT noise [m/s]
   double zupt_max_speed_mps = 1.0;          // the filter's speed must be below this
   double zaru_std_scale = 3.0;              // on the window mean's white-noise sigma
+  // Vehicle frame: C_vb maps body vectors into the vehicle frame (RFU) in
+  // which the NHC holds (identity: the body is the vehicle). With
+  // auto_mounting, the pitch and heading of the body in the vehicle frame
+  // are estimated from the first auto_mounting_s of straight driving above
+  // auto_mounting_min_speed_mps (MountingEstimator), and the NHC starts then.
+  Eigen::Matrix3d C_vb = Eigen::Matrix3d::Identity();
+  bool auto_mounting = false;
+  double auto_mounting_s = 120.0;
+  double auto_mounting_min_speed_mps = 5.0;
   bool any() const { return nhc || zupt || zaru; }
   Status Validate() const;
 };
@@ -80,7 +89,8 @@ struct PseudoMeasurement {
 };
 
 PseudoMeasurement NhcMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
-                                 const Eigen::Vector3d& lever_b, double std_mps);
+                                 const Eigen::Vector3d& lever_b, double std_mps,
+                                 const Eigen::Matrix3d& C_vb = Eigen::Matrix3d::Identity());
 PseudoMeasurement ZuptMeasurement(const NavState<double>& x, double std_mps);
 PseudoMeasurement ZaruMeasurement(const NavState<double>& x, const Eigen::Vector3d& mean_rate_b,
                                   double std_radps);
@@ -114,7 +124,37 @@ class StationaryDetector {
   Eigen::Vector3d sum_f_ = Eigen::Vector3d::Zero(), sum_w_ = Eigen::Vector3d::Zero();
 };
 
+// The body's pitch and heading in the vehicle frame from the direction of
+// the body-frame velocity u = C_bn v_n / |v_n| while driving straight: with
+// C_vb = AttitudeToCnb(0, pitch, yaw) (the --mounting_rpy_deg convention,
+// core/sensor_setup.h) the vehicle's forward axis in body axes is
+//   u = (-sin yaw, cos yaw cos pitch, -cos yaw sin pitch),
+// so yaw = atan2(-u_x, |(u_y, u_z)|), pitch = atan2(-u_z, u_y), from the
+// mean of the samples' u. Roll about the forward axis leaves u unchanged
+// and is not observable this way (0). The standard errors are the samples'
+// scatter over sqrt(N / 10) (consecutive 1 s samples are correlated through
+// the filter's attitude error).
+class MountingEstimator {
+ public:
+  void Add(const Eigen::Vector3d& v_b);
+  int samples() const { return n_; }
+  double pitch() const;
+  double yaw() const;
+  double pitch_std() const;
+  double yaw_std() const;
+  Eigen::Matrix3d C_vb() const;
+
+ private:
+  int n_ = 0;
+  Eigen::Vector3d sum_u_ = Eigen::Vector3d::Zero();
+  double sum_p_ = 0.0, sum_p2_ = 0.0, sum_y_ = 0.0, sum_y2_ = 0.0;
+};
+
 struct ConstraintStats {
+  // Automatic mounting (auto_mounting): estimated when mounting_t > 0.
+  double mounting_t = 0.0;
+  double mounting_pitch = 0.0, mounting_yaw = 0.0;  // [rad]
+  double mounting_pitch_std = 0.0, mounting_yaw_std = 0.0;
   int64_t nhc_updates = 0, nhc_rejected = 0;
   int64_t zupt_updates = 0, zupt_rejected = 0;
   int64_t zaru_updates = 0, zaru_rejected = 0;

@@ -97,6 +97,8 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.constraints.zupt_std_mps = c.constraints.zupt_std_mps;
   o.constraints.zupt_max_speed_mps = c.constraints.zupt_max_speed_mps;
   o.constraints.zaru_std_scale = c.constraints.zaru_std_scale;
+  o.constraints.auto_mounting = c.constraints.auto_mounting;
+  o.constraints.auto_mounting_s = c.constraints.auto_mounting_s;
   BRIDGENAV_RETURN_IF_ERROR(o.constraints.Validate());
   o.output_interval_s = c.output.rate_hz > 0.0 ? 1.0 / c.output.rate_hz : 0.0;
   return o;
@@ -111,7 +113,8 @@ namespace {
 class ConstraintRunner {
  public:
   ConstraintRunner(const NavigationOptions& o, InsGnssFilter* f, ConstraintStats* stats)
-      : c_(o.constraints), noise_(o.filter.noise), filter_(f), stats_(stats) {}
+      : c_(o.constraints), noise_(o.filter.noise), filter_(f), stats_(stats),
+        C_vb_(o.constraints.C_vb), mounting_pending_(o.constraints.auto_mounting) {}
 
   Status Step() {
     if (!c_.any()) return Status::Ok();
@@ -146,10 +149,31 @@ class ConstraintRunner {
       }
     }
     if (c_.nhc && t >= next_nhc_) {
-      Count(filter_->UpdatePseudo(NhcMeasurement(filter_->state(), filter_->body_rate(),
-                                                 c_.nhc_lever_arm_b_m, c_.nhc_std_mps)),
-            &stats_->nhc_updates, &stats_->nhc_rejected);
       next_nhc_ = t + c_.nhc_interval_s - 1e-9;
+      if (mounting_pending_) {
+        // Straight driving above the speed: one sample of the forward axis.
+        // The filter's own attitude error goes straight into the estimate
+        // (the tilt absorbs accelerometer bias; the heading needs manoeuvres
+        // to converge): docs/constraints.md.
+        const Eigen::Vector3d w = filter_->body_rate();
+        if (x.v_n.norm() > c_.auto_mounting_min_speed_mps && w.norm() < 0.02) {
+          mounting_.Add(x.q_nb.conjugate() * x.v_n);
+        }
+        if (mounting_.samples() * c_.nhc_interval_s >= c_.auto_mounting_s) {
+          C_vb_ = mounting_.C_vb();
+          mounting_pending_ = false;
+          stats_->mounting_t = t;
+          stats_->mounting_pitch = mounting_.pitch();
+          stats_->mounting_yaw = mounting_.yaw();
+          stats_->mounting_pitch_std = mounting_.pitch_std();
+          stats_->mounting_yaw_std = mounting_.yaw_std();
+        }
+      } else {
+        Count(filter_->UpdatePseudo(NhcMeasurement(filter_->state(), filter_->body_rate(),
+                                                   c_.nhc_lever_arm_b_m, c_.nhc_std_mps,
+                                                   C_vb_)),
+              &stats_->nhc_updates, &stats_->nhc_rejected);
+      }
     }
     t_prev_ = t;
     return Status::Ok();
@@ -174,6 +198,9 @@ class ConstraintRunner {
   bool still_ = false;
   double still_from_ = 0.0, t_prev_ = 0.0, last_end_ = -1e300;
   double next_nhc_ = -1e300, next_zupt_ = -1e300, next_zaru_ = -1e300;
+  Eigen::Matrix3d C_vb_;
+  bool mounting_pending_;
+  MountingEstimator mounting_;
 };
 
 }  // namespace

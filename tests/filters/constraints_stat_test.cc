@@ -144,5 +144,55 @@ TEST_F(DowntownConstraintsTest, ZaruMakesTheVerticalGyroBiasConverge) {
   EXPECT_LT(std::abs(with.bgz - truth), 3.0 * with.bgz_std);
 }
 
+// Automatic mounting: the freeway drive's IMU turned by a known mounting
+// (pitch 2 deg, heading 3 deg of the sensor in the vehicle frame, the
+// --mounting_rpy_deg convention), run without telling the filter. Issue
+// 11's target is 0.3 deg after two minutes of driving; NOT met. Measured:
+// pitch 2.41 +- 0.16 deg, heading 1.48 +- 0.33 deg after 217 s (120 s of
+// straight driving above 5 m/s). The estimate inherits the filter's own
+// attitude error: the static leveling puts the forward accelerometer bias
+// (23 mg in this seed, 1.3 deg) into the pitch, and the heading initialised
+// from the GNSS course is 3 deg off until manoeuvres correct it. The
+// limits guard the function (a sign or axis error gives -2 / -3 deg or
+// swaps them): within 0.6 deg in pitch and 2 deg in heading.
+TEST(AutoMountingTest, RecoversPitchAndHeadingMisalignment) {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
+  const sim::SimulationResult r = sim::RunSimulation(sim::FreewayScenario(), imu, gnss, 1);
+  const double pitch = 2.0 * M_PI / 180.0, yaw = 3.0 * M_PI / 180.0;
+  const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, pitch, yaw);  // sensor -> vehicle body
+  std::vector<ImuSample> turned = r.imu;
+  for (ImuSample& s : turned) {
+    s.dtheta = C_bs.transpose() * s.dtheta;
+    s.dvel = C_bs.transpose() * s.dvel;
+  }
+  RunConfig c;
+  c.filter.solution = Solution::kFs;
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  c.constraints.enabled = "nhc";
+  c.constraints.auto_mounting = true;
+  NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
+  const Eigen::Vector3d lever_s = C_bs.transpose() * gnss.lever_arm_b_m;
+  o.filter.lever_arm_b_m = lever_s;
+  o.init.method = InitMethod::kStatic;
+  o.init.lever_arm_b_m = lever_s;
+  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
+  o.output_interval_s = 1.0;
+  VectorImuSource src(turned);
+  const NavigationSummary s =
+      RunNavigation(o, &src, r.gnss.data.samples, nullptr, [](const TrajectoryPoint&) {
+        return Status::Ok();
+      }).value();
+  const ConstraintStats& m = s.constraints;
+  ASSERT_GT(m.mounting_t, 0.0);
+  std::printf("auto mounting after %.0f s: pitch %.3f +- %.3f deg (truth 2), heading %.3f +- "
+              "%.3f deg (truth 3); NHC updates %lld\n",
+              m.mounting_t - s.t_start, m.mounting_pitch * 180.0 / M_PI,
+              m.mounting_pitch_std * 180.0 / M_PI, m.mounting_yaw * 180.0 / M_PI,
+              m.mounting_yaw_std * 180.0 / M_PI, static_cast<long long>(m.nhc_updates));
+  EXPECT_NEAR(m.mounting_pitch, pitch, 0.6 * M_PI / 180.0);
+  EXPECT_NEAR(m.mounting_yaw, yaw, 2.0 * M_PI / 180.0);
+}
+
 }  // namespace
 }  // namespace bridgenav::filters

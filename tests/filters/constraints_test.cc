@@ -54,6 +54,28 @@ TEST(ConstraintsTest, NhcJacobianWithLeverArm) {
   });
 }
 
+TEST(ConstraintsTest, NhcJacobianInAMisalignedVehicleFrame) {
+  const Eigen::Vector3d w_raw(0.02, -0.05, 0.3);
+  const Eigen::Vector3d lever(0.1, -1.4, -0.3);
+  const Eigen::Matrix3d C_vb = AttitudeToCnb(0.01, 0.035, 0.052);
+  ExpectJacobianMatches(TestState(), [&](const NavState<double>& s) {
+    return NhcMeasurement(s, w_raw - s.bg, lever, 0.1, C_vb);
+  });
+}
+
+// The mounting estimate from samples of the body-frame velocity of a
+// vehicle whose body is pitched 2 deg and turned 3 deg (AttitudeToCnb
+// convention): exact without noise.
+TEST(ConstraintsTest, MountingEstimatorInvertsTheConvention) {
+  const Eigen::Matrix3d C_vb = AttitudeToCnb(0.0, 2.0 * M_PI / 180.0, 3.0 * M_PI / 180.0);
+  MountingEstimator m;
+  for (double s : {5.0, 12.0, 30.0}) m.Add(C_vb.transpose() * Eigen::Vector3d(0.0, s, 0.0));
+  EXPECT_NEAR(m.pitch(), 2.0 * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(m.yaw(), 3.0 * M_PI / 180.0, 1e-12);
+  EXPECT_LT((m.C_vb() - C_vb).norm(), 1e-12);
+  EXPECT_NEAR(m.pitch_std(), 0.0, 1e-9);
+}
+
 TEST(ConstraintsTest, NhcIsZeroForAVehicleMovingAlongItsForwardAxis) {
   NavState<double> x = TestState();
   x.v_n = x.q_nb * Eigen::Vector3d(0.0, 17.0, 0.0);  // forward in RFU
