@@ -45,7 +45,8 @@ for t in "${targets[@]}"; do
   "$bin" -max_total_time="$SECONDS_PER_TARGET" "${runs_flag[@]}" -timeout=10 -rss_limit_mb=2048 \
     -max_len=8192 -print_final_stats=1 -artifact_prefix="$art/" "$work" "$seeds" > "$log" 2>&1 || rc=$?
   end=$(date +%s.%N)
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  # -a: a log can hold binary bytes (inputs echoed by the fuzzer).
+  execs=$(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   result=ok
   # slow-unit-* files are inputs that took > 10 s once (on a loaded machine, a
   # stall); a real hang is a timeout-* artifact and a non-zero exit.
