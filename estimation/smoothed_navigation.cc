@@ -284,7 +284,9 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.num_threads = c.smoother.num_threads;
   s.max_relinearizations = c.smoother.max_relinearizations;
   s.relinearize_scale = c.smoother.relinearize_scale;
-  if (nav.constraints.nhc) {
+  // The NHC factor holds in the body frame: with an automatically estimated
+  // mounting (known only inside the filter run) it is left out.
+  if (nav.constraints.nhc && !nav.constraints.auto_mounting) {
     s.nhc_std_mps = nav.constraints.nhc_std_mps;
     s.nhc_lever_arm_b_m = nav.constraints.nhc_lever_arm_b_m;
   }
