@@ -309,9 +309,7 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
       for (int j = 0; j < t.rows; ++j) m.R(t.row[i], t.row[j]) += cov(i, j);
     }
   }
-  MeasJacobianN<kAugStateDim> H21 = MeasJacobianN<kAugStateDim>::Zero(m.dim, kAugStateDim);
-  H21.leftCols<kErrorStateDim>() = m.H;
-  H21.middleCols<6>(kTurnOnBg) = m.H.middleCols<6>(kBg);
+  MeasJacobianN<kAugStateDim> H21 = AugmentJacobian(m.H);
   for (int i = 0; i < 3; ++i) H21(i, kGnssErr + i) = -s_gnss[i];
   UpdateReport report;
   report.dim = m.dim;
@@ -364,12 +362,7 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
     VLOG(1) << "GNSS at " << g.t << " rejected: NIS " << report.nis << " > " << report.gate;
     return report;
   }
-  const AugState dx = KalmanUpdate(m.z, H21, m.R, report.S, &P_);
-  UpdateTotalCovariance();
-  propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
-  offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
-  gnss_err_ -= dx.segment<3>(kGnssErr);
-  interval_start_ = propagator_.state();
+  CorrectWith(m.z, H21, m.R, report.S);
   report.accepted = true;
   t_last_accepted_ = g.t;
   ++stats_.updates;
@@ -377,11 +370,26 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   return report;
 }
 
+MeasJacobianN<kAugStateDim> InsGnssFilter::AugmentJacobian(const MeasJacobian& H) {
+  MeasJacobianN<kAugStateDim> H21 = MeasJacobianN<kAugStateDim>::Zero(H.rows(), kAugStateDim);
+  H21.leftCols<kErrorStateDim>() = H;
+  H21.middleCols<6>(kTurnOnBg) = H.middleCols<6>(kBg);
+  return H21;
+}
+
+void InsGnssFilter::CorrectWith(const MeasVector& z, const MeasJacobianN<kAugStateDim>& H,
+                                const MeasMatrix& R, const MeasMatrix& S) {
+  const AugState dx = KalmanUpdate(z, H, R, S, &P_);
+  UpdateTotalCovariance();
+  propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
+  offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
+  gnss_err_ -= dx.segment<3>(kGnssErr);
+  interval_start_ = propagator_.state();
+}
+
 UpdateReport InsGnssFilter::UpdatePseudo(const PseudoMeasurement& m) {
   FlushCovariance();
-  MeasJacobianN<kAugStateDim> H21 = MeasJacobianN<kAugStateDim>::Zero(m.dim, kAugStateDim);
-  H21.leftCols<kErrorStateDim>() = m.H;
-  H21.middleCols<6>(kTurnOnBg) = m.H.middleCols<6>(kBg);
+  const MeasJacobianN<kAugStateDim> H21 = AugmentJacobian(m.H);
   UpdateReport report;
   report.dim = m.dim;
   report.z = m.z;
@@ -389,12 +397,7 @@ UpdateReport InsGnssFilter::UpdatePseudo(const PseudoMeasurement& m) {
   report.nis = m.z.dot(report.S.ldlt().solve(m.z));
   report.gate = gate_[m.dim];
   if (!(report.nis <= report.gate)) return report;
-  const AugState dx = KalmanUpdate(m.z, H21, m.R, report.S, &P_);
-  UpdateTotalCovariance();
-  propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
-  offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
-  gnss_err_ -= dx.segment<3>(kGnssErr);
-  interval_start_ = propagator_.state();
+  CorrectWith(m.z, H21, m.R, report.S);
   report.accepted = true;
   return report;
 }

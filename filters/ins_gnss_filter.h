@@ -237,6 +237,13 @@ class InsGnssFilter {
     Eigen::Vector3d bg_, ba_;
   };
   void ResetFromFix(const GnssSample& g, const GnssMeasurement& m);
+  // H over the augmented state from H over the 15 error states: the turn-on
+  // constants enter like the biases (GNSS error-state columns zero).
+  static MeasJacobianN<kAugStateDim> AugmentJacobian(const MeasJacobian& H);
+  // The Kalman update of P_ and the closed-loop feedback of its estimate
+  // into the mechanization, the turn-on constants and the GNSS error states.
+  void CorrectWith(const MeasVector& z, const MeasJacobianN<kAugStateDim>& H,
+                   const MeasMatrix& R, const MeasMatrix& S);
 
   InsGnssFilterOptions options_;
   OffsetSource offset_source_;
