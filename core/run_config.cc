@@ -512,16 +512,12 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.smoother.log_beta_prior_sd, "smoother", "log_beta_prior_sd");
   k.Positive(c.smoother.log_sigma_prior_sd, "smoother", "log_sigma_prior_sd");
   k.NonNegative(c.smoother.ar_weight, "smoother", "ar_weight");
-  if (c.constraints.enabled != "none") {
-    std::stringstream list(c.constraints.enabled);
-    std::string item;
-    bool any = false;
-    while (std::getline(list, item, ',')) {
-      any = true;
-      k.Require(item == "nhc" || item == "zupt" || item == "zaru", "constraints", "enabled",
-                "unknown constraint '" + item + "' (nhc, zupt, zaru, comma separated, or none)");
-    }
-    k.Require(any, "constraints", "enabled", "empty (give none or nhc,zupt,zaru)");
+  {
+    k.Require(!c.constraints.enabled.empty(), "constraints", "enabled",
+              "empty (give none or nhc,zupt,zaru)");
+    bool nhc, zupt, zaru;
+    const Status s = ParseConstraintNames(c.constraints.enabled, &nhc, &zupt, &zaru);
+    k.Require(s.ok(), "constraints", "enabled", s.message());
   }
   k.Positive(c.constraints.nhc_interval_s, "constraints", "nhc_interval_s");
   k.Positive(c.constraints.nhc_std_mps, "constraints", "nhc_std_mps");
@@ -564,6 +560,26 @@ Status RunConfig::Validate() const {
                               const std::string& what) {
     return FieldError(section + "." + key, what);
   });
+}
+
+Status ParseConstraintNames(const std::string& list, bool* nhc, bool* zupt, bool* zaru) {
+  *nhc = *zupt = *zaru = false;
+  if (list == "none" || list.empty()) return Status::Ok();
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item == "nhc") {
+      *nhc = true;
+    } else if (item == "zupt") {
+      *zupt = true;
+    } else if (item == "zaru") {
+      *zaru = true;
+    } else {
+      return Status::Error("unknown constraint '" + item +
+                           "' (nhc, zupt, zaru, comma separated, or none)");
+    }
+  }
+  return Status::Ok();
 }
 
 bool operator==(const RunConfig& a, const RunConfig& b) {

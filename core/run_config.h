@@ -297,6 +297,11 @@ struct RunConfig {
   Status Validate() const;
 };
 
+// The constraints.enabled list: "none" (or empty) or any of nhc, zupt,
+// zaru, comma separated. An error names the unknown item (no field prefix:
+// the callers add theirs).
+Status ParseConstraintNames(const std::string& list, bool* nhc, bool* zupt, bool* zaru);
+
 bool operator==(const RunConfig& a, const RunConfig& b);
 inline bool operator!=(const RunConfig& a, const RunConfig& b) { return !(a == b); }
 

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "core/earth.h"
 #include "core/rotation.h"
+#include "core/run_config.h"
 #include "core/types.h"
 #include "filters/chi_square.h"
 
@@ -31,23 +31,8 @@ Status ConstraintOptions::Validate() const {
 }
 
 Status ParseConstraintList(const std::string& list, ConstraintOptions* o) {
-  o->nhc = o->zupt = o->zaru = false;
-  if (list == "none" || list.empty()) return Status::Ok();
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item == "nhc") {
-      o->nhc = true;
-    } else if (item == "zupt") {
-      o->zupt = true;
-    } else if (item == "zaru") {
-      o->zaru = true;
-    } else {
-      return Status::Error("constraints: unknown constraint '" + item +
-                           "' (nhc, zupt, zaru, comma separated, or none)");
-    }
-  }
-  return Status::Ok();
+  const Status s = ParseConstraintNames(list, &o->nhc, &o->zupt, &o->zaru);
+  return s.ok() ? s : Status::Error("constraints: " + s.message());
 }
 
 std::string ConstraintListName(const ConstraintOptions& o) {
