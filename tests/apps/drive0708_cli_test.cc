@@ -16,8 +16,6 @@ namespace {
 using bridgenav::testing::CliResult;
 using bridgenav::testing::RunCli;
 
-class Drive0708CliTest : public bridgenav::testing::TempDirTest {};
-
 // Per-outage horizontal RMSE rows ("| k | start | dur | rmse_h | ...") and
 // the "outside" row of evaluate's Markdown table.
 void ParseTable(const std::string& md, std::vector<double>* rmse, double* outside) {
@@ -38,6 +36,48 @@ void ParseTable(const std::string& md, std::vector<double>* rmse, double* outsid
   }
 }
 
+// One protocol-v1 run (scripts/drive0708_protocol_v1.sh: its configuration
+// and noise model, `flags` added) scored by `evaluate` at the antenna.
+struct Scored {
+  std::string run_output;
+  std::vector<double> rmse;  // per outage
+  double outside = -1.0;
+  double mean() const {
+    double m = 0.0;
+    for (double v : rmse) m += v / rmse.size();
+    return m;
+  }
+};
+
+class Drive0708CliTest : public bridgenav::testing::TempDirTest {
+ protected:
+  void SetUp() override {
+    bridgenav::testing::TempDirTest::SetUp();
+    if (!std::filesystem::exists(data_ + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
+      GTEST_SKIP() << "shared data absent: " << data_;
+    }
+  }
+  // Fails the test (ASSERT) on a non-zero exit or a table without 8 outages.
+  void RunAndScore(const std::string& name, const std::string& flags, Scored* out) {
+    const std::string src = BRIDGENAV_SOURCE_DIR;
+    const std::string nav = Path(name + ".csv");
+    CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
+                         " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
+                         " --imu " + data_ + "/imu_1934.csv --gnss " + data_ +
+                         "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + nav + " " + flags +
+                         " --minloglevel=1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    out->run_output = r.output;
+    r = RunCli("evaluate --solution " + nav + " --reference " + data_ +
+               "/gnss_1934_sf.pos --outages " + data_ +
+               "/protocol_v1/outages.yaml --lever_arm_m -0.05,0,0 --minloglevel=1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    ParseTable(r.output, &out->rmse, &out->outside);
+    ASSERT_EQ(out->rmse.size(), 8u) << r.output;
+  }
+  const std::string data_ = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
+};
+
 // Target of issue 7: mean outage RMSE at most 9.5 m (the best causal public
 // anchor on this protocol, rtklibexplorer GNSS_IMU causal, is 9.52 m; KF-GINS
 // with the measured noise 17.3 m). Measured with the bundled configuration
@@ -48,30 +88,11 @@ class Drive0708SolutionTest : public Drive0708CliTest,
                               public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(Drive0708SolutionTest, ProtocolV1MeanOutageRmseBelowTarget) {
-  const std::string d = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
-  if (!std::filesystem::exists(d + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
-    GTEST_SKIP() << "shared data absent: " << d;
-  }
-  const std::string src = BRIDGENAV_SOURCE_DIR;
-  CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
-                       " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
-                       " --imu " + d + "/imu_1934.csv --gnss " + d +
-                       "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + Path("nav.csv") +
-                       " --solution " + GetParam() + " --minloglevel=1");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = RunCli("evaluate --solution " + Path("nav.csv") + " --reference " + d +
-             "/gnss_1934_sf.pos --outages " + d +
-             "/protocol_v1/outages.yaml --lever_arm_m -0.05,0,0 --minloglevel=1");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::vector<double> rmse;
-  double outside = -1.0;
-  ParseTable(r.output, &rmse, &outside);
-  ASSERT_EQ(rmse.size(), 8u) << r.output;
-  double mean = 0.0;
-  for (double v : rmse) mean += v / rmse.size();
-  EXPECT_LT(mean, 9.5) << r.output;
-  EXPECT_GT(outside, 0.0);
-  EXPECT_LT(outside, 2.0) << r.output;
+  Scored r;
+  ASSERT_NO_FATAL_FAILURE(RunAndScore("nav", std::string("--solution ") + GetParam(), &r));
+  EXPECT_LT(r.mean(), 9.5) << r.run_output;
+  EXPECT_GT(r.outside, 0.0);
+  EXPECT_LT(r.outside, 2.0);
 }
 
 // Issue 9 on the same protocol: the outage smoother after fs. Target: mean
@@ -82,39 +103,16 @@ TEST_P(Drive0708SolutionTest, ProtocolV1MeanOutageRmseBelowTarget) {
 // 1.66 m against 3.30 m; 8 windows, none kept the filter's segment. Limits:
 // the target; every outage below the filter's; 2 m outside (as above).
 TEST_F(Drive0708CliTest, OutageSmootherProtocolV1BelowTargetAndTheFilter) {
-  const std::string d = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
-  if (!std::filesystem::exists(d + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
-    GTEST_SKIP() << "shared data absent: " << d;
-  }
-  const std::string src = BRIDGENAV_SOURCE_DIR;
-  std::vector<double> rmse[2];
-  double outside[2] = {-1.0, -1.0};
-  const char* backends[2] = {"filter", "outage-smoother"};
-  for (int b = 0; b < 2; ++b) {
-    const std::string nav = Path(std::string(backends[b]) + ".csv");
-    CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
-                         " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
-                         " --imu " + d + "/imu_1934.csv --gnss " + d +
-                         "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + nav +
-                         " --backend " + backends[b] + " --minloglevel=1");
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    if (b == 1) {
-      EXPECT_NE(r.output.find("8 window(s), 8 smoothed, 0 kept"), std::string::npos) << r.output;
-    }
-    r = RunCli("evaluate --solution " + nav + " --reference " + d +
-               "/gnss_1934_sf.pos --outages " + d +
-               "/protocol_v1/outages.yaml --lever_arm_m -0.05,0,0 --minloglevel=1");
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    ParseTable(r.output, &rmse[b], &outside[b]);
-    ASSERT_EQ(rmse[b].size(), 8u) << r.output;
-  }
-  double mean = 0.0;
+  Scored filter, smoother;
+  ASSERT_NO_FATAL_FAILURE(RunAndScore("filter", "--backend filter", &filter));
+  ASSERT_NO_FATAL_FAILURE(RunAndScore("smoother", "--backend outage-smoother", &smoother));
+  EXPECT_NE(smoother.run_output.find("8 window(s), 8 smoothed, 0 kept"), std::string::npos)
+      << smoother.run_output;
   for (size_t k = 0; k < 8; ++k) {
-    mean += rmse[1][k] / 8.0;
-    EXPECT_LT(rmse[1][k], rmse[0][k]) << "outage " << k + 1;
+    EXPECT_LT(smoother.rmse[k], filter.rmse[k]) << "outage " << k + 1;
   }
-  EXPECT_LT(mean, 2.5);
-  EXPECT_LT(outside[1], 2.0);
+  EXPECT_LT(smoother.mean(), 2.5);
+  EXPECT_LT(smoother.outside, 2.0);
 }
 
 // Issue 11 on the same protocol: fs with nhc,zupt,zaru (docs/constraints.md).
@@ -122,30 +120,12 @@ TEST_F(Drive0708CliTest, OutageSmootherProtocolV1BelowTargetAndTheFilter) {
 // unconstrained 7.53 m), 8 stationary intervals, 35.6 s at rest. Limits: the
 // target, and 2 m outside the outages as for the filter.
 TEST_F(Drive0708CliTest, ConstrainedFilterProtocolV1BelowTarget) {
-  const std::string d = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
-  if (!std::filesystem::exists(d + "/protocol_v1/gnss_1hz_noisy_outages.pos")) {
-    GTEST_SKIP() << "shared data absent: " << d;
-  }
-  const std::string src = BRIDGENAV_SOURCE_DIR;
-  CliResult r = RunCli("run --run_config " + src + "/data/config/drive0708_protocol_v1.yaml" +
-                       " --noise_model " + src + "/data/noise_models/drive0708_effective.yaml" +
-                       " --imu " + d + "/imu_1934.csv --gnss " + d +
-                       "/protocol_v1/gnss_1hz_noisy_outages.pos --out " + Path("nav.csv") +
-                       " --constraints nhc,zupt,zaru --minloglevel=1");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("constraints nhc,zupt,zaru: NHC"), std::string::npos) << r.output;
-  r = RunCli("evaluate --solution " + Path("nav.csv") + " --reference " + d +
-             "/gnss_1934_sf.pos --outages " + d +
-             "/protocol_v1/outages.yaml --lever_arm_m -0.05,0,0 --minloglevel=1");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::vector<double> rmse;
-  double outside = -1.0;
-  ParseTable(r.output, &rmse, &outside);
-  ASSERT_EQ(rmse.size(), 8u) << r.output;
-  double mean = 0.0;
-  for (double v : rmse) mean += v / rmse.size();
-  EXPECT_LT(mean, 7.5) << r.output;
-  EXPECT_LT(outside, 2.0) << r.output;
+  Scored r;
+  ASSERT_NO_FATAL_FAILURE(RunAndScore("nav", "--constraints nhc,zupt,zaru", &r));
+  EXPECT_NE(r.run_output.find("constraints nhc,zupt,zaru: NHC"), std::string::npos)
+      << r.run_output;
+  EXPECT_LT(r.mean(), 7.5) << r.run_output;
+  EXPECT_LT(r.outside, 2.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Solutions, Drive0708SolutionTest, ::testing::Values("fs", "ekf-rw"),
