@@ -120,46 +120,32 @@ const std::vector<SolutionSpec>& AllSolutions() {
     truth("ekf-true", "EKF(true)", Solution::kEkf);
     truth("ekf-rw-true", "EKF-RW(true)", Solution::kEkfRw);
     truth("fs-true", "FS(true)", Solution::kFs);
-    // Smoother rows: copies of filter rows with another backend.
-    auto with_backend = [&v](const std::string& id, Backend b) {
+    // Derived rows: copies of a filter row with the land-vehicle constraints
+    // ("+nhc+zupt+zaru") and/or another backend ("+smoother", "+full").
+    auto derive = [&v](const std::string& id, Backend b, bool constrained) {
       for (size_t k = 0; k < v.size(); ++k) {
         if (v[k].id != id) continue;
         SolutionSpec s = v[k];
-        const bool full = b == Backend::kFullSmoother;
-        s.id += full ? "+full" : "+smoother";
-        s.name += full ? "+full" : "+smoother";
+        std::string suffix = constrained ? "+nhc+zupt+zaru" : "";
+        if (constrained) s.constraints = "nhc,zupt,zaru";
+        if (b == Backend::kOutageSmoother) suffix += "+smoother";
+        if (b == Backend::kFullSmoother) suffix += "+full";
+        s.id += suffix;
+        s.name += suffix;
         s.backend = b;
         v.push_back(s);
         return;
       }
     };
     for (const char* id : {"fs-burg6", "fs-ml", "fs-true", "soekf-gm-true", "ekf-rw-true"}) {
-      with_backend(id, Backend::kOutageSmoother);
+      derive(id, Backend::kOutageSmoother, false);
     }
-    for (const char* id : {"fs-ml", "fs-true"}) with_backend(id, Backend::kFullSmoother);
-    // Constrained rows (issue 11): the filter with NHC, ZUPT and ZARU; the
-    // paper's rows above stay unconstrained.
-    auto constrained = [&v](const std::string& id, Backend b) {
-      for (size_t k = 0; k < v.size(); ++k) {
-        if (v[k].id != id) continue;
-        SolutionSpec s = v[k];
-        s.id += "+nhc+zupt+zaru";
-        s.name += "+nhc+zupt+zaru";
-        s.constraints = "nhc,zupt,zaru";
-        if (b == Backend::kOutageSmoother) {
-          s.id += "+smoother";
-          s.name += "+smoother";
-        }
-        s.backend = b;
-        v.push_back(s);
-        return;
-      }
-    };
-    constrained("fs-ml", Backend::kFilter);
-    constrained("fs-true", Backend::kFilter);
-    constrained("ekf-rw-true", Backend::kFilter);
-    constrained("fs-ml", Backend::kOutageSmoother);
-    constrained("fs-true", Backend::kOutageSmoother);
+    for (const char* id : {"fs-ml", "fs-true"}) derive(id, Backend::kFullSmoother, false);
+    // Constrained rows (issue 11); the paper's rows above stay unconstrained.
+    for (const char* id : {"fs-ml", "fs-true", "ekf-rw-true"}) {
+      derive(id, Backend::kFilter, true);
+    }
+    for (const char* id : {"fs-ml", "fs-true"}) derive(id, Backend::kOutageSmoother, true);
     return v;
   }();
   return kAll;
