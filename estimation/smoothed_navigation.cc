@@ -11,6 +11,17 @@
 namespace bridgenav::estimation {
 namespace {
 
+// A callback that runs the caller's `first` (if any), then `then`: the
+// backends add their bookkeeping to the navigation callbacks the caller set.
+template <typename Arg, typename Then>
+std::function<Status(const Arg&)> After(std::function<Status(const Arg&)> first, Then then) {
+  if (!first) return then;
+  return [first = std::move(first), then = std::move(then)](const Arg& a) -> Status {
+    BRIDGENAV_RETURN_IF_ERROR(first(a));
+    return then(a);
+  };
+}
+
 // Records every IMU sample the filter reads (the window's data).
 class RecordingImuSource final : public ImuSource {
  public:
@@ -174,18 +185,14 @@ StatusOr<SmoothedNavigationSummary> RunOutageSmoother(
   };
 
   filters::NavigationOptions nav = o.nav;
-  const auto user_start = nav.on_start;
-  nav.on_start = [&](const filters::InsGnssFilter& f) -> Status {
-    if (user_start) BRIDGENAV_RETURN_IF_ERROR(user_start(f));
+  nav.on_start = After(nav.on_start, [&](const filters::InsGnssFilter& f) -> Status {
     // The initial state anchors a window over an outage that starts before
     // the first GNSS update (drive_0708 outage 1).
     epochs.push_back(MakeStartEpoch(f));
     t_last_fix = f.state().t;
     return Status::Ok();
-  };
-  const auto user_epoch = nav.on_gnss_epoch;
-  nav.on_gnss_epoch = [&](const filters::GnssEpochRecord& r) -> Status {
-    if (user_epoch) BRIDGENAV_RETURN_IF_ERROR(user_epoch(r));
+  });
+  nav.on_gnss_epoch = After(nav.on_gnss_epoch, [&](const filters::GnssEpochRecord& r) -> Status {
     const double t = r.sample->t;
     if (t - t_last_fix > o.min_outage_s && t_last_fix > -1e299) {
       if (!window_active) {
@@ -199,7 +206,7 @@ StatusOr<SmoothedNavigationSummary> RunOutageSmoother(
     while (!epochs.empty() && epochs.front().fix.t < keep_from()) epochs.pop_front();
     recorder.TrimBefore(keep_from());
     return Status::Ok();
-  };
+  });
   auto on_point = [&](const TrajectoryPoint& p) -> Status {
     queue.push_back(p);
     if (window_active && p.state.t >= win_t_end - 1e-9) {
@@ -224,18 +231,14 @@ StatusOr<SmoothedNavigationSummary> RunFullSmoother(
   std::deque<FilterEpoch> epochs;
   std::vector<TrajectoryPoint> points;
   filters::NavigationOptions nav = o.nav;
-  const auto user_start = nav.on_start;
-  nav.on_start = [&](const filters::InsGnssFilter& f) -> Status {
-    if (user_start) BRIDGENAV_RETURN_IF_ERROR(user_start(f));
+  nav.on_start = After(nav.on_start, [&](const filters::InsGnssFilter& f) -> Status {
     epochs.push_back(MakeStartEpoch(f));  // the drive from the initial state on
     return Status::Ok();
-  };
-  const auto user_epoch = nav.on_gnss_epoch;
-  nav.on_gnss_epoch = [&](const filters::GnssEpochRecord& r) -> Status {
-    if (user_epoch) BRIDGENAV_RETURN_IF_ERROR(user_epoch(r));
+  });
+  nav.on_gnss_epoch = After(nav.on_gnss_epoch, [&](const filters::GnssEpochRecord& r) -> Status {
     epochs.push_back(MakeFilterEpoch(r, o.smoother));
     return Status::Ok();
-  };
+  });
   BRIDGENAV_ASSIGN_OR_RETURN(
       summary.nav, filters::RunNavigation(nav, &recorder, gnss, reference,
                                           [&](const TrajectoryPoint& p) -> Status {
