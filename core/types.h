@@ -69,6 +69,16 @@ struct GnssData {
   std::vector<GnssSample> samples;
 };
 
+// One odometer / wheel-speed measurement (docs/formats.md, `odometer.csv`):
+// the vehicle's forward speed at the measuring wheel, averaged over the
+// interval since the previous sample (a tick count differenced over the
+// interval gives exactly that), signed (negative when reversing).
+struct OdometerSample {
+  double t = 0.0;          // GPS time at the END of the averaging interval [s]
+  double speed_mps = 0.0;  // forward speed [m/s]
+  double std_mps = kNaN;   // 1-sigma, NaN = unknown (the filter's configured value)
+};
+
 // Which estimator produced a trajectory epoch: one byte per epoch instead of
 // a string (a 2 h drive at 200 Hz has 1.44 M epochs). The names are those of
 // the `source` column of the trajectory CSV (docs/formats.md).
