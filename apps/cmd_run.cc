@@ -54,8 +54,11 @@ DEFINE_string(backend, "",
               "outage) | full-smoother (offline, the whole drive) [smoother.backend]");
 
 DEFINE_string(constraints, "",
-              "Land-vehicle constraints: nhc,zupt,zaru (any subset) | none (the default; "
+              "Land-vehicle constraints: nhc,zupt,zaru,odo (any subset) | none (the default; "
               "docs/constraints.md) [constraints.enabled]");
+DEFINE_string(odometer, "",
+              "Odometer / wheel-speed CSV (docs/formats.md, odometer.csv), for the odo "
+              "constraint [constraints.odometer_file]");
 
 namespace bridgenav::apps {
 namespace {

@@ -262,6 +262,13 @@ void VisitSchema(Config& c, Visitor& v) {
   v("zaru_std_scale", c.constraints.zaru_std_scale);
   v("auto_mounting", c.constraints.auto_mounting);
   v("auto_mounting_s", c.constraints.auto_mounting_s);
+  v("mounting_states", c.constraints.mounting_states);
+  v("mounting_sigma0_deg", c.constraints.mounting_sigma0_deg);
+  v("odometer_file", c.constraints.odometer_file);
+  v("odo_std_mps", c.constraints.odo_std_mps);
+  v("odo_lever_arm_m", c.constraints.odo_lever_arm_m);
+  v("odo_distance_per_tick_m", c.constraints.odo_distance_per_tick_m);
+  v("odo_scale_sigma0", c.constraints.odo_scale_sigma0);
   v.Section("output");
   v("file", c.output.file);
   v("rate_hz", c.output.rate_hz);
@@ -514,11 +521,18 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.NonNegative(c.smoother.ar_weight, "smoother", "ar_weight");
   {
     k.Require(!c.constraints.enabled.empty(), "constraints", "enabled",
-              "empty (give none or nhc,zupt,zaru)");
-    bool nhc, zupt, zaru;
-    const Status s = ParseConstraintNames(c.constraints.enabled, &nhc, &zupt, &zaru);
+              "empty (give none or nhc,zupt,zaru,odo)");
+    ConstraintNames names;
+    const Status s = ParseConstraintNames(c.constraints.enabled, &names);
     k.Require(s.ok(), "constraints", "enabled", s.message());
+    k.Require(!names.odo || !c.constraints.odometer_file.empty(), "constraints",
+              "odometer_file", "required by the odo constraint (--odometer)");
   }
+  k.Positive(c.constraints.mounting_sigma0_deg, "constraints", "mounting_sigma0_deg");
+  k.Positive(c.constraints.odo_std_mps, "constraints", "odo_std_mps");
+  k.Finite(c.constraints.odo_lever_arm_m, "constraints", "odo_lever_arm_m");
+  k.NonNegative(c.constraints.odo_distance_per_tick_m, "constraints", "odo_distance_per_tick_m");
+  k.Positive(c.constraints.odo_scale_sigma0, "constraints", "odo_scale_sigma0");
   k.Positive(c.constraints.nhc_interval_s, "constraints", "nhc_interval_s");
   k.Positive(c.constraints.nhc_std_mps, "constraints", "nhc_std_mps");
   k.Finite(c.constraints.nhc_lever_arm_m, "constraints", "nhc_lever_arm_m");
@@ -562,21 +576,23 @@ Status RunConfig::Validate() const {
   });
 }
 
-Status ParseConstraintNames(const std::string& list, bool* nhc, bool* zupt, bool* zaru) {
-  *nhc = *zupt = *zaru = false;
+Status ParseConstraintNames(const std::string& list, ConstraintNames* names) {
+  *names = ConstraintNames();
   if (list == "none" || list.empty()) return Status::Ok();
   std::stringstream ss(list);
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item == "nhc") {
-      *nhc = true;
+      names->nhc = true;
     } else if (item == "zupt") {
-      *zupt = true;
+      names->zupt = true;
     } else if (item == "zaru") {
-      *zaru = true;
+      names->zaru = true;
+    } else if (item == "odo") {
+      names->odo = true;
     } else {
       return Status::Error("unknown constraint '" + item +
-                           "' (nhc, zupt, zaru, comma separated, or none)");
+                           "' (nhc, zupt, zaru, odo, comma separated, or none)");
     }
   }
   return Status::Ok();
@@ -637,7 +653,8 @@ const std::vector<const char*>& FlatSettingNames() {
                                       "noise_model", "solution",       "init",
                                       "reference",   "lever_arm_m",    "mounting_rpy_deg",
                                       "out",         "output_rate_hz", "debug_out",
-                                      "outages",     "backend",        "constraints"};
+                                      "outages",     "backend",        "constraints",
+                                      "odometer"};
     names.insert(names.end(), ImuInputFlagNames().begin(), ImuInputFlagNames().end());
     return names;
   }();
@@ -657,7 +674,8 @@ Status ApplyFlatSettings(const std::map<std::string, std::string>& flat,
       {"outages", &c.gnss.outages_file},
       {"tag", &c.imu.tag_file},
       {"imu_axes", &c.imu.axes},
-      {"constraints", &c.constraints.enabled}};
+      {"constraints", &c.constraints.enabled},
+      {"odometer", &c.constraints.odometer_file}};
   const std::map<std::string, int*> ints = {
       {"gps_week", &c.imu.gps_week},
       {"columns_header_lines", &c.imu.columns_header_lines},
@@ -817,6 +835,10 @@ Status CheckRunInputs(const RunConfig& c) {
     BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.gnss.outages_file, "gnss.outages_file"));
   }
   BRIDGENAV_RETURN_IF_ERROR(CheckReadable(c.noise.model_file, "noise.model_file"));
+  if (!c.constraints.odometer_file.empty()) {
+    BRIDGENAV_RETURN_IF_ERROR(
+        CheckReadable(c.constraints.odometer_file, "constraints.odometer_file"));
+  }
   if (!c.init.reference_file.empty()) {
     BRIDGENAV_RETURN_IF_ERROR(
         CheckReadable(c.init.reference_file, "init.reference_file"));

@@ -277,7 +277,7 @@ struct RunConfig {
   Init init;
   Smoother smoother;
   struct Constraints {
-    std::string enabled = "none";  // nhc,zupt,zaru (any subset) | none
+    std::string enabled = "none";  // nhc,zupt,zaru,odo (any subset) | none
     double nhc_interval_s = 1.0;
     double nhc_std_mps = 0.5;
     std::array<double, 3> nhc_lever_arm_m = {0.0, 0.0, 0.0};
@@ -288,6 +288,18 @@ struct RunConfig {
     double zaru_std_scale = 3.0;
     bool auto_mounting = false;
     double auto_mounting_s = 120.0;
+    // Residual mounting pitch and heading as filter states (VehicleStateOptions).
+    bool mounting_states = false;
+    double mounting_sigma0_deg = 1.0;
+    // Odometer (constraint `odo`): the file (docs/formats.md, odometer.csv),
+    // the speed noise when the file has none, the lever arm from the IMU to
+    // the measuring wheel (body RFU), the distance per tick for a ticks file
+    // (0 = the file has speeds), the initial sigma of the scale-factor state.
+    std::string odometer_file;
+    double odo_std_mps = 0.05;
+    std::array<double, 3> odo_lever_arm_m = {0.0, 0.0, 0.0};
+    double odo_distance_per_tick_m = 0.0;
+    double odo_scale_sigma0 = 0.02;
   };
   Constraints constraints;
   Output output;
@@ -298,9 +310,12 @@ struct RunConfig {
 };
 
 // The constraints.enabled list: "none" (or empty) or any of nhc, zupt,
-// zaru, comma separated. An error names the unknown item (no field prefix:
-// the callers add theirs).
-Status ParseConstraintNames(const std::string& list, bool* nhc, bool* zupt, bool* zaru);
+// zaru, odo, comma separated. An error names the unknown item (no field
+// prefix: the callers add theirs).
+struct ConstraintNames {
+  bool nhc = false, zupt = false, zaru = false, odo = false;
+};
+Status ParseConstraintNames(const std::string& list, ConstraintNames* names);
 
 bool operator==(const RunConfig& a, const RunConfig& b);
 inline bool operator!=(const RunConfig& a, const RunConfig& b) { return !(a == b); }

@@ -27,12 +27,25 @@ Status ConstraintOptions::Validate() const {
   }
   if (!(zaru_std_scale > 0.0)) return Status::Error("constraints: zaru_std_scale must be > 0");
   if (!(auto_mounting_s > 0.0)) return Status::Error("constraints: auto_mounting_s must be > 0");
+  if (!(odo_std_mps > 0.0)) return Status::Error("constraints: odo_std_mps must be > 0");
+  if (!odo_lever_arm_b_m.allFinite()) {
+    return Status::Error("constraints: odo_lever_arm_m must be finite");
+  }
+  if (!(odo_max_interval_s > 0.0)) {
+    return Status::Error("constraints: odo_max_interval_s must be > 0");
+  }
   return Status::Ok();
 }
 
 Status ParseConstraintList(const std::string& list, ConstraintOptions* o) {
-  const Status s = ParseConstraintNames(list, &o->nhc, &o->zupt, &o->zaru);
-  return s.ok() ? s : Status::Error("constraints: " + s.message());
+  ConstraintNames names;
+  const Status s = ParseConstraintNames(list, &names);
+  if (!s.ok()) return Status::Error("constraints: " + s.message());
+  o->nhc = names.nhc;
+  o->zupt = names.zupt;
+  o->zaru = names.zaru;
+  o->odo = names.odo;
+  return s;
 }
 
 std::string ConstraintListName(const ConstraintOptions& o) {
@@ -45,37 +58,102 @@ std::string ConstraintListName(const ConstraintOptions& o) {
   add(o.nhc, "nhc");
   add(o.zupt, "zupt");
   add(o.zaru, "zaru");
+  add(o.odo, "odo");
   return s.empty() ? "none" : s;
 }
 
+Eigen::Matrix3d VehicleFrame::residual_rotation() const {
+  return AttitudeToCnb(0.0, estimate.mount_pitch, estimate.mount_yaw);
+}
+
+namespace {
+
+// The velocity of the point at lever_b in the vehicle frame, `back_s`
+// seconds ago to first order (v - a back_s with the acceleration a = f_b +
+// C_bn g_n in body axes: the odometer's interval mean), and its Jacobians
+// (the NHC and odometer header comments): rows of the 15-state H and of the
+// mounting columns, before selecting rows. With v' = v_n - back_s g_n:
+//   u0 = C_vb (C_bn v' + w x l - back_s f_b),  u = C_m u0,
+//   d/dv = C_v C_bn, d/dpsi = -C_v C_bn [v' x], d/dbg = C_v [l x],
+//   d/dba = back_s C_v (f_b = f_raw - ba).
+struct VehicleVelocity {
+  Eigen::Vector3d u0, u;               // base vehicle frame, vehicle frame
+  Eigen::Matrix3d Hv, Hpsi, Hbg, Hba;  // d u / d(dv, psi, dbg, dba)
+  Eigen::Matrix3d Hm;                  // d u / d(dm_pitch, dm_yaw, -): column 2 zero
+};
+
+VehicleVelocity VehicleVelocityAt(const NavState<double>& x, const Eigen::Vector3d& w_b,
+                                  const Eigen::Vector3d& lever_b, const VehicleFrame& frame,
+                                  const Eigen::Vector3d& f_b = Eigen::Vector3d::Zero(),
+                                  double back_s = 0.0) {
+  const Eigen::Matrix3d C_bn = x.q_nb.conjugate().toRotationMatrix();
+  const Eigen::Matrix3d C_m = frame.residual_rotation();
+  const Eigen::Matrix3d C_v = C_m * frame.C_vb;
+  Eigen::Vector3d v = x.v_n;
+  if (back_s != 0.0) v.z() += back_s * NormalGravity<double>(x.lla.x(), x.lla.z());
+  VehicleVelocity r;
+  r.u0 = frame.C_vb * (C_bn * v + w_b.cross(lever_b) - back_s * f_b);
+  r.u = C_m * r.u0;
+  r.Hv = C_v * C_bn;
+  r.Hpsi = -r.Hv * Skew<double>(v);
+  r.Hbg = C_v * Skew<double>(lever_b);
+  r.Hba = back_s * C_v;
+  r.Hm.col(0) = C_m * Eigen::Vector3d::UnitX().cross(r.u0);
+  r.Hm.col(1) = -Eigen::Vector3d::UnitZ().cross(r.u);
+  r.Hm.col(2).setZero();
+  return r;
+}
+
+PseudoMeasurement SizedMeasurement(int dim) {
+  PseudoMeasurement m;
+  m.dim = dim;
+  m.z.resize(dim);
+  m.H = MeasJacobian::Zero(dim, kErrorStateDim);
+  m.H_vehicle = VehicleJacobian::Zero(dim, 3);
+  return m;
+}
+
+}  // namespace
+
 PseudoMeasurement NhcMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
                                  const Eigen::Vector3d& lever_b, double std_mps,
-                                 const Eigen::Matrix3d& C_vb) {
-  const Eigen::Matrix3d C_bn = x.q_nb.conjugate().toRotationMatrix();
-  const Eigen::Vector3d v_axle = C_vb * (C_bn * x.v_n + w_b.cross(lever_b));
-  PseudoMeasurement m;
-  m.dim = 2;
-  m.z.resize(2);
-  m.H = MeasJacobian::Zero(2, kErrorStateDim);
+                                 const VehicleFrame& frame) {
+  const VehicleVelocity vv = VehicleVelocityAt(x, w_b, lever_b, frame);
+  PseudoMeasurement m = SizedMeasurement(2);
   m.R = MeasMatrix::Identity(2, 2) * (std_mps * std_mps);
-  const int rows[2] = {0, 2};  // body x (right) and z (up)
-  const Eigen::Matrix3d Hv = C_vb * C_bn;
-  const Eigen::Matrix3d Hpsi = -C_vb * C_bn * Skew<double>(x.v_n);
-  const Eigen::Matrix3d Hbg = C_vb * Skew<double>(lever_b);
+  const int rows[2] = {0, 2};  // vehicle x (right) and z (up)
   for (int i = 0; i < 2; ++i) {
-    m.z(i) = v_axle(rows[i]);
-    m.H.block<1, 3>(i, kVel) = Hv.row(rows[i]);
-    m.H.block<1, 3>(i, kAtt) = Hpsi.row(rows[i]);
-    m.H.block<1, 3>(i, kBg) = Hbg.row(rows[i]);
+    m.z(i) = vv.u(rows[i]);
+    m.H.block<1, 3>(i, kVel) = vv.Hv.row(rows[i]);
+    m.H.block<1, 3>(i, kAtt) = vv.Hpsi.row(rows[i]);
+    m.H.block<1, 3>(i, kBg) = vv.Hbg.row(rows[i]);
+    m.H_vehicle.row(i) = vv.Hm.row(rows[i]);
   }
   return m;
 }
 
+PseudoMeasurement OdometerMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
+                                      const Eigen::Vector3d& f_b, double speed_mps,
+                                      double interval_s, const Eigen::Vector3d& lever_b,
+                                      double std_mps, const VehicleFrame& frame) {
+  const VehicleVelocity vv = VehicleVelocityAt(x, w_b, lever_b, frame, f_b, 0.5 * interval_s);
+  const double mean_forward = vv.u.y();
+  const double s = 1.0 + frame.estimate.odo_scale;
+  PseudoMeasurement m = SizedMeasurement(1);
+  m.R = MeasMatrix::Identity(1, 1) * (std_mps * std_mps);
+  m.z(0) = s * mean_forward - speed_mps;
+  m.H.block<1, 3>(0, kVel) = s * vv.Hv.row(1);
+  m.H.block<1, 3>(0, kAtt) = s * vv.Hpsi.row(1);
+  m.H.block<1, 3>(0, kBg) = s * vv.Hbg.row(1);
+  m.H.block<1, 3>(0, kBa) = s * vv.Hba.row(1);
+  m.H_vehicle.row(0) = s * vv.Hm.row(1);
+  m.H_vehicle(0, 2) = mean_forward;
+  return m;
+}
+
 PseudoMeasurement ZuptMeasurement(const NavState<double>& x, double std_mps) {
-  PseudoMeasurement m;
-  m.dim = 3;
+  PseudoMeasurement m = SizedMeasurement(3);
   m.z = x.v_n;
-  m.H = MeasJacobian::Zero(3, kErrorStateDim);
   m.H.block<3, 3>(0, kVel).setIdentity();
   m.R = MeasMatrix::Identity(3, 3) * (std_mps * std_mps);
   return m;
@@ -85,10 +163,8 @@ PseudoMeasurement ZaruMeasurement(const NavState<double>& x, const Eigen::Vector
                                   double std_radps) {
   const Eigen::Matrix3d C_bn = x.q_nb.conjugate().toRotationMatrix();
   const Eigen::Vector3d w_ie_n = EarthRateEnu<double>(x.lla.x());
-  PseudoMeasurement m;
-  m.dim = 3;
+  PseudoMeasurement m = SizedMeasurement(3);
   m.z = mean_rate_b - C_bn * w_ie_n;
-  m.H = MeasJacobian::Zero(3, kErrorStateDim);
   m.H.block<3, 3>(0, kBg) = -Eigen::Matrix3d::Identity();
   m.H.block<3, 3>(0, kAtt) = C_bn * Skew<double>(w_ie_n);
   m.R = MeasMatrix::Identity(3, 3) * (std_radps * std_radps);

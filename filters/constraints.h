@@ -53,7 +53,7 @@
 namespace bridgenav::filters {
 
 struct ConstraintOptions {
-  bool nhc = false, zupt = false, zaru = false;
+  bool nhc = false, zupt = false, zaru = false, odo = false;
   double nhc_interval_s = 1.0;              // NHC (and ZUPT) update spacing [s]
   double nhc_std_mps = 0.5;                 // lateral and vertical [m/s] (docs/constraints.md)
   Eigen::Vector3d nhc_lever_arm_b_m = Eigen::Vector3d::Zero();  // IMU -> rear axle, body RFU
@@ -71,26 +71,77 @@ struct ConstraintOptions {
   bool auto_mounting = false;
   double auto_mounting_s = 120.0;
   double auto_mounting_min_speed_mps = 5.0;
-  bool any() const { return nhc || zupt || zaru; }
+  // Odometer: the std used when a sample has none, the lever arm from the
+  // IMU to the measuring wheel (body RFU). Samples farther apart than
+  // odo_max_interval_s are applied as instantaneous speeds.
+  double odo_std_mps = 0.05;
+  Eigen::Vector3d odo_lever_arm_b_m = Eigen::Vector3d::Zero();
+  double odo_max_interval_s = 1.0;
+  bool any() const { return nhc || zupt || zaru || odo; }
   Status Validate() const;
 };
 
-// "nhc,zupt,zaru" (any subset, comma separated) or "none"; an error names
-// the unknown item.
+// "nhc,zupt,zaru,odo" (any subset, comma separated) or "none"; an error
+// names the unknown item.
 Status ParseConstraintList(const std::string& list, ConstraintOptions* o);
 std::string ConstraintListName(const ConstraintOptions& o);
 
-// A pseudo-measurement (z = h(x_hat) - y, H over the 15 error states).
+// The filter's vehicle-state estimates (filters/ins_gnss_filter.h,
+// VehicleStateOptions): residual mounting angles and odometer scale factor.
+struct VehicleEstimate {
+  double mount_pitch = 0.0, mount_yaw = 0.0;  // [rad]
+  double odo_scale = 0.0;                     // k of y = (1 + k) v_forward
+};
+
+// The vehicle frame a measurement sees: the base mounting C_vb (config or
+// MountingEstimator) turned by the residual estimate,
+//   C_vb_eff = C_m C_vb,  C_m = AttitudeToCnb(0, m_pitch, m_yaw)
+//            = Rz(-m_yaw) Rx(m_pitch).
+struct VehicleFrame {
+  Eigen::Matrix3d C_vb = Eigen::Matrix3d::Identity();
+  VehicleEstimate estimate;
+  Eigen::Matrix3d residual_rotation() const;  // C_m
+};
+
+// Columns of H for the vehicle states [dm_pitch dm_yaw dk_odo].
+using VehicleJacobian = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxMeasDim, 3>;
+
+// A pseudo-measurement (z = h(x_hat) - y, H over the 15 error states and
+// H_vehicle over the vehicle states; errors = estimate - truth).
 struct PseudoMeasurement {
   int dim = 0;
   MeasVector z;
   MeasJacobian H;
+  VehicleJacobian H_vehicle;  // dim x 3
   MeasMatrix R;
 };
 
+// NHC (header comment). With the vehicle frame's residual rotation, u0 =
+// C_vb (C_bn v_n + w x l) and u = C_m u0 the axle velocity in the vehicle
+// frame: H_mpitch = S C_m (e_x x u0), H_myaw = -S (e_z x u) (from
+// d Rx(p)/dp = Rx(p) [e_x x], d Rz(-y)/dy = -[e_z x] Rz(-y)), and the
+// 15-state blocks get C_m C_vb in place of C_vb.
 PseudoMeasurement NhcMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
                                  const Eigen::Vector3d& lever_b, double std_mps,
-                                 const Eigen::Matrix3d& C_vb = Eigen::Matrix3d::Identity());
+                                 const VehicleFrame& frame = VehicleFrame());
+
+// ODOMETER. The forward speed at the measuring wheel (lever arm l_odo from
+// the IMU, body axes), averaged over the sample's interval T (OdometerSample:
+// the interval ending now), with the scale-factor error k:
+//   h = (1 + k) u_y,  y = the odometer speed,
+//   u = C_m C_vb (C_bn v' + w x l_odo - (T/2) f_b),  v' = v_n - (T/2) g_n:
+// the velocity T/2 ago, v - a T/2, with the body acceleration a = f_b +
+// C_bn g_n (g_n = (0, 0, -g); the Coriolis and rotation terms, < 0.01
+// m/s^2 x T/2, are dropped; the rate's change over T/2 too). Jacobians:
+//   H_v = (1 + k) e_y^T C_m C_vb C_bn,  H_psi = -(1 + k) e_y^T C_m C_vb C_bn [v' x],
+//   H_bg = (1 + k) e_y^T C_m C_vb [l x],  H_ba = (1 + k) (T/2) e_y^T C_m C_vb,
+//   H_k = u_y,  H_m = (1 + k) e_y^T (C_m (e_x x u0), -(e_z x u)), u0 = C_m^T u.
+// `f_b` is the bias-corrected specific force, `interval_s` the averaging
+// interval (0 = an instantaneous speed).
+PseudoMeasurement OdometerMeasurement(const NavState<double>& x, const Eigen::Vector3d& w_b,
+                                      const Eigen::Vector3d& f_b, double speed_mps,
+                                      double interval_s, const Eigen::Vector3d& lever_b,
+                                      double std_mps, const VehicleFrame& frame = VehicleFrame());
 PseudoMeasurement ZuptMeasurement(const NavState<double>& x, double std_mps);
 PseudoMeasurement ZaruMeasurement(const NavState<double>& x, const Eigen::Vector3d& mean_rate_b,
                                   double std_radps);
@@ -158,6 +209,12 @@ struct ConstraintStats {
   int64_t nhc_updates = 0, nhc_rejected = 0;
   int64_t zupt_updates = 0, zupt_rejected = 0;
   int64_t zaru_updates = 0, zaru_rejected = 0;
+  int64_t odo_updates = 0, odo_rejected = 0;
+  // The vehicle states at the end of the run (VehicleStateOptions; zero
+  // when off): residual mounting pitch and yaw [rad], odometer scale-factor
+  // error [-], and their 1-sigma.
+  VehicleEstimate vehicle;
+  Eigen::Vector3d vehicle_std = Eigen::Vector3d::Zero();
   // Detected stationary intervals [t_start, t_end] (GPS time).
   std::vector<std::pair<double, double>> stationary;
   double stationary_s() const;

@@ -62,6 +62,19 @@ AugStateMatrix WithGnssErrorStates(const InsGnssFilterOptions& o, AugStateMatrix
   return P;
 }
 
+// The vehicle states start at 0 with their sigma0 (uncorrelated).
+AugStateMatrix WithVehicleStates(const InsGnssFilterOptions& o, AugStateMatrix P) {
+  const VehicleStateOptions& v = o.vehicle;
+  if (v.mounting) {
+    P(kVehicleErr, kVehicleErr) = P(kVehicleErr + 1, kVehicleErr + 1) =
+        v.mounting_sigma0_rad * v.mounting_sigma0_rad;
+  }
+  if (v.odometer_scale) {
+    P(kVehicleErr + 2, kVehicleErr + 2) = v.odometer_scale_sigma0 * v.odometer_scale_sigma0;
+  }
+  return P;
+}
+
 NavState<double> WithoutBiases(NavState<double> x) {
   x.bg.setZero();
   x.ba.setZero();
@@ -80,6 +93,17 @@ Status GnssErrorStates::Validate() const {
   return Status::Ok();
 }
 
+Status VehicleStateOptions::Validate() const {
+  if (!(mounting_sigma0_rad > 0.0) || !std::isfinite(mounting_sigma0_rad) ||
+      !(mounting_rw_rad_per_sqrt_s >= 0.0) || !std::isfinite(mounting_rw_rad_per_sqrt_s) ||
+      !(odometer_scale_sigma0 > 0.0) || !std::isfinite(odometer_scale_sigma0) ||
+      !(odometer_scale_rw_per_sqrt_s >= 0.0) || !std::isfinite(odometer_scale_rw_per_sqrt_s)) {
+    return Status::Error(
+        "vehicle states: initial sigmas must be > 0 and random walks >= 0 (finite)");
+  }
+  return Status::Ok();
+}
+
 Status InsGnssFilterOptions::Validate() const {
   BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(noise, "noise model"));
   if (!lever_arm_b_m.allFinite()) return Status::Error("lever arm: not finite");
@@ -88,6 +112,7 @@ Status InsGnssFilterOptions::Validate() const {
     return Status::Error("GNSS std fallback: must be positive");
   }
   BRIDGENAV_RETURN_IF_ERROR(gnss_error.Validate());
+  BRIDGENAV_RETURN_IF_ERROR(vehicle.Validate());
   if (!(gating_probability > 0.0 && gating_probability <= 1.0)) {
     return Status::Error("gating probability: must be in (0, 1]");
   }
@@ -108,7 +133,7 @@ InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState
                      HoldsTurnOnOffset(options) ? initial.ba : Eigen::Vector3d::Zero()),
       propagator_(HoldsTurnOnOffset(options) ? WithoutBiases(initial) : initial, &offset_source_,
                   PropagatorOptions(options)),
-      P_(WithGnssErrorStates(options, InitialP(options, P0))),
+      P_(WithVehicleStates(options, WithGnssErrorStates(options, InitialP(options, P0)))),
       qc_(BiasPsd(options)),
       decay_(PropagatorOptions(options).bias_decay),
       eta_(options.process_noise_scale),
@@ -233,6 +258,16 @@ void InsGnssFilter::FlushCovariance() {
       Qd21(kGnssErr + i, kGnssErr + i) = sigma * sigma * (1.0 - a * a);
       gnss_err_[i] *= a;
     }
+  }
+  // Vehicle states: random walks.
+  const VehicleStateOptions& veh = options_.vehicle;
+  if (veh.mounting) {
+    const double q = veh.mounting_rw_rad_per_sqrt_s * veh.mounting_rw_rad_per_sqrt_s;
+    Qd21(kVehicleErr, kVehicleErr) = Qd21(kVehicleErr + 1, kVehicleErr + 1) = q * interval_dt_;
+  }
+  if (veh.odometer_scale) {
+    const double q = veh.odometer_scale_rw_per_sqrt_s * veh.odometer_scale_rw_per_sqrt_s;
+    Qd21(kVehicleErr + 2, kVehicleErr + 2) = q * interval_dt_;
   }
   PropagateCovariance(Phi21, Qd21, &P_);
   UpdateTotalCovariance();
@@ -384,12 +419,16 @@ void InsGnssFilter::CorrectWith(const MeasVector& z, const MeasJacobianN<kAugSta
   propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
   offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
   gnss_err_ -= dx.segment<3>(kGnssErr);
+  vehicle_.mount_pitch -= dx(kVehicleErr);
+  vehicle_.mount_yaw -= dx(kVehicleErr + 1);
+  vehicle_.odo_scale -= dx(kVehicleErr + 2);
   interval_start_ = propagator_.state();
 }
 
 UpdateReport InsGnssFilter::UpdatePseudo(const PseudoMeasurement& m) {
   FlushCovariance();
-  const MeasJacobianN<kAugStateDim> H21 = AugmentJacobian(m.H);
+  MeasJacobianN<kAugStateDim> H21 = AugmentJacobian(m.H);
+  if (m.H_vehicle.rows() == m.dim) H21.middleCols<3>(kVehicleErr) = m.H_vehicle;
   UpdateReport report;
   report.dim = m.dim;
   report.z = m.z;

@@ -80,13 +80,15 @@ enum class BiasModel {
 };
 
 // The filter's augmented error state: the 15 of core/nav_state.h plus the
-// turn-on bias constants dc_g, dc_a (kGaussMarkov only) and the GNSS
-// position-error 1GMP dg_gnss (GnssErrorStates, off by default). Unused
-// rows stay zero and cost only flops.
+// turn-on bias constants dc_g, dc_a (kGaussMarkov only), the GNSS
+// position-error 1GMP dg_gnss (GnssErrorStates, off by default) and the
+// vehicle states [dm_pitch dm_yaw dk_odo] (VehicleStateOptions, off by
+// default). Unused rows stay zero and cost only flops.
 constexpr int kTurnOnBg = kErrorStateDim;
 constexpr int kTurnOnBa = kErrorStateDim + 3;
 constexpr int kGnssErr = kErrorStateDim + 6;
-constexpr int kAugStateDim = kErrorStateDim + 9;
+constexpr int kVehicleErr = kErrorStateDim + 9;
+constexpr int kAugStateDim = kErrorStateDim + 12;
 using AugStateMatrix = Eigen::Matrix<double, kAugStateDim, kAugStateDim>;
 using AugState = Eigen::Matrix<double, kAugStateDim, 1>;
 
@@ -109,6 +111,23 @@ struct GnssErrorStates {
   Status Validate() const;
 };
 
+// VEHICLE STATES (filters/constraints.h, docs/constraints.md). With
+// `mounting`, the residual pitch and heading of the body in the vehicle
+// frame, m = (m_pitch, m_yaw) on top of the configured (or automatically
+// estimated) C_vb, are two slowly varying states (random walks), seen by the
+// NHC and the odometer: C_vb_eff = AttitudeToCnb(0, m_pitch, m_yaw) C_vb.
+// With `odometer_scale`, the odometer's scale-factor error k (y = (1 + k)
+// v_forward) is a state (random walk). Each starts at 0 with its sigma0.
+struct VehicleStateOptions {
+  bool mounting = false;
+  double mounting_sigma0_rad = 0.0174533;           // 1 deg
+  double mounting_rw_rad_per_sqrt_s = 1.7453e-5;    // 1 deg after ~1 h
+  bool odometer_scale = false;
+  double odometer_scale_sigma0 = 0.02;              // 2 %
+  double odometer_scale_rw_per_sqrt_s = 1.667e-5;   // 0.1 % after ~1 h
+  Status Validate() const;
+};
+
 struct InsGnssFilterOptions {
   ImuNoiseModel noise;  // white noise + one 1GMP per axis (body RFU)
   BiasModel bias_model = BiasModel::kGaussMarkov;
@@ -118,6 +137,7 @@ struct InsGnssFilterOptions {
   Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();  // l_ba_b, RFU [m]
   GnssStdFallback gnss_std;
   GnssErrorStates gnss_error;
+  VehicleStateOptions vehicle;
   bool use_velocity = true;           // GNSS velocity updates when the sample has one
   double gating_probability = 0.999;  // chi-square gate on the NIS; 1 = no gate
   double covariance_interval_s = 0.1; // 0 = every propagation step (10x slower)
@@ -191,12 +211,19 @@ class InsGnssFilter {
   // Covariance of the 15 error states of state() (total biases).
   const ErrorStateMatrix& covariance() const { return P15_; }
   // The augmented covariance (turn-on constants in rows 15..20, the GNSS
-  // position-error states in rows 21..23).
+  // position-error states in rows 21..23, the vehicle states in 24..26).
   const AugStateMatrix& augmented_covariance() const { return P_; }
   // The GNSS position-error estimate g (ENU, at the nominal std) [m]; zero
   // without GnssErrorStates.
   const Eigen::Vector3d& gnss_error_estimate() const { return gnss_err_; }
   const InsGnssFilterStats& stats() const { return stats_; }
+  // The vehicle-state estimates (zero while disabled): the residual mounting
+  // angles (pitch, yaw) [rad] and the odometer scale-factor error [-].
+  const VehicleEstimate& vehicle_estimate() const { return vehicle_; }
+  // 1-sigma of the three vehicle states.
+  Eigen::Vector3d vehicle_std() const {
+    return P_.diagonal().segment<3>(kVehicleErr).cwiseMax(0.0).cwiseSqrt();
+  }
   // The turn-on bias estimates c (zero without 1GMP states): state() =
   // the 1GMP parts g plus these.
   Eigen::Vector3d turn_on_gyro_bias() const { return offset_source_.bg_offset(); }
@@ -268,6 +295,7 @@ class InsGnssFilter {
   double gate_[kMaxMeasDim + 1];
   InsGnssFilterStats stats_;
   Eigen::Vector3d gnss_err_ = Eigen::Vector3d::Zero();  // g of GnssErrorStates
+  VehicleEstimate vehicle_;
 };
 
 }  // namespace bridgenav::filters

@@ -11,6 +11,7 @@
 #include "core/outages.h"
 #include "core/sensor_setup.h"
 #include "core/time.h"
+#include "core/units.h"
 
 namespace bridgenav::filters {
 
@@ -99,7 +100,18 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.constraints.zaru_std_scale = c.constraints.zaru_std_scale;
   o.constraints.auto_mounting = c.constraints.auto_mounting;
   o.constraints.auto_mounting_s = c.constraints.auto_mounting_s;
+  o.constraints.odo_std_mps = c.constraints.odo_std_mps;
+  o.constraints.odo_lever_arm_b_m = Eigen::Vector3d(c.constraints.odo_lever_arm_m[0],
+                                                    c.constraints.odo_lever_arm_m[1],
+                                                    c.constraints.odo_lever_arm_m[2]);
   BRIDGENAV_RETURN_IF_ERROR(o.constraints.Validate());
+  // The vehicle states exist for the measurements that see them.
+  o.filter.vehicle.mounting =
+      c.constraints.mounting_states && (o.constraints.nhc || o.constraints.odo);
+  o.filter.vehicle.mounting_sigma0_rad = DegToRad(c.constraints.mounting_sigma0_deg);
+  o.filter.vehicle.odometer_scale = o.constraints.odo;
+  o.filter.vehicle.odometer_scale_sigma0 = c.constraints.odo_scale_sigma0;
+  BRIDGENAV_RETURN_IF_ERROR(o.filter.Validate());
   o.output_interval_s = c.output.rate_hz > 0.0 ? 1.0 / c.output.rate_hz : 0.0;
   return o;
 }
@@ -114,6 +126,7 @@ class ConstraintRunner {
  public:
   ConstraintRunner(const NavigationOptions& o, InsGnssFilter* f, ConstraintStats* stats)
       : c_(o.constraints), noise_(o.filter.noise), filter_(f), stats_(stats),
+        odometer_(o.constraints.odo ? o.odometer : nullptr),
         C_vb_(o.constraints.C_vb), mounting_pending_(o.constraints.auto_mounting) {}
 
   Status Step() {
@@ -128,7 +141,11 @@ class ConstraintRunner {
         detector_->SetGravity(NormalGravity<double>(x.lla.x(), x.lla.z()));
       }
       detector_->Push(inc.dvel / inc.dt, inc.dtheta / inc.dt);
-      const bool still = detector_->stationary() && x.v_n.norm() < c_.zupt_max_speed_mps;
+      // A recent odometer reading must say standstill too (wheels at rest).
+      const bool odo_still = !(t - odo_last_t_ <= c_.odo_max_interval_s) ||
+                             std::abs(odo_last_speed_) < kOdometerStillMps;
+      const bool still =
+          detector_->stationary() && x.v_n.norm() < c_.zupt_max_speed_mps && odo_still;
       // The interval starts a window back (the detector's evidence), but not
       // before the previous interval ended: intervals never overlap.
       if (still && !still_) still_from_ = std::max(t - c_.zupt_window_s, last_end_);
@@ -171,19 +188,59 @@ class ConstraintRunner {
       } else {
         Count(filter_->UpdatePseudo(NhcMeasurement(filter_->state(), filter_->body_rate(),
                                                    c_.nhc_lever_arm_b_m, c_.nhc_std_mps,
-                                                   C_vb_)),
+                                                   Frame())),
               &stats_->nhc_updates, &stats_->nhc_rejected);
       }
     }
+    if (odometer_ != nullptr) ApplyOdometer(t);
     t_prev_ = t;
     return Status::Ok();
   }
   void Finish() {
     if (still_) stats_->stationary.emplace_back(still_from_, t_prev_);
     still_ = false;
+    stats_->vehicle = filter_->vehicle_estimate();
+    stats_->vehicle_std = filter_->vehicle_std();
   }
 
  private:
+  // Odometer speeds below this say the wheels stand still [m/s].
+  static constexpr double kOdometerStillMps = 0.05;
+
+  VehicleFrame Frame() const {
+    VehicleFrame f;
+    f.C_vb = C_vb_;
+    f.estimate = filter_->vehicle_estimate();
+    return f;
+  }
+
+  // Every odometer sample up to t, at t: its mean over (t_k - T, t_k] is
+  // compared with the speed now shifted back by T / 2 + (t - t_k) through
+  // the acceleration (OdometerMeasurement); T = 0 for the first sample and
+  // after a gap longer than odo_max_interval_s.
+  void ApplyOdometer(double t) {
+    const std::vector<OdometerSample>& odo = *odometer_;
+    while (next_odo_ < odo.size() && odo[next_odo_].t <= t + 1e-9) {
+      const OdometerSample& s = odo[next_odo_];
+      const double interval = next_odo_ > 0 ? s.t - odo[next_odo_ - 1].t : 0.0;
+      const double mean_interval = interval <= c_.odo_max_interval_s ? interval : 0.0;
+      const double shift = mean_interval + 2.0 * (t - s.t);  // OdometerMeasurement halves it
+      const double sd = std::isnan(s.std_mps) ? c_.odo_std_mps : s.std_mps;
+      const ImuIncrement<double>& inc = filter_->last_increment();
+      const Eigen::Vector3d f_b = inc.dt > 0.0 ? Eigen::Vector3d(inc.dvel / inc.dt)
+                                               : Eigen::Vector3d::Zero();
+      if (t - s.t <= c_.odo_max_interval_s) {
+        Count(filter_->UpdatePseudo(OdometerMeasurement(filter_->state(), filter_->body_rate(),
+                                                        f_b, s.speed_mps, shift,
+                                                        c_.odo_lever_arm_b_m, sd, Frame())),
+              &stats_->odo_updates, &stats_->odo_rejected);
+      }
+      odo_last_t_ = s.t;
+      odo_last_speed_ = s.speed_mps;
+      ++next_odo_;
+    }
+  }
+
   void Count(const UpdateReport& r, int64_t* accepted, int64_t* rejected) const {
     ++*(r.accepted ? accepted : rejected);
     VLOG(3) << "constraint at " << FormatGpst(filter_->state().t) << ": dim " << r.dim << " z "
@@ -194,6 +251,9 @@ class ConstraintRunner {
   const ImuNoiseModel& noise_;
   InsGnssFilter* filter_;
   ConstraintStats* stats_;
+  const std::vector<OdometerSample>* odometer_;
+  size_t next_odo_ = 0;
+  double odo_last_t_ = -1e300, odo_last_speed_ = 0.0;
   std::optional<StationaryDetector> detector_;
   bool still_ = false;
   double still_from_ = 0.0, t_prev_ = 0.0, last_end_ = -1e300;

@@ -42,6 +42,9 @@ struct NavigationOptions {
   FisOptions fis;
   // Land-vehicle constraints (filters/constraints.h; none by default).
   ConstraintOptions constraints;
+  // Odometer samples for the odo constraint (not owned; must outlive the
+  // run; strictly increasing time).
+  const std::vector<OdometerSample>* odometer = nullptr;
   // Called after every GNSS epoch offered to the filter (optional).
   std::function<Status(const GnssEpochRecord&)> on_gnss_epoch;
   // Called once with the initialised filter, before its first IMU step

@@ -232,6 +232,7 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
                                                    {"outages", "cut.yaml"},
                                                    {"backend", "full-smoother"},
                                                    {"constraints", "nhc,zaru"},
+                                                   {"odometer", "odo.csv"},
                                                    {"format", "kfgins"},
                                                    {"rate", "200"},
                                                    {"gps_week", "2370"},
@@ -250,6 +251,7 @@ TEST(RunConfigTest, FlatSettingsOverrideTheFile) {
   ASSERT_TRUE(ApplyFlatSettings(flat, &*c).ok());
   EXPECT_EQ(c->smoother.backend, Backend::kFullSmoother);
   EXPECT_EQ(c->constraints.enabled, "nhc,zaru");
+  EXPECT_EQ(c->constraints.odometer_file, "odo.csv");
   EXPECT_EQ(c->imu.file, "imu.txt");
   EXPECT_EQ(c->imu.format, ImuFormat::kKfGins);
   EXPECT_EQ(c->gnss.file, "gnss.nmea");

@@ -54,13 +54,90 @@ TEST(ConstraintsTest, NhcJacobianWithLeverArm) {
   });
 }
 
+// A vehicle frame with a base mounting and a non-zero residual estimate.
+VehicleFrame TestFrame() {
+  VehicleFrame f;
+  f.C_vb = AttitudeToCnb(0.01, 0.035, 0.052);
+  f.estimate.mount_pitch = -0.012;
+  f.estimate.mount_yaw = 0.021;
+  f.estimate.odo_scale = 0.013;
+  return f;
+}
+
+// H_vehicle against central differences of the residual mounting angles and
+// the odometer scale factor (errors = estimate - truth: perturbing the
+// estimate by +d moves z by +H d).
+template <typename Make>
+void ExpectVehicleJacobianMatches(const VehicleFrame& frame, const Make& make) {
+  const PseudoMeasurement m = make(frame);
+  ASSERT_EQ(m.H_vehicle.rows(), m.dim);
+  const double d = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    VehicleFrame plus = frame, minus = frame;
+    double* p[3] = {&plus.estimate.mount_pitch, &plus.estimate.mount_yaw,
+                    &plus.estimate.odo_scale};
+    double* q[3] = {&minus.estimate.mount_pitch, &minus.estimate.mount_yaw,
+                    &minus.estimate.odo_scale};
+    *p[k] += d;
+    *q[k] -= d;
+    const PseudoMeasurement a = make(plus), b = make(minus);
+    for (int i = 0; i < m.dim; ++i) {
+      const double fd = (a.z(i) - b.z(i)) / (2.0 * d);
+      EXPECT_NEAR(m.H_vehicle(i, k), fd, 1e-6 * (1.0 + std::abs(fd)) + 1e-7)
+          << "row " << i << " vehicle column " << k;
+    }
+  }
+}
+
 TEST(ConstraintsTest, NhcJacobianInAMisalignedVehicleFrame) {
   const Eigen::Vector3d w_raw(0.02, -0.05, 0.3);
   const Eigen::Vector3d lever(0.1, -1.4, -0.3);
-  const Eigen::Matrix3d C_vb = AttitudeToCnb(0.01, 0.035, 0.052);
+  const VehicleFrame frame = TestFrame();
   ExpectJacobianMatches(TestState(), [&](const NavState<double>& s) {
-    return NhcMeasurement(s, w_raw - s.bg, lever, 0.1, C_vb);
+    return NhcMeasurement(s, w_raw - s.bg, lever, 0.1, frame);
   });
+  const NavState<double> x = TestState();
+  ExpectVehicleJacobianMatches(frame, [&](const VehicleFrame& f) {
+    return NhcMeasurement(x, w_raw - x.bg, lever, 0.1, f);
+  });
+  // The NHC does not see the odometer scale factor.
+  EXPECT_EQ(NhcMeasurement(x, w_raw - x.bg, lever, 0.1, frame).H_vehicle.col(2).norm(), 0.0);
+}
+
+TEST(ConstraintsTest, OdometerJacobians) {
+  const Eigen::Vector3d w_raw(0.02, -0.05, 0.3);
+  const Eigen::Vector3d lever(-0.4, -1.2, -0.5);
+  const Eigen::Vector3d f_raw(0.8, 1.6, 9.7);  // bias-corrected: f_raw - ba
+  const VehicleFrame frame = TestFrame();
+  ExpectJacobianMatches(TestState(), [&](const NavState<double>& s) {
+    return OdometerMeasurement(s, w_raw - s.bg, f_raw - s.ba, 13.0, 0.1, lever, 0.05, frame);
+  });
+  const NavState<double> x = TestState();
+  ExpectVehicleJacobianMatches(frame, [&](const VehicleFrame& f) {
+    return OdometerMeasurement(x, w_raw - x.bg, f_raw - x.ba, 13.0, 0.1, lever, 0.05, f);
+  });
+}
+
+// A vehicle driving along its forward axis with a known scale factor: the
+// odometer innovation is zero when the reading is (1 + k) times the mean
+// speed over the interval, and the interval correction is half the
+// acceleration times T.
+TEST(ConstraintsTest, OdometerPredictsTheScaledIntervalMean) {
+  NavState<double> x = TestState();
+  const double speed = 17.0, accel = 1.5, T = 0.1;
+  x.v_n = x.q_nb * Eigen::Vector3d(0.0, speed, 0.0);
+  const Eigen::Vector3d g_n(0.0, 0.0, -NormalGravity<double>(x.lla.x(), x.lla.z()));
+  // Specific force of a body accelerating forward: f = a - g.
+  const Eigen::Vector3d f_b = Eigen::Vector3d(0.0, accel, 0.0) - x.q_nb.conjugate() * g_n;
+  VehicleFrame frame;
+  frame.estimate.odo_scale = 0.02;
+  const double mean = speed - 0.5 * accel * T;
+  const PseudoMeasurement m = OdometerMeasurement(x, Eigen::Vector3d::Zero(), f_b, 1.02 * mean, T,
+                                                  Eigen::Vector3d::Zero(), 0.05, frame);
+  ASSERT_EQ(m.dim, 1);
+  EXPECT_NEAR(m.z(0), 0.0, 1e-9);
+  EXPECT_NEAR(m.H_vehicle(0, 2), mean, 1e-9);
+  EXPECT_DOUBLE_EQ(m.R(0, 0), 0.05 * 0.05);
 }
 
 // The mounting estimate from samples of the body-frame velocity of a
@@ -116,9 +193,12 @@ TEST(ConstraintsTest, ParsesTheListAndNamesAnUnknownItem) {
   EXPECT_EQ(ConstraintListName(o), "nhc,zaru");
   ASSERT_TRUE(ParseConstraintList("none", &o).ok());
   EXPECT_FALSE(o.any());
-  const Status s = ParseConstraintList("nhc,odo", &o);
+  ASSERT_TRUE(ParseConstraintList("odo,nhc", &o).ok());
+  EXPECT_TRUE(o.nhc && o.odo && !o.zupt && !o.zaru);
+  EXPECT_EQ(ConstraintListName(o), "nhc,odo");
+  const Status s = ParseConstraintList("nhc,wheel", &o);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("'odo'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("'wheel'"), std::string::npos) << s.message();
 }
 
 // At rest with the noise model's white noise, T averages about 6 (two
