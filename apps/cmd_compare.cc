@@ -80,9 +80,10 @@ Status Compare() {
   } else {
     BRIDGENAV_RETURN_IF_ERROR(ImuFlagsNeedImu("the user's IMU records"));
   }
-  if (!user_data && FLAGS_scenario != "freeway" && FLAGS_scenario != "downtown") {
+  if (!user_data && FLAGS_scenario != "freeway" && FLAGS_scenario != "freeway-v1" &&
+      FLAGS_scenario != "downtown") {
     return identification::FieldError(
-        "scenario", "expected freeway or downtown, got '" + FLAGS_scenario + "'");
+        "scenario", "expected freeway, freeway-v1 or downtown, got '" + FLAGS_scenario + "'");
   }
   if (FLAGS_interval != "t" && FLAGS_interval != "percentile") {
     return identification::FieldError(
@@ -212,7 +213,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "compare",
     "the paper's twelve solutions and the baselines over "
     "seeds: per-outage tables with intervals",
-    "bridgenav compare --scenario freeway|downtown --seeds N "
+    "bridgenav compare --scenario freeway|freeway-v1|downtown --seeds N "
     "[--first_seed S] [--solutions "
     "list] [--out DIR] [--report compare.html] [--threads 2] [--run_config run.yaml] "
     "| --imu F [--format F ...] --gnss F --reference F "

@@ -68,8 +68,9 @@ int RunSimulate() { return ExitCode("simulate", Simulate()); }
 
 BRIDGENAV_SUBCOMMAND(Subcommand{
     "simulate",
-    "simulate IMU, GNSS and reference for the freeway/downtown/static scenarios",
-    "bridgenav simulate --scenario freeway|downtown|static --seed N --out DIR "
+    "simulate IMU, GNSS, odometer and reference for the freeway/freeway-v1/downtown/static "
+    "scenarios",
+    "bridgenav simulate --scenario freeway|freeway-v1|downtown|static --seed N --out DIR "
     "[--imu_profile p.yaml] [--gnss_profile p.yaml] [--duration_s S] [--kfgins]",
     "cmd_simulate.cc", &RunSimulate, {"out", "seed", "kfgins_gnss_columns", "scenario"}});
 

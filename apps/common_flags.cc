@@ -99,7 +99,8 @@ DEFINE_string(report, "",
               "docs/report.md");
 DEFINE_double(eval_rate_hz, 10.0, "Evaluation rate [Hz]; 0 = every solution epoch");
 DEFINE_string(scenario, "freeway",
-              "Scenario: freeway | downtown | static (compare: freeway | downtown)");
+              "Scenario: freeway | freeway-v1 | downtown | static (compare: freeway | freeway-v1 | "
+              "downtown); freeway-v1 is the first freeway geometry (docs/simulator.md)");
 
 DEFINE_bool(
     strict_input, false,

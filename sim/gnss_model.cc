@@ -40,6 +40,15 @@ Status GnssErrorProfile::Validate(const std::string& file) const {
   if (min_satellites_for_fix < 1) return bad("min_satellites_for_fix", "must be >= 1");
   if (!(inflation_4_sats >= 1.0)) return bad("inflation_4_sats", "must be >= 1");
   if (!(inflation_5_sats >= 1.0)) return bad("inflation_5_sats", "must be >= 1");
+  if (!(outage_partial_fix_probability >= 0.0 && outage_partial_fix_probability <= 1.0)) {
+    return bad("outage_partial_fix_probability", "must be in [0, 1]");
+  }
+  if (!(outage_partial_fix_block_s >= 1.0 && outage_partial_fix_block_s <= 1e4)) {
+    return bad("outage_partial_fix_block_s", "must be in [1, 10000]");
+  }
+  if (!(outage_partial_fix_dop_factor >= 1.0 && outage_partial_fix_dop_factor <= 100.0)) {
+    return bad("outage_partial_fix_dop_factor", "must be in [1, 100]");
+  }
   return Status::Ok();
 }
 
@@ -95,6 +104,12 @@ StatusOr<GnssErrorProfile> LoadGnssErrorProfile(const std::string& path) {
   BRIDGENAV_RETURN_IF_ERROR(m.GetOptional("min_satellites_for_fix", &p.min_satellites_for_fix));
   BRIDGENAV_RETURN_IF_ERROR(m.GetOptional("inflation_4_sats", &p.inflation_4_sats));
   BRIDGENAV_RETURN_IF_ERROR(m.GetOptional("inflation_5_sats", &p.inflation_5_sats));
+  BRIDGENAV_RETURN_IF_ERROR(
+      m.GetOptional("outage_partial_fix_probability", &p.outage_partial_fix_probability));
+  BRIDGENAV_RETURN_IF_ERROR(
+      m.GetOptional("outage_partial_fix_block_s", &p.outage_partial_fix_block_s));
+  BRIDGENAV_RETURN_IF_ERROR(
+      m.GetOptional("outage_partial_fix_dop_factor", &p.outage_partial_fix_dop_factor));
   BRIDGENAV_RETURN_IF_ERROR(m.CheckNoUnknownKeys());
   BRIDGENAV_RETURN_IF_ERROR(p.Validate(path));
   return p;
@@ -122,6 +137,15 @@ std::string GnssErrorProfileToYaml(const GnssErrorProfile& p) {
      << "\n"
      << "inflation_5_sats: " << io::FormatSignificant(p.inflation_5_sats, kNumberDigits)
      << "\n";
+  // Opt-in keys only when on, so the default profile file stays as it was.
+  if (p.outage_partial_fix_probability > 0.0) {
+    os << "outage_partial_fix_probability: "
+       << io::FormatSignificant(p.outage_partial_fix_probability, kNumberDigits) << "\n"
+       << "outage_partial_fix_block_s: "
+       << io::FormatSignificant(p.outage_partial_fix_block_s, kNumberDigits) << "\n"
+       << "outage_partial_fix_dop_factor: "
+       << io::FormatSignificant(p.outage_partial_fix_dop_factor, kNumberDigits) << "\n";
+  }
   return os.str();
 }
 
@@ -141,9 +165,11 @@ std::vector<double> GnssEpochTimes(const SimulatedTruth& truth, double rate_hz) 
 
 GnssSimulation SimulateGnss(const SimulatedTruth& truth, const GnssErrorProfile& profile,
                             const std::vector<double>& epoch_t,
-                            const std::vector<int>& num_satellites, uint64_t seed) {
+                            const std::vector<int>& num_satellites, uint64_t seed,
+                            const std::vector<bool>* degraded) {
   CHECK(profile.Validate().ok()) << profile.Validate().message();
   CHECK_EQ(epoch_t.size(), num_satellites.size());
+  if (degraded != nullptr) CHECK_EQ(degraded->size(), epoch_t.size());
   std::mt19937_64 rng_gm = MakeStream(seed, kGm), rng_white = MakeStream(seed, kWhite),
                   rng_vel = MakeStream(seed, kVel), rng_out = MakeStream(seed, kOutlier);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -188,7 +214,10 @@ GnssSimulation SimulateGnss(const SimulatedTruth& truth, const GnssErrorProfile&
       ++sim.no_fix_epochs;
       continue;
     }
-    const double s = profile.Inflation(n);
+    const bool partial = degraded != nullptr && (*degraded)[k];
+    const double s =
+        profile.Inflation(n) * (partial ? profile.outage_partial_fix_dop_factor : 1.0);
+    if (partial) ++sim.degraded_fix_epochs;
     const Eigen::Vector3d g(gm[0].value(), gm[1].value(), gm[2].value());
     Eigen::Vector3d e_pos = s * (g + white);
     if (in_outlier) {

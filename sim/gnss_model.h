@@ -42,6 +42,15 @@ struct GnssErrorProfile {
   int min_satellites_for_fix = 4;
   double inflation_4_sats = 1.0;
   double inflation_5_sats = 1.0;
+  // Opt-in partial fixes inside the outage windows (default off: the paper's
+  // outage windows and the anchors of issue 7 are defined as no fix). Each
+  // window is cut into blocks of outage_partial_fix_block_s; each block is,
+  // with this probability, a stretch of 4-5 satellites with a degraded fix:
+  // reported and actual errors scaled by inflation_4/5_sats x
+  // outage_partial_fix_dop_factor (a DOP factor). sim/satellites.h.
+  double outage_partial_fix_probability = 0.0;
+  double outage_partial_fix_block_s = 10.0;
+  double outage_partial_fix_dop_factor = 2.0;
 
   Status Validate(const std::string& file = "gnss_profile") const;
   // Inflation factor s(n) (n >= min_satellites_for_fix).
@@ -68,12 +77,17 @@ struct GnssSimulation {
   std::vector<Eigen::Vector3d> pos_error_enu;
   int no_fix_epochs = 0;
   int outlier_epochs = 0;
+  int degraded_fix_epochs = 0;  // partial fixes inside outages (opt-in)
 };
 
 // `num_satellites` aligned with `epoch_t` (SimulateSatelliteCounts).
+// `degraded` (optional, aligned): epochs of a partial fix inside an outage
+// (PartialFixesInOutages), whose errors are further scaled by
+// outage_partial_fix_dop_factor.
 GnssSimulation SimulateGnss(const SimulatedTruth& truth, const GnssErrorProfile& profile,
                             const std::vector<double>& epoch_t,
-                            const std::vector<int>& num_satellites, uint64_t seed);
+                            const std::vector<int>& num_satellites, uint64_t seed,
+                            const std::vector<bool>* degraded = nullptr);
 
 }  // namespace bridgenav::sim
 

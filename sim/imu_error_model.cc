@@ -210,7 +210,9 @@ Eigen::Matrix3d TriadErrorParams::SensitivityMatrix() const {
 Status ImuErrorProfile::Validate(const std::string& file) const {
   if (!(sample_rate_hz > 0.0)) return DataError(file, 0, "sample_rate_hz", "must be > 0");
   BRIDGENAV_RETURN_IF_ERROR(ValidateTriad(gyro, file, "gyro", GyroUnits()));
-  return ValidateTriad(accel, file, "accel", AccelUnits());
+  BRIDGENAV_RETURN_IF_ERROR(ValidateTriad(accel, file, "accel", AccelUnits()));
+  BRIDGENAV_RETURN_IF_ERROR(vehicle.Validate(file));
+  return odometer.Validate(file);
 }
 
 ImuNoiseModel TrueNoiseModel(const ImuErrorProfile& profile) {
@@ -276,6 +278,8 @@ ImuErrorProfile MicroIbbLikeProfile() {
   a.gm_tc_s = Eigen::Vector3d(2600.0, 2300.0, 1100.0);
   a.gm2_sigma = Eigen::Vector3d(0.5, 0.5, 0.5) * MilliGToMps2(1.0);
   a.gm2_tc_s = Eigen::Vector3d(15.0, 30.0, 45.0);
+  // Vehicle dynamics off (the non-holonomic body), default wheel-speed sensor.
+  p.odometer = DefaultOdometerProfile();
   return p;
 }
 
@@ -313,6 +317,8 @@ StatusOr<ImuErrorProfile> LoadImuErrorProfile(const std::string& path) {
   }
   BRIDGENAV_RETURN_IF_ERROR(ReadTriad(&m, "gyro", GyroUnits(), &p.gyro));
   BRIDGENAV_RETURN_IF_ERROR(ReadTriad(&m, "accel", AccelUnits(), &p.accel));
+  BRIDGENAV_RETURN_IF_ERROR(ReadVehicleSection(&m, &p.vehicle));
+  BRIDGENAV_RETURN_IF_ERROR(ReadOdometerSection(&m, &p.odometer));
   BRIDGENAV_RETURN_IF_ERROR(m.CheckNoUnknownKeys());
   BRIDGENAV_RETURN_IF_ERROR(p.Validate(path));
   return p;
@@ -331,6 +337,7 @@ std::string ImuErrorProfileToYaml(const ImuErrorProfile& p) {
      << "\n";
   WriteTriad(os, "gyro", p.gyro, GyroUnits());
   WriteTriad(os, "accel", p.accel, AccelUnits());
+  os << VehicleSectionToYaml(p.vehicle) << OdometerSectionToYaml(p.odometer);
   return os.str();
 }
 

@@ -32,6 +32,7 @@
 #include "core/noise_model.h"
 #include "core/status.h"
 #include "core/types.h"
+#include "sim/vehicle.h"
 
 namespace bridgenav::sim {
 
@@ -62,6 +63,11 @@ struct ImuErrorProfile {
   TurnOnBiasDistribution turn_on_bias_distribution = TurnOnBiasDistribution::kUniform;
   TriadErrorParams gyro;
   TriadErrorParams accel;
+  // The vehicle and its other sensors (sim/vehicle.h; YAML sections
+  // `vehicle:` and `odometer:`): optional truth dynamics, all off by default,
+  // and the wheel-speed sensor (off when the section is absent).
+  VehicleDynamics vehicle;
+  OdometerProfile odometer;
 
   // Error naming the field for an invalid value (negative sigma, Tc <= 0, ...).
   Status Validate(const std::string& file = "imu_profile") const;

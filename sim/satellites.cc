@@ -57,4 +57,33 @@ std::vector<int> SimulateSatelliteCounts(const std::vector<double>& t_s,
   return counts;
 }
 
+std::vector<bool> PartialFixesInOutages(const std::vector<double>& t_s,
+                                        const std::vector<TimeWindow>& outages,
+                                        double probability, double block_s, uint64_t seed,
+                                        std::vector<int>* counts) {
+  CHECK_EQ(t_s.size(), counts->size());
+  CHECK_GT(block_s, 0.0);
+  std::vector<bool> degraded(t_s.size(), false);
+  if (!(probability > 0.0)) return degraded;
+  std::mt19937_64 rng_block = MakeStream(seed, /*stream=*/102);
+  std::mt19937_64 rng_count = MakeStream(seed, /*stream=*/103);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const TimeWindow& w : outages) {
+    const int blocks = static_cast<int>(std::ceil(w.duration() / block_s - 1e-9));
+    for (int b = 0; b < blocks; ++b) {
+      const bool on = uniform(rng_block) < probability;
+      if (!on) continue;
+      const double start = w.start + b * block_s;
+      const double end = std::min(start + block_s, w.end);
+      for (size_t k = 0; k < t_s.size(); ++k) {
+        if (t_s[k] >= start && t_s[k] < end) {
+          degraded[k] = true;
+          (*counts)[k] = uniform(rng_count) < 0.5 ? 4 : 5;
+        }
+      }
+    }
+  }
+  return degraded;
+}
+
 }  // namespace bridgenav::sim

@@ -30,6 +30,18 @@ std::vector<int> SimulateSatelliteCounts(const std::vector<double>& t_s,
                                          const SatelliteCountOptions& options,
                                          uint64_t seed);
 
+// Opt-in partial fixes inside outages (GnssErrorProfile::
+// outage_partial_fix_*): every window is cut into consecutive blocks of
+// block_s (the last one shorter); each block is degraded with probability p
+// (one draw per block of every window, in order, from its own stream), and
+// its epochs get 4 or 5 satellites (equally likely) instead of 0-3. Returns
+// the degraded flag per epoch; *counts is modified in place. p = 0 changes
+// nothing.
+std::vector<bool> PartialFixesInOutages(const std::vector<double>& t_s,
+                                        const std::vector<TimeWindow>& outages,
+                                        double probability, double block_s, uint64_t seed,
+                                        std::vector<int>* counts);
+
 }  // namespace bridgenav::sim
 
 #endif  // BRIDGENAV_SIM_SATELLITES_H_

@@ -37,7 +37,12 @@ double DefaultScenarioT0();
 // Freeway: start (45.509023, -73.557511), ~11.6 min, ~14.4 km, 80-100 km/h
 // with slower urban parts; outages 30 s (tunnel), 180 s and 60 s (skyways),
 // 50 s and 30 s (urban canyon).
+// Every turn within 0.4 g of peak lateral acceleration (docs/simulator.md).
 Scenario FreewayScenario();
+// The first freeway geometry, unchanged (name "freeway-v1"): two 90-degree
+// turns at 1.0 g and 1.6 g peak lateral acceleration. The KF-GINS anchors of
+// issue 7 and the freeway numbers of docs/results.md were measured on it.
+Scenario FreewayV1Scenario();
 // Downtown: start (45.498718, -73.552831), ~50 min, ~10.5 km, city blocks
 // with traffic-light stops, 90-degree turns and grades; outages #1 90 s,
 // #2 110 s, #3 120 s, #4 180 s, #5 310 s.
@@ -45,7 +50,7 @@ Scenario DowntownScenario();
 // Static, level, at the freeway start point, for identification logs.
 Scenario StaticScenario(double duration_s, double heading_rad);
 
-// "freeway", "downtown" or "static" (the static arguments are used only for
+// "freeway", "freeway-v1", "downtown" or "static" (the static arguments are used only for
 // "static"); unknown name -> error naming the field `field`.
 StatusOr<Scenario> ScenarioByName(const std::string& name, double static_duration_s,
                                   double static_heading_rad, const std::string& field = "scenario");

@@ -24,6 +24,8 @@ SimulationResult RunSimulation(const Scenario& scenario, const ImuErrorProfile& 
   truth_options.imu_rate_hz = imu_profile.sample_rate_hz;
   truth_options.t0_gps_s = scenario.t0_gps_s;
   truth_options.start_lla = scenario.start_lla;
+  truth_options.dynamics = imu_profile.vehicle;
+  truth_options.seed = seed;
   r.truth = GenerateTruth(scenario.profile, truth_options);
   VLOG(1) << "truth: " << scenario.name << ", " << r.truth.ideal_imu.size()
           << " IMU samples, " << scenario.profile.duration_s() << " s, "
@@ -34,9 +36,15 @@ SimulationResult RunSimulation(const Scenario& scenario, const ImuErrorProfile& 
                             keep_imu_error_components ? &r.imu_errors : nullptr);
 
   const std::vector<double> epochs = GnssEpochTimes(r.truth, gnss_profile.rate_hz);
-  const std::vector<int> sats =
+  std::vector<int> sats =
       SimulateSatelliteCounts(epochs, scenario.AbsoluteOutages(), scenario.satellites, seed);
-  r.gnss = SimulateGnss(r.truth, gnss_profile, epochs, sats, seed);
+  const std::vector<bool> degraded = PartialFixesInOutages(
+      epochs, scenario.AbsoluteOutages(), gnss_profile.outage_partial_fix_probability,
+      gnss_profile.outage_partial_fix_block_s, seed, &sats);
+  r.gnss = SimulateGnss(r.truth, gnss_profile, epochs, sats, seed, &degraded);
+  if (imu_profile.odometer.enabled()) {
+    r.odometer = SimulateOdometer(r.truth, imu_profile.odometer, seed);
+  }
   VLOG(1) << "gnss: " << r.gnss.data.samples.size() << " fixes, " << r.gnss.no_fix_epochs
           << " epochs without fix, " << r.gnss.outlier_epochs << " outlier epochs";
   return r;
@@ -85,7 +93,11 @@ std::string ScenarioToYaml(const Scenario& scenario, const SimulationResult& res
      << "  open_sky_max: " << scenario.satellites.open_sky_max << "\n"
      << "  edge_ramp_s: "
      << io::FormatSignificant(scenario.satellites.edge_ramp_s, kNumberDigits) << "\n"
-     << "  no_fix_epochs: " << result.gnss.no_fix_epochs << "\n"
+     << "  no_fix_epochs: " << result.gnss.no_fix_epochs << "\n";
+  if (result.gnss.degraded_fix_epochs > 0) {  // opt-in partial fixes inside outages
+    os << "  degraded_fix_epochs: " << result.gnss.degraded_fix_epochs << "\n";
+  }
+  os
      << "outages:\n";
   for (const TimeWindow& w : scenario.outages) {
     os << "  - {label: \"" << w.label
@@ -138,6 +150,9 @@ Status WriteSimulation(const std::string& dir, const Scenario& scenario,
     BRIDGENAV_RETURN_IF_ERROR(io::WriteImuCsv(p + "imu_ideal.csv", result.truth.ideal_imu));
   }
   BRIDGENAV_RETURN_IF_ERROR(io::WriteGnssCsv(p + "gnss.csv", result.gnss.data.samples));
+  if (!result.odometer.empty()) {
+    BRIDGENAV_RETURN_IF_ERROR(io::WriteOdometerCsv(p + "odometer.csv", result.odometer));
+  }
   const int decimation = std::max(
       1, static_cast<int>(std::lround(result.truth.imu_rate_hz / options.reference_rate_hz)));
   const Trajectory reference = TruthToTrajectory(result.truth, decimation);

@@ -22,6 +22,8 @@ struct SimulationResult {
   SimulatedTruth truth;
   std::vector<ImuSample> imu;  // corrupted
   GnssSimulation gnss;
+  // Wheel speed (sim/vehicle.h), empty when the profile has no odometer.
+  std::vector<OdometerSample> odometer;
   ImuErrorComponents imu_errors;  // filled only if requested
 };
 
@@ -55,8 +57,8 @@ struct SimulationWriteOptions {
   int kfgins_gnss_columns = 0;  // io::WriteKfGinsGnss: 7, 13 or 0 (auto)
 };
 
-// Writes into `dir` (created if needed): imu.csv, gnss.csv, reference.csv,
-// satellites.csv, imu_profile.yaml, gnss_profile.yaml, scenario.yaml,
+// Writes into `dir` (created if needed): imu.csv, gnss.csv, odometer.csv
+// (when the IMU profile has an odometer), reference.csv, satellites.csv, imu_profile.yaml, gnss_profile.yaml, scenario.yaml,
 // outages.yaml (+ optional files). Each file is written atomically.
 Status WriteSimulation(const std::string& dir, const Scenario& scenario,
                        const ImuErrorProfile& imu_profile, const GnssErrorProfile& gnss_profile,

@@ -36,13 +36,29 @@ SimulatedTruth GenerateTruth(const MotionProfile& profile, const TruthOptions& o
   truth.states.resize(n + 1);
   truth.ideal_imu.resize(n);
 
+  const VehicleDynamics& dyn = options.dynamics;
+  const Vibration vibration(dyn, options.seed);
   auto state_at = [&](size_t k) {
     const double t_rel = static_cast<double>(k) * dt;
     const Kinematics kin = profile.Evaluate(t_rel);
     NavState<double> s;
     s.t = options.t0_gps_s + t_rel;
-    s.q_nb = AttitudeToQnb(kin.roll_rad, kin.pitch_rad, kin.heading_rad);
-    s.v_n = s.q_nb * Eigen::Vector3d(0.0, kin.speed_mps, 0.0);  // non-holonomic
+    if (!dyn.any()) {
+      s.q_nb = AttitudeToQnb(kin.roll_rad, kin.pitch_rad, kin.heading_rad);
+      s.v_n = s.q_nb * Eigen::Vector3d(0.0, kin.speed_mps, 0.0);  // non-holonomic
+      return s;
+    }
+    // sim/vehicle.h: the velocity follows the road (course, grade), the body
+    // is turned by the sideslip and pitched by the suspension and vibration.
+    const double a_lat = kin.speed_mps * kin.yaw_rate_radps;
+    const Eigen::Vector3d vib = dyn.vibration() ? vibration.Evaluate(t_rel, kin.speed_mps)
+                                                : Eigen::Vector3d::Zero();
+    s.q_nb = AttitudeToQnb(kin.roll_rad + vib[0],
+                           kin.pitch_rad + dyn.pitch_rad_per_mps2 * kin.accel_mps2 + vib[1],
+                           kin.heading_rad + dyn.sideslip_rad_per_mps2 * a_lat);
+    s.v_n = AttitudeToQnb(0.0, kin.pitch_rad, kin.heading_rad) *
+                Eigen::Vector3d(0.0, kin.speed_mps, 0.0) +
+            s.q_nb * Eigen::Vector3d(0.0, 0.0, vib[2]);
     return s;
   };
 

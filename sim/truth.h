@@ -11,12 +11,14 @@
 #ifndef BRIDGENAV_SIM_TRUTH_H_
 #define BRIDGENAV_SIM_TRUTH_H_
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "core/types.h"
 #include "sim/motion_profile.h"
+#include "sim/vehicle.h"
 
 namespace bridgenav::sim {
 
@@ -24,6 +26,10 @@ struct TruthOptions {
   double imu_rate_hz = 200.0;
   double t0_gps_s = 0.0;
   Eigen::Vector3d start_lla = Eigen::Vector3d::Zero();  // [rad, rad, m]
+  // Optional sideslip, suspension pitch and vibration (sim/vehicle.h); the
+  // seed draws the vibration's frequencies and phases (only they depend on it).
+  VehicleDynamics dynamics;
+  uint64_t seed = 0;
 };
 
 struct SimulatedTruth {

@@ -439,6 +439,97 @@ Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samp
   return w.Commit();
 }
 
+// ---- Odometer ---------------------------------------------------------------------
+
+StatusOr<std::vector<OdometerSample>> ReadOdometerCsv(const std::string& path,
+                                                      const OdometerReadOptions& options,
+                                                      InputLog* log) {
+  HeaderedCsv csv;
+  BRIDGENAV_RETURN_IF_ERROR(
+      csv.Open(path, {"t_gps_s", "speed_mps", "ticks", "std_mps"}, {"t_gps_s"}, log));
+  const bool speed_form = csv.Has("speed_mps");
+  if (speed_form == csv.Has("ticks")) {
+    return DataError(path, 0, "", "header must hold exactly one of speed_mps or ticks");
+  }
+  const double d = options.distance_per_tick_m;
+  if (!speed_form && !(d > 0.0 && std::isfinite(d))) {
+    return DataError(path, 0, "ticks",
+                     "a ticks file needs the distance per tick (> 0 m; e.g. "
+                     "odometer.distance_per_tick_m)");
+  }
+  // Tick counts beyond 2^53 would lose integer precision as doubles (and
+  // their difference could overflow): refused.
+  constexpr int64_t kMaxTicks = int64_t{1} << 53;
+  std::vector<OdometerSample> out;
+  Status st;
+  bool have_prev = false;
+  double prev_t = 0.0;
+  int64_t prev_ticks = 0;
+  while (csv.Next(&st)) {
+    double t;
+    BRIDGENAV_RETURN_IF_ERROR(csv.Double("t_gps_s", &t));
+    BRIDGENAV_RETURN_IF_ERROR(
+        CheckTimeIncreasing(path, csv.line(), "t_gps_s", !have_prev, prev_t, t));
+    OdometerSample s;
+    s.t = t;
+    if (!csv.Field("std_mps").empty()) {
+      BRIDGENAV_RETURN_IF_ERROR(
+          ParsePositive(csv.Field("std_mps"), path, csv.line(), "std_mps", &s.std_mps));
+    }
+    if (speed_form) {
+      BRIDGENAV_RETURN_IF_ERROR(csv.Double("speed_mps", &s.speed_mps));
+      out.push_back(s);
+    } else {
+      int64_t n = 0;
+      BRIDGENAV_RETURN_IF_ERROR(ParseInt(csv.Field("ticks"), path, csv.line(), "ticks", &n));
+      if (n > kMaxTicks || n < -kMaxTicks) {
+        return DataError(path, csv.line(), "ticks", "outside +-2^53");
+      }
+      if (have_prev) {
+        s.speed_mps = static_cast<double>(n - prev_ticks) * d / (t - prev_t);
+        if (!std::isfinite(s.speed_mps)) {
+          return DataError(path, csv.line(), "ticks", "speed is not finite");
+        }
+        out.push_back(s);
+      }
+      prev_ticks = n;
+    }
+    have_prev = true;
+    prev_t = t;
+  }
+  BRIDGENAV_RETURN_IF_ERROR(st);
+  return out;
+}
+
+Status WriteOdometerCsv(const std::string& path, const std::vector<OdometerSample>& samples) {
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const OdometerSample& s = samples[k];
+    std::string what;
+    if (!std::isfinite(s.t) || !std::isfinite(s.speed_mps)) {
+      what = "time or speed is not finite";
+    } else if (k > 0 && !(s.t > samples[k - 1].t)) {
+      what = "time is not after the previous sample's";
+    } else if (!std::isnan(s.std_mps) && !(s.std_mps > 0.0 && std::isfinite(s.std_mps))) {
+      what = "std_mps must be > 0 or NaN (unknown)";
+    }
+    if (!what.empty()) {
+      return Status::Error(path + ": sample " + std::to_string(k) + " (t = " +
+                           FormatDouble(s.t) + " s): " + what + "; nothing written");
+    }
+  }
+  AtomicFileWriter w;
+  BRIDGENAV_RETURN_IF_ERROR(w.Open(path));
+  std::ostream& o = w.stream();
+  o << "# bridgenav odometer: forward speed over the interval ending at t, GPS time "
+       "(docs/formats.md)\n";
+  o << "t_gps_s,speed_mps,std_mps\n";
+  for (const OdometerSample& s : samples) {
+    o << FormatDouble(s.t) << ',' << FormatDouble(s.speed_mps) << ','
+      << (std::isnan(s.std_mps) ? "" : FormatDouble(s.std_mps)) << '\n';
+  }
+  return w.Commit();
+}
+
 // ---- Trajectory -------------------------------------------------------------------
 
 StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path, InputLog* log) {

@@ -36,6 +36,21 @@ StatusOr<std::unique_ptr<ImuSource>> OpenImuCsvStream(const std::string& path,
 StatusOr<GnssData> ReadGnssCsv(const std::string& path, InputLog* log = nullptr);
 Status WriteGnssCsv(const std::string& path, const std::vector<GnssSample>& samples);
 
+// Odometer / wheel speed (`odometer.csv`): t_gps_s and exactly one of
+// speed_mps (forward speed over the interval ending at t, signed) or ticks
+// (cumulative integer count; the speed of row k is (ticks_k - ticks_{k-1}) *
+// distance_per_tick_m / (t_k - t_{k-1}), the first row starts the first
+// interval and gives no sample), optional std_mps (> 0, empty = unknown).
+struct OdometerReadOptions {
+  // Distance per tick [m]; needed (> 0) for a ticks file, ignored otherwise.
+  double distance_per_tick_m = 0.0;
+};
+StatusOr<std::vector<OdometerSample>> ReadOdometerCsv(const std::string& path,
+                                                      const OdometerReadOptions& options = {},
+                                                      InputLog* log = nullptr);
+// Writes the speed form (t_gps_s,speed_mps,std_mps).
+Status WriteOdometerCsv(const std::string& path, const std::vector<OdometerSample>& samples);
+
 StatusOr<Trajectory> ReadTrajectoryCsv(const std::string& path, InputLog* log = nullptr);
 Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory);
 // The same file written point by point (a filter's output need not be held

@@ -165,7 +165,7 @@ TEST_F(CompareCliTest, RunsOnUserDataAndNamesBadInputs) {
   EXPECT_FALSE(std::filesystem::exists(Path("x")));
   bad = RunCli("compare --scenario static");
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_THAT(bad.output, HasSubstr("field 'scenario': expected freeway or downtown"));
+  EXPECT_THAT(bad.output, HasSubstr("field 'scenario': expected freeway, freeway-v1 or downtown"));
   bad = RunCli("compare --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
                " --reference " + Path("missing.csv") + " --solutions ekf-rw-true");
   EXPECT_EQ(bad.exit_code, 1);

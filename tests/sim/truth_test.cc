@@ -4,6 +4,7 @@
 #include "sim/truth.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -48,7 +49,8 @@ double MaxFreeInertialHorizontalError(const SimulatedTruth& truth, double durati
   return max_h;
 }
 
-SimulatedTruth Truth(const Scenario& s, double duration_s) {
+SimulatedTruth Truth(const Scenario& s, double duration_s,
+                     const VehicleDynamics& dynamics = VehicleDynamics(), uint64_t seed = 0) {
   // Only the first `duration_s` of the profile: truncate by evaluating a
   // copy built from the segments that start before duration_s.
   std::vector<MotionSegment> segs;
@@ -59,6 +61,8 @@ SimulatedTruth Truth(const Scenario& s, double duration_s) {
   o.imu_rate_hz = 200.0;
   o.t0_gps_s = s.t0_gps_s;
   o.start_lla = s.start_lla;
+  o.dynamics = dynamics;
+  o.seed = seed;
   return GenerateTruth(MotionProfile(segs, s.profile.roll_per_lateral_accel()), o);
 }
 
@@ -188,6 +192,93 @@ TEST(Scenarios, ByName) {
   const StatusOr<Scenario> bad = ScenarioByName("highway", 0, 0);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("highway"), std::string::npos);
+}
+
+// Every vehicle-dynamics option on (sim/vehicle.h), at the upper end of a
+// car's values: the truth stays consistent, i.e. the ideal IMU from inverse
+// mechanization re-integrates to the truth trajectory.
+VehicleDynamics AllDynamics() {
+  VehicleDynamics d;
+  d.sideslip_rad_per_mps2 = 0.3 * kDegToRad;
+  d.pitch_rad_per_mps2 = 0.15 * kDegToRad;
+  d.vibration_roll_rad = 0.05 * kDegToRad;
+  d.vibration_pitch_rad = 0.05 * kDegToRad;
+  d.vibration_vertical_mps2 = 0.3;
+  return d;
+}
+
+TEST(FreeInertialZeroNoise, EveryDynamicsOptionOnStaysWithinOneCentimetre) {
+  for (const Scenario& s : {FreewayScenario(), DowntownScenario()}) {
+    const SimulatedTruth truth = Truth(s, 600.0, AllDynamics(), 7);
+    double dv, datt;
+    const double dh = MaxFreeInertialHorizontalError(truth, 600.0, &dv, &datt);
+    std::printf("%s with every dynamics option: max horizontal %.3g um, velocity %.3g m/s, "
+                "attitude %.3g rad\n",
+                s.name.c_str(), dh * 1e6, dv, datt);
+    EXPECT_LT(dh, kMaxHorizontalErrorM) << s.name;
+    EXPECT_LT(dv, 1e-4) << s.name;
+    EXPECT_LT(datt, 1e-8) << s.name;
+  }
+}
+
+TEST(Truth, SideslipSuspensionPitchAndVibrationAreWhatTheModelSays) {
+  const Scenario s = FreewayScenario();
+  const VehicleDynamics d = AllDynamics();
+  const SimulatedTruth truth = Truth(s, 704.0, d, 7);
+  VehicleDynamics no_vib = d;
+  no_vib.vibration_roll_rad = no_vib.vibration_pitch_rad = no_vib.vibration_vertical_mps2 = 0.0;
+  const SimulatedTruth smooth = Truth(s, 704.0, no_vib, 7);
+  const SimulatedTruth plain = Truth(s, 704.0);
+  double max_beta = 0.0, max_lateral = 0.0, min_pitch_offset = 0.0, ss_roll = 0.0;
+  int n_fast = 0;
+  for (size_t k = 0; k < smooth.states.size(); ++k) {
+    const double t = static_cast<double>(k) / smooth.imu_rate_hz;
+    const Kinematics kin = s.profile.Evaluate(t);
+    const NavState<double>& x = smooth.states[k];
+    const Eigen::Vector3d v_b = x.q_nb.conjugate() * x.v_n;
+    const double beta = d.sideslip_rad_per_mps2 * kin.speed_mps * kin.yaw_rate_radps;
+    // The ENU velocity is the road-following one of the plain truth; the
+    // body is turned by beta and pitched by k_pitch a_long: heading and pitch
+    // exact, the body velocity [-v sin(beta), v cos(beta), -v sin(dpitch)]
+    // up to the mixing by roll and grade (< 0.01 m/s).
+    EXPECT_LT((x.v_n - plain.states[k].v_n).norm(), 1e-9) << t;
+    const Eigen::Vector3d att = QnbToAttitude(x.q_nb);
+    EXPECT_NEAR(WrapPi(att.z() - kin.heading_rad - beta), 0.0, 1e-12) << t;
+    EXPECT_NEAR(att.y() - kin.pitch_rad, d.pitch_rad_per_mps2 * kin.accel_mps2, 1e-12) << t;
+    EXPECT_NEAR(v_b.x(), -kin.speed_mps * std::sin(beta), 0.01) << t;
+    EXPECT_NEAR(v_b.z(), -kin.speed_mps * std::sin(d.pitch_rad_per_mps2 * kin.accel_mps2),
+                0.01) << t;
+    max_lateral = std::max(max_lateral, std::abs(v_b.x()));
+    max_beta = std::max(max_beta, std::abs(beta));
+    min_pitch_offset = std::min(min_pitch_offset, att.y() - kin.pitch_rad);
+    // Vibration: zero at standstill, RMS a / sqrt(2) at full speed.
+    const Eigen::Vector3d att_v = QnbToAttitude(truth.states[k].q_nb);
+    const double roll_vib = att_v.x() - att.x();
+    if (kin.speed_mps == 0.0) {
+      EXPECT_EQ(roll_vib, 0.0) << t;
+    }
+    if (kin.speed_mps > d.vibration_full_speed_mps) {
+      ss_roll += roll_vib * roll_vib;
+      ++n_fast;
+    }
+  }
+  // The body slides sideways by up to 0.3 m/s (25 m/s on the 400 m radius).
+  EXPECT_GT(max_lateral, 0.2);
+  // Peak sideslip: k x 0.30 g (the city turns) = 0.9 deg.
+  EXPECT_NEAR(RadToDeg(max_beta), 0.3 * 0.30 * 9.80665, 0.05);
+  // Nose down when braking: the strongest braking (18 -> 0 m/s in 10 s,
+  // peak 2.7 m/s^2) gives -0.15 x 2.7 = -0.41 deg.
+  EXPECT_NEAR(RadToDeg(min_pitch_offset), -0.15 * 2.7, 0.01);
+  // Three sinusoids of amplitude a / sqrt(3) over ~600 s at 10-20 Hz:
+  // RMS within 2 % of a / sqrt(2) (cross terms average out).
+  ASSERT_GT(n_fast, 100000);
+  EXPECT_NEAR(RadToDeg(std::sqrt(ss_roll / n_fast)), 0.05 / std::sqrt(2.0), 0.02 * 0.05 / std::sqrt(2.0));
+  // The default options reproduce the non-holonomic truth exactly.
+  const SimulatedTruth plain2 = Truth(s, 100.0, VehicleDynamics(), 7);
+  for (size_t k = 0; k < plain2.states.size(); ++k) {
+    ASSERT_EQ(plain2.states[k].v_n, plain.states[k].v_n);
+    ASSERT_EQ(plain2.states[k].q_nb.coeffs(), plain.states[k].q_nb.coeffs());
+  }
 }
 
 }  // namespace
