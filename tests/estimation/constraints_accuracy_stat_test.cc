@@ -80,7 +80,7 @@ void Check(const sim::Scenario& sc) {
   EXPECT_GE(ratio, 3.0) << sc.name;
 }
 
-TEST(ConstraintsAccuracyTest, Freeway) { Check(sim::FreewayScenario()); }
+TEST(ConstraintsAccuracyTest, Freeway) { Check(sim::FreewayV1Scenario()); }
 TEST(ConstraintsAccuracyTest, Downtown) { Check(sim::DowntownScenario()); }
 
 }  // namespace

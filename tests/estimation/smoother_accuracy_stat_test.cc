@@ -89,7 +89,7 @@ TEST(SmootherAccuracyTest, Downtown) {
 }
 
 TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
-  const OutageRatios r = RunScenario(sim::FreewayScenario(), true);
+  const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), true);
   ASSERT_EQ(r.filter.size(), 25u);
   const double g = GeometricMeanRatio(r.smoother, r.filter);
   std::printf("freeway: geometric mean smoother / filter %.3f\n", g);

@@ -33,7 +33,7 @@ TEST(SmootherParametersTest, BetaStartedThreeTimesOffMovesTowardTheTruth) {
   sim::GnssErrorProfile gp = sim::ZeroGnssErrorProfile();
   gp.white_sigma_m = Eigen::Vector3d(0.3, 0.3, 0.5);
   gp.vel_white_sigma_mps = Eigen::Vector3d::Constant(0.02);
-  const sim::SimulationResult r = sim::RunSimulation(sim::FreewayScenario(), imu, gp, 11);
+  const sim::SimulationResult r = sim::RunSimulation(sim::FreewayV1Scenario(), imu, gp, 11);
   const ImuNoiseModel truth = sim::TrueNoiseModel(imu);
   ImuNoiseModel start = truth;
   for (auto* triad : {&start.gyro, &start.accel}) {

@@ -83,7 +83,7 @@ ErrorState Sample(const ErrorStateMatrix& P, std::mt19937_64* rng) {
 
 RunStats RunOnce(int seed, bool second_order, GnssCase gnss_case) {
   const sim::ImuErrorProfile profile = MatchedProfile();
-  const sim::Scenario scenario = sim::FreewayScenario();
+  const sim::Scenario scenario = sim::FreewayV1Scenario();
   const sim::GnssErrorProfile gnss_profile =
       gnss_case == GnssCase::kWhite ? WhiteGnss() : GmGnss();
   const sim::SimulationResult r = sim::RunSimulation(scenario, profile, gnss_profile, seed,

@@ -158,7 +158,7 @@ TEST_F(DowntownConstraintsTest, ZaruMakesTheVerticalGyroBiasConverge) {
 TEST(AutoMountingTest, RecoversPitchAndHeadingMisalignment) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
-  const sim::SimulationResult r = sim::RunSimulation(sim::FreewayScenario(), imu, gnss, 1);
+  const sim::SimulationResult r = sim::RunSimulation(sim::FreewayV1Scenario(), imu, gnss, 1);
   const double pitch = 2.0 * M_PI / 180.0, yaw = 3.0 * M_PI / 180.0;
   const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, pitch, yaw);  // sensor -> vehicle body
   std::vector<ImuSample> turned = r.imu;

@@ -28,3 +28,22 @@ accel:
   gm2_correlation_time_s: [15, 30, 45]
   scale_factor_ppm: [0, 0, 0]
   misalignment_mrad: [0, 0, 0, 0, 0, 0]
+# Optional vehicle dynamics of the truth (sim/vehicle.h, docs/simulator.md):
+# all off here, the non-holonomic body. Car-like values when on: sideslip
+# 0.1-0.3 deg per m/s^2, pitch gradient ~0.15 deg per m/s^2, vibration
+# 0.01-0.05 deg and 0.05-0.3 m/s^2 at 10-20 Hz.
+vehicle:
+  sideslip_deg_per_mps2: 0
+  pitch_deg_per_mps2: 0
+  vibration_roll_deg: 0
+  vibration_pitch_deg: 0
+  vibration_vertical_mps2: 0
+  vibration_frequency_hz: [10, 20]
+  vibration_full_speed_mps: 5       # vibration ramps from 0 at standstill
+# Wheel-speed sensor at the rear axle (odometer.csv); no section = no odometer.
+odometer:
+  rate_hz: 10
+  distance_per_tick_m: 0.02         # ~100 ticks per revolution of a 2 m wheel
+  scale_factor_percent: 0.3         # fixed (not drawn from the seed)
+  white_noise_mps: 0.02
+  lever_arm_rfu_m: [0, 0, 0]        # IMU -> rear-axle centre, body RFU
