@@ -201,6 +201,19 @@ Status Run() {
   }
   BRIDGENAV_ASSIGN_OR_RETURN(GnssData gnss,
                              io::ReadGnssAnyFormat(config.gnss.file, FlagInputLog()));
+  std::vector<OdometerSample> odometer;
+  if (!config.constraints.odometer_file.empty()) {
+    io::OdometerReadOptions read;
+    read.distance_per_tick_m = config.constraints.odo_distance_per_tick_m;
+    BRIDGENAV_ASSIGN_OR_RETURN(
+        odometer, io::ReadOdometerCsv(config.constraints.odometer_file, read, FlagInputLog()));
+    options.odometer = &odometer;
+    if (!options.constraints.odo) {
+      std::cerr << "warning: " << config.constraints.odometer_file
+                << ": the odo constraint is off (--constraints ...,odo); the odometer is not "
+                   "used\n";
+    }
+  }
   // The schedule's epochs cut before the filter sees them; the per-outage
   // table's windows: the schedule's and the record's own.
   BRIDGENAV_ASSIGN_OR_RETURN(
@@ -266,12 +279,24 @@ Status Run() {
   if (options.constraints.any()) {
     const filters::ConstraintStats& c = s.constraints;
     std::printf("constraints %s: NHC %lld updates (%lld gated out), ZUPT %lld (%lld), ZARU "
-                "%lld (%lld); %zu stationary interval(s), %.1f s at rest\n",
+                "%lld (%lld), odometer %lld (%lld); %zu stationary interval(s), %.1f s at rest\n",
                 filters::ConstraintListName(options.constraints).c_str(),
                 static_cast<long long>(c.nhc_updates), static_cast<long long>(c.nhc_rejected),
                 static_cast<long long>(c.zupt_updates), static_cast<long long>(c.zupt_rejected),
                 static_cast<long long>(c.zaru_updates), static_cast<long long>(c.zaru_rejected),
+                static_cast<long long>(c.odo_updates), static_cast<long long>(c.odo_rejected),
                 c.stationary.size(), c.stationary_s());
+    if (options.filter.vehicle.mounting) {
+      std::printf("residual mounting (filter states, at the end): pitch %.3f +- %.3f deg, "
+                  "heading %.3f +- %.3f deg on top of the %s mounting\n",
+                  RadToDeg(c.vehicle.mount_pitch), RadToDeg(c.vehicle_std[0]),
+                  RadToDeg(c.vehicle.mount_yaw), RadToDeg(c.vehicle_std[1]),
+                  options.constraints.auto_mounting ? "automatic" : "configured");
+    }
+    if (options.filter.vehicle.odometer_scale) {
+      std::printf("odometer scale-factor error (at the end): %+.3f +- %.3f %%\n",
+                  100.0 * c.vehicle.odo_scale, 100.0 * c.vehicle_std[2]);
+    }
     if (options.constraints.auto_mounting) {
       if (c.mounting_t > 0.0) {
         std::printf("auto mounting at %s: body pitch %.2f +- %.2f deg, heading %.2f +- %.2f deg "

@@ -289,7 +289,7 @@ struct RunConfig {
     bool auto_mounting = false;
     double auto_mounting_s = 120.0;
     // Residual mounting pitch and heading as filter states (VehicleStateOptions).
-    bool mounting_states = false;
+    bool mounting_states = true;
     double mounting_sigma0_deg = 1.0;
     // Odometer (constraint `odo`): the file (docs/formats.md, odometer.csv),
     // the speed noise when the file has none, the lever arm from the IMU to

@@ -194,5 +194,83 @@ TEST(AutoMountingTest, RecoversPitchAndHeadingMisalignment) {
   EXPECT_NEAR(m.mounting_yaw, yaw, 2.0 * M_PI / 180.0);
 }
 
+// The residual mounting angles as filter states (VehicleStateOptions): the
+// IMU of the simulated freeway drive (seed 1, the plausible-turn geometry)
+// is turned by pitch 2 deg and heading 3 deg against the vehicle; nhc,zupt,
+// zaru with mounting_states and a 5 deg initial sigma, the body taken as the
+// vehicle (no automatic estimate first).
+// The target, 0.3 deg two minutes after the vehicle starts moving
+// (t = 30 s), is NOT reachable here and is not asserted: the NHC sees the
+// sum of the body's heading error and the mounting yaw, and the split needs
+// the body heading, which two minutes of mostly straight driving do not
+// give: the gyro's white noise alone (0.03 deg/s/sqrt(Hz)) spreads it by
+// 0.03 sqrt(120) = 0.33 deg, and the filter's yaw sigma at 2 min is 1.1 deg
+// (docs/constraints.md). Asserted: at 2 min the estimate is inside 3 sigma
+// of the filter's own uncertainty; at the end of the drive (700 s, after
+// the turns and accelerations) both angles are within 0.3 deg and 3 sigma.
+TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
+  const sim::Scenario scenario = sim::FreewayScenario();
+  const sim::SimulationResult r = sim::RunSimulation(scenario, imu, gnss, 1);
+  const double pitch = 2.0 * M_PI / 180.0, yaw = 3.0 * M_PI / 180.0;
+  const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, pitch, yaw);  // sensor -> vehicle body
+  std::vector<ImuSample> turned = r.imu;
+  for (ImuSample& s : turned) {
+    s.dtheta = C_bs.transpose() * s.dtheta;
+    s.dvel = C_bs.transpose() * s.dvel;
+  }
+  RunConfig c;
+  c.filter.solution = Solution::kFs;
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  c.constraints.enabled = "nhc,zupt,zaru";
+  c.constraints.mounting_states = true;
+  c.constraints.mounting_sigma0_deg = 5.0;
+  NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
+  ASSERT_TRUE(o.filter.vehicle.mounting);
+  const Eigen::Vector3d lever_s = C_bs.transpose() * gnss.lever_arm_b_m;
+  o.filter.lever_arm_b_m = lever_s;
+  o.init.method = InitMethod::kStatic;
+  o.init.lever_arm_b_m = lever_s;
+  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
+  o.output_interval_s = 1.0;
+  const double t_check = scenario.t0_gps_s + 30.0 + 120.0;
+  VehicleEstimate at_check;
+  Eigen::Vector3d std_at_check = Eigen::Vector3d::Zero();
+  bool checked = false;
+  o.on_gnss_epoch = [&](const GnssEpochRecord& e) {
+    if (!checked && e.sample->t >= t_check) {
+      at_check = e.filter->vehicle_estimate();
+      std_at_check = e.filter->vehicle_std();
+      checked = true;
+    }
+    return Status::Ok();
+  };
+  VectorImuSource src(turned);
+  const NavigationSummary s =
+      RunNavigation(o, &src, r.gnss.data.samples, nullptr, [](const TrajectoryPoint&) {
+        return Status::Ok();
+      }).value();
+  ASSERT_TRUE(checked);
+  const double deg = 180.0 / M_PI;
+  std::printf("mounting states after 120 s of driving: pitch %.3f +- %.3f deg (truth 2), "
+              "heading %.3f +- %.3f deg (truth 3); at the end %.3f +- %.3f / %.3f +- %.3f deg\n",
+              at_check.mount_pitch * deg, std_at_check[0] * deg, at_check.mount_yaw * deg,
+              std_at_check[1] * deg, s.constraints.vehicle.mount_pitch * deg,
+              s.constraints.vehicle_std[0] * deg, s.constraints.vehicle.mount_yaw * deg,
+              s.constraints.vehicle_std[1] * deg);
+  EXPECT_LT(std::abs(at_check.mount_pitch - pitch), 3.0 * std_at_check[0]);
+  EXPECT_LT(std::abs(at_check.mount_yaw - yaw), 3.0 * std_at_check[1]);
+  const VehicleEstimate& end = s.constraints.vehicle;
+  const Eigen::Vector3d& end_std = s.constraints.vehicle_std;
+  EXPECT_NEAR(end.mount_pitch, pitch, 0.3 / deg);
+  EXPECT_NEAR(end.mount_yaw, yaw, 0.3 / deg);
+  EXPECT_LT(std::abs(end.mount_pitch - pitch), 3.0 * end_std[0]);
+  EXPECT_LT(std::abs(end.mount_yaw - yaw), 3.0 * end_std[1]);
+  // The uncertainty fell from the 5 deg it started with.
+  EXPECT_LT(end_std[0], 0.3 / deg);
+  EXPECT_LT(end_std[1], 0.3 / deg);
+}
+
 }  // namespace
 }  // namespace bridgenav::filters
