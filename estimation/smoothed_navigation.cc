@@ -53,6 +53,8 @@ FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& r, const SmootherOpt
   e.turn_on_ba = r.filter->turn_on_accel_bias();
   e.P = r.filter->augmented_covariance();
   e.history = r.filter->last_increment();
+  e.frame = r.filter->vehicle_frame();
+  e.frame_known = r.filter->vehicle_frame_known();
   e.innovation_chi2 = InnovationChi2(r.report->z, *r.sample, o);
   return e;
 }
@@ -67,6 +69,8 @@ FilterEpoch MakeStartEpoch(const filters::InsGnssFilter& f) {
   e.turn_on_ba = f.turn_on_accel_bias();
   e.P = f.augmented_covariance();
   e.history = f.last_increment();
+  e.frame = f.vehicle_frame();
+  e.frame_known = f.vehicle_frame_known();
   return e;
 }
 
@@ -287,11 +291,17 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.num_threads = c.smoother.num_threads;
   s.max_relinearizations = c.smoother.max_relinearizations;
   s.relinearize_scale = c.smoother.relinearize_scale;
-  // The NHC factor holds in the body frame: with an automatically estimated
-  // mounting (known only inside the filter run) it is left out.
-  if (nav.constraints.nhc && !nav.constraints.auto_mounting) {
+  // The NHC factor holds in the filter's vehicle frame at the window start
+  // (FilterEpoch::frame); windows that start before an automatic mounting
+  // estimate exists have none.
+  if (nav.constraints.nhc) {
     s.nhc_std_mps = nav.constraints.nhc_std_mps;
     s.nhc_lever_arm_b_m = nav.constraints.nhc_lever_arm_b_m;
+  }
+  if (nav.constraints.odo) {
+    s.odometer = nav.odometer;
+    s.odo_std_mps = nav.constraints.odo_std_mps;
+    s.odo_lever_arm_b_m = nav.constraints.odo_lever_arm_b_m;
   }
   if (nav.constraints.zupt) {
     s.zupt_std_mps = nav.constraints.zupt_std_mps;

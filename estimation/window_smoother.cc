@@ -22,6 +22,7 @@
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
 #include "factors/nhc_factor.h"
+#include "factors/odometer_factor.h"
 #include "factors/zupt_factor.h"
 #include "filters/constraints.h"
 #include "factors/prior_factor.h"
@@ -90,13 +91,51 @@ std::vector<Node> MakeNodes(const SmootherOptions& o, const WindowInput& in) {
   return nodes;
 }
 
-// Indices 0, s, 2s, ... below n with the smallest stride s that keeps at most
-// `max_count` of them (the subsample of the marginal covariances).
+// The odometer's forward speed at time t: each sample is the mean over its
+// interval (t_k - T_k, t_k], so it is time-stamped at the midpoint t_k -
+// T_k / 2 and the two midpoints around t are interpolated linearly. False
+// without two such samples (the first sample has no interval) or when their
+// intervals or the midpoints' spacing exceed 1 s. The sigma is the larger
+// of the two (or `default_std` for samples without one).
+bool OdometerSpeedAt(const std::vector<OdometerSample>& odo, double t, double default_std,
+                     double* speed, double* std) {
+  constexpr double kMaxGapS = 1.0;
+  auto it = std::lower_bound(odo.begin(), odo.end(), t,
+                             [](const OdometerSample& s, double x) { return s.t < x; });
+  size_t j = static_cast<size_t>(it - odo.begin());  // first sample ending at or after t
+  auto mid = [&](size_t k, double* m) {
+    if (k == 0 || k >= odo.size()) return false;
+    const double T = odo[k].t - odo[k - 1].t;
+    if (!(T > 0.0 && T <= kMaxGapS)) return false;
+    *m = odo[k].t - 0.5 * T;
+    return true;
+  };
+  // The midpoint of sample j is at or after t unless t is in its second half.
+  for (size_t b = j; b <= j + 1 && b < odo.size(); ++b) {
+    double mb, ma;
+    if (!mid(b, &mb) || !mid(b - 1, &ma)) continue;
+    if (!(ma <= t && t <= mb) || mb - ma > kMaxGapS) continue;
+    const double u = mb > ma ? (t - ma) / (mb - ma) : 0.0;
+    *speed = (1.0 - u) * odo[b - 1].speed_mps + u * odo[b].speed_mps;
+    const double sa = std::isnan(odo[b - 1].std_mps) ? default_std : odo[b - 1].std_mps;
+    const double sb = std::isnan(odo[b].std_mps) ? default_std : odo[b].std_mps;
+    *std = std::max(sa, sb);
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 Status SmootherOptions::Validate() const {
   if (!(node_spacing_s > 0.0)) return Status::Error("smoother: node_spacing_s must be > 0");
   if (!(nhc_std_mps >= 0.0)) return Status::Error("smoother: nhc_std_mps must be >= 0");
+  if (odometer != nullptr && !(odo_std_mps > 0.0)) {
+    return Status::Error("smoother: odo_std_mps must be > 0");
+  }
+  if (!odo_lever_arm_b_m.allFinite()) {
+    return Status::Error("smoother: odo_lever_arm_m must be finite");
+  }
   if (!(zupt_std_mps >= 0.0)) return Status::Error("smoother: zupt_std_mps must be >= 0");
   if (!(covariance_interval_s >= 0.0)) {
     return Status::Error("smoother: covariance_interval_s must be >= 0");
@@ -341,6 +380,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  std::unique_ptr<ceres::Manifold> vehicle_manifold;  // outlives the problem
   ceres::Problem problem(po);
   factors::LlaManifold lla_manifold;
   factors::AttitudeManifold att_manifold;
@@ -425,19 +465,74 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     res.gnss_epochs++;
   }
   // Non-holonomic constraint at every node (the body rate of the segment
-  // ending there; node 0: the filter's last increment).
-  if (o.nhc_std_mps > 0.0) {
+  // ending there; node 0: the filter's last increment), in the filter's
+  // vehicle frame at the window start.
+  auto node_rate = [&](int i) -> Eigen::Vector3d {
+    if (i > 0) return segments[i - 1].rate_j;
+    if (first.history.dt > 0.0) return first.history.dtheta / first.history.dt;
+    return Eigen::Vector3d::Zero();
+  };
+  // The window's vehicle block (m_pitch, m_yaw, k): residual mounting and
+  // odometer scale factor, started at the filter's estimate with its
+  // covariance as prior; the states the filter does not estimate (zero
+  // variance) are held constant (SubsetManifold).
+  double vehicle[3] = {first.frame.estimate.mount_pitch, first.frame.estimate.mount_yaw,
+                       first.frame.estimate.odo_scale};
+  bool vehicle_block = false;
+  auto add_vehicle_block = [&]() {
+    if (vehicle_block) return;
+    vehicle_block = true;
+    const Eigen::Matrix3d Pv = first.P.block<3, 3>(filters::kVehicleErr, filters::kVehicleErr);
+    std::vector<int> fixed, free;
+    for (int k = 0; k < 3; ++k) (Pv(k, k) > 0.0 ? free : fixed).push_back(k);
+    if (free.empty()) {
+      problem.AddParameterBlock(vehicle, 3);
+      problem.SetParameterBlockConstant(vehicle);
+      return;
+    }
+    if (!fixed.empty()) vehicle_manifold = std::make_unique<ceres::SubsetManifold>(3, fixed);
+    problem.AddParameterBlock(vehicle, 3, vehicle_manifold.get());
+    // W = L^-1 on the free states, L L^T their covariance.
+    const int n = static_cast<int>(free.size());
+    Eigen::MatrixXd Pf(n, n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) Pf(i, j) = Pv(free[i], free[j]);
+    }
+    const Eigen::MatrixXd L = Pf.llt().matrixL();
+    const Eigen::MatrixXd Wf = L.triangularView<Eigen::Lower>().solve(
+        Eigen::MatrixXd::Identity(n, n));
+    Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) W(free[i], free[j]) = Wf(i, j);
+    }
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<factors::VehiclePriorFactor, 3, 3>(
+            new factors::VehiclePriorFactor(Eigen::Vector3d(vehicle[0], vehicle[1], vehicle[2]),
+                                            W)),
+        nullptr, vehicle);
+  };
+  if (o.nhc_std_mps > 0.0 && first.frame_known) {
+    add_vehicle_block();
     for (int i = 0; i < n_nodes; ++i) {
-      Eigen::Vector3d w = Eigen::Vector3d::Zero();
-      if (i > 0) {
-        w = segments[i - 1].rate_j;
-      } else if (first.history.dt > 0.0) {
-        w = first.history.dtheta / first.history.dt;
-      }
       problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<factors::NhcFactor, 2, 3, 4>(
-              new factors::NhcFactor(o.nhc_std_mps, o.nhc_lever_arm_b_m, w)),
-          nullptr, nodes[i].b.v, nodes[i].b.q);
+          new ceres::AutoDiffCostFunction<factors::NhcFactor, 2, 3, 4, 3>(
+              new factors::NhcFactor(o.nhc_std_mps, o.nhc_lever_arm_b_m, node_rate(i),
+                                     first.frame.C_vb)),
+          nullptr, nodes[i].b.v, nodes[i].b.q, vehicle);
+    }
+  }
+  // Odometer factors at the nodes with a reading.
+  if (o.odometer != nullptr && first.frame_known) {
+    for (int i = 0; i < n_nodes; ++i) {
+      double speed = 0.0, sd = 0.0;
+      if (!OdometerSpeedAt(*o.odometer, nodes[i].b.t, o.odo_std_mps, &speed, &sd)) continue;
+      add_vehicle_block();
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::OdometerFactor, 1, 3, 4, 3>(
+              new factors::OdometerFactor(speed, sd, o.odo_lever_arm_b_m, node_rate(i),
+                                          first.frame.C_vb)),
+          nullptr, nodes[i].b.v, nodes[i].b.q, vehicle);
+      ++res.odometer_nodes;
     }
   }
   // Zero-velocity factors at the nodes found at rest.
@@ -519,6 +614,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   auto node_covariance = [&]() -> StatusOr<ChainCovariance> {
     std::vector<std::vector<double*>> stages;
     std::vector<double*> border = {cg, ca};
+    if (vehicle_block && !problem.IsParameterBlockConstant(vehicle)) border.push_back(vehicle);
     for (Node& n : nodes) {
       stages.push_back({n.b.lla, n.b.v, n.b.q});
       if (!constant_bias) {
@@ -725,6 +821,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       res.trajectory.push_back(p);
     }
   }
+  res.vehicle = Eigen::Vector3d(vehicle[0], vehicle[1], vehicle[2]);
   res.ok = true;
   res.total_time_s = Seconds(t_start);
   return res;

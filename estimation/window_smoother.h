@@ -117,6 +117,13 @@ struct SmootherOptions {
   double zupt_window_s = 0.5;
   double zupt_threshold_scale = 1.0;
   double zupt_max_speed_mps = 1.0;
+  // Odometer factor (factors/odometer_factor.h) at every node with an
+  // odometer reading: the samples (not owned; nullptr = off), the sigma when
+  // a sample has none, the IMU-to-wheel lever arm (body RFU). The window
+  // has one scale-factor block with the filter's estimate and sigma as prior.
+  const std::vector<OdometerSample>* odometer = nullptr;
+  double odo_std_mps = 0.05;
+  Eigen::Vector3d odo_lever_arm_b_m = Eigen::Vector3d::Zero();
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;
@@ -130,6 +137,10 @@ struct FilterEpoch {
   Eigen::Vector3d turn_on_bg = Eigen::Vector3d::Zero(), turn_on_ba = Eigen::Vector3d::Zero();
   filters::AugStateMatrix P = filters::AugStateMatrix::Zero();  // augmented covariance
   ImuIncrement<double> history;  // the filter's last bias-corrected increment
+  // The filter's vehicle frame (mounting and vehicle-state estimates) and
+  // whether it is known (an automatic mounting estimate may be pending).
+  filters::VehicleFrame frame;
+  bool frame_known = true;
   double innovation_chi2 = 0.0;  // filter's pre-update innovation, whitened by R
   bool used = true;              // the fix enters the window (valid)
 };
@@ -153,6 +164,10 @@ struct WindowResult {
   int iterations = 0, relinearizations = 0, em_steps = 0;
   int relinearized_segments = 0;  // re-propagations after the first (all solves)
   int zupt_nodes = 0;             // nodes with a zero-velocity factor
+  int odometer_nodes = 0;         // nodes with an odometer factor
+  // The window's refined vehicle block (m_pitch, m_yaw [rad], odometer scale
+  // factor k; the filter's values where it does not estimate them).
+  Eigen::Vector3d vehicle = Eigen::Vector3d::Zero();
   double initial_cost = 0.0, final_cost = 0.0;
   std::string termination;
   double solve_time_s = 0.0, total_time_s = 0.0;

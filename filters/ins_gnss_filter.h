@@ -220,6 +220,21 @@ class InsGnssFilter {
   // The vehicle-state estimates (zero while disabled): the residual mounting
   // angles (pitch, yaw) [rad] and the odometer scale-factor error [-].
   const VehicleEstimate& vehicle_estimate() const { return vehicle_; }
+  // The vehicle frame the constraints use: the base mounting C_vb (set by
+  // the constraint runner: the configured one, or the automatic estimate
+  // once it exists) with the vehicle-state estimates. known = false while
+  // an automatic mounting estimate is pending (no NHC yet).
+  VehicleFrame vehicle_frame() const {
+    VehicleFrame f;
+    f.C_vb = C_vb_base_;
+    f.estimate = vehicle_;
+    return f;
+  }
+  bool vehicle_frame_known() const { return vehicle_frame_known_; }
+  void SetVehicleFrameBase(const Eigen::Matrix3d& C_vb, bool known) {
+    C_vb_base_ = C_vb;
+    vehicle_frame_known_ = known;
+  }
   // 1-sigma of the three vehicle states.
   Eigen::Vector3d vehicle_std() const {
     return P_.diagonal().segment<3>(kVehicleErr).cwiseMax(0.0).cwiseSqrt();
@@ -296,6 +311,8 @@ class InsGnssFilter {
   InsGnssFilterStats stats_;
   Eigen::Vector3d gnss_err_ = Eigen::Vector3d::Zero();  // g of GnssErrorStates
   VehicleEstimate vehicle_;
+  Eigen::Matrix3d C_vb_base_ = Eigen::Matrix3d::Identity();
+  bool vehicle_frame_known_ = true;
 };
 
 }  // namespace bridgenav::filters

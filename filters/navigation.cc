@@ -127,7 +127,9 @@ class ConstraintRunner {
   ConstraintRunner(const NavigationOptions& o, InsGnssFilter* f, ConstraintStats* stats)
       : c_(o.constraints), noise_(o.filter.noise), filter_(f), stats_(stats),
         odometer_(o.constraints.odo ? o.odometer : nullptr),
-        C_vb_(o.constraints.C_vb), mounting_pending_(o.constraints.auto_mounting) {}
+        mounting_pending_(o.constraints.auto_mounting) {
+    filter_->SetVehicleFrameBase(o.constraints.C_vb, !mounting_pending_);
+  }
 
   Status Step() {
     if (!c_.any()) return Status::Ok();
@@ -177,7 +179,7 @@ class ConstraintRunner {
           mounting_.Add(x.q_nb.conjugate() * x.v_n);
         }
         if (mounting_.samples() * c_.nhc_interval_s >= c_.auto_mounting_s) {
-          C_vb_ = mounting_.C_vb();
+          filter_->SetVehicleFrameBase(mounting_.C_vb(), true);
           mounting_pending_ = false;
           stats_->mounting_t = t;
           stats_->mounting_pitch = mounting_.pitch();
@@ -207,12 +209,7 @@ class ConstraintRunner {
   // Odometer speeds below this say the wheels stand still [m/s].
   static constexpr double kOdometerStillMps = 0.05;
 
-  VehicleFrame Frame() const {
-    VehicleFrame f;
-    f.C_vb = C_vb_;
-    f.estimate = filter_->vehicle_estimate();
-    return f;
-  }
+  VehicleFrame Frame() const { return filter_->vehicle_frame(); }
 
   // Every odometer sample up to t, at t: its mean over (t_k - T, t_k] is
   // compared with the speed now shifted back by T / 2 + (t - t_k) through
@@ -258,7 +255,6 @@ class ConstraintRunner {
   bool still_ = false;
   double still_from_ = 0.0, t_prev_ = 0.0, last_end_ = -1e300;
   double next_nhc_ = -1e300, next_zupt_ = -1e300, next_zaru_ = -1e300;
-  Eigen::Matrix3d C_vb_;
   bool mounting_pending_;
   MountingEstimator mounting_;
 };
@@ -286,6 +282,8 @@ StatusOr<NavigationSummary> RunNavigation(
     }
   }
   InsGnssFilter filter(options.filter, summary.init.state, P0, imu);
+  // Before on_start: the runner sets the filter's vehicle frame.
+  ConstraintRunner constraints(options, &filter, &summary.constraints);
   if (options.on_start) BRIDGENAV_RETURN_IF_ERROR(options.on_start(filter));
   std::optional<FisAdapter> fis;
   if (options.use_fis) {
@@ -323,7 +321,6 @@ StatusOr<NavigationSummary> RunNavigation(
     filter.SetProcessNoiseScale(options.filter.process_noise_scale * eta);
     return Status::Ok();
   };
-  ConstraintRunner constraints(options, &filter, &summary.constraints);
   summary.t_start = filter.state().t;
   double last_output_t = -1e300;
   auto emit = [&](bool force) -> Status {

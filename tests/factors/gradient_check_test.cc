@@ -44,6 +44,7 @@
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
 #include "factors/nhc_factor.h"
+#include "factors/odometer_factor.h"
 #include "factors/zupt_factor.h"
 #include "factors/prior_factor.h"
 #include "factors/stochastic_factors.h"
@@ -269,10 +270,88 @@ TEST(NhcFactorGradientTest, JacobiansMatchWithLeverArmAndTurnRate) {
     const NavState<double> x = RandomState(0.6, &gen);
     NodeBlocks b;
     SetNodeBlocks(x, &b);
-    ceres::AutoDiffCostFunction<NhcFactor, 2, 3, 4> f(new NhcFactor(0.1, lever, w_nb));
+    double vehicle[3] = {0.0, 0.0, 0.0};
+    ceres::AutoDiffCostFunction<NhcFactor, 2, 3, 4, 3> f(new NhcFactor(0.1, lever, w_nb));
     const AttitudeManifold att;
-    ExpectNavJacobiansMatch(f, {nullptr, &att}, {b.v, b.q});
+    ExpectNavJacobiansMatch(f, {nullptr, &att, nullptr}, {b.v, b.q, vehicle});
   }
+}
+
+// With a base mounting and a residual (m_pitch, m_yaw) in the vehicle block:
+// the Jacobians (the mounting columns included), and the frame equals
+// AttitudeToCnb(0, m_pitch, m_yaw) C_vb (filters/constraints.h).
+TEST(NhcFactorGradientTest, JacobiansMatchInAMisalignedVehicleFrame) {
+  std::mt19937 gen{79};
+  const Eigen::Vector3d lever(0.2, -1.3, -0.4);
+  const Eigen::Vector3d w_nb(0.01, -0.02, 0.25);
+  const Eigen::Matrix3d C_vb = AttitudeToCnb(0.01, 0.035, 0.052);
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> x = RandomState(0.6, &gen);
+    NodeBlocks b;
+    SetNodeBlocks(x, &b);
+    double vehicle[3] = {-0.012 * trial, 0.021, 0.0};
+    ceres::AutoDiffCostFunction<NhcFactor, 2, 3, 4, 3> f(new NhcFactor(0.1, lever, w_nb, C_vb));
+    const AttitudeManifold att;
+    ExpectNavJacobiansMatch(f, {nullptr, &att, nullptr}, {b.v, b.q, vehicle});
+  }
+  // Zero for motion along the vehicle's forward axis, not the body's.
+  const double m[3] = {-0.012, 0.021, 0.0};
+  const Eigen::Matrix3d C_eff = AttitudeToCnb(0.0, m[0], m[1]) * C_vb;
+  NavState<double> x = RandomState(0.6, &gen);
+  x.v_n = x.q_nb * (C_eff.transpose() * Eigen::Vector3d(0.0, 21.0, 0.0));
+  NodeBlocks b;
+  SetNodeBlocks(x, &b);
+  const NhcFactor f(0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), C_vb);
+  double r[2];
+  ASSERT_TRUE(f(b.v, b.q, m, r));
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_NEAR(r[1], 0.0, 1e-12);
+}
+
+TEST(OdometerFactorGradientTest, JacobiansMatchWithScaleFactorLeverArmAndMounting) {
+  std::mt19937 gen{80};
+  const Eigen::Vector3d lever(-0.4, -1.2, -0.5);
+  const Eigen::Vector3d w_nb(0.01, -0.02, 0.25);
+  const Eigen::Matrix3d C_vb = AttitudeToCnb(0.0, -0.02, 0.03);
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> x = RandomState(0.6, &gen);
+    NodeBlocks b;
+    SetNodeBlocks(x, &b);
+    double vehicle[3] = {0.01, -0.015, 0.004 * (trial - 1)};
+    ceres::AutoDiffCostFunction<OdometerFactor, 1, 3, 4, 3> f(
+        new OdometerFactor(14.0, 0.05, lever, w_nb, C_vb));
+    const AttitudeManifold att;
+    ExpectNavJacobiansMatch(f, {nullptr, &att, nullptr}, {b.v, b.q, vehicle});
+  }
+  // Zero when the reading is (1 + k) times the forward speed.
+  NavState<double> x = RandomState(0.6, &gen);
+  x.v_n = x.q_nb * (C_vb.transpose() * Eigen::Vector3d(0.0, 14.0, 0.0));
+  NodeBlocks b;
+  SetNodeBlocks(x, &b);
+  const double vehicle[3] = {0.0, 0.0, 0.01};
+  const OdometerFactor f(14.14, 0.05, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), C_vb);
+  double r[1];
+  ASSERT_TRUE(f(b.v, b.q, vehicle, r));
+  EXPECT_NEAR(r[0], 0.0, 1e-9);
+}
+
+TEST(VehiclePriorFactorGradientTest, WhitensWithTheFilterCovariance) {
+  Eigen::Matrix3d L;
+  L << 0.02, 0, 0, 0.005, 0.03, 0, 0, 0, 0.01;
+  const Eigen::Matrix3d W = L.inverse();
+  double x[3] = {0.03, -0.01, 0.005};
+  ceres::AutoDiffCostFunction<VehiclePriorFactor, 3, 3> f(
+      new VehiclePriorFactor(Eigen::Vector3d::Zero(), W));
+  ExpectNavJacobiansMatch(f, {nullptr}, {x});
+  // r = L^-1 x: |r|^2 = x^T (L L^T)^-1 x.
+  double r[3];
+  const double* p[] = {x};
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  const Eigen::Vector3d xv(x[0], x[1], x[2]);
+  EXPECT_NEAR(Eigen::Vector3d(r[0], r[1], r[2]).squaredNorm(),
+              xv.dot((L * L.transpose()).inverse() * xv), 1e-9);
 }
 
 TEST(NhcFactorGradientTest, ZeroForMotionAlongTheForwardAxis) {
@@ -282,14 +361,15 @@ TEST(NhcFactorGradientTest, ZeroForMotionAlongTheForwardAxis) {
   NodeBlocks b;
   SetNodeBlocks(x, &b);
   const NhcFactor f(0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const double vehicle[3] = {0.0, 0.0, 0.0};
   double r[2];
-  ASSERT_TRUE(f(b.v, b.q, r));
+  ASSERT_TRUE(f(b.v, b.q, vehicle, r));
   EXPECT_NEAR(r[0], 0.0, 1e-12);
   EXPECT_NEAR(r[1], 0.0, 1e-12);
   // A 0.3 m/s side slip: 3 sigma in the lateral row.
   x.v_n += x.q_nb * Eigen::Vector3d(0.3, 0.0, 0.0);
   SetNodeBlocks(x, &b);
-  ASSERT_TRUE(f(b.v, b.q, r));
+  ASSERT_TRUE(f(b.v, b.q, vehicle, r));
   EXPECT_NEAR(r[0], 3.0, 1e-9);
 }
 
