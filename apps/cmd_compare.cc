@@ -36,6 +36,7 @@ DEFINE_int32(threads, 2,
              "Worker threads (solutions in parallel; identification over axes)");
 DEFINE_double(static_duration_s, 7200.0,
               "Length of the simulated static log for the identification [s]");
+DECLARE_string(odometer);  // apps/cmd_run.cc: user data for the +odo rows
 DEFINE_string(static_imu, "",
               "User data: static IMU record for the identification, read with the same "
               "--format settings as --imu");
@@ -145,7 +146,7 @@ Status Compare() {
       BRIDGENAV_ASSIGN_OR_RETURN(
           drive,
           compare::LoadDrive({FLAGS_imu, FLAGS_gnss, FLAGS_reference, FLAGS_static_imu,
-                              FLAGS_outages, FLAGS_true_noise_model},
+                              FLAGS_outages, FLAGS_true_noise_model, FLAGS_odometer},
                              imu_layout, ImuFieldNames::kFlags, FlagInputLog()));
     } else {
       drive = compare::SimulateDrive(*setup, static_cast<uint64_t>(seed),

@@ -47,8 +47,14 @@ void ParallelFor(int n, int threads, const Body& body) {
 StatusOr<evaluation::EvaluationReport> NavigateAndEvaluate(
     const DriveData& drive, const RunConfig& config, const ImuNoiseModel& noise,
     const CompareOptions& options, std::vector<SmootherWindowRow>* windows) {
-  BRIDGENAV_ASSIGN_OR_RETURN(const filters::NavigationOptions nav,
+  BRIDGENAV_ASSIGN_OR_RETURN(filters::NavigationOptions nav,
                              filters::NavigationOptionsFromConfig(config, noise));
+  if (nav.constraints.odo) {
+    if (drive.odometer.empty()) {
+      return Status::Error("no odometer data for the odo constraint (compare --odometer)");
+    }
+    nav.odometer = &drive.odometer;
+  }
   estimation::SmoothedNavigationOptions smoothed =
       estimation::SmoothedOptionsFromConfig(config, nav);
   smoothed.on_window = [windows](const estimation::WindowResult& w) {
@@ -121,13 +127,18 @@ const std::vector<SolutionSpec>& AllSolutions() {
     truth("ekf-rw-true", "EKF-RW(true)", Solution::kEkfRw);
     truth("fs-true", "FS(true)", Solution::kFs);
     // Derived rows: copies of a filter row with the land-vehicle constraints
-    // ("+nhc+zupt+zaru") and/or another backend ("+smoother", "+full").
-    auto derive = [&v](const std::string& id, Backend b, bool constrained) {
+    // ("+nhc+zupt+zaru", "+nhc+zupt+zaru+odo") and/or another backend
+    // ("+smoother", "+full").
+    auto derive = [&v](const std::string& id, Backend b, const std::string& constraints) {
       for (size_t k = 0; k < v.size(); ++k) {
         if (v[k].id != id) continue;
         SolutionSpec s = v[k];
-        std::string suffix = constrained ? "+nhc+zupt+zaru" : "";
-        if (constrained) s.constraints = "nhc,zupt,zaru";
+        std::string suffix;
+        if (!constraints.empty()) {
+          s.constraints = constraints;
+          suffix = "+" + constraints;
+          std::replace(suffix.begin(), suffix.end(), ',', '+');
+        }
         if (b == Backend::kOutageSmoother) suffix += "+smoother";
         if (b == Backend::kFullSmoother) suffix += "+full";
         s.id += suffix;
@@ -138,14 +149,17 @@ const std::vector<SolutionSpec>& AllSolutions() {
       }
     };
     for (const char* id : {"fs-burg6", "fs-ml", "fs-true", "soekf-gm-true", "ekf-rw-true"}) {
-      derive(id, Backend::kOutageSmoother, false);
+      derive(id, Backend::kOutageSmoother, "");
     }
-    for (const char* id : {"fs-ml", "fs-true"}) derive(id, Backend::kFullSmoother, false);
+    for (const char* id : {"fs-ml", "fs-true"}) derive(id, Backend::kFullSmoother, "");
     // Constrained rows (issue 11); the paper's rows above stay unconstrained.
-    for (const char* id : {"fs-ml", "fs-true", "ekf-rw-true"}) {
-      derive(id, Backend::kFilter, true);
+    // The +odo rows need an odometer (simulated drives have one).
+    for (const char* list : {"nhc,zupt,zaru", "nhc,zupt,zaru,odo"}) {
+      for (const char* id : {"fs-ml", "fs-true", "ekf-rw-true"}) {
+        derive(id, Backend::kFilter, list);
+      }
+      for (const char* id : {"fs-ml", "fs-true"}) derive(id, Backend::kOutageSmoother, list);
     }
-    for (const char* id : {"fs-ml", "fs-true"}) derive(id, Backend::kOutageSmoother, true);
     return v;
   }();
   return kAll;
@@ -277,6 +291,7 @@ DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed,
     d.reference = sim::TruthToTrajectory(r.truth, decimation);
     d.imu = std::move(r.imu);
     d.gnss = std::move(r.gnss.data.samples);
+    d.odometer = std::move(r.odometer);
   }
   d.outages = setup.scenario.AbsoluteOutages();
   d.true_noise = sim::TrueNoiseModel(setup.imu_profile);
@@ -310,6 +325,11 @@ StatusOr<DriveData> LoadDrive(const DriveFiles& f, const RunConfig::Imu& imu_lay
       sim::CutScheduledOutages(f.outages, kMinOutageDurationS, &gnss));
   d.outages = std::move(cut.outages);
   d.gnss = std::move(gnss.samples);
+  if (!f.odometer.empty()) {
+    io::OdometerReadOptions read;
+    read.distance_per_tick_m = f.odometer_distance_per_tick_m;
+    BRIDGENAV_ASSIGN_OR_RETURN(d.odometer, io::ReadOdometerCsv(f.odometer, read, log));
+  }
   if (!f.true_noise.empty()) {
     BRIDGENAV_ASSIGN_OR_RETURN(d.true_noise, ReadNoiseModel(f.true_noise));
   }

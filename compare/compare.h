@@ -90,6 +90,7 @@ struct DriveData {
   std::vector<GnssSample> gnss;
   Trajectory reference;
   std::vector<TimeWindow> outages;  // GPS time
+  std::vector<OdometerSample> odometer;  // empty: the +odo rows fail ("no odometer")
   std::optional<ImuNoiseModel> true_noise;
   // Static record for identification at static_dt_s; no samples: the
   // identified solutions fail ("no static log").
@@ -125,6 +126,8 @@ uint64_t StaticLogSeed(uint64_t seed);
 // interval. Reader errors name file, line and field.
 struct DriveFiles {
   std::string imu, gnss, reference, static_imu, outages, true_noise;
+  std::string odometer;  // optional (docs/formats.md, odometer.csv)
+  double odometer_distance_per_tick_m = 0.0;
 };
 StatusOr<DriveData> LoadDrive(const DriveFiles& files,
                               const RunConfig::Imu& imu_layout = RunConfig::Imu(),

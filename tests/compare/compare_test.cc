@@ -55,7 +55,10 @@ TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSm
                        "SOEKF-GM(true)+smoother", "EKF-RW(true)+smoother", "FS(ML)+full",
                        "FS(true)+full", "FS(ML)+nhc+zupt+zaru", "FS(true)+nhc+zupt+zaru",
                        "EKF-RW(true)+nhc+zupt+zaru", "FS(ML)+nhc+zupt+zaru+smoother",
-                       "FS(true)+nhc+zupt+zaru+smoother"}));
+                       "FS(true)+nhc+zupt+zaru+smoother", "FS(ML)+nhc+zupt+zaru+odo",
+                       "FS(true)+nhc+zupt+zaru+odo", "EKF-RW(true)+nhc+zupt+zaru+odo",
+                       "FS(ML)+nhc+zupt+zaru+odo+smoother",
+                       "FS(true)+nhc+zupt+zaru+odo+smoother"}));
   // The paper's rows are unconstrained; the constrained rows carry the set.
   for (size_t k = 0; k < 24; ++k) EXPECT_EQ(AllSolutions()[k].constraints, "none") << k;
   EXPECT_EQ(AllSolutions()[24].id, "fs-ml+nhc+zupt+zaru");
@@ -64,6 +67,10 @@ TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSm
   EXPECT_EQ(AllSolutions()[28].id, "fs-true+nhc+zupt+zaru+smoother");
   EXPECT_EQ(AllSolutions()[28].backend, Backend::kOutageSmoother);
   EXPECT_EQ(AllSolutions()[26].solution, Solution::kEkfRw);
+  EXPECT_EQ(AllSolutions()[29].id, "fs-ml+nhc+zupt+zaru+odo");
+  EXPECT_EQ(AllSolutions()[29].constraints, "nhc,zupt,zaru,odo");
+  EXPECT_EQ(AllSolutions()[33].id, "fs-true+nhc+zupt+zaru+odo+smoother");
+  EXPECT_EQ(AllSolutions()[33].backend, Backend::kOutageSmoother);
   EXPECT_EQ(AllSolutions()[17].id, "fs-burg6+smoother");
   EXPECT_EQ(AllSolutions()[17].backend, Backend::kOutageSmoother);
   EXPECT_EQ(AllSolutions()[17].method, identification::IdentMethod::kBurg);
@@ -86,7 +93,7 @@ TEST(SolutionListTest, ListsTakeIdsOrNamesInTableOrder) {
   EXPECT_EQ(s[0].name, "SOEKF");
   EXPECT_EQ(s[1].name, "FS(BURG-ARP6)");
   EXPECT_EQ(s[2].name, "EKF-RW(true)");
-  EXPECT_EQ(Specs("all").size(), 29u);
+  EXPECT_EQ(Specs("all").size(), 34u);
   EXPECT_FALSE(NeedsIdentification(Specs("ekf-true,ekf-rw-true")));
   EXPECT_TRUE(NeedsIdentification(Specs("ekf-true,soekf")));
   EXPECT_THAT(ParseSolutionList("ekf-true,kalman").status().message(),
@@ -126,6 +133,25 @@ TEST_F(CompareOnDriveTest, SimulatedDriveCarriesWhatTheComparisonNeeds) {
   }
   EXPECT_EQ(SimulationRunConfig(RunConfig{}, ShortSetup()).sensor.lever_arm_m,
             (std::array<double, 3>{0.0, 0.5, 1.2}));  // the u-blox-7-like antenna
+}
+
+// The +odo rows use the simulated odometer; on a drive without one they are
+// failed runs that say so, and the other rows still run.
+TEST_F(CompareOnDriveTest, OdometerRowsNeedAnOdometer) {
+  ASSERT_FALSE(drive_->odometer.empty());
+  // Table order: EKF-RW(true), then its +odo row.
+  const std::vector<SolutionSpec> specs = Specs("ekf-rw-true+nhc+zupt+zaru+odo,ekf-rw-true");
+  ASSERT_EQ(specs[1].constraints, "nhc,zupt,zaru,odo");
+  StatusOr<DriveResult> r = CompareOnDrive(*drive_, specs, *options_);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->runs[1].ok) << r->runs[1].error;
+  DriveData without = *drive_;
+  without.odometer.clear();
+  r = CompareOnDrive(without, specs, *options_);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->runs[1].ok);
+  EXPECT_THAT(r->runs[1].error, HasSubstr("no odometer data"));
+  EXPECT_TRUE(r->runs[0].ok) << r->runs[0].error;
 }
 
 TEST_F(CompareOnDriveTest, EkfBaselinesRunAndTheOthersRunOrFailWithTheirMessage) {
@@ -220,9 +246,9 @@ TEST_F(CompareOnDriveTest, BadOptionsAreAnError) {
 }
 
 TEST(LoadDriveTest, MissingInputsNameTheFlagOrFile) {
-  EXPECT_THAT(LoadDrive({"", "g.csv", "r.csv", "", "", ""}).status().message(),
+  EXPECT_THAT(LoadDrive({"", "g.csv", "r.csv", "", "", "", "", 0.0}).status().message(),
               HasSubstr("field 'imu'"));
-  EXPECT_THAT(LoadDrive({"/nonexistent/imu.csv", "g.csv", "r.csv", "", "", ""})
+  EXPECT_THAT(LoadDrive({"/nonexistent/imu.csv", "g.csv", "r.csv", "", "", "", "", 0.0})
                   .status()
                   .message(),
               HasSubstr("/nonexistent/imu.csv"));
