@@ -54,8 +54,9 @@ DEFINE_string(backend, "",
               "outage) | full-smoother (offline, the whole drive) [smoother.backend]");
 
 DEFINE_string(constraints, "",
-              "Land-vehicle constraints: nhc,zupt,zaru,odo (any subset) | none (the default; "
-              "docs/constraints.md) [constraints.enabled]");
+              "Land-vehicle constraints: auto (the default: nhc,zupt,zaru, plus odo with "
+              "--odometer) | nhc,zupt,zaru,odo (any subset) | none (docs/constraints.md) "
+              "[constraints.enabled]");
 DEFINE_string(odometer, "",
               "Odometer / wheel-speed CSV (docs/formats.md, odometer.csv), for the odo "
               "constraint [constraints.odometer_file]");

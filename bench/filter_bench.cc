@@ -95,6 +95,7 @@ void BM_SolutionOneHour(benchmark::State& state) {
   const Solution solutions[] = {Solution::kFs, Solution::kSoekf, Solution::kSoekfGm,
                                 Solution::kEkf, Solution::kEkfRw};
   RunConfig c;
+  c.constraints.enabled = "none";  // the filter's own cost
   c.filter.solution = solutions[state.range(0)];
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   NavigationOptions o = NavigationOptionsFromConfig(c, BenchNoise()).value();

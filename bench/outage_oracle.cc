@@ -145,6 +145,7 @@ Status Run(const Args& a) {
                              sim::ScenarioByName(a.scenario, 0.0, 0.0, "--scenario"));
   compare::SimulationSetup setup(scenario);
   RunConfig config;
+  config.constraints.enabled = "none";  // the unconstrained filter's outages
   if (a.solution == "fs") {
     config.filter.solution = Solution::kFs;
   } else if (a.solution == "soekf-gm") {

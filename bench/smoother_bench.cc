@@ -25,6 +25,7 @@ namespace {
 SmoothedNavigationOptions Options(const sim::ImuErrorProfile& imu,
                                   const sim::GnssErrorProfile& gnss, Backend backend) {
   RunConfig c;
+  c.constraints.enabled = "none";  // the numbers of docs/smoother.md
   c.filter.solution = Solution::kFs;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   c.smoother.backend = backend;

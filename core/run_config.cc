@@ -521,9 +521,9 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.NonNegative(c.smoother.ar_weight, "smoother", "ar_weight");
   {
     k.Require(!c.constraints.enabled.empty(), "constraints", "enabled",
-              "empty (give none or nhc,zupt,zaru,odo)");
+              "empty (give auto, none or nhc,zupt,zaru,odo)");
     ConstraintNames names;
-    const Status s = ParseConstraintNames(c.constraints.enabled, &names);
+    const Status s = ParseConstraintNames(EffectiveConstraintList(c.constraints), &names);
     k.Require(s.ok(), "constraints", "enabled", s.message());
     k.Require(!names.odo || !c.constraints.odometer_file.empty(), "constraints",
               "odometer_file", "required by the odo constraint (--odometer)");
@@ -574,6 +574,11 @@ Status RunConfig::Validate() const {
                               const std::string& what) {
     return FieldError(section + "." + key, what);
   });
+}
+
+std::string EffectiveConstraintList(const RunConfig::Constraints& c) {
+  if (c.enabled != "auto") return c.enabled;
+  return c.odometer_file.empty() ? "nhc,zupt,zaru" : "nhc,zupt,zaru,odo";
 }
 
 Status ParseConstraintNames(const std::string& list, ConstraintNames* names) {

@@ -277,7 +277,9 @@ struct RunConfig {
   Init init;
   Smoother smoother;
   struct Constraints {
-    std::string enabled = "none";  // nhc,zupt,zaru,odo (any subset) | none
+    // auto (the land-vehicle default, docs/constraints.md): nhc,zupt,zaru,
+    // plus odo when odometer_file is given (EffectiveConstraintList).
+    std::string enabled = "auto";  // auto | nhc,zupt,zaru,odo (any subset) | none
     double nhc_interval_s = 1.0;
     double nhc_std_mps = 0.5;
     std::array<double, 3> nhc_lever_arm_m = {0.0, 0.0, 0.0};
@@ -316,6 +318,9 @@ struct ConstraintNames {
   bool nhc = false, zupt = false, zaru = false, odo = false;
 };
 Status ParseConstraintNames(const std::string& list, ConstraintNames* names);
+// constraints.enabled with `auto` resolved: "nhc,zupt,zaru", with ",odo"
+// when an odometer file is given; any other value unchanged.
+std::string EffectiveConstraintList(const RunConfig::Constraints& c);
 
 bool operator==(const RunConfig& a, const RunConfig& b);
 inline bool operator!=(const RunConfig& a, const RunConfig& b) { return !(a == b); }

@@ -87,7 +87,8 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.init.min_speed_mps = c.init.min_speed_mps;
   o.init.lever_arm_b_m = sensor.l_ba_b;
   o.P0 = InitialCovariance(sensor);
-  BRIDGENAV_RETURN_IF_ERROR(ParseConstraintList(c.constraints.enabled, &o.constraints));
+  BRIDGENAV_RETURN_IF_ERROR(
+      ParseConstraintList(EffectiveConstraintList(c.constraints), &o.constraints));
   o.constraints.nhc_interval_s = c.constraints.nhc_interval_s;
   o.constraints.nhc_std_mps = c.constraints.nhc_std_mps;
   o.constraints.nhc_lever_arm_b_m = Eigen::Vector3d(c.constraints.nhc_lever_arm_m[0],

@@ -3,8 +3,10 @@
 # bridgenav, simulates the paper-shaped `freeway` drive (data/profiles/*.yaml:
 # micro-iBB-like IMU, u-blox-7-like GNSS, five outages), checks simulator and
 # mechanization against each other (free-inertial with the ideal IMU), runs
-# the hybrid FIS-SOEKF (`fs`) with the true noise model and prints its
-# per-outage errors against the reference, and finally `bridgenav compare`
+# the hybrid FIS-SOEKF (`fs`) with the true noise model, the land-vehicle
+# constraints (run's default `auto`: NHC, ZUPT, ZARU, and the simulated
+# odometer) and prints its per-outage errors against the reference, then the
+# same filter without constraints, and finally `bridgenav compare`
 # for one seed: a simulated 2-hour static log, identification by every
 # method, and `fs` with each identified 1GMP beside the SOEKF and EKF
 # baselines (the paper's Figure 11 for one drive), with the Ceres outage
@@ -23,10 +25,17 @@ echo
 echo "== ideal IMU (zero error): drift must stay at round-off level"
 "$BIN" freeins --imu "$OUT/imu_ideal.csv" --reference "$OUT/reference.csv" --gnss "$OUT/gnss.csv" --minloglevel=1
 echo
-echo "== hybrid FIS-SOEKF (fs, static alignment, true noise model) on the simulated MEMS IMU and GNSS"
+echo "== hybrid FIS-SOEKF (fs, static alignment, true noise model) on the simulated MEMS IMU, GNSS and odometer, with the land-vehicle constraints (run's default)"
 "$BIN" run --imu "$OUT/imu.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
+  --odometer "$OUT/odometer.csv" \
   --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
   --out "$OUT/nav_fs.csv" --debug_out "$OUT/debug_fs" --minloglevel=2
+echo
+echo "== the same filter without constraints (--constraints none: IMU + GNSS only, as in the paper)"
+"$BIN" run --imu "$OUT/imu.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
+  --constraints none \
+  --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
+  --out "$OUT/nav_fs_unconstrained.csv" --minloglevel=2
 echo
 echo "== bridgenav compare, seed $SEED: static log -> identification -> fs per method, the baselines, and the Ceres outage smoother after fs and ekf-rw (+smoother rows)"
 "$BIN" compare --scenario freeway --seeds 1 --first_seed "$SEED" \

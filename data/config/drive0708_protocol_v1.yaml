@@ -21,3 +21,8 @@ init:
   # The first fixes after the idle period are slow; 3 m/s would start the
   # filter after outage 1.
   min_speed_mps: 1.0
+constraints:
+  # The protocol's filter numbers (docs/results.md, issue 7) are for the
+  # filter alone; `--constraints nhc,zupt,zaru` adds the land-vehicle set
+  # (docs/constraints.md), which is `run`'s default elsewhere.
+  enabled: none

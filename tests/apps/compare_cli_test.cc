@@ -91,7 +91,8 @@ TEST_F(CompareCliTest, FreewaySeedMatchesRunAndReportsFailedSolutions) {
       "run --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
       " --noise_model " + Path("fw/noise_model_true.yaml") + " --reference " +
       Path("fw/reference.csv") +
-      " --solution ekf-rw --init static --lever_arm_m 0,0.5,1.2 --output_rate_hz 10"
+      " --solution ekf-rw --init static --constraints none --lever_arm_m 0,0.5,1.2"
+      " --output_rate_hz 10"
       " --minloglevel=2 --out " +
       Path("nav.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -47,6 +47,7 @@ Epochs RunDrive(Solution solution, double r_factor) {
     g.vel_std *= std::sqrt(r_factor);
   }
   RunConfig c;
+  c.constraints.enabled = "none";  // the FIS alone
   c.filter.solution = solution;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();

@@ -31,6 +31,7 @@ ImuNoiseModel SensorAxesModel() {
 
 RunConfig Config(double yaw_deg) {
   RunConfig c;
+  c.constraints.enabled = "none";
   c.filter.solution = Solution::kEkf;
   c.sensor.mounting_rpy_deg = {0.0, 0.0, yaw_deg};
   return c;

@@ -27,6 +27,7 @@ struct DriveErrors {
 // The options of `solution` as `bridgenav run` builds them.
 NavigationOptions SolutionOptions(Solution solution, const ImuNoiseModel& noise) {
   RunConfig c;
+  c.constraints.enabled = "none";  // the filter alone (tests/filters/constraints_*)
   c.filter.solution = solution;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   return NavigationOptionsFromConfig(c, noise).value();
