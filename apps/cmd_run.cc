@@ -267,7 +267,23 @@ Status Run() {
   progress.Finish();
   const filters::NavigationSummary& s = run.nav;
   BRIDGENAV_RETURN_IF_ERROR(writer.Commit());
-  if (!config.output.debug_out.empty()) BRIDGENAV_RETURN_IF_ERROR(debug.Commit());
+  if (!config.output.debug_out.empty()) {
+    BRIDGENAV_RETURN_IF_ERROR(debug.Commit());
+    if (options.constraints.any()) {
+      // The stationary intervals the detector found (ZUPT/ZARU applied there).
+      io::AtomicFileWriter stationary;
+      BRIDGENAV_RETURN_IF_ERROR(stationary.Open(config.output.debug_out + "/stationary.csv"));
+      stationary.stream() << "# bridgenav run --debug_out: stationary intervals of the "
+                             "detector (docs/constraints.md), GPS time\n"
+                             "t_start_gps_s,t_end_gps_s,duration_s\n";
+      char line[96];
+      for (const auto& [t0, t1] : s.constraints.stationary) {
+        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f\n", t0, t1, t1 - t0);
+        stationary.stream() << line;
+      }
+      BRIDGENAV_RETURN_IF_ERROR(stationary.Commit());
+    }
+  }
   if (config.smoother.backend != Backend::kFilter) BRIDGENAV_RETURN_IF_ERROR(windows.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
   std::printf("%.1f s navigated, %lld GNSS epochs, %lld GNSS updates, %lld rejected by the "

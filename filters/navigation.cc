@@ -144,16 +144,19 @@ class ConstraintRunner {
         detector_->SetGravity(NormalGravity<double>(x.lla.x(), x.lla.z()));
       }
       detector_->Push(inc.dvel / inc.dt, inc.dtheta / inc.dt);
-      // A recent odometer reading must say standstill too (wheels at rest).
+      // A recent odometer reading must say standstill too (wheels at rest),
+      // and so must a recent GNSS velocity.
       const bool odo_still = !(t - odo_last_t_ <= c_.odo_max_interval_s) ||
                              std::abs(odo_last_speed_) < kOdometerStillMps;
-      const bool still =
-          detector_->stationary() && x.v_n.norm() < c_.zupt_max_speed_mps && odo_still;
+      const bool gnss_still =
+          !(t - gnss_last_t_ <= kGnssVetoAgeS) || gnss_last_speed_ < c_.zupt_max_speed_mps;
+      const bool still = detector_->stationary() && x.v_n.norm() < c_.zupt_max_speed_mps &&
+                         odo_still && gnss_still;
       // The interval starts a window back (the detector's evidence), but not
       // before the previous interval ended: intervals never overlap.
       if (still && !still_) still_from_ = std::max(t - c_.zupt_window_s, last_end_);
       if (!still && still_) last_end_ = t_prev_;
-      if (!still && still_) stats_->stationary.emplace_back(still_from_, t_prev_);
+      if (!still && still_) AddStationary(still_from_, t_prev_);
       still_ = still;
       if (still && c_.zupt && t >= next_zupt_) {
         Count(filter_->UpdatePseudo(ZuptMeasurement(filter_->state(), c_.zupt_std_mps)),
@@ -200,7 +203,7 @@ class ConstraintRunner {
     return Status::Ok();
   }
   void Finish() {
-    if (still_) stats_->stationary.emplace_back(still_from_, t_prev_);
+    if (still_) AddStationary(still_from_, t_prev_);
     still_ = false;
     stats_->vehicle = filter_->vehicle_estimate();
     stats_->vehicle_std = filter_->vehicle_std();
@@ -209,8 +212,33 @@ class ConstraintRunner {
  private:
   // Odometer speeds below this say the wheels stand still [m/s].
   static constexpr double kOdometerStillMps = 0.05;
+  // A GNSS velocity at most this old vetoes rest above zupt_max_speed_mps [s].
+  static constexpr double kGnssVetoAgeS = 1.5;
+
+ public:
+  // The latest GNSS fix (its speed vetoes the stationary detector).
+  void NoteGnss(const GnssSample& g) {
+    if (!g.has_velocity) return;
+    gnss_last_t_ = g.t;
+    gnss_last_speed_ = g.v_n.norm();
+  }
+
+ private:
 
   VehicleFrame Frame() const { return filter_->vehicle_frame(); }
+
+  // The logged intervals: the detector flickers at its threshold inside a
+  // stop, so intervals less than kMergeGapS apart are one stop (the updates
+  // are not affected: they follow the detector sample by sample).
+  static constexpr double kMergeGapS = 0.25;
+  void AddStationary(double t0, double t1) {
+    std::vector<std::pair<double, double>>& v = stats_->stationary;
+    if (!v.empty() && t0 - v.back().second <= kMergeGapS) {
+      v.back().second = std::max(v.back().second, t1);
+    } else {
+      v.emplace_back(t0, t1);
+    }
+  }
 
   // Every odometer sample up to t, at t: its mean over (t_k - T, t_k] is
   // compared with the speed now shifted back by T / 2 + (t - t_k) through
@@ -252,6 +280,7 @@ class ConstraintRunner {
   const std::vector<OdometerSample>* odometer_;
   size_t next_odo_ = 0;
   double odo_last_t_ = -1e300, odo_last_speed_ = 0.0;
+  double gnss_last_t_ = -1e300, gnss_last_speed_ = 0.0;
   std::optional<StationaryDetector> detector_;
   bool still_ = false;
   double still_from_ = 0.0, t_prev_ = 0.0, last_end_ = -1e300;
@@ -300,6 +329,7 @@ StatusOr<NavigationSummary> RunNavigation(
     const bool with_velocity = options.filter.use_velocity && g.has_velocity;
     const int kind = with_velocity ? 1 : 0;
     const UpdateReport report = filter.Update(g, mu[kind]);
+    constraints.NoteGnss(g);
     reset_pending = reset_pending || report.reset;
     if (options.on_gnss_epoch) {
       GnssEpochRecord record;

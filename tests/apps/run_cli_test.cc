@@ -192,6 +192,23 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
   EXPECT_NEAR(epochs, 320, 3);
   // The FIS moves mu once its window (20 epochs) is full.
   EXPECT_GT(off_neutral, 100);
+  // run's default constraints (auto: nhc,zupt,zaru) log the detected stops:
+  // the freeway drive waits 5 s twice after the motion start (592.9-597.9 s
+  // and 699.3-704.3 s); the detector needs half a second of evidence and the
+  // flicker inside a stop is merged.
+  EXPECT_THAT(r.output, HasSubstr("constraints nhc,zupt,zaru: NHC"));
+  EXPECT_THAT(r.output, HasSubstr("2 stationary interval(s)"));
+  std::ifstream st(Path("dbg/stationary.csv"));
+  ASSERT_TRUE(st.good());
+  int stops = 0;
+  while (std::getline(st, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+    ++stops;
+    const double duration = std::stod(line.substr(line.rfind(',') + 1));
+    EXPECT_GT(duration, 4.5) << line;
+    EXPECT_LT(duration, 5.5) << line;
+  }
+  EXPECT_EQ(stops, 2);
 }
 
 // --outages cuts the GNSS input before the filter: the fixes inside the
