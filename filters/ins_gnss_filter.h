@@ -18,8 +18,8 @@
 // b = c + g: a random constant c (the turn-on bias, initial estimate from the
 // alignment, covariance the P0 bias block) plus the 1GMP g of the noise
 // model (eq. 22; starts at 0 with its stationary variance sigma^2). The
-// filter carries both: 21 error states [dr dv psi dg_g dg_a dc_g dc_a] (24
-// with the GNSS error states below), the
+// filter carries both: 21 error states [dr dv psi dg_g dg_a dc_g dc_a] (27
+// with the GNSS error states and the vehicle states below), the
 // state the mechanization sees holds g and the IMU is compensated by c
 // before the propagator. Holding c fixed at the alignment value (the first
 // version) left the accelerometer turn-on bias unmodelled: on the simulated
