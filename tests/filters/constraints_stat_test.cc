@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/nav_state.h"
 #include "core/sensor_setup.h"
 #include "core/imu_source.h"
 #include "filters/navigation.h"
@@ -270,6 +271,70 @@ TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
   // The uncertainty fell from the 5 deg it started with.
   EXPECT_LT(end_std[0], 0.3 / deg);
   EXPECT_LT(end_std[1], 0.3 / deg);
+}
+
+// The odometer (constraint odo) on the simulated freeway drive, seed 1, fs
+// with the true noise model and static alignment: the scale-factor state
+// recovers the simulated +0.3% (sim::DefaultOdometerProfile) inside 3 sigma
+// with a sigma below 0.05%, and the odometer cuts the mean outage error of
+// nhc,zupt,zaru at least 2x (measured 42.5 -> 15.9 m; docs/constraints.md).
+// The error is evaluated against the truth at the 1 Hz outputs inside the
+// scenario's outages.
+TEST(OdometerFilterTest, ScaleFactorConvergesAndTheOutagesShrink) {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
+  const sim::Scenario scenario = sim::FreewayScenario();
+  const sim::SimulationResult r = sim::RunSimulation(scenario, imu, gnss, 1);
+  ASSERT_FALSE(r.odometer.empty());
+  const std::vector<TimeWindow> outages = scenario.AbsoluteOutages();
+  auto run = [&](const std::string& list, ConstraintStats* stats) {
+    RunConfig c;
+    c.filter.solution = Solution::kFs;
+    c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+    c.constraints.enabled = list;
+    c.constraints.odometer_file = "odometer.csv";  // not read: the samples are passed below
+    NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
+    o.odometer = &r.odometer;
+    o.filter.lever_arm_b_m = gnss.lever_arm_b_m;
+    o.init.method = InitMethod::kStatic;
+    o.init.lever_arm_b_m = gnss.lever_arm_b_m;
+    o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
+    o.output_interval_s = 1.0;
+    // Mean over the outages of each outage's horizontal RMSE against the truth.
+    std::vector<double> sum(outages.size(), 0.0);
+    std::vector<int> n(outages.size(), 0);
+    size_t k = 0;
+    VectorImuSource src(r.imu);
+    const NavigationSummary s =
+        RunNavigation(o, &src, r.gnss.data.samples, nullptr, [&](const TrajectoryPoint& p) {
+          while (k + 1 < r.truth.states.size() && r.truth.states[k].t < p.state.t - 1e-9) ++k;
+          if (std::abs(r.truth.states[k].t - p.state.t) > 1e-6) return Status::Ok();
+          const Eigen::Vector3d d = CurvilinearOffset<double>(r.truth.states[k].lla, p.state.lla);
+          for (size_t w = 0; w < outages.size(); ++w) {
+            if (!outages[w].Contains(p.state.t)) continue;
+            sum[w] += d.head<2>().squaredNorm();
+            ++n[w];
+          }
+          return Status::Ok();
+        }).value();
+    *stats = s.constraints;
+    double mean = 0.0;
+    for (size_t w = 0; w < outages.size(); ++w) mean += std::sqrt(sum[w] / std::max(1, n[w]));
+    return mean / outages.size();
+  };
+  ConstraintStats with_odo, without;
+  const double rmse_odo = run("nhc,zupt,zaru,odo", &with_odo);
+  const double rmse = run("nhc,zupt,zaru", &without);
+  const double k = with_odo.vehicle.odo_scale, k_sd = with_odo.vehicle_std[2];
+  std::printf("odometer scale factor %+.4f %% +- %.4f %% (simulated %+.2f %%); %lld updates; "
+              "mean outage RMSE %.2f m with the odometer, %.2f m without\n",
+              100.0 * k, 100.0 * k_sd, 100.0 * imu.odometer.scale_factor,
+              static_cast<long long>(with_odo.odo_updates), rmse_odo, rmse);
+  EXPECT_GT(with_odo.odo_updates, 6000);
+  EXPECT_EQ(with_odo.odo_rejected, 0);
+  EXPECT_LT(std::abs(k - imu.odometer.scale_factor), 3.0 * k_sd);
+  EXPECT_LT(k_sd, 5e-4);
+  EXPECT_LT(rmse_odo, 0.5 * rmse);
 }
 
 }  // namespace
