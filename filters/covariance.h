@@ -41,6 +41,33 @@ void PropagateCovariance(const SquareMatrix<N>& Phi, const SquareMatrix<N>& Qd,
   Symmetrize(P);
 }
 
+// The same for a transition whose last T = N - M states evolve on their own
+// with a diagonal Phi and noise (the filter's GNSS-error and vehicle
+// states): Phi = [[A, 0], [0, diag(d)]], Qd = [[Q, 0], [0, diag(q)]]. Then
+//   P_hh = A P_hh A^T + Q,  P_ht = A P_ht diag(d),  P_tt = diag(d) P_tt diag(d) + diag(q),
+// equal to PropagateCovariance of the full matrices (tested) in 2 M^3 + 2 M^2 T
+// instead of 4 N^3 flops.
+template <int N, int M>
+void PropagateCovarianceDiagonalTail(const SquareMatrix<M>& A, const SquareMatrix<M>& Q,
+                                     const Eigen::Matrix<double, N - M, 1>& d,
+                                     const Eigen::Matrix<double, N - M, 1>& q,
+                                     SquareMatrix<N>* P) {
+  constexpr int T = N - M;
+  SquareMatrix<M> tmp;
+  tmp.noalias() = A * P->template topLeftCorner<M, M>();
+  P->template topLeftCorner<M, M>().noalias() = tmp * A.transpose();
+  P->template topLeftCorner<M, M>() += Q;
+  Eigen::Matrix<double, M, T> ht;
+  ht.noalias() = A * P->template topRightCorner<M, T>();
+  ht = ht * d.asDiagonal();
+  P->template topRightCorner<M, T>() = ht;
+  P->template bottomLeftCorner<T, M>() = ht.transpose();
+  P->template bottomRightCorner<T, T>() =
+      (d.asDiagonal() * P->template bottomRightCorner<T, T>() * d.asDiagonal()).eval();
+  P->template bottomRightCorner<T, T>().diagonal() += q;
+  Symmetrize(P);
+}
+
 // P = lambda P (lambda >= 1): a fading factor that keeps every correlation.
 template <int N>
 void ScaleCovariance(double lambda, SquareMatrix<N>* P) {

@@ -239,37 +239,43 @@ void InsGnssFilter::FlushCovariance() {
   // Augmented transition: the turn-on constants enter like the biases (the F
   // columns of the bias states, without the 1GMP decay rows) and stay
   // constant; Phi_c = B dt + F B dt^2 / 2 to the order of Phi, no noise.
-  AugStateMatrix Phi21 = AugStateMatrix::Identity();
-  AugStateMatrix Qd21 = AugStateMatrix::Zero();
-  Phi21.topLeftCorner<kErrorStateDim, kErrorStateDim>() = Phi;
-  Qd21.topLeftCorner<kErrorStateDim, kErrorStateDim>() = Qd;
+  // The GNSS-error and vehicle states (the tail) evolve on their own with a
+  // diagonal transition: PropagateCovarianceDiagonalTail.
+  constexpr int kHead = kGnssErr;  // [dr dv psi dg c]
+  constexpr int kTail = kAugStateDim - kHead;
+  SquareMatrix<kHead> PhiH = SquareMatrix<kHead>::Identity();
+  SquareMatrix<kHead> QdH = SquareMatrix<kHead>::Zero();
+  PhiH.topLeftCorner<kErrorStateDim, kErrorStateDim>() = Phi;
+  QdH.topLeftCorner<kErrorStateDim, kErrorStateDim>() = Qd;
   if (HoldsTurnOnOffset(options_)) {
     Eigen::Matrix<double, kErrorStateDim, 6> B = model.F.middleCols<6>(kBg);
     B.middleRows<6>(kBg).setZero();
     const double dt = interval_dt_;
-    Phi21.block<kErrorStateDim, 6>(0, kTurnOnBg) = B * dt + model.F * B * (0.5 * dt * dt);
+    PhiH.block<kErrorStateDim, 6>(0, kTurnOnBg) = B * dt + model.F * B * (0.5 * dt * dt);
   }
+  Eigen::Matrix<double, kTail, 1> d = Eigen::Matrix<double, kTail, 1>::Ones();
+  Eigen::Matrix<double, kTail, 1> q = Eigen::Matrix<double, kTail, 1>::Zero();
   if (options_.gnss_error.enabled) {
     // Exact 1GMP discretisation; the estimate decays with its mean.
     for (int i = 0; i < 3; ++i) {
       const double a = std::exp(-interval_dt_ / options_.gnss_error.gm_tc_s[i]);
       const double sigma = options_.gnss_error.gm_sigma_m[i];
-      Phi21(kGnssErr + i, kGnssErr + i) = a;
-      Qd21(kGnssErr + i, kGnssErr + i) = sigma * sigma * (1.0 - a * a);
+      d(kGnssErr - kHead + i) = a;
+      q(kGnssErr - kHead + i) = sigma * sigma * (1.0 - a * a);
       gnss_err_[i] *= a;
     }
   }
   // Vehicle states: random walks.
   const VehicleStateOptions& veh = options_.vehicle;
   if (veh.mounting) {
-    const double q = veh.mounting_rw_rad_per_sqrt_s * veh.mounting_rw_rad_per_sqrt_s;
-    Qd21(kVehicleErr, kVehicleErr) = Qd21(kVehicleErr + 1, kVehicleErr + 1) = q * interval_dt_;
+    const double qm = veh.mounting_rw_rad_per_sqrt_s * veh.mounting_rw_rad_per_sqrt_s;
+    q(kVehicleErr - kHead) = q(kVehicleErr - kHead + 1) = qm * interval_dt_;
   }
   if (veh.odometer_scale) {
-    const double q = veh.odometer_scale_rw_per_sqrt_s * veh.odometer_scale_rw_per_sqrt_s;
-    Qd21(kVehicleErr + 2, kVehicleErr + 2) = q * interval_dt_;
+    const double qk = veh.odometer_scale_rw_per_sqrt_s * veh.odometer_scale_rw_per_sqrt_s;
+    q(kVehicleErr - kHead + 2) = qk * interval_dt_;
   }
-  PropagateCovariance(Phi21, Qd21, &P_);
+  PropagateCovarianceDiagonalTail<kAugStateDim, kHead>(PhiH, QdH, d, q, &P_);
   UpdateTotalCovariance();
   ++stats_.covariance_steps;
   interval_start_ = propagator_.state();
