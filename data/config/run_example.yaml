@@ -94,6 +94,26 @@ smoother:
   compute_covariance: true  # std columns from ceres::Covariance
   summary_file: ""        # per-window summary CSV; "" = none
 
+constraints:              # land-vehicle constraints (docs/constraints.md)
+  enabled: auto           # auto (nhc,zupt,zaru + odo with an odometer) | nhc,zupt,zaru,odo | none
+  nhc_interval_s: 1       # NHC (and ZUPT) update spacing [s]
+  nhc_std_mps: 0.5        # NHC lateral/vertical sigma [m/s]
+  nhc_lever_arm_m: [0, 0, 0]  # IMU -> rear axle, body RFU [m]
+  zupt_window_s: 0.5      # stationary-detector window [s]
+  zupt_threshold_scale: 1 # on the detector's chi-square threshold
+  zupt_std_mps: 0.02      # ZUPT sigma [m/s]
+  zupt_max_speed_mps: 1   # rest also needs the filter's (and GNSS) speed below this [m/s]
+  zaru_std_scale: 3       # ZARU sigma over the window mean's white-noise sigma
+  auto_mounting: false    # estimate pitch/heading of the body in the vehicle frame
+  auto_mounting_s: 120    # straight driving used for it [s]
+  mounting_states: true   # residual mounting pitch/heading as filter states
+  mounting_sigma0_deg: 1  # their initial sigma [deg]
+  odometer_file: ""       # odometer CSV (docs/formats.md; --odometer)
+  odo_std_mps: 0.05       # odometer sigma when the file has none [m/s]
+  odo_lever_arm_m: [0, 0, 0]  # IMU -> measuring wheel, body RFU [m]
+  odo_distance_per_tick_m: 0  # for a ticks file; 0 = the file has speeds [m]
+  odo_scale_sigma0: 0.02  # initial sigma of the odometer scale-factor state
+
 output:
   file: ""                # trajectory CSV (required by `run`; --out)
   rate_hz: 0              # [Hz]; 0 = IMU rate (--output_rate_hz)
