@@ -142,6 +142,34 @@ TEST_F(RunCliTest, RunChecksInputsBeforeNavigating) {
   EXPECT_FALSE(std::filesystem::exists(Path("t.csv")));
 }
 
+// The odometer input: a broken file is named with its line and field and
+// nothing is written; the odo constraint without a file is a config error.
+TEST_F(RunCliTest, OdometerInputIsCheckedBeforeNavigating) {
+  CliResult sim = RunCli("simulate --scenario freeway --seed 2 --out " + Path("fwo") +
+                         " --minloglevel=1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string inputs = " --imu " + Path("fwo/imu.csv") + " --gnss " +
+                             Path("fwo/gnss.csv") + " --noise_model " +
+                             Path("fwo/noise_model_true.yaml") + " --init static --minloglevel=1";
+  const std::string bad = Write("odo_bad.csv",
+                                "t_gps_s,speed_mps\n1206806400.1,0\n1206806400.2,fast\n");
+  CliResult r = RunCli("run" + inputs + " --odometer " + bad + " --out " + Path("o.csv"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("odo_bad.csv:3"));
+  EXPECT_THAT(r.output, HasSubstr("speed_mps"));
+  EXPECT_FALSE(std::filesystem::exists(Path("o.csv")));
+  r = RunCli("run" + inputs + " --constraints nhc,odo --out " + Path("o.csv"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("constraints.odometer_file"));
+  EXPECT_FALSE(std::filesystem::exists(Path("o.csv")));
+  // The simulator's own file runs (auto adds odo) and reports the scale factor.
+  r = RunCli("run" + inputs + " --odometer " + Path("fwo/odometer.csv") +
+             " --output_rate_hz 1 --out " + Path("o.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("constraints nhc,zupt,zaru,odo"));
+  EXPECT_THAT(r.output, HasSubstr("odometer scale-factor error (at the end): +0.3"));
+}
+
 // The simulated freeway drive end to end: ekf-rw with static alignment
 // writes a trajectory at the requested rate; fs (SOEKF + FIS) with
 // --debug_out writes one row per GNSS epoch with its FIS scales.
