@@ -17,7 +17,7 @@ echo "|---|---:|---:|---:|---:|---:|---:|"
 for s in $SEEDS; do
   "$BIN" simulate --scenario "$SCENARIO" --seed "$s" --out "$TMP/$s" --minloglevel=1 >/dev/null
   "$BIN" run --imu "$TMP/$s/imu.csv" --gnss "$TMP/$s/gnss.csv" \
-    --noise_model "$TMP/$s/noise_model_true.yaml" --solution "$SOL" --init static \
+    --noise_model "$TMP/$s/noise_model_true.yaml" --solution "$SOL" --init static --constraints none \
     --out "$TMP/$s/nav.csv" --reference "$TMP/$s/reference.csv" --minloglevel=1 |
     awk -F'|' -v s="$s" '/^\| [0-9]+ \|/ {r[$2+0]=$5} /^\| outside/ {o=$5}
       END {printf "| %s |%s|%s|%s|%s|%s|%s|\n", s, r[1], r[2], r[3], r[4], r[5], o}'
