@@ -55,7 +55,7 @@ namespace bridgenav::filters {
 struct ConstraintOptions {
   bool nhc = false, zupt = false, zaru = false, odo = false;
   double nhc_interval_s = 1.0;              // NHC (and ZUPT) update spacing [s]
-  double nhc_std_mps = 0.5;                 // lateral and vertical [m/s] (docs/constraints.md)
+  double nhc_std_mps = 0.2;                 // lateral and vertical [m/s] (docs/constraints.md)
   Eigen::Vector3d nhc_lever_arm_b_m = Eigen::Vector3d::Zero();  // IMU -> rear axle, body RFU
   double zupt_window_s = 0.5;               // detector window [s]
   double zupt_threshold_scale = 1.0;        // on the chi-square threshold (>= 1 for vibration)
