@@ -125,7 +125,7 @@ TEST_F(DowntownConstraintsTest, DetectorPrecisionAndRecall) {
 // sigma it had when GNSS ended (plus the 1GMP's growth); with
 // nhc,zupt,zaru the stops are found (NHC keeps the dead-reckoned speed below
 // the detector's 1 m/s speed check) and ZARU at every stop shrinks it.
-// Measured: without 7.289e-3 +- 2.49e-4 rad/s, with 7.547e-3 +- 1.10e-4
+// Measured: without 7.289e-3 +- 2.49e-4 rad/s, with 7.522e-3 +- 1.09e-4
 // (truth 7.555e-3: 0.1 sigma), 2941 ZARU updates. Limits: sigma at most
 // 0.6x the unconstrained one and below 1.5e-4 rad/s (0.009 deg/s; the
 // simulated bias itself wanders by ~1e-4 rad/s over 50 s through its second,
@@ -277,7 +277,7 @@ TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
 // with the true noise model and static alignment: the scale-factor state
 // recovers the simulated +0.3% (sim::DefaultOdometerProfile) inside 3 sigma
 // with a sigma below 0.05%, and the odometer cuts the mean outage error of
-// nhc,zupt,zaru at least 2x (measured 42.5 -> 15.9 m; docs/constraints.md).
+// nhc,zupt,zaru at least 2x (measured 44.7 -> 16.8 m; docs/constraints.md).
 // The error is evaluated against the truth at the 1 Hz outputs inside the
 // scenario's outages.
 TEST(OdometerFilterTest, ScaleFactorConvergesAndTheOutagesShrink) {
