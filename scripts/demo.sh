@@ -48,5 +48,5 @@ REPORT=${REPORT:-out/report.html}
   --reference "$OUT/reference.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
   --title "bridgenav demo: freeway, seed $SEED" --out "$REPORT"
 echo
-echo "outputs in $OUT (imu.csv, gnss.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml, nav_fs.csv, debug_fs/, compare/, compare.html)"
+echo "outputs in $OUT (imu.csv, gnss.csv, odometer.csv, reference.csv, profiles, noise_model_true.yaml, scenario.yaml, outages.yaml, nav_fs.csv (constrained), nav_fs_unconstrained.csv, debug_fs/ (with stationary.csv), compare/, compare.html)"
 echo "report: $REPORT (open it in a browser; no network needed)"
