@@ -30,6 +30,46 @@ Scenario MakeScenario(const std::string& name, const std::string& description,
                   SatelliteCountOptions()};
 }
 
+// Both freeway geometries up to the exit into the city (the first 481.5 s;
+// they differ in the two 90-degree city turns after it): the Ville-Marie
+// expressway (tunnel) west-south-west, then north on highway 15 over two
+// skyways. Speeds in m/s (25 m/s = 90 km/h).
+MotionProfileBuilder FreewayToTheCity() {
+  MotionProfileBuilder b(DegToRad(240.0));
+  b.Wait(30.0)                       // static alignment
+      .Accelerate(15.0, 15.0)
+      .TurnRadius(DegToRad(40.0), 120.0)   // on-ramp
+      .Accelerate(25.0, 15.0)
+      .Cruise(40.0)                        // tunnel (outage #1 at 80-110 s)
+      .Climb(0.02, 10.0)
+      .Cruise(30.0)
+      .Climb(0.0, 10.0)
+      .TurnRadius(DegToRad(60.0), 400.0)
+      .Accelerate(27.5, 15.0)
+      .Cruise(125.0)                       // skyway 1 (outage #2 at 190-370 s)
+      .Climb(0.03, 15.0)
+      .Climb(0.0, 15.0)
+      .TurnAtRate(DegToRad(-20.0), DegToRad(1.0))
+      .Cruise(40.0)
+      .Accelerate(22.0, 10.0)
+      .Cruise(50.0)                        // skyway 2 (outage #3 at 410-470 s)
+      .TurnRadius(DegToRad(30.0), 300.0)
+      .Accelerate(14.0, 12.0);             // exit into the city
+  return b;
+}
+
+// A freeway geometry as a scenario: the start point and the five outages.
+Scenario FreewayScenarioFrom(const std::string& name, const MotionProfileBuilder& b) {
+  return MakeScenario(name,
+                      "Montreal freeway: tunnel, two skyways, urban canyon; five outages",
+                      45.509023, -73.557511, b.Build(kRollPerLateralAccel),
+                      {{80.0, 110.0, "#1 tunnel"},
+                       {190.0, 370.0, "#2 skyway"},
+                       {410.0, 470.0, "#3 skyway"},
+                       {500.0, 550.0, "#4 urban canyon"},
+                       {610.0, 640.0, "#5 urban canyon"}});
+}
+
 }  // namespace
 
 std::vector<TimeWindow> Scenario::AbsoluteOutages() const {
@@ -44,9 +84,7 @@ std::vector<TimeWindow> Scenario::AbsoluteOutages() const {
 double DefaultScenarioT0() { return GpsSecondsFromWeek(1995, 2 * kSecondsPerDay + 16 * 3600.0); }
 
 Scenario FreewayScenario() {
-  // Ville-Marie expressway (tunnel) west-south-west, then north on highway
-  // 15 over two skyways, leaving into the urban canyon. Speeds in m/s
-  // (25 m/s = 90 km/h). Every turn keeps the peak lateral acceleration
+  // FreewayToTheCity, then into the urban canyon. Every turn keeps the peak lateral acceleration
   // 1.5 v^2 / R (smoothstep peak yaw rate 1.5 x mean) below 0.4 g: the two
   // 90-degree city turns are taken at 7 m/s on a 25 m radius (0.30 g), with
   // a braking of ~1.5 m/s^2 before and an acceleration after. Same outage
@@ -54,27 +92,8 @@ Scenario FreewayScenario() {
   // turn stays inside outage #4), total duration within 0.1 s of v1.
   constexpr double kCityTurnSpeed = 7.0;    // [m/s]
   constexpr double kCityTurnRadius = 25.0;  // [m]
-  MotionProfileBuilder b(DegToRad(240.0));
-  b.Wait(30.0)                       // static alignment
-      .Accelerate(15.0, 15.0)
-      .TurnRadius(DegToRad(40.0), 120.0)   // on-ramp
-      .Accelerate(25.0, 15.0)
-      .Cruise(40.0)                        // tunnel (outage #1 at 80-110 s)
-      .Climb(0.02, 10.0)
-      .Cruise(30.0)
-      .Climb(0.0, 10.0)
-      .TurnRadius(DegToRad(60.0), 400.0)
-      .Accelerate(27.5, 15.0)
-      .Cruise(125.0)                       // skyway 1 (outage #2 at 190-370 s)
-      .Climb(0.03, 15.0)
-      .Climb(0.0, 15.0)
-      .TurnAtRate(DegToRad(-20.0), DegToRad(1.0))
-      .Cruise(40.0)
-      .Accelerate(22.0, 10.0)
-      .Cruise(50.0)                        // skyway 2 (outage #3 at 410-470 s)
-      .TurnRadius(DegToRad(30.0), 300.0)
-      .Accelerate(14.0, 12.0)              // exit into the city
-      .Cruise(20.0)                        // urban canyon (outage #4 at 500-550 s)
+  MotionProfileBuilder b = FreewayToTheCity();
+  b.Cruise(20.0)                           // urban canyon (outage #4 at 500-550 s)
       .Accelerate(kCityTurnSpeed, 5.0)     // brake for the turn
       .TurnRadius(DegToRad(-90.0), kCityTurnRadius)
       .Accelerate(18.0, 10.0)
@@ -89,14 +108,7 @@ Scenario FreewayScenario() {
       .Cruise(18.85)
       .Stop(9.0)
       .Wait(5.0);
-  return MakeScenario("freeway",
-                      "Montreal freeway: tunnel, two skyways, urban canyon; five outages",
-                      45.509023, -73.557511, b.Build(kRollPerLateralAccel),
-                      {{80.0, 110.0, "#1 tunnel"},
-                       {190.0, 370.0, "#2 skyway"},
-                       {410.0, 470.0, "#3 skyway"},
-                       {500.0, 550.0, "#4 urban canyon"},
-                       {610.0, 640.0, "#5 urban canyon"}});
+  return FreewayScenarioFrom("freeway", b);
 }
 
 Scenario FreewayV1Scenario() {
@@ -104,30 +116,8 @@ Scenario FreewayV1Scenario() {
   // anchors of issue 7 and the freeway numbers of docs/results.md were
   // measured on it. Its two 90-degree turns are implausible for a car (peak
   // lateral acceleration 1.0 g and 1.6 g).
-  // Ville-Marie expressway (tunnel) west-south-west, then north on highway
-  // 15 over two skyways, leaving into the urban canyon. Speeds in m/s
-  // (25 m/s = 90 km/h).
-  MotionProfileBuilder b(DegToRad(240.0));
-  b.Wait(30.0)                       // static alignment
-      .Accelerate(15.0, 15.0)
-      .TurnRadius(DegToRad(40.0), 120.0)   // on-ramp
-      .Accelerate(25.0, 15.0)
-      .Cruise(40.0)                        // tunnel (outage #1 at 80-110 s)
-      .Climb(0.02, 10.0)
-      .Cruise(30.0)
-      .Climb(0.0, 10.0)
-      .TurnRadius(DegToRad(60.0), 400.0)
-      .Accelerate(27.5, 15.0)
-      .Cruise(125.0)                       // skyway 1 (outage #2 at 190-370 s)
-      .Climb(0.03, 15.0)
-      .Climb(0.0, 15.0)
-      .TurnAtRate(DegToRad(-20.0), DegToRad(1.0))
-      .Cruise(40.0)
-      .Accelerate(22.0, 10.0)
-      .Cruise(50.0)                        // skyway 2 (outage #3 at 410-470 s)
-      .TurnRadius(DegToRad(30.0), 300.0)
-      .Accelerate(14.0, 12.0)              // exit into the city
-      .Cruise(30.0)                        // urban canyon (outage #4 at 500-550 s)
+  MotionProfileBuilder b = FreewayToTheCity();
+  b.Cruise(30.0)                           // urban canyon (outage #4 at 500-550 s)
       .TurnRadius(DegToRad(-90.0), 30.0)
       .Accelerate(18.0, 8.0)
       .Cruise(60.0)
@@ -139,14 +129,7 @@ Scenario FreewayV1Scenario() {
       .Cruise(30.0)
       .Stop(12.0)
       .Wait(5.0);
-  return MakeScenario("freeway-v1",
-                      "Montreal freeway: tunnel, two skyways, urban canyon; five outages",
-                      45.509023, -73.557511, b.Build(kRollPerLateralAccel),
-                      {{80.0, 110.0, "#1 tunnel"},
-                       {190.0, 370.0, "#2 skyway"},
-                       {410.0, 470.0, "#3 skyway"},
-                       {500.0, 550.0, "#4 urban canyon"},
-                       {610.0, 640.0, "#5 urban canyon"}});
+  return FreewayScenarioFrom("freeway-v1", b);
 }
 
 Scenario DowntownScenario() {
