@@ -44,33 +44,37 @@ class RecordingImuSource final : public ImuSource {
 
 }  // namespace
 
-FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& r, const SmootherOptions& o) {
-  FilterEpoch e;
-  e.fix = *r.sample;
-  e.state = r.filter->state();
-  e.state.t = r.sample->t;
-  e.turn_on_bg = r.filter->turn_on_gyro_bias();
-  e.turn_on_ba = r.filter->turn_on_accel_bias();
-  e.P = r.filter->augmented_covariance();
-  e.history = r.filter->last_increment();
-  e.frame = r.filter->vehicle_frame();
-  e.frame_known = r.filter->vehicle_frame_known();
-  e.innovation_chi2 = InnovationChi2(r.report->z, *r.sample, o);
-  return e;
-}
+namespace {
 
-FilterEpoch MakeStartEpoch(const filters::InsGnssFilter& f) {
+// The filter's state, turn-on biases, augmented covariance, last increment
+// and vehicle frame: what both kinds of epoch carry.
+FilterEpoch EpochFromFilter(const filters::InsGnssFilter& f) {
   FilterEpoch e;
   e.state = f.state();
-  e.fix.t = e.state.t;
-  e.fix.lla = e.state.lla;
-  e.used = false;  // not a fix: the first node's prior only
   e.turn_on_bg = f.turn_on_gyro_bias();
   e.turn_on_ba = f.turn_on_accel_bias();
   e.P = f.augmented_covariance();
   e.history = f.last_increment();
   e.frame = f.vehicle_frame();
   e.frame_known = f.vehicle_frame_known();
+  return e;
+}
+
+}  // namespace
+
+FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& r, const SmootherOptions& o) {
+  FilterEpoch e = EpochFromFilter(*r.filter);
+  e.fix = *r.sample;
+  e.state.t = r.sample->t;
+  e.innovation_chi2 = InnovationChi2(r.report->z, *r.sample, o);
+  return e;
+}
+
+FilterEpoch MakeStartEpoch(const filters::InsGnssFilter& f) {
+  FilterEpoch e = EpochFromFilter(f);
+  e.fix.t = e.state.t;
+  e.fix.lla = e.state.lla;
+  e.used = false;  // not a fix: the first node's prior only
   return e;
 }
 

@@ -112,7 +112,7 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.filter.vehicle.mounting_sigma0_rad = DegToRad(c.constraints.mounting_sigma0_deg);
   o.filter.vehicle.odometer_scale = o.constraints.odo;
   o.filter.vehicle.odometer_scale_sigma0 = c.constraints.odo_scale_sigma0;
-  BRIDGENAV_RETURN_IF_ERROR(o.filter.Validate());
+  BRIDGENAV_RETURN_IF_ERROR(o.filter.vehicle.Validate());  // the rest of o.filter is checked above
   o.output_interval_s = c.output.rate_hz > 0.0 ? 1.0 / c.output.rate_hz : 0.0;
   return o;
 }
@@ -155,8 +155,10 @@ class ConstraintRunner {
       // The interval starts a window back (the detector's evidence), but not
       // before the previous interval ended: intervals never overlap.
       if (still && !still_) still_from_ = std::max(t - c_.zupt_window_s, last_end_);
-      if (!still && still_) last_end_ = t_prev_;
-      if (!still && still_) AddStationary(still_from_, t_prev_);
+      if (!still && still_) {
+        last_end_ = t_prev_;
+        AddStationary(still_from_, t_prev_);
+      }
       still_ = still;
       if (still && c_.zupt && t >= next_zupt_) {
         Count(filter_->UpdatePseudo(ZuptMeasurement(filter_->state(), c_.zupt_std_mps)),
@@ -194,7 +196,7 @@ class ConstraintRunner {
       } else {
         Count(filter_->UpdatePseudo(NhcMeasurement(filter_->state(), filter_->body_rate(),
                                                    c_.nhc_lever_arm_b_m, c_.nhc_std_mps,
-                                                   Frame())),
+                                                   filter_->vehicle_frame())),
               &stats_->nhc_updates, &stats_->nhc_rejected);
       }
     }
@@ -208,14 +210,6 @@ class ConstraintRunner {
     stats_->vehicle = filter_->vehicle_estimate();
     stats_->vehicle_std = filter_->vehicle_std();
   }
-
- private:
-  // Odometer speeds below this say the wheels stand still [m/s].
-  static constexpr double kOdometerStillMps = 0.05;
-  // A GNSS velocity at most this old vetoes rest above zupt_max_speed_mps [s].
-  static constexpr double kGnssVetoAgeS = 1.5;
-
- public:
   // The latest GNSS fix (its speed vetoes the stationary detector).
   void NoteGnss(const GnssSample& g) {
     if (!g.has_velocity) return;
@@ -224,8 +218,10 @@ class ConstraintRunner {
   }
 
  private:
-
-  VehicleFrame Frame() const { return filter_->vehicle_frame(); }
+  // Odometer speeds below this say the wheels stand still [m/s].
+  static constexpr double kOdometerStillMps = 0.05;
+  // A GNSS velocity at most this old vetoes rest above zupt_max_speed_mps [s].
+  static constexpr double kGnssVetoAgeS = 1.5;
 
   // The logged intervals: the detector flickers at its threshold inside a
   // stop, so intervals less than kMergeGapS apart are one stop (the updates
@@ -246,19 +242,21 @@ class ConstraintRunner {
   // after a gap longer than odo_max_interval_s.
   void ApplyOdometer(double t) {
     const std::vector<OdometerSample>& odo = *odometer_;
+    if (!(next_odo_ < odo.size() && odo[next_odo_].t <= t + 1e-9)) return;
+    const ImuIncrement<double>& inc = filter_->last_increment();
+    const Eigen::Vector3d f_b =
+        inc.dt > 0.0 ? Eigen::Vector3d(inc.dvel / inc.dt) : Eigen::Vector3d::Zero();
     while (next_odo_ < odo.size() && odo[next_odo_].t <= t + 1e-9) {
       const OdometerSample& s = odo[next_odo_];
       const double interval = next_odo_ > 0 ? s.t - odo[next_odo_ - 1].t : 0.0;
       const double mean_interval = interval <= c_.odo_max_interval_s ? interval : 0.0;
       const double shift = mean_interval + 2.0 * (t - s.t);  // OdometerMeasurement halves it
       const double sd = std::isnan(s.std_mps) ? c_.odo_std_mps : s.std_mps;
-      const ImuIncrement<double>& inc = filter_->last_increment();
-      const Eigen::Vector3d f_b = inc.dt > 0.0 ? Eigen::Vector3d(inc.dvel / inc.dt)
-                                               : Eigen::Vector3d::Zero();
       if (t - s.t <= c_.odo_max_interval_s) {
         Count(filter_->UpdatePseudo(OdometerMeasurement(filter_->state(), filter_->body_rate(),
                                                         f_b, s.speed_mps, shift,
-                                                        c_.odo_lever_arm_b_m, sd, Frame())),
+                                                        c_.odo_lever_arm_b_m, sd,
+                                                        filter_->vehicle_frame())),
               &stats_->odo_updates, &stats_->odo_rejected);
       }
       odo_last_t_ = s.t;
