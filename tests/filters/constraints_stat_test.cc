@@ -25,19 +25,38 @@ struct NavRun {
   double bgz = 0.0, bgz_std = 0.0, t_last = 0.0;  // at the last GNSS epoch
 };
 
+// The options every test here runs: fs with the true noise model, static
+// alignment, 1 s outputs, the constraint settings of `c` (solution and FIS
+// rule file are set here) and the GNSS lever arm in the IMU's axes.
+NavigationOptions FsOptions(RunConfig c, const sim::ImuErrorProfile& imu,
+                            const sim::GnssErrorProfile& gnss,
+                            const Eigen::Vector3d& lever_b) {
+  c.filter.solution = Solution::kFs;
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
+  o.filter.lever_arm_b_m = lever_b;
+  o.init.method = InitMethod::kStatic;
+  o.init.lever_arm_b_m = lever_b;
+  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
+  o.output_interval_s = 1.0;
+  return o;
+}
+
+// The IMU record of a sensor mounted with C_bs (sensor -> vehicle body).
+std::vector<ImuSample> TurnedImu(std::vector<ImuSample> imu, const Eigen::Matrix3d& C_bs) {
+  for (ImuSample& s : imu) {
+    s.dtheta = C_bs.transpose() * s.dtheta;
+    s.dvel = C_bs.transpose() * s.dvel;
+  }
+  return imu;
+}
+
 NavRun Navigate(const sim::SimulationResult& r, const sim::ImuErrorProfile& imu,
              const sim::GnssErrorProfile& gnss, const std::string& constraints,
              double gnss_until = 1e300) {
   RunConfig c;
-  c.filter.solution = Solution::kFs;
-  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   c.constraints.enabled = constraints;
-  NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
-  o.filter.lever_arm_b_m = gnss.lever_arm_b_m;
-  o.init.method = InitMethod::kStatic;
-  o.init.lever_arm_b_m = gnss.lever_arm_b_m;
-  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
-  o.output_interval_s = 1.0;
+  NavigationOptions o = FsOptions(c, imu, gnss, gnss.lever_arm_b_m);
   NavRun run;
   // The bias and its sigma at the last output (the filter seen through
   // on_start, alive for the whole run).
@@ -162,23 +181,11 @@ TEST(AutoMountingTest, RecoversPitchAndHeadingMisalignment) {
   const sim::SimulationResult r = sim::RunSimulation(sim::FreewayV1Scenario(), imu, gnss, 1);
   const double pitch = 2.0 * M_PI / 180.0, yaw = 3.0 * M_PI / 180.0;
   const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, pitch, yaw);  // sensor -> vehicle body
-  std::vector<ImuSample> turned = r.imu;
-  for (ImuSample& s : turned) {
-    s.dtheta = C_bs.transpose() * s.dtheta;
-    s.dvel = C_bs.transpose() * s.dvel;
-  }
+  const std::vector<ImuSample> turned = TurnedImu(r.imu, C_bs);
   RunConfig c;
-  c.filter.solution = Solution::kFs;
-  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   c.constraints.enabled = "nhc";
   c.constraints.auto_mounting = true;
-  NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
-  const Eigen::Vector3d lever_s = C_bs.transpose() * gnss.lever_arm_b_m;
-  o.filter.lever_arm_b_m = lever_s;
-  o.init.method = InitMethod::kStatic;
-  o.init.lever_arm_b_m = lever_s;
-  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
-  o.output_interval_s = 1.0;
+  const NavigationOptions o = FsOptions(c, imu, gnss, C_bs.transpose() * gnss.lever_arm_b_m);
   VectorImuSource src(turned);
   const NavigationSummary s =
       RunNavigation(o, &src, r.gnss.data.samples, nullptr, [](const TrajectoryPoint&) {
@@ -216,25 +223,13 @@ TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
   const sim::SimulationResult r = sim::RunSimulation(scenario, imu, gnss, 1);
   const double pitch = 2.0 * M_PI / 180.0, yaw = 3.0 * M_PI / 180.0;
   const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, pitch, yaw);  // sensor -> vehicle body
-  std::vector<ImuSample> turned = r.imu;
-  for (ImuSample& s : turned) {
-    s.dtheta = C_bs.transpose() * s.dtheta;
-    s.dvel = C_bs.transpose() * s.dvel;
-  }
+  const std::vector<ImuSample> turned = TurnedImu(r.imu, C_bs);
   RunConfig c;
-  c.filter.solution = Solution::kFs;
-  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   c.constraints.enabled = "nhc,zupt,zaru";
   c.constraints.mounting_states = true;
   c.constraints.mounting_sigma0_deg = 5.0;
-  NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
+  NavigationOptions o = FsOptions(c, imu, gnss, C_bs.transpose() * gnss.lever_arm_b_m);
   ASSERT_TRUE(o.filter.vehicle.mounting);
-  const Eigen::Vector3d lever_s = C_bs.transpose() * gnss.lever_arm_b_m;
-  o.filter.lever_arm_b_m = lever_s;
-  o.init.method = InitMethod::kStatic;
-  o.init.lever_arm_b_m = lever_s;
-  o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
-  o.output_interval_s = 1.0;
   const double t_check = scenario.t0_gps_s + 30.0 + 120.0;
   VehicleEstimate at_check;
   Eigen::Vector3d std_at_check = Eigen::Vector3d::Zero();
@@ -289,17 +284,10 @@ TEST(OdometerFilterTest, ScaleFactorConvergesAndTheOutagesShrink) {
   const std::vector<TimeWindow> outages = scenario.AbsoluteOutages();
   auto run = [&](const std::string& list, ConstraintStats* stats) {
     RunConfig c;
-    c.filter.solution = Solution::kFs;
-    c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
     c.constraints.enabled = list;
     c.constraints.odometer_file = "odometer.csv";  // not read: the samples are passed below
-    NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();
+    NavigationOptions o = FsOptions(c, imu, gnss, gnss.lever_arm_b_m);
     o.odometer = &r.odometer;
-    o.filter.lever_arm_b_m = gnss.lever_arm_b_m;
-    o.init.method = InitMethod::kStatic;
-    o.init.lever_arm_b_m = gnss.lever_arm_b_m;
-    o.P0 = InitialCovariance(sim::TrueSensorSetup(imu, gnss));
-    o.output_interval_s = 1.0;
     // Mean over the outages of each outage's horizontal RMSE against the truth.
     std::vector<double> sum(outages.size(), 0.0);
     std::vector<int> n(outages.size(), 0);
