@@ -112,6 +112,8 @@
 //     enabled: none            nhc,zupt,zaru (any subset, comma separated) | none
 //     nhc_interval_s: 1        NHC (and ZUPT) update spacing [s] (> 0)
 //     nhc_std_mps: 0.2         NHC lateral and vertical velocity sigma [m/s] (> 0)
+//     nhc_aided_interval_s: 0.1  the NHC spacing while GNSS aids the filter [s] (0 = nhc_interval_s)
+//     nhc_aided_std_mps: 0.03  the NHC sigma while GNSS aids the filter [m/s] (0 = nhc_std_mps)
 //     nhc_lever_arm_m: [0, 0, 0]  IMU to the rear axle, body RFU [m]
 //     zupt_window_s: 0.5       stationary-detector window [s] (> 0)
 //     zupt_threshold_scale: 1  on the detector's chi-square threshold (> 0)
@@ -282,6 +284,8 @@ struct RunConfig {
     std::string enabled = "auto";  // auto | nhc,zupt,zaru,odo (any subset) | none
     double nhc_interval_s = 1.0;
     double nhc_std_mps = 0.2;
+    double nhc_aided_interval_s = 0.1;
+    double nhc_aided_std_mps = 0.03;
     std::array<double, 3> nhc_lever_arm_m = {0.0, 0.0, 0.0};
     double zupt_window_s = 0.5;
     double zupt_threshold_scale = 1.0;

@@ -14,6 +14,12 @@ namespace bridgenav::filters {
 Status ConstraintOptions::Validate() const {
   if (!(nhc_interval_s > 0.0)) return Status::Error("constraints: nhc_interval_s must be > 0");
   if (!(nhc_std_mps > 0.0)) return Status::Error("constraints: nhc_std_mps must be > 0");
+  if (!(nhc_aided_interval_s >= 0.0) || !std::isfinite(nhc_aided_interval_s)) {
+    return Status::Error("constraints: nhc_aided_interval_s must be >= 0");
+  }
+  if (!(nhc_aided_std_mps >= 0.0) || !std::isfinite(nhc_aided_std_mps)) {
+    return Status::Error("constraints: nhc_aided_std_mps must be >= 0");
+  }
   if (!nhc_lever_arm_b_m.allFinite()) {
     return Status::Error("constraints: nhc_lever_arm_m must be finite");
   }

@@ -56,6 +56,13 @@ struct ConstraintOptions {
   bool nhc = false, zupt = false, zaru = false, odo = false;
   double nhc_interval_s = 1.0;              // NHC (and ZUPT) update spacing [s]
   double nhc_std_mps = 0.2;                 // lateral and vertical [m/s] (docs/constraints.md)
+  // While GNSS aids the filter (an accepted fix at most kNhcAidedAgeS old,
+  // filters/navigation.cc), the NHC runs at nhc_aided_interval_s with
+  // nhc_aided_std_mps instead: tight and frequent, for the mounting states
+  // and the attitude. In outages the weak values above hold (a tight NHC
+  // without GNSS diverges: docs/constraints.md). 0 = as in outages.
+  double nhc_aided_interval_s = 0.1;
+  double nhc_aided_std_mps = 0.03;
   Eigen::Vector3d nhc_lever_arm_b_m = Eigen::Vector3d::Zero();  // IMU -> rear axle, body RFU
   double zupt_window_s = 0.5;               // detector window [s]
   double zupt_threshold_scale = 1.0;        // on the chi-square threshold (>= 1 for vibration)

@@ -75,6 +75,34 @@ AugStateMatrix WithVehicleStates(const InsGnssFilterOptions& o, AugStateMatrix P
   return P;
 }
 
+// The body's heading from the vehicle's course: psi_z = e_course + dm_yaw
+// (psi in ENU, estimate - truth; a positive psi_z turns the body's heading
+// clockwise, as a positive m_yaw does the body in the vehicle frame, so the
+// vehicle's heading error psi_z - dm_yaw keeps only e_course). The same for
+// the pitch from the velocity about the body's right axis r_n, where a
+// positive psi . r_n lowers the nose: psi . r_n = e_pitch - dm_pitch.
+// Adds sigma0^2 s s^T to the (psi, dm) block for s = (+-dir, 1).
+AugStateMatrix WithInitialMountingCorrelation(const InsGnssFilterOptions& o,
+                                              const NavState<double>& x0, AugStateMatrix P) {
+  const VehicleStateOptions& v = o.vehicle;
+  if (!v.mounting) return P;
+  const double var = v.mounting_sigma0_rad * v.mounting_sigma0_rad;
+  auto correlate = [&](const Eigen::Vector3d& psi_dir, int m_row) {
+    Eigen::Matrix<double, kAugStateDim, 1> s = Eigen::Matrix<double, kAugStateDim, 1>::Zero();
+    s.segment<3>(kAtt) = psi_dir;
+    s(m_row) = 1.0;
+    P += var * s * s.transpose();
+    // The mounting state's own variance was already var: keep it.
+    P(m_row, m_row) -= var;
+  };
+  if (v.initial_heading_from_course) correlate(Eigen::Vector3d::UnitZ(), kVehicleErr + 1);
+  if (v.initial_pitch_from_velocity) {
+    const Eigen::Vector3d right_n = x0.q_nb.toRotationMatrix().col(0);
+    correlate(-right_n, kVehicleErr);
+  }
+  return P;
+}
+
 NavState<double> WithoutBiases(NavState<double> x) {
   x.bg.setZero();
   x.ba.setZero();
@@ -133,7 +161,9 @@ InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState
                      HoldsTurnOnOffset(options) ? initial.ba : Eigen::Vector3d::Zero()),
       propagator_(HoldsTurnOnOffset(options) ? WithoutBiases(initial) : initial, &offset_source_,
                   PropagatorOptions(options)),
-      P_(WithVehicleStates(options, WithGnssErrorStates(options, InitialP(options, P0)))),
+      P_(WithInitialMountingCorrelation(
+          options, initial,
+          WithVehicleStates(options, WithGnssErrorStates(options, InitialP(options, P0))))),
       qc_(BiasPsd(options)),
       decay_(PropagatorOptions(options).bias_decay),
       eta_(options.process_noise_scale),

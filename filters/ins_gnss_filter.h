@@ -125,6 +125,16 @@ struct VehicleStateOptions {
   bool odometer_scale = false;
   double odometer_scale_sigma0 = 0.02;              // 2 %
   double odometer_scale_rw_per_sqrt_s = 1.667e-5;   // 0.1 % after ~1 h
+  // Where the initial attitude came from (RunNavigation sets these from the
+  // initialisation): a heading from the GNSS course (static and moving
+  // alignment) or a pitch from the velocity (moving) is the vehicle's, not
+  // the body's. The body's error then equals the residual mounting error at
+  // the start, and P0 says so (InitialMountingCorrelation): the heading
+  // (pitch) variance gains mounting_sigma0^2, fully correlated with the
+  // mounting state. Without it the filter trusts the course as the body's
+  // heading and pulls the mounting yaw toward 0 until manoeuvres overrule it.
+  bool initial_heading_from_course = false;
+  bool initial_pitch_from_velocity = false;
   Status Validate() const;
 };
 

@@ -91,6 +91,8 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
       ParseConstraintList(EffectiveConstraintList(c.constraints), &o.constraints));
   o.constraints.nhc_interval_s = c.constraints.nhc_interval_s;
   o.constraints.nhc_std_mps = c.constraints.nhc_std_mps;
+  o.constraints.nhc_aided_interval_s = c.constraints.nhc_aided_interval_s;
+  o.constraints.nhc_aided_std_mps = c.constraints.nhc_aided_std_mps;
   o.constraints.nhc_lever_arm_b_m = Eigen::Vector3d(c.constraints.nhc_lever_arm_m[0],
                                                     c.constraints.nhc_lever_arm_m[1],
                                                     c.constraints.nhc_lever_arm_m[2]);
@@ -173,29 +175,36 @@ class ConstraintRunner {
         next_zaru_ = t + c_.zupt_window_s - 1e-9;
       }
     }
-    if (c_.nhc && t >= next_nhc_) {
-      next_nhc_ = t + c_.nhc_interval_s - 1e-9;
-      if (mounting_pending_) {
-        // Straight driving above the speed: one sample of the forward axis.
-        // The filter's own attitude error goes straight into the estimate
-        // (the tilt absorbs accelerometer bias; the heading needs manoeuvres
-        // to converge): docs/constraints.md.
-        const Eigen::Vector3d w = filter_->body_rate();
-        if (x.v_n.norm() > c_.auto_mounting_min_speed_mps && w.norm() < 0.02) {
-          mounting_.Add(x.q_nb.conjugate() * x.v_n);
-        }
-        if (mounting_.samples() * c_.nhc_interval_s >= c_.auto_mounting_s) {
-          filter_->SetVehicleFrameBase(mounting_.C_vb(), true);
-          mounting_pending_ = false;
-          stats_->mounting_t = t;
-          stats_->mounting_pitch = mounting_.pitch();
-          stats_->mounting_yaw = mounting_.yaw();
-          stats_->mounting_pitch_std = mounting_.pitch_std();
-          stats_->mounting_yaw_std = mounting_.yaw_std();
-        }
-      } else {
+    if (c_.nhc && mounting_pending_ && t >= next_mounting_) {
+      next_mounting_ = t + c_.nhc_interval_s - 1e-9;
+      // Straight driving above the speed: one sample of the forward axis per
+      // nhc_interval_s. The filter's own attitude error goes straight into
+      // the estimate (the tilt absorbs accelerometer bias; the heading needs
+      // manoeuvres to converge): docs/constraints.md.
+      const Eigen::Vector3d w = filter_->body_rate();
+      if (x.v_n.norm() > c_.auto_mounting_min_speed_mps && w.norm() < 0.02) {
+        mounting_.Add(x.q_nb.conjugate() * x.v_n);
+      }
+      if (mounting_.samples() * c_.nhc_interval_s >= c_.auto_mounting_s) {
+        filter_->SetVehicleFrameBase(mounting_.C_vb(), true);
+        mounting_pending_ = false;
+        stats_->mounting_t = t;
+        stats_->mounting_pitch = mounting_.pitch();
+        stats_->mounting_yaw = mounting_.yaw();
+        stats_->mounting_pitch_std = mounting_.pitch_std();
+        stats_->mounting_yaw_std = mounting_.yaw_std();
+      }
+    } else if (c_.nhc && !mounting_pending_) {
+      // Aided by GNSS: the tight, frequent NHC; in outages the weak one.
+      const bool aided = t - gnss_accepted_t_ <= kNhcAidedAgeS;
+      const double interval =
+          aided && c_.nhc_aided_interval_s > 0.0 ? c_.nhc_aided_interval_s : c_.nhc_interval_s;
+      const double sd =
+          aided && c_.nhc_aided_std_mps > 0.0 ? c_.nhc_aided_std_mps : c_.nhc_std_mps;
+      if (t >= last_nhc_ + interval - 1e-9) {
+        last_nhc_ = t;
         Count(filter_->UpdatePseudo(NhcMeasurement(filter_->state(), filter_->body_rate(),
-                                                   c_.nhc_lever_arm_b_m, c_.nhc_std_mps,
+                                                   c_.nhc_lever_arm_b_m, sd,
                                                    filter_->vehicle_frame())),
               &stats_->nhc_updates, &stats_->nhc_rejected);
       }
@@ -210,8 +219,10 @@ class ConstraintRunner {
     stats_->vehicle = filter_->vehicle_estimate();
     stats_->vehicle_std = filter_->vehicle_std();
   }
-  // The latest GNSS fix (its speed vetoes the stationary detector).
-  void NoteGnss(const GnssSample& g) {
+  // The latest GNSS fix (its speed vetoes the stationary detector; an
+  // accepted one switches the NHC to its aided rate and noise).
+  void NoteGnss(const GnssSample& g, bool accepted) {
+    if (accepted) gnss_accepted_t_ = g.t;
     if (!g.has_velocity) return;
     gnss_last_t_ = g.t;
     gnss_last_speed_ = g.v_n.norm();
@@ -222,6 +233,9 @@ class ConstraintRunner {
   static constexpr double kOdometerStillMps = 0.05;
   // A GNSS velocity at most this old vetoes rest above zupt_max_speed_mps [s].
   static constexpr double kGnssVetoAgeS = 1.5;
+  // An accepted GNSS fix at most this old makes the NHC "aided" [s]: 1 Hz
+  // GNSS with one epoch lost or gated.
+  static constexpr double kNhcAidedAgeS = 2.5;
 
   // The logged intervals: the detector flickers at its threshold inside a
   // stop, so intervals less than kMergeGapS apart are one stop (the updates
@@ -282,7 +296,8 @@ class ConstraintRunner {
   std::optional<StationaryDetector> detector_;
   bool still_ = false;
   double still_from_ = 0.0, t_prev_ = 0.0, last_end_ = -1e300;
-  double next_nhc_ = -1e300, next_zupt_ = -1e300, next_zaru_ = -1e300;
+  double next_mounting_ = -1e300, next_zupt_ = -1e300, next_zaru_ = -1e300;
+  double last_nhc_ = -1e300, gnss_accepted_t_ = -1e300;
   bool mounting_pending_;
   MountingEstimator mounting_;
 };
@@ -309,7 +324,15 @@ StatusOr<NavigationSummary> RunNavigation(
       P0(kBg + i, kBg + i) = std::min(P0(kBg + i, kBg + i), var);
     }
   }
-  InsGnssFilter filter(options.filter, summary.init.state, P0, imu);
+  // The static and moving alignments take the heading from the GNSS course,
+  // the moving one the pitch from the velocity: the vehicle's angles, which
+  // the residual mounting separates from the body's (VehicleStateOptions).
+  InsGnssFilterOptions filter_options = options.filter;
+  const InitMethod used = summary.init.method_used;
+  filter_options.vehicle.initial_heading_from_course =
+      used == InitMethod::kStatic || used == InitMethod::kMoving;
+  filter_options.vehicle.initial_pitch_from_velocity = used == InitMethod::kMoving;
+  InsGnssFilter filter(filter_options, summary.init.state, P0, imu);
   // Before on_start: the runner sets the filter's vehicle frame.
   ConstraintRunner constraints(options, &filter, &summary.constraints);
   if (options.on_start) BRIDGENAV_RETURN_IF_ERROR(options.on_start(filter));
@@ -327,7 +350,7 @@ StatusOr<NavigationSummary> RunNavigation(
     const bool with_velocity = options.filter.use_velocity && g.has_velocity;
     const int kind = with_velocity ? 1 : 0;
     const UpdateReport report = filter.Update(g, mu[kind]);
-    constraints.NoteGnss(g);
+    constraints.NoteGnss(g, report.accepted);
     reset_pending = reset_pending || report.reset;
     if (options.on_gnss_epoch) {
       GnssEpochRecord record;

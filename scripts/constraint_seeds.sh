@@ -3,7 +3,8 @@
 # simulated seeds (docs/constraints.md): the same drive, noise model and
 # solution, with each --constraints list in turn; the simulator's odometer.csv
 # feeds `odo`. Usage: scripts/constraint_seeds.sh [scenario] [solution] [seeds...]
-# Defaults: freeway, fs, seeds 1..5; LISTS overrides the constraint lists.
+# Defaults: freeway, fs, seeds 1..5; LISTS overrides the constraint lists,
+# RUN_ARGS adds flags to every run (e.g. RUN_ARGS="--config my.yaml").
 # Needs a build (scripts/build.sh bridgenav).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,7 +25,7 @@ for s in $SEEDS; do
     mean=$("$BIN" run --imu "$TMP/$s/imu.csv" --gnss "$TMP/$s/gnss.csv" \
       --noise_model "$TMP/$s/noise_model_true.yaml" --solution "$SOL" --init static \
       --constraints "$l" --odometer "$TMP/$s/odometer.csv" \
-      --out "$TMP/$s/nav.csv" --reference "$TMP/$s/reference.csv" --minloglevel=1 2>/dev/null |
+      --out "$TMP/$s/nav.csv" --reference "$TMP/$s/reference.csv" --minloglevel=1 ${RUN_ARGS:-} 2>/dev/null |
       awk -F'|' '/^\| [0-9]+ \|/ {sum += $5; n++} END {printf "%.2f", sum / n}')
     row="$row $mean |"
   done

@@ -170,6 +170,17 @@ TEST_F(RunCliTest, OdometerInputIsCheckedBeforeNavigating) {
   EXPECT_THAT(r.output, HasSubstr("odometer scale-factor error (at the end): +0.3"));
 }
 
+// The count before " rejected by the gate" in run's summary (-1 if absent).
+// With the filter consistent, a 0.999 gate rejects a Poisson number of
+// about 0.3 of the 319 epochs of the simulated freeway drive: at most 2
+// (P(>= 3) = 0.004).
+long GateRejections(const std::string& out) {
+  const size_t at = out.find(" rejected by the gate");
+  if (at == std::string::npos) return -1;
+  const size_t start = out.rfind(' ', at - 1) + 1;
+  return std::stol(out.substr(start, at - start));
+}
+
 // The simulated freeway drive end to end: ekf-rw with static alignment
 // writes a trajectory at the requested rate; fs (SOEKF + FIS) with
 // --debug_out writes one row per GNSS epoch with its FIS scales.
@@ -184,7 +195,8 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
                        Path("nav.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("static alignment over 10.0 s"));
-  EXPECT_THAT(r.output, HasSubstr("0 rejected by the gate"));
+  EXPECT_GE(GateRejections(r.output), 0);
+  EXPECT_LE(GateRejections(r.output), 2);
   std::ifstream in(Path("nav.csv"));
   int rows = 0;
   std::string line;
@@ -268,7 +280,8 @@ TEST_F(RunCliTest, OutageScheduleCutsTheGnssInputOnTheFly) {
   };
   const CliResult base = RunCli("run" + inputs);
   ASSERT_EQ(base.exit_code, 0) << base.output;
-  EXPECT_THAT(base.output, HasSubstr("0 rejected by the gate"));
+  EXPECT_GE(GateRejections(base.output), 0);
+  EXPECT_LE(GateRejections(base.output), 2);
   const long base_epochs = epochs(base.output, "epochs,");
   const long base_updates = epochs(base.output, "updates");
   EXPECT_GT(base_epochs, 300);

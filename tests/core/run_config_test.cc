@@ -209,6 +209,12 @@ TEST(RunConfigTest, ValidateNamesTheKey) {
   c = RunConfig{};
   c.sensor.lever_arm_m[0] = std::nan("");
   EXPECT_THAT(c.Validate().message(), HasSubstr("field 'sensor.lever_arm_m'"));
+  c = RunConfig{};
+  c.constraints.nhc_aided_std_mps = -0.03;
+  EXPECT_THAT(c.Validate().message(), HasSubstr("field 'constraints.nhc_aided_std_mps'"));
+  c = RunConfig{};
+  c.constraints.nhc_aided_interval_s = 0.0;  // 0 = the outage spacing
+  EXPECT_TRUE(c.Validate().ok());
 }
 
 TEST(RunConfigTest, FlatSettingsOverrideTheFile) {

@@ -202,42 +202,38 @@ TEST(AutoMountingTest, RecoversPitchAndHeadingMisalignment) {
   EXPECT_NEAR(m.mounting_yaw, yaw, 2.0 * M_PI / 180.0);
 }
 
-// The residual mounting angles as filter states (VehicleStateOptions): the
-// IMU of the simulated freeway drive (seed 1, the plausible-turn geometry)
-// is turned by pitch 2 deg and heading 3 deg against the vehicle; nhc,zupt,
-// zaru with mounting_states and a 5 deg initial sigma, the body taken as the
-// vehicle (no automatic estimate first).
-// The target, 0.3 deg two minutes after the vehicle starts moving
-// (t = 30 s), is NOT reachable here and is not asserted: the NHC sees the
-// sum of the body's heading error and the mounting yaw, and the split needs
-// the body heading, which two minutes of mostly straight driving do not
-// give: the gyro's white noise alone (0.03 deg/s/sqrt(Hz)) spreads it by
-// 0.03 sqrt(120) = 0.33 deg, and the filter's yaw sigma at 2 min is 1.1 deg
-// (docs/constraints.md). Asserted: at 2 min the estimate is inside 3 sigma
-// of the filter's own uncertainty; at the end of the drive (700 s, after
-// the turns and accelerations) both angles are within 0.3 deg and 3 sigma.
-TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
+// The residual mounting angles as filter states (VehicleStateOptions) on a
+// simulated drive whose IMU is turned by pitch 2 deg and heading 3 deg
+// against the vehicle: nhc,zupt,zaru with the run defaults (the NHC at 0.03
+// m/s every 0.1 s while GNSS aids, 0.2 m/s every 1 s in outages),
+// mounting_states with a 5 deg initial sigma, the body taken as the vehicle
+// (no automatic estimate first). The estimate two minutes after the vehicle
+// first moves, with its sigma, and at the end of the drive.
+struct MountingRun {
+  VehicleEstimate at_check, end;
+  Eigen::Vector3d std_at_check = Eigen::Vector3d::Zero(), end_std = Eigen::Vector3d::Zero();
+};
+constexpr double kMountPitch = 2.0 * M_PI / 180.0, kMountYaw = 3.0 * M_PI / 180.0;
+
+MountingRun RunMisalignedImu(const sim::Scenario& scenario, int seed, double t_drive_s) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
-  const sim::Scenario scenario = sim::FreewayScenario();
-  const sim::SimulationResult r = sim::RunSimulation(scenario, imu, gnss, 1);
-  const double pitch = 2.0 * M_PI / 180.0, yaw = 3.0 * M_PI / 180.0;
-  const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, pitch, yaw);  // sensor -> vehicle body
+  const sim::SimulationResult r = sim::RunSimulation(scenario, imu, gnss, seed);
+  const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, kMountPitch, kMountYaw);  // sensor -> body
   const std::vector<ImuSample> turned = TurnedImu(r.imu, C_bs);
   RunConfig c;
   c.constraints.enabled = "nhc,zupt,zaru";
   c.constraints.mounting_states = true;
   c.constraints.mounting_sigma0_deg = 5.0;
   NavigationOptions o = FsOptions(c, imu, gnss, C_bs.transpose() * gnss.lever_arm_b_m);
-  ASSERT_TRUE(o.filter.vehicle.mounting);
-  const double t_check = scenario.t0_gps_s + 30.0 + 120.0;
-  VehicleEstimate at_check;
-  Eigen::Vector3d std_at_check = Eigen::Vector3d::Zero();
+  EXPECT_TRUE(o.filter.vehicle.mounting);
+  const double t_check = scenario.t0_gps_s + t_drive_s + 120.0;
+  MountingRun run;
   bool checked = false;
   o.on_gnss_epoch = [&](const GnssEpochRecord& e) {
     if (!checked && e.sample->t >= t_check) {
-      at_check = e.filter->vehicle_estimate();
-      std_at_check = e.filter->vehicle_std();
+      run.at_check = e.filter->vehicle_estimate();
+      run.std_at_check = e.filter->vehicle_std();
       checked = true;
     }
     return Status::Ok();
@@ -247,25 +243,60 @@ TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
       RunNavigation(o, &src, r.gnss.data.samples, nullptr, [](const TrajectoryPoint&) {
         return Status::Ok();
       }).value();
-  ASSERT_TRUE(checked);
+  EXPECT_TRUE(checked);
+  run.end = s.constraints.vehicle;
+  run.end_std = s.constraints.vehicle_std;
   const double deg = 180.0 / M_PI;
-  std::printf("mounting states after 120 s of driving: pitch %.3f +- %.3f deg (truth 2), "
-              "heading %.3f +- %.3f deg (truth 3); at the end %.3f +- %.3f / %.3f +- %.3f deg\n",
-              at_check.mount_pitch * deg, std_at_check[0] * deg, at_check.mount_yaw * deg,
-              std_at_check[1] * deg, s.constraints.vehicle.mount_pitch * deg,
-              s.constraints.vehicle_std[0] * deg, s.constraints.vehicle.mount_yaw * deg,
-              s.constraints.vehicle_std[1] * deg);
-  EXPECT_LT(std::abs(at_check.mount_pitch - pitch), 3.0 * std_at_check[0]);
-  EXPECT_LT(std::abs(at_check.mount_yaw - yaw), 3.0 * std_at_check[1]);
-  const VehicleEstimate& end = s.constraints.vehicle;
-  const Eigen::Vector3d& end_std = s.constraints.vehicle_std;
-  EXPECT_NEAR(end.mount_pitch, pitch, 0.3 / deg);
-  EXPECT_NEAR(end.mount_yaw, yaw, 0.3 / deg);
-  EXPECT_LT(std::abs(end.mount_pitch - pitch), 3.0 * end_std[0]);
-  EXPECT_LT(std::abs(end.mount_yaw - yaw), 3.0 * end_std[1]);
-  // The uncertainty fell from the 5 deg it started with.
-  EXPECT_LT(end_std[0], 0.3 / deg);
-  EXPECT_LT(end_std[1], 0.3 / deg);
+  std::printf("%s seed %d, mounting states after 120 s of driving: pitch %.3f +- %.3f deg "
+              "(truth 2), heading %.3f +- %.3f deg (truth 3); at the end %.3f +- %.3f / %.3f "
+              "+- %.3f deg\n",
+              scenario.name.c_str(), seed, run.at_check.mount_pitch * deg,
+              run.std_at_check[0] * deg, run.at_check.mount_yaw * deg, run.std_at_check[1] * deg,
+              run.end.mount_pitch * deg, run.end_std[0] * deg, run.end.mount_yaw * deg,
+              run.end_std[1] * deg);
+  return run;
+}
+
+// Freeway seed 1 (the plausible-turn geometry). The 0.3 deg two
+// minutes after the vehicle starts moving (t = 30 s) is NOT reached here and
+// is not asserted: its first two minutes are straight apart from a 40 deg
+// on-ramp and two accelerations, with a 30 s outage. The NHC sees the sum of
+// the body's heading error and the mounting yaw, and only manoeuvres split
+// them; the filter's heading sigma at 2 min is 0.5 deg even as an EKF
+// without the mounting (docs/constraints.md). Asserted: at 2 min the
+// estimate is inside 3 sigma of the filter's own uncertainty; at the end of
+// the drive (700 s, after the turns and accelerations) both angles are
+// within 0.3 deg and 3 sigma, and the sigma fell below 0.3 deg.
+TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
+  const MountingRun run = RunMisalignedImu(sim::FreewayScenario(), 1, 30.0);
+  EXPECT_LT(std::abs(run.at_check.mount_pitch - kMountPitch), 3.0 * run.std_at_check[0]);
+  EXPECT_LT(std::abs(run.at_check.mount_yaw - kMountYaw), 3.0 * run.std_at_check[1]);
+  const double deg = 180.0 / M_PI;
+  EXPECT_NEAR(run.end.mount_pitch, kMountPitch, 0.3 / deg);
+  EXPECT_NEAR(run.end.mount_yaw, kMountYaw, 0.3 / deg);
+  EXPECT_LT(std::abs(run.end.mount_pitch - kMountPitch), 3.0 * run.end_std[0]);
+  EXPECT_LT(std::abs(run.end.mount_yaw - kMountYaw), 3.0 * run.end_std[1]);
+  EXPECT_LT(run.end_std[0], 0.3 / deg);
+  EXPECT_LT(run.end_std[1], 0.3 / deg);
+}
+
+// The target on city driving: downtown seeds 1-5, two minutes after
+// the vehicle first moves (t = 60 + 120 s: two blocks with turns at the
+// intersections and stops), both angles within 0.3 deg of the truth
+// (measured: at most 0.21 deg, docs/constraints.md). The pitch sigma is
+// not asserted: under the tight aided NHC it is 0.06 deg against errors up
+// to 0.21 deg (overconfident; docs/constraints.md). At the end of the drive
+// (50 min) both are within 0.15 deg.
+TEST(MountingStatesTest, WithinAThirdOfADegreeAfterTwoMinutesOfCityDriving) {
+  const double deg = 180.0 / M_PI;
+  for (int seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE(seed);
+    const MountingRun run = RunMisalignedImu(sim::DowntownScenario(), seed, 60.0);
+    EXPECT_NEAR(run.at_check.mount_pitch, kMountPitch, 0.3 / deg);
+    EXPECT_NEAR(run.at_check.mount_yaw, kMountYaw, 0.3 / deg);
+    EXPECT_NEAR(run.end.mount_pitch, kMountPitch, 0.15 / deg);
+    EXPECT_NEAR(run.end.mount_yaw, kMountYaw, 0.15 / deg);
+  }
 }
 
 // The odometer (constraint odo) on the simulated freeway drive, seed 1, fs

@@ -6,10 +6,13 @@
 
 #include <random>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "core/geodesy.h"
+#include "core/rotation.h"
 #include "core/units.h"
+#include "filters/constraints.h"
 #include "sim/scenarios.h"
 #include "sim/simulation.h"
 
@@ -202,6 +205,54 @@ TEST(InsGnssFilterTest, FiveHertzAndIrregularTimeStampsWork) {
   EXPECT_EQ(res.stats.rejected, 0);
   // Interpolating the truth between 5 ms states is exact to ~1 mm.
   EXPECT_LT(res.max_h_m, 0.01);
+}
+
+// The initial attitude from the vehicle's course and velocity (static and
+// moving alignment) is correlated with the residual mounting
+// (VehicleStateOptions::initial_heading_from_course / _pitch_from_velocity):
+// the heading and pitch variances grow by mounting_sigma0^2, and the NHC of
+// a body moving along its forward axis sees none of that common part, as if
+// the mounting were known; without the correlation it would see both.
+TEST(InsGnssFilterTest, CourseHeadingIsCorrelatedWithTheResidualMounting) {
+  NavState<double> x0;
+  x0.lla = Eigen::Vector3d(DegToRad(45.5), DegToRad(-73.6), 50.0);
+  x0.q_nb = QuaternionExp<double>(Eigen::Vector3d(0.0, 0.0, -0.7));
+  x0.v_n = x0.q_nb * Eigen::Vector3d(0.0, 20.0, 0.0);
+  std::vector<ImuSample> imu(1);
+  VectorImuSource src(imu);
+  const ErrorStateMatrix P0 = SmallP0();
+  const double sm = DegToRad(5.0);
+  auto nhc_variance = [&](bool heading, bool pitch, double sigma0, AugStateMatrix* P) {
+    InsGnssFilterOptions o = Options(sim::MicroIbbLikeProfile(), Eigen::Vector3d::Zero());
+    o.vehicle.mounting = true;
+    o.vehicle.mounting_sigma0_rad = sigma0;
+    o.vehicle.initial_heading_from_course = heading;
+    o.vehicle.initial_pitch_from_velocity = pitch;
+    const InsGnssFilter f(o, x0, P0, &src);
+    *P = f.augmented_covariance();
+    const PseudoMeasurement m =
+        NhcMeasurement(x0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.1);
+    Eigen::Matrix<double, 2, kAugStateDim> H = Eigen::Matrix<double, 2, kAugStateDim>::Zero();
+    H.leftCols<kErrorStateDim>() = m.H.topRows(2);
+    H.middleCols<3>(kVehicleErr) = m.H_vehicle.topRows(2);
+    return Eigen::Matrix2d(H * *P * H.transpose());
+  };
+  AugStateMatrix P_known, P_corr, P_free;
+  const Eigen::Matrix2d known = nhc_variance(false, false, 1e-9, &P_known);
+  const Eigen::Matrix2d corr = nhc_variance(true, true, sm, &P_corr);
+  const Eigen::Matrix2d free = nhc_variance(false, false, sm, &P_free);
+  // Known mounting and correlated unknown mounting: the same NHC prior
+  // (the NHC rows are 20 m/s x angle: 20 x 5 deg = 1.7 m/s for the free one).
+  EXPECT_NEAR((corr - known).norm(), 0.0, 1e-9);
+  EXPECT_GT(free(0, 0) - known(0, 0), 0.5 * std::pow(20.0 * sm, 2));
+  EXPECT_GT(free(1, 1) - known(1, 1), 0.5 * std::pow(20.0 * sm, 2));
+  // The heading variance gained sigma0^2; the mounting's own stayed sigma0^2.
+  EXPECT_NEAR(P_corr(kAtt + 2, kAtt + 2), P0(kAtt + 2, kAtt + 2) + sm * sm, 1e-12);
+  EXPECT_NEAR(P_corr(kVehicleErr + 1, kVehicleErr + 1), sm * sm, 1e-15);
+  EXPECT_NEAR(P_corr(kAtt + 2, kVehicleErr + 1), sm * sm, 1e-15);
+  // Still a covariance: symmetric, and positive semi-definite.
+  EXPECT_LT((P_corr - P_corr.transpose()).norm(), 1e-15);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<AugStateMatrix>(P_corr).eigenvalues().minCoeff(), -1e-12);
 }
 
 }  // namespace
