@@ -198,7 +198,7 @@ std::string WindowSummaryCsvHeader() {
       h += std::string(",") + q + "_" + a;
     }
   }
-  return h + "\n";
+  return h + ",odometer_nodes,mount_pitch_deg,mount_yaw_deg,odo_scale\n";
 }
 
 std::string WindowSummaryCsvRow(int index, const WindowResult& r) {
@@ -227,6 +227,8 @@ std::string WindowSummaryCsvRow(int index, const WindowResult& r) {
                         &r.sigma_refined}) {
     for (double x : *v) row += "," + num(x);
   }
+  row += "," + std::to_string(r.odometer_nodes) + "," + num(r.vehicle[0] * 180.0 / M_PI) + "," +
+         num(r.vehicle[1] * 180.0 / M_PI) + "," + num(r.vehicle[2]);
   return row + "\n";
 }
 

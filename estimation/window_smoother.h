@@ -189,8 +189,9 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& options, const Window
 // The per-window summary file (smoother.summary_file, --debug_out
 // smoother_windows.csv): a header line and one row per window: index, times,
 // status and reason, sizes, iterations, costs, termination, times, the GNSS
-// fits, and per axis the identified and refined beta [1/s] and sigma
-// (rad/s, m/s^2).
+// fits, per axis the identified and refined beta [1/s] and sigma (rad/s,
+// m/s^2), then the odometer nodes and the refined vehicle block (mounting
+// pitch and heading [deg], odometer scale-factor error).
 std::string WindowSummaryCsvHeader();
 std::string WindowSummaryCsvRow(int index, const WindowResult& r);
 

@@ -3,9 +3,14 @@
 // forced solver failure keeps the filter's segment (marked), the backends
 // leave the output outside the windows to the filter, and the smoother
 // cuts the filter's outage error on the freeway's first outages.
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "core/units.h"
+#include "estimation/window_smoother.h"
 #include "tests/estimation/smoother_test_util.h"
 
 namespace bridgenav::estimation {
@@ -148,6 +153,36 @@ TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
   EXPECT_EQ(ps.source, SolutionSource::kSmoother);
   EXPECT_TRUE(std::isfinite(ps.pos_std.x()));
   EXPECT_LT(ps.pos_std.head<2>().norm(), pf.pos_std.head<2>().norm());
+}
+
+// The per-window summary row has one field per header column, and its last
+// four are the odometer nodes and the refined vehicle block (degrees for
+// the mounting angles).
+TEST(WindowSummaryCsvTest, RowMatchesTheHeaderAndEndsWithTheVehicleBlock) {
+  WindowResult r;
+  r.ok = true;
+  r.reason = "a, b";  // the comma must not split the field
+  r.termination = "CONVERGENCE";
+  r.odometer_nodes = 181;
+  r.vehicle = Eigen::Vector3d(DegToRad(2.0), DegToRad(-3.5), 0.003);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::stringstream ss(line.substr(0, line.size() - 1));  // without the newline
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    return f;
+  };
+  const std::vector<std::string> h = split(WindowSummaryCsvHeader());
+  const std::vector<std::string> row = split(WindowSummaryCsvRow(3, r));
+  ASSERT_EQ(row.size(), h.size());
+  const size_t n = h.size();
+  EXPECT_EQ(h[n - 4], "odometer_nodes");
+  EXPECT_EQ(row[n - 4], "181");
+  EXPECT_EQ(h[n - 3], "mount_pitch_deg");
+  EXPECT_NEAR(std::stod(row[n - 3]), 2.0, 1e-8);
+  EXPECT_EQ(h[n - 2], "mount_yaw_deg");
+  EXPECT_NEAR(std::stod(row[n - 2]), -3.5, 1e-8);
+  EXPECT_EQ(h[n - 1], "odo_scale");
+  EXPECT_NEAR(std::stod(row[n - 1]), 0.003, 1e-12);
 }
 
 }  // namespace

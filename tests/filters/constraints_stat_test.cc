@@ -215,7 +215,8 @@ struct MountingRun {
 };
 constexpr double kMountPitch = 2.0 * M_PI / 180.0, kMountYaw = 3.0 * M_PI / 180.0;
 
-MountingRun RunMisalignedImu(const sim::Scenario& scenario, int seed, double t_drive_s) {
+MountingRun RunMisalignedImu(const sim::Scenario& scenario, int seed, double t_drive_s,
+                             bool aided_nhc = true) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gnss = sim::Ublox7LikeProfile();
   const sim::SimulationResult r = sim::RunSimulation(scenario, imu, gnss, seed);
@@ -225,6 +226,10 @@ MountingRun RunMisalignedImu(const sim::Scenario& scenario, int seed, double t_d
   c.constraints.enabled = "nhc,zupt,zaru";
   c.constraints.mounting_states = true;
   c.constraints.mounting_sigma0_deg = 5.0;
+  if (!aided_nhc) {  // the outage NHC everywhere
+    c.constraints.nhc_aided_interval_s = 0.0;
+    c.constraints.nhc_aided_std_mps = 0.0;
+  }
   NavigationOptions o = FsOptions(c, imu, gnss, C_bs.transpose() * gnss.lever_arm_b_m);
   EXPECT_TRUE(o.filter.vehicle.mounting);
   const double t_check = scenario.t0_gps_s + t_drive_s + 120.0;
@@ -247,10 +252,11 @@ MountingRun RunMisalignedImu(const sim::Scenario& scenario, int seed, double t_d
   run.end = s.constraints.vehicle;
   run.end_std = s.constraints.vehicle_std;
   const double deg = 180.0 / M_PI;
-  std::printf("%s seed %d, mounting states after 120 s of driving: pitch %.3f +- %.3f deg "
+  std::printf("%s seed %d%s, mounting states after 120 s of driving: pitch %.3f +- %.3f deg "
               "(truth 2), heading %.3f +- %.3f deg (truth 3); at the end %.3f +- %.3f / %.3f "
               "+- %.3f deg\n",
-              scenario.name.c_str(), seed, run.at_check.mount_pitch * deg,
+              scenario.name.c_str(), seed, aided_nhc ? "" : " (outage NHC everywhere)",
+              run.at_check.mount_pitch * deg,
               run.std_at_check[0] * deg, run.at_check.mount_yaw * deg, run.std_at_check[1] * deg,
               run.end.mount_pitch * deg, run.end_std[0] * deg, run.end.mount_yaw * deg,
               run.end_std[1] * deg);
@@ -286,9 +292,16 @@ TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
 // (measured: at most 0.21 deg, docs/constraints.md). The pitch sigma is
 // not asserted: under the tight aided NHC it is 0.06 deg against errors up
 // to 0.21 deg (overconfident; docs/constraints.md). At the end of the drive
-// (50 min) both are within 0.15 deg.
+// (50 min) both are within 0.15 deg. The tight NHC while GNSS aids is what
+// reaches it: with the outage NHC (0.2 m/s at 1 Hz) everywhere the largest
+// error at 2 min over the seeds is larger (measured 0.76 against 0.21 deg).
 TEST(MountingStatesTest, WithinAThirdOfADegreeAfterTwoMinutesOfCityDriving) {
   const double deg = 180.0 / M_PI;
+  double worst = 0.0, worst_outage_nhc = 0.0;
+  auto worst_error = [](const MountingRun& run) {
+    return std::max(std::abs(run.at_check.mount_pitch - kMountPitch),
+                    std::abs(run.at_check.mount_yaw - kMountYaw));
+  };
   for (int seed = 1; seed <= 5; ++seed) {
     SCOPED_TRACE(seed);
     const MountingRun run = RunMisalignedImu(sim::DowntownScenario(), seed, 60.0);
@@ -296,7 +309,13 @@ TEST(MountingStatesTest, WithinAThirdOfADegreeAfterTwoMinutesOfCityDriving) {
     EXPECT_NEAR(run.at_check.mount_yaw, kMountYaw, 0.3 / deg);
     EXPECT_NEAR(run.end.mount_pitch, kMountPitch, 0.15 / deg);
     EXPECT_NEAR(run.end.mount_yaw, kMountYaw, 0.15 / deg);
+    worst = std::max(worst, worst_error(run));
+    worst_outage_nhc = std::max(
+        worst_outage_nhc, worst_error(RunMisalignedImu(sim::DowntownScenario(), seed, 60.0, false)));
   }
+  std::printf("largest error at 2 min: %.3f deg, %.3f deg with the outage NHC everywhere\n",
+              worst * deg, worst_outage_nhc * deg);
+  EXPECT_LT(worst, worst_outage_nhc);
 }
 
 // The odometer (constraint odo) on the simulated freeway drive, seed 1, fs
