@@ -256,6 +256,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("nhc_std_mps", c.constraints.nhc_std_mps);
   v("nhc_aided_interval_s", c.constraints.nhc_aided_interval_s);
   v("nhc_aided_std_mps", c.constraints.nhc_aided_std_mps);
+  v("nhc_smoother_std_mps", c.constraints.nhc_smoother_std_mps);
   v("nhc_lever_arm_m", c.constraints.nhc_lever_arm_m);
   v("zupt_window_s", c.constraints.zupt_window_s);
   v("zupt_threshold_scale", c.constraints.zupt_threshold_scale);
@@ -539,6 +540,7 @@ Status CheckRules(const RunConfig& c, Reporter report) {
   k.Positive(c.constraints.nhc_std_mps, "constraints", "nhc_std_mps");
   k.NonNegative(c.constraints.nhc_aided_interval_s, "constraints", "nhc_aided_interval_s");
   k.NonNegative(c.constraints.nhc_aided_std_mps, "constraints", "nhc_aided_std_mps");
+  k.NonNegative(c.constraints.nhc_smoother_std_mps, "constraints", "nhc_smoother_std_mps");
   k.Finite(c.constraints.nhc_lever_arm_m, "constraints", "nhc_lever_arm_m");
   k.Positive(c.constraints.zupt_window_s, "constraints", "zupt_window_s");
   k.Positive(c.constraints.zupt_threshold_scale, "constraints", "zupt_threshold_scale");

@@ -114,6 +114,7 @@
 //     nhc_std_mps: 0.2         NHC lateral and vertical velocity sigma [m/s] (> 0)
 //     nhc_aided_interval_s: 0.1  the NHC spacing while GNSS aids the filter [s] (0 = nhc_interval_s)
 //     nhc_aided_std_mps: 0.03  the NHC sigma while GNSS aids the filter [m/s] (0 = nhc_std_mps)
+//     nhc_smoother_std_mps: 0.05  the smoothers' NHC factor sigma [m/s] (0 = nhc_std_mps)
 //     nhc_lever_arm_m: [0, 0, 0]  IMU to the rear axle, body RFU [m]
 //     zupt_window_s: 0.5       stationary-detector window [s] (> 0)
 //     zupt_threshold_scale: 1  on the detector's chi-square threshold (> 0)
@@ -286,6 +287,7 @@ struct RunConfig {
     double nhc_std_mps = 0.2;
     double nhc_aided_interval_s = 0.1;
     double nhc_aided_std_mps = 0.03;
+    double nhc_smoother_std_mps = 0.05;
     std::array<double, 3> nhc_lever_arm_m = {0.0, 0.0, 0.0};
     double zupt_window_s = 0.5;
     double zupt_threshold_scale = 1.0;

@@ -297,9 +297,12 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.relinearize_scale = c.smoother.relinearize_scale;
   // The NHC factor holds in the filter's vehicle frame at the window start
   // (FilterEpoch::frame); windows that start before an automatic mounting
-  // estimate exists have none.
+  // estimate exists have none. Its sigma is the smoothers' own (a batch
+  // problem re-linearizes: the tight value does not diverge as the filter's
+  // outage NHC does; docs/constraints.md).
   if (nav.constraints.nhc) {
-    s.nhc_std_mps = nav.constraints.nhc_std_mps;
+    s.nhc_std_mps = c.constraints.nhc_smoother_std_mps > 0.0 ? c.constraints.nhc_smoother_std_mps
+                                                               : nav.constraints.nhc_std_mps;
     s.nhc_lever_arm_b_m = nav.constraints.nhc_lever_arm_b_m;
   }
   if (nav.constraints.odo) {

@@ -100,6 +100,7 @@ constraints:              # land-vehicle constraints (docs/constraints.md)
   nhc_std_mps: 0.2        # NHC lateral/vertical sigma in GNSS outages [m/s]
   nhc_aided_interval_s: 0.1  # NHC spacing while GNSS aids the filter [s] (0 = nhc_interval_s)
   nhc_aided_std_mps: 0.03    # NHC sigma while GNSS aids the filter [m/s] (0 = nhc_std_mps)
+  nhc_smoother_std_mps: 0.05 # the smoothers' NHC factor sigma [m/s] (0 = nhc_std_mps)
   nhc_lever_arm_m: [0, 0, 0]  # IMU -> rear axle, body RFU [m]
   zupt_window_s: 0.5      # stationary-detector window [s]
   zupt_threshold_scale: 1 # on the detector's chi-square threshold
