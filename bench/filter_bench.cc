@@ -7,10 +7,14 @@
 // (interval 0) or every 0.1 s. BM_SolutionOneHour: RunNavigation as `run`
 // uses it (0.1 s covariance interval, output every IMU step to a callback
 // that keeps nothing), per solution: 0 fs, 1 soekf, 2 soekf-gm, 3 ekf,
-// 4 ekf-rw.
+// 4 ekf-rw. BM_ConstrainedOneHour: the same with run's default constraints
+// (nhc,zupt,zaru with the residual mounting states; the stationary detector on
+// every sample, the NHC every 0.1 s while GNSS aids, ZUPT/ZARU at rest, as
+// this stationary hour is), 0 fs, 1 ekf-rw.
 // Run: build/bench/filter_bench
 #include <benchmark/benchmark.h>
 
+#include <string>
 #include <vector>
 
 #include "core/mechanization.h"
@@ -119,6 +123,38 @@ void BM_SolutionOneHour(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.imu.size()));
 }
 BENCHMARK(BM_SolutionOneHour)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+
+void BM_ConstrainedOneHour(benchmark::State& state) {
+  const HourOfData& d = Data();
+  RunConfig c;
+  c.constraints.enabled = "auto";  // run's default: nhc,zupt,zaru
+  c.filter.solution = state.range(0) == 0 ? Solution::kFs : Solution::kEkfRw;
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  NavigationOptions o = NavigationOptionsFromConfig(c, BenchNoise()).value();
+  o.init.method = InitMethod::kReference;
+  Trajectory reference(1);
+  reference[0].state = d.x0;
+  reference[0].state.t = d.imu.front().t;
+  reference[0].has_attitude = true;
+  int64_t nhc = 0, zupt = 0, zaru = 0;
+  for (auto _ : state) {
+    VectorImuSource src(d.imu);
+    const NavigationSummary s =
+        RunNavigation(o, &src, d.gnss, &reference, [](const TrajectoryPoint& p) {
+          benchmark::DoNotOptimize(p);
+          return Status::Ok();
+        }).value();
+    nhc = s.constraints.nhc_updates;
+    zupt = s.constraints.zupt_updates;
+    zaru = s.constraints.zaru_updates;
+  }
+  state.SetLabel(std::string(ToString(c.filter.solution)) + "+nhc+zupt+zaru");
+  state.counters["nhc"] = static_cast<double>(nhc);
+  state.counters["zupt"] = static_cast<double>(zupt);
+  state.counters["zaru"] = static_cast<double>(zaru);
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.imu.size()));
+}
+BENCHMARK(BM_ConstrainedOneHour)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace bridgenav::filters

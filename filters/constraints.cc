@@ -195,11 +195,27 @@ void StationaryDetector::Push(const Eigen::Vector3d& f_b, const Eigen::Vector3d&
   w_.push_back(w_b);
   sum_f_ += f_b;
   sum_w_ += w_b;
+  sum_f2_ += f_b.squaredNorm();
+  sum_w2_ += w_b.squaredNorm();
   if (static_cast<int>(f_.size()) > n_) {
     sum_f_ -= f_.front();
     sum_w_ -= w_.front();
+    sum_f2_ -= f_.front().squaredNorm();
+    sum_w2_ -= w_.front().squaredNorm();
     f_.pop_front();
     w_.pop_front();
+  }
+  if (++pushes_since_exact_ >= n_) {
+    pushes_since_exact_ = 0;
+    sum_f_.setZero();
+    sum_w_.setZero();
+    sum_f2_ = sum_w2_ = 0.0;
+    for (size_t k = 0; k < f_.size(); ++k) {
+      sum_f_ += f_[k];
+      sum_w_ += w_[k];
+      sum_f2_ += f_[k].squaredNorm();
+      sum_w2_ += w_[k].squaredNorm();
+    }
   }
 }
 
@@ -211,11 +227,10 @@ double StationaryDetector::statistic() const {
   const double norm = mean_f.norm();
   if (!(norm > 0.0)) return kNaN;
   const Eigen::Vector3d g_u = gravity_ * mean_f / norm;
-  double t = 0.0;
-  for (int k = 0; k < n_; ++k) {
-    t += (f_[k] - g_u).squaredNorm() / (sigma_f_ * sigma_f_) +
-         w_[k].squaredNorm() / (sigma_w_ * sigma_w_);
-  }
+  // sum |f_k - g_u|^2 = sum |f_k|^2 - 2 g_u . sum f_k + N |g_u|^2 (at rest
+  // about 0.3 m^2/s^4 out of sum |f_k|^2 ~ 1e4: ~1e-11 relative rounding).
+  const double sf = std::max(0.0, sum_f2_ - 2.0 * g_u.dot(sum_f_) + n_ * gravity_ * gravity_);
+  const double t = sf / (sigma_f_ * sigma_f_) + std::max(0.0, sum_w2_) / (sigma_w_ * sigma_w_);
   return t / n_;
 }
 

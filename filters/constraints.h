@@ -180,6 +180,11 @@ class StationaryDetector {
   double gravity_ = 9.80665;
   std::deque<Eigen::Vector3d> f_, w_;
   Eigen::Vector3d sum_f_ = Eigen::Vector3d::Zero(), sum_w_ = Eigen::Vector3d::Zero();
+  // Running sums of |f|^2 and |w|^2 over the window: the statistic in O(1)
+  // per sample. Recomputed from the window every n_ pushes, so that the
+  // rounding of the running updates does not accumulate over a drive.
+  double sum_f2_ = 0.0, sum_w2_ = 0.0;
+  int pushes_since_exact_ = 0;
 };
 
 // The body's pitch and heading in the vehicle frame from the direction of

@@ -2,6 +2,7 @@
 // against central differences through Plus (the error-state convention),
 // the list parser, and the stationary detector on white noise and motion.
 #include <cmath>
+#include <deque>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -237,6 +238,51 @@ TEST(ConstraintsTest, DetectorSeparatesRestFromMotion) {
   EXPECT_EQ(run(g + Eigen::Vector3d(0.0, 2.0, 0.0), zero, 50), 0.0);
   EXPECT_GE(run(g + Eigen::Vector3d(0.0, 0.5, 0.0), zero, 50), 0.5);
   EXPECT_EQ(run(g, Eigen::Vector3d(0.0, 0.0, 0.035), 50), 0.0);
+}
+
+// The running-sum statistic equals the direct sum over the window,
+// T = (1/N) sum(|f_k - g u|^2 / sigma_f^2 + |w_k|^2 / sigma_w^2), at rest
+// and in motion, after a drive's worth of pushes (the sums are re-made from
+// the window every N pushes; without that the rounding would accumulate).
+TEST(ConstraintsTest, DetectorStatisticEqualsTheDirectSum) {
+  ImuNoiseModel noise;
+  for (int i = 0; i < 3; ++i) {
+    noise.gyro[i].white_noise_density = 1e-3;
+    noise.accel[i].white_noise_density = 2e-3;
+  }
+  const double rate = 200.0, g = 9.81;
+  StationaryDetector d(noise, rate, 0.5, 1.0);
+  d.SetGravity(g);
+  const int n = d.window_samples();
+  const double sf = 2e-3 * std::sqrt(rate), sw = 1e-3 * std::sqrt(rate);
+  std::mt19937 gen(11);
+  std::normal_distribution<double> n01;
+  std::deque<Eigen::Vector3d> f_win, w_win;
+  for (int k = 0; k < 200000; ++k) {
+    // Rest, then stretches of motion (acceleration and turning) every 10 s.
+    const bool moving = (k / 2000) % 2 == 1;
+    const Eigen::Vector3d f = Eigen::Vector3d(0.0, moving ? 1.5 : 0.0, g) +
+                              sf * Eigen::Vector3d(n01(gen), n01(gen), n01(gen));
+    const Eigen::Vector3d w = Eigen::Vector3d(0.0, 0.0, moving ? 0.2 : 0.0) +
+                              sw * Eigen::Vector3d(n01(gen), n01(gen), n01(gen));
+    d.Push(f, w);
+    f_win.push_back(f);
+    w_win.push_back(w);
+    if (static_cast<int>(f_win.size()) > n) {
+      f_win.pop_front();
+      w_win.pop_front();
+    }
+    if (k % 997 != 0 || static_cast<int>(f_win.size()) < n) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& x : f_win) mean += x / n;
+    const Eigen::Vector3d g_u = g * mean.normalized();
+    double t = 0.0;
+    for (int i = 0; i < n; ++i) {
+      t += (f_win[i] - g_u).squaredNorm() / (sf * sf) + w_win[i].squaredNorm() / (sw * sw);
+    }
+    t /= n;
+    ASSERT_NEAR(d.statistic(), t, 1e-9 * t) << k;
+  }
 }
 
 }  // namespace
