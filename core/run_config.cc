@@ -54,6 +54,10 @@ struct EnumNames<GnssStdSource> {
   static constexpr std::array<const char*, 2> kNames = {"fixed", "hdop"};
 };
 template <>
+struct EnumNames<GnssErrorStatesMode> {
+  static constexpr std::array<const char*, 3> kNames = {"false", "true", "auto"};
+};
+template <>
 struct EnumNames<Solution> {
   static constexpr std::array<const char*, 5> kNames = {"fs", "soekf", "soekf-gm", "ekf",
                                                         "ekf-rw"};
@@ -569,6 +573,7 @@ const char* ToString(ImuAccUnit v) { return EnumToString(v); }
 const char* ToString(ColumnDelimiter v) { return EnumToString(v); }
 const char* ToString(ImuTimeTag v) { return EnumToString(v); }
 const char* ToString(GnssStdSource v) { return EnumToString(v); }
+const char* ToString(GnssErrorStatesMode v) { return EnumToString(v); }
 const char* ToString(Solution v) { return EnumToString(v); }
 const char* ToString(InitMode v) { return EnumToString(v); }
 const char* ToString(LinearSolver v) { return EnumToString(v); }

@@ -150,6 +150,9 @@ enum class ImuAccUnit { kG, kMps2 };
 enum class ColumnDelimiter { kComma, kSemicolon, kTab, kSpace };
 enum class ImuTimeTag { kEnd, kStart };
 enum class GnssStdSource { kFixed, kHdop };
+// gnss.error_states: false | true | auto (on when any land-vehicle
+// constraint is, docs/constraints.md "Consistency of the reported std").
+enum class GnssErrorStatesMode { kOff, kOn, kAuto };
 enum class Solution { kFs, kSoekf, kSoekfGm, kEkf, kEkfRw };
 enum class InitMode { kAuto, kStatic, kMoving, kReference };
 enum class LinearSolver { kSparseNormalCholesky, kDenseSchur };
@@ -164,6 +167,7 @@ const char* ToString(ImuAccUnit v);
 const char* ToString(ColumnDelimiter v);
 const char* ToString(ImuTimeTag v);
 const char* ToString(GnssStdSource v);
+const char* ToString(GnssErrorStatesMode v);
 const char* ToString(Solution v);
 const char* ToString(InitMode v);
 const char* ToString(LinearSolver v);
@@ -197,9 +201,10 @@ struct RunConfig {
     double velocity_std_mps = 0.2;
     std::string outages_file;
     // GNSS position-error 1GMP states (filters/ins_gnss_filter.h,
-    // GnssErrorStates): off by default; the u-blox-7-like split of the
-    // simulator (sim/gnss_model.h) otherwise.
-    bool error_states = false;
+    // GnssErrorStates) with the u-blox-7-like split of the simulator
+    // (sim/gnss_model.h): auto = on whenever a land-vehicle constraint is
+    // (run's default), off with `constraints: none` (the paper's filter).
+    GnssErrorStatesMode error_states = GnssErrorStatesMode::kAuto;
     std::array<double, 3> error_gm_sigma_enu_m = {1.5, 1.5, 3.0};
     std::array<double, 3> error_gm_correlation_time_s = {60.0, 60.0, 60.0};
     std::array<double, 3> error_white_sigma_enu_m = {0.7, 0.7, 1.4};

@@ -62,7 +62,6 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   if (c.gnss.position_std_source == GnssStdSource::kHdop) {
     o.filter.gnss_std.hdop_uere_m = c.gnss.uere_m;
   }
-  o.filter.gnss_error.enabled = c.gnss.error_states;
   for (int i = 0; i < 3; ++i) {
     o.filter.gnss_error.gm_sigma_m[i] = c.gnss.error_gm_sigma_enu_m[i];
     o.filter.gnss_error.gm_tc_s[i] = c.gnss.error_gm_correlation_time_s[i];
@@ -89,6 +88,12 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.P0 = InitialCovariance(sensor);
   BRIDGENAV_RETURN_IF_ERROR(
       ParseConstraintList(EffectiveConstraintList(c.constraints), &o.constraints));
+  // With the constraints the filter follows the GNSS closely enough that a
+  // time-correlated position error taken as white makes its std 3-8x too
+  // small (docs/constraints.md): auto models it then.
+  o.filter.gnss_error.enabled =
+      c.gnss.error_states == GnssErrorStatesMode::kOn ||
+      (c.gnss.error_states == GnssErrorStatesMode::kAuto && o.constraints.any());
   o.constraints.nhc_interval_s = c.constraints.nhc_interval_s;
   o.constraints.nhc_std_mps = c.constraints.nhc_std_mps;
   o.constraints.nhc_aided_interval_s = c.constraints.nhc_aided_interval_s;

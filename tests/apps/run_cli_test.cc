@@ -203,14 +203,21 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
   while (std::getline(in, line)) rows += !line.empty() && line[0] != '#' && line[0] != 't';
   // 1 Hz from the motion start (35 s) to the end of the IMU (704.3 s).
   EXPECT_NEAR(rows, 671, 2);
+  // The divergence reset after the 180 s outage of the unconstrained filter
+  // (with the constraints and the GNSS error states, run's default, it
+  // holds) reaches the user as a warning naming the input, not as a glog
+  // line naming the source file.
+  const CliResult unconstrained = RunCli("run" + inputs + " --solution fs --constraints none --out " +
+                                         Path("fs_none.csv") + " --output_rate_hz 1");
+  ASSERT_EQ(unconstrained.exit_code, 0) << unconstrained.output;
+  EXPECT_THAT(unconstrained.output,
+              HasSubstr("warning: " + Path("fw/gnss.csv") + ": the filter diverged 1 time(s)"));
+  EXPECT_THAT(unconstrained.output, ::testing::Not(HasSubstr("ins_gnss_filter.cc")));
   r = RunCli("run" + inputs + " --solution fs --output_rate_hz 1 --out " + Path("fs.csv") +
              " --debug_out " + Path("dbg"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("fs: static alignment"));
-  // The divergence reset after the 180 s outage reaches the user as a
-  // warning naming the input, not as a glog line naming the source file.
-  EXPECT_THAT(r.output, HasSubstr("warning: " + Path("fw/gnss.csv") + ": the filter diverged 1 time(s)"));
-  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("ins_gnss_filter.cc")));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("the filter diverged")));
   std::ifstream dbg(Path("dbg/gnss_epochs.csv"));
   ASSERT_TRUE(dbg.good());
   int epochs = 0, off_neutral = 0;
