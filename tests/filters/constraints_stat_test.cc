@@ -144,7 +144,7 @@ TEST_F(DowntownConstraintsTest, DetectorPrecisionAndRecall) {
 // sigma it had when GNSS ended (plus the 1GMP's growth); with
 // nhc,zupt,zaru the stops are found (NHC keeps the dead-reckoned speed below
 // the detector's 1 m/s speed check) and ZARU at every stop shrinks it.
-// Measured: without 7.289e-3 +- 2.49e-4 rad/s, with 7.522e-3 +- 1.09e-4
+// Measured: without 7.289e-3 +- 2.49e-4 rad/s, with 7.531e-3 +- 1.14e-4
 // (truth 7.555e-3: 0.1 sigma), 2941 ZARU updates. Limits: sigma at most
 // 0.6x the unconstrained one and below 1.5e-4 rad/s (0.009 deg/s; the
 // simulated bias itself wanders by ~1e-4 rad/s over 50 s through its second,
@@ -168,7 +168,7 @@ TEST_F(DowntownConstraintsTest, ZaruMakesTheVerticalGyroBiasConverge) {
 // (pitch 2 deg, heading 3 deg of the sensor in the vehicle frame, the
 // --mounting_rpy_deg convention), run without telling the filter. Issue
 // 11's target is 0.3 deg after two minutes of driving; NOT met. Measured:
-// pitch 2.41 +- 0.16 deg, heading 1.48 +- 0.33 deg after 217 s (120 s of
+// pitch 2.50 +- 0.17 deg, heading 1.31 +- 0.34 deg after 219 s (120 s of
 // straight driving above 5 m/s). The estimate inherits the filter's own
 // attitude error: the static leveling puts the forward accelerometer bias
 // (23 mg in this seed, 1.3 deg) into the pitch, and the heading initialised
@@ -205,7 +205,8 @@ TEST(AutoMountingTest, RecoversPitchAndHeadingMisalignment) {
 // The residual mounting angles as filter states (VehicleStateOptions) on a
 // simulated drive whose IMU is turned by pitch 2 deg and heading 3 deg
 // against the vehicle: nhc,zupt,zaru with the run defaults (the NHC at 0.03
-// m/s every 0.1 s while GNSS aids, 0.2 m/s every 1 s in outages),
+// m/s every 0.1 s while GNSS aids, 0.2 m/s every 1 s in outages; the GNSS
+// position-error states, which gnss.error_states: auto turns on with them),
 // mounting_states with a 5 deg initial sigma, the body taken as the vehicle
 // (no automatic estimate first). The estimate two minutes after the vehicle
 // first moves, with its sigma, and at the end of the drive.
@@ -264,12 +265,12 @@ MountingRun RunMisalignedImu(const sim::Scenario& scenario, int seed, double t_d
 }
 
 // Freeway seed 1 (the plausible-turn geometry). The issue's 0.3 deg two
-// minutes after the vehicle starts moving (t = 30 s) is NOT reached here and
-// is not asserted: its first two minutes are straight apart from a 40 deg
-// on-ramp and two accelerations, with a 30 s outage. The NHC sees the sum of
-// the body's heading error and the mounting yaw, and only manoeuvres split
-// them; the filter's heading sigma at 2 min is 0.5 deg even as an EKF
-// without the mounting (docs/constraints.md). Asserted: at 2 min the
+// minutes after the vehicle starts moving (t = 30 s) is not asserted here:
+// its first two minutes are straight apart from a 40 deg on-ramp and two
+// accelerations, with a 30 s outage. The NHC sees the difference of the
+// body's heading error and the mounting-yaw error, and only manoeuvres split
+// them: the heading is 0.298 deg off with a 0.32 deg sigma at 2 min, inside
+// 0.3 deg by luck rather than by margin (docs/constraints.md). Asserted: at 2 min the
 // estimate is inside 3 sigma of the filter's own uncertainty; at the end of
 // the drive (700 s, after the turns and accelerations) both angles are
 // within 0.3 deg and 3 sigma, and the sigma fell below 0.3 deg.
@@ -289,12 +290,13 @@ TEST(MountingStatesTest, RecoverPitchAndHeadingMisalignment) {
 // The issue's target on city driving: downtown seeds 1-5, two minutes after
 // the vehicle first moves (t = 60 + 120 s: two blocks with turns at the
 // intersections and stops), both angles within 0.3 deg of the truth
-// (measured: at most 0.21 deg, docs/constraints.md). The pitch sigma is
-// not asserted: under the tight aided NHC it is 0.06 deg against errors up
-// to 0.21 deg (overconfident; docs/constraints.md). At the end of the drive
-// (50 min) both are within 0.15 deg. The tight NHC while GNSS aids is what
-// reaches it: with the outage NHC (0.2 m/s at 1 Hz) everywhere the largest
-// error at 2 min over the seeds is larger (measured 0.76 against 0.21 deg).
+// (measured: at most 0.18 deg, docs/constraints.md), and inside 3 sigma of
+// the filter's own uncertainty (measured at most 2.2 sigma; with the GNSS
+// error taken as white the pitch was 4-5 sigma off at the end). At the end
+// of the drive (50 min) both are within 0.15 deg and 3 sigma. The tight NHC
+// while GNSS aids is what reaches it: with the outage NHC (0.2 m/s at 1 Hz)
+// everywhere the largest error at 2 min over the seeds is larger (measured
+// 0.83 against 0.18 deg).
 TEST(MountingStatesTest, WithinAThirdOfADegreeAfterTwoMinutesOfCityDriving) {
   const double deg = 180.0 / M_PI;
   double worst = 0.0, worst_outage_nhc = 0.0;
@@ -307,8 +309,12 @@ TEST(MountingStatesTest, WithinAThirdOfADegreeAfterTwoMinutesOfCityDriving) {
     const MountingRun run = RunMisalignedImu(sim::DowntownScenario(), seed, 60.0);
     EXPECT_NEAR(run.at_check.mount_pitch, kMountPitch, 0.3 / deg);
     EXPECT_NEAR(run.at_check.mount_yaw, kMountYaw, 0.3 / deg);
+    EXPECT_LT(std::abs(run.at_check.mount_pitch - kMountPitch), 3.0 * run.std_at_check[0]);
+    EXPECT_LT(std::abs(run.at_check.mount_yaw - kMountYaw), 3.0 * run.std_at_check[1]);
     EXPECT_NEAR(run.end.mount_pitch, kMountPitch, 0.15 / deg);
     EXPECT_NEAR(run.end.mount_yaw, kMountYaw, 0.15 / deg);
+    EXPECT_LT(std::abs(run.end.mount_pitch - kMountPitch), 3.0 * run.end_std[0]);
+    EXPECT_LT(std::abs(run.end.mount_yaw - kMountYaw), 3.0 * run.end_std[1]);
     worst = std::max(worst, worst_error(run));
     worst_outage_nhc = std::max(
         worst_outage_nhc, worst_error(RunMisalignedImu(sim::DowntownScenario(), seed, 60.0, false)));
@@ -322,7 +328,7 @@ TEST(MountingStatesTest, WithinAThirdOfADegreeAfterTwoMinutesOfCityDriving) {
 // with the true noise model and static alignment: the scale-factor state
 // recovers the simulated +0.3% (sim::DefaultOdometerProfile) inside 3 sigma
 // with a sigma below 0.05%, and the odometer cuts the mean outage error of
-// nhc,zupt,zaru at least 2x (measured 44.7 -> 16.8 m; docs/constraints.md).
+// nhc,zupt,zaru at least 2x (measured 35.86 -> 11.05 m; docs/constraints.md).
 // The error is evaluated against the truth at the 1 Hz outputs inside the
 // scenario's outages.
 TEST(OdometerFilterTest, ScaleFactorConvergesAndTheOutagesShrink) {
