@@ -113,6 +113,26 @@ TEST(RunConfigTest, EmptyFileAndEmptySectionsGiveDefaults) {
   EXPECT_TRUE(*c == RunConfig{});
 }
 
+// gnss.error_states: the former booleans still read, auto is the default,
+// anything else names the field and the accepted values.
+TEST(RunConfigTest, GnssErrorStatesReadsTrueFalseAndAuto) {
+  const std::string dir = TestDir();
+  for (const auto& [text, mode] :
+       {std::pair{"true", GnssErrorStatesMode::kOn}, std::pair{"false", GnssErrorStatesMode::kOff},
+        std::pair{"auto", GnssErrorStatesMode::kAuto}}) {
+    const StatusOr<RunConfig> c = ReadRunConfig(
+        WriteText(dir, "g.yaml", std::string("gnss:\n  error_states: ") + text + "\n"));
+    ASSERT_TRUE(c.ok()) << c.status().message();
+    EXPECT_EQ(c->gnss.error_states, mode) << text;
+  }
+  EXPECT_EQ(RunConfig{}.gnss.error_states, GnssErrorStatesMode::kAuto);
+  const StatusOr<RunConfig> bad =
+      ReadRunConfig(WriteText(dir, "g.yaml", "gnss:\n  error_states: maybe\n"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("error_states"));
+  EXPECT_THAT(bad.status().message(), HasSubstr("false | true | auto"));
+}
+
 TEST(RunConfigTest, PartialSectionKeepsOtherDefaults) {
   const std::string path = WriteText(TestDir(), "a.yaml",
                                      "smoother:\n  t_post_s: 45\nsensor:\n"
