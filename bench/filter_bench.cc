@@ -94,65 +94,51 @@ void BM_EkfOneHour(benchmark::State& state) {
 // Argument: covariance interval in ms.
 BENCHMARK(BM_EkfOneHour)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond);
 
-void BM_SolutionOneHour(benchmark::State& state) {
+// RunNavigation over the hour as `run` uses it, from the reference state,
+// once per benchmark iteration; returns the last run's summary.
+NavigationSummary RunHour(benchmark::State& state, const RunConfig& c) {
   const HourOfData& d = Data();
+  NavigationOptions o = NavigationOptionsFromConfig(c, BenchNoise()).value();
+  o.init.method = InitMethod::kReference;
+  Trajectory reference(1);
+  reference[0].state = d.x0;
+  reference[0].state.t = d.imu.front().t;
+  reference[0].has_attitude = true;
+  NavigationSummary s;
+  for (auto _ : state) {
+    VectorImuSource src(d.imu);
+    s = RunNavigation(o, &src, d.gnss, &reference, [](const TrajectoryPoint& p) {
+          benchmark::DoNotOptimize(p);
+          return Status::Ok();
+        }).value();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.imu.size()));
+  return s;
+}
+
+void BM_SolutionOneHour(benchmark::State& state) {
   const Solution solutions[] = {Solution::kFs, Solution::kSoekf, Solution::kSoekfGm,
                                 Solution::kEkf, Solution::kEkfRw};
   RunConfig c;
   c.constraints.enabled = "none";  // the filter's own cost
   c.filter.solution = solutions[state.range(0)];
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
-  NavigationOptions o = NavigationOptionsFromConfig(c, BenchNoise()).value();
-  o.init.method = InitMethod::kReference;
-  Trajectory reference(1);
-  reference[0].state = d.x0;
-  reference[0].state.t = d.imu.front().t;
-  reference[0].has_attitude = true;
-  int64_t outputs = 0;
-  for (auto _ : state) {
-    VectorImuSource src(d.imu);
-    const NavigationSummary s =
-        RunNavigation(o, &src, d.gnss, &reference, [](const TrajectoryPoint& p) {
-          benchmark::DoNotOptimize(p);
-          return Status::Ok();
-        }).value();
-    outputs = s.outputs;
-  }
+  const NavigationSummary s = RunHour(state, c);
   state.SetLabel(ToString(c.filter.solution));
-  state.counters["outputs"] = static_cast<double>(outputs);
-  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.imu.size()));
+  state.counters["outputs"] = static_cast<double>(s.outputs);
 }
 BENCHMARK(BM_SolutionOneHour)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 void BM_ConstrainedOneHour(benchmark::State& state) {
-  const HourOfData& d = Data();
   RunConfig c;
   c.constraints.enabled = "auto";  // run's default: nhc,zupt,zaru
   c.filter.solution = state.range(0) == 0 ? Solution::kFs : Solution::kEkfRw;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
-  NavigationOptions o = NavigationOptionsFromConfig(c, BenchNoise()).value();
-  o.init.method = InitMethod::kReference;
-  Trajectory reference(1);
-  reference[0].state = d.x0;
-  reference[0].state.t = d.imu.front().t;
-  reference[0].has_attitude = true;
-  int64_t nhc = 0, zupt = 0, zaru = 0;
-  for (auto _ : state) {
-    VectorImuSource src(d.imu);
-    const NavigationSummary s =
-        RunNavigation(o, &src, d.gnss, &reference, [](const TrajectoryPoint& p) {
-          benchmark::DoNotOptimize(p);
-          return Status::Ok();
-        }).value();
-    nhc = s.constraints.nhc_updates;
-    zupt = s.constraints.zupt_updates;
-    zaru = s.constraints.zaru_updates;
-  }
+  const NavigationSummary s = RunHour(state, c);
   state.SetLabel(std::string(ToString(c.filter.solution)) + "+nhc+zupt+zaru");
-  state.counters["nhc"] = static_cast<double>(nhc);
-  state.counters["zupt"] = static_cast<double>(zupt);
-  state.counters["zaru"] = static_cast<double>(zaru);
-  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.imu.size()));
+  state.counters["nhc"] = static_cast<double>(s.constraints.nhc_updates);
+  state.counters["zupt"] = static_cast<double>(s.constraints.zupt_updates);
+  state.counters["zaru"] = static_cast<double>(s.constraints.zaru_updates);
 }
 BENCHMARK(BM_ConstrainedOneHour)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
 

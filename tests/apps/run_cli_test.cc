@@ -170,16 +170,19 @@ TEST_F(RunCliTest, OdometerInputIsCheckedBeforeNavigating) {
   EXPECT_THAT(r.output, HasSubstr("odometer scale-factor error (at the end): +0.3"));
 }
 
-// The count before " rejected by the gate" in run's summary (-1 if absent).
-// With the filter consistent, a 0.999 gate rejects a Poisson number of
-// about 0.3 of the 319 epochs of the simulated freeway drive: at most 2
-// (P(>= 3) = 0.004).
-long GateRejections(const std::string& out) {
-  const size_t at = out.find(" rejected by the gate");
+// The number just before `key` in run's summary ("319 GNSS epochs,"), -1 if
+// the key is absent.
+long CountBefore(const std::string& out, const std::string& key) {
+  const size_t at = out.find(key);
   if (at == std::string::npos) return -1;
   const size_t start = out.rfind(' ', at - 1) + 1;
   return std::stol(out.substr(start, at - start));
 }
+
+// With the filter consistent, a 0.999 gate rejects a Poisson number of
+// about 0.3 of the 319 epochs of the simulated freeway drive: at most 2
+// (P(>= 3) = 0.004).
+long GateRejections(const std::string& out) { return CountBefore(out, " rejected by the gate"); }
 
 // The simulated freeway drive end to end: ekf-rw with static alignment
 // writes a trajectory at the requested rate; fs (SOEKF + FIS) with
@@ -279,11 +282,7 @@ TEST_F(RunCliTest, OutageScheduleCutsTheGnssInputOnTheFly) {
   const std::string schedule = Write(
       "cut.yaml", "relative_to_first_epoch: true\noutages:\n  - {start_s: 40, end_s: 70}\n");
   auto epochs = [](const std::string& out, const char* what) {
-    const std::string key = std::string(" GNSS ") + what;
-    const size_t at = out.find(key);
-    if (at == std::string::npos) return -1L;
-    const size_t start = out.rfind(' ', at - 1) + 1;
-    return std::stol(out.substr(start, at - start));
+    return CountBefore(out, std::string(" GNSS ") + what);
   };
   const CliResult base = RunCli("run" + inputs);
   ASSERT_EQ(base.exit_code, 0) << base.output;
