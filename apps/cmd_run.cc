@@ -51,7 +51,8 @@ DEFINE_string(output_rate_hz, "",
 DEFINE_string(debug_out, "", "Directory for debug outputs [output.debug_out]");
 DEFINE_string(backend, "",
               "filter | outage-smoother (the filter, and a Ceres window over each GNSS "
-              "outage) | full-smoother (offline, the whole drive) [smoother.backend]");
+              "outage) | full-smoother (offline, the whole drive) | rts (the filter + an RTS pass, "
+              "the baseline) [smoother.backend]");
 
 DEFINE_string(constraints, "",
               "Land-vehicle constraints: auto (the default: nhc,zupt,zaru, plus odo with "
@@ -244,7 +245,7 @@ Status Run() {
   estimation::SmoothedNavigationOptions smoothed =
       estimation::SmoothedOptionsFromConfig(config, options);
   WindowSummaryFiles windows;
-  if (config.smoother.backend != Backend::kFilter) {
+  if (SolvesWindows(config.smoother.backend)) {
     BRIDGENAV_RETURN_IF_ERROR(
         windows.Open(config.smoother.summary_file, config.output.debug_out));
     smoothed.on_window = [&windows](const estimation::WindowResult& r) {
@@ -284,7 +285,7 @@ Status Run() {
       BRIDGENAV_RETURN_IF_ERROR(stationary.Commit());
     }
   }
-  if (config.smoother.backend != Backend::kFilter) BRIDGENAV_RETURN_IF_ERROR(windows.Commit());
+  if (SolvesWindows(config.smoother.backend)) BRIDGENAV_RETURN_IF_ERROR(windows.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
   std::printf("%.1f s navigated, %lld GNSS epochs, %lld GNSS updates, %lld rejected by the "
               "gate, %lld IMU gaps bridged -> %s (%lld epochs)\n",
@@ -328,7 +329,13 @@ Status Run() {
       }
     }
   }
-  if (config.smoother.backend != Backend::kFilter) {
+  if (config.smoother.backend == Backend::kRts) {
+    std::printf("rts: %lld node(s), %d restart(s) at filter re-initialisations, %lld points "
+                "smoothed (source=smoother)\n",
+                static_cast<long long>(run.rts_nodes), run.rts_restarts,
+                static_cast<long long>(run.smoothed_points));
+  }
+  if (SolvesWindows(config.smoother.backend)) {
     std::printf("%s: %d window(s), %d smoothed, %d kept the filter's segment "
                 "(source=filter-fallback), %.2f s in the smoother\n",
                 ToString(config.smoother.backend), run.windows, run.smoothed, run.fallbacks,
@@ -369,7 +376,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "--gnss gnss.pos --noise_model noise_model.yaml --out traj.csv [--solution fs] "
     "[--lever_arm_m x,y,z] "
     "[--outages schedule.yaml] [--reference ref.csv] [--backend filter|outage-smoother|"
-    "full-smoother] [--print_config]",
+    "full-smoother|rts] [--print_config]",
     "cmd_run.cc",
     &RunRun,
     {BRIDGENAV_IMU_INPUT_FLAGS, "gnss", "reference", "out", "solution", "lever_arm_m",

@@ -141,6 +141,7 @@ const std::vector<SolutionSpec>& AllSolutions() {
         }
         if (b == Backend::kOutageSmoother) suffix += "+smoother";
         if (b == Backend::kFullSmoother) suffix += "+full";
+        if (b == Backend::kRts) suffix += "+rts";
         s.id += suffix;
         s.name += suffix;
         s.backend = b;
@@ -160,6 +161,12 @@ const std::vector<SolutionSpec>& AllSolutions() {
       }
       for (const char* id : {"fs-ml", "fs-true"}) derive(id, Backend::kOutageSmoother, list);
     }
+    // The RTS baseline of the smoothers (filters/rts_smoother.h), and the
+    // offline refinement of the filter it compares best with.
+    for (const char* id : {"fs-burg6", "fs-ml", "fs-true", "ekf-rw-true"}) {
+      derive(id, Backend::kRts, "");
+    }
+    derive("ekf-rw-true", Backend::kFullSmoother, "");
     return v;
   }();
   return kAll;

@@ -79,8 +79,8 @@ struct EnumNames<RobustLoss> {
 
 template <>
 struct EnumNames<Backend> {
-  static constexpr std::array<const char*, 3> kNames = {"filter", "outage-smoother",
-                                                        "full-smoother"};
+  static constexpr std::array<const char*, 4> kNames = {"filter", "outage-smoother",
+                                                        "full-smoother", "rts"};
 };
 
 template <typename E>

@@ -88,7 +88,8 @@
 //   smoother:                  Ceres smoother (estimation/smoothed_navigation.h)
 //     backend: filter          filter (the online filter alone) | outage-smoother
 //                              (filter + a window over each GNSS outage) |
-//                              full-smoother (offline, the whole drive)
+//                              full-smoother (offline, the whole drive) |
+//                              rts (filter + an RTS pass, the baseline)
 //     t_pre_s: 30, t_post_s: 30   window before the outage / after GNSS back [s] (>= 0)
 //     node_spacing_s: 1        node spacing inside the gap [s] (> 0)
 //     linear_solver: sparse_normal_cholesky   | dense_schur
@@ -158,7 +159,13 @@ enum class InitMode { kAuto, kStatic, kMoving, kReference };
 enum class LinearSolver { kSparseNormalCholesky, kDenseSchur };
 enum class RobustLoss { kNone, kHuber, kCauchy };
 // What produces the output (estimation/smoothed_navigation.h).
-enum class Backend { kFilter, kOutageSmoother, kFullSmoother };
+// kRts: the filter with a Rauch-Tung-Striebel pass over its own linear
+// model (filters/rts_smoother.h), the baseline of the Ceres smoothers.
+enum class Backend { kFilter, kOutageSmoother, kFullSmoother, kRts };
+// The backends that solve Ceres windows (estimation/window_smoother.h).
+inline bool SolvesWindows(Backend b) {
+  return b == Backend::kOutageSmoother || b == Backend::kFullSmoother;
+}
 
 // The YAML / flag spelling of each enum value ("soekf-gm", ...).
 const char* ToString(ImuFormat v);

@@ -7,6 +7,7 @@
 #include <glog/logging.h>
 
 #include "core/time.h"
+#include "filters/rts_smoother.h"
 
 namespace bridgenav::estimation {
 namespace {
@@ -340,6 +341,17 @@ StatusOr<SmoothedNavigationSummary> RunSmoothedNavigation(
     case Backend::kFullSmoother:
       BRIDGENAV_RETURN_IF_ERROR(options.smoother.Validate());
       return RunFullSmoother(options, imu, gnss, reference, on_output);
+    case Backend::kRts: {
+      BRIDGENAV_ASSIGN_OR_RETURN(
+          const filters::RtsNavigationSummary rts,
+          filters::RunRtsNavigation(options.nav, imu, gnss, reference, on_output));
+      SmoothedNavigationSummary summary;
+      summary.nav = rts.nav;
+      summary.rts_nodes = rts.nodes;
+      summary.rts_restarts = rts.restarts;
+      summary.smoothed_points = rts.smoothed_points;
+      return summary;
+    }
   }
   return Status::Error("unknown backend");
 }

@@ -22,6 +22,10 @@
 // IMU data, with the same factors; its trajectory replaces the filter's
 // after the first epoch (all of it marked `filter-fallback` if the solve
 // fails). Holds the drive in memory.
+//
+// kRts (the baseline): the filter with a Rauch-Tung-Striebel pass over its
+// own linear model (filters/rts_smoother.h); every point after the start is
+// the pass's. Holds the drive in memory.
 #ifndef BRIDGENAV_ESTIMATION_SMOOTHED_NAVIGATION_H_
 #define BRIDGENAV_ESTIMATION_SMOOTHED_NAVIGATION_H_
 
@@ -55,6 +59,9 @@ struct SmoothedNavigationSummary {
   int fallbacks = 0;  // windows where the filter's segment was kept
   double solve_time_s = 0.0;  // total of the windows' total_time_s
   int64_t smoothed_points = 0, fallback_points = 0;
+  // kRts: the pass's nodes and its restarts at filter re-initialisations.
+  int64_t rts_nodes = 0;
+  int rts_restarts = 0;
 };
 
 // The smoother's options for a navigation run: the filter's noise model,

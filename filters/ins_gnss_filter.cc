@@ -7,6 +7,7 @@
 #include <glog/logging.h>
 
 #include "filters/chi_square.h"
+#include "filters/rts_smoother.h"
 #include "filters/second_order.h"
 
 namespace bridgenav::filters {
@@ -211,6 +212,7 @@ void InsGnssFilter::ResetFromFix(const GnssSample& g, const GnssMeasurement& m) 
     }
   }
   UpdateTotalCovariance();
+  if (rts_ != nullptr) rts_->Reset(g.t, P_);
   ++stats_.resets;
   // User-facing: `run` prints the count and the output marks the epoch.
   VLOG(1) << "filter diverged (" << consecutive_divergent_
@@ -235,13 +237,20 @@ void InsGnssFilter::AccumulateStep() {
   if (interval_dt_ >= options_.covariance_interval_s) FlushCovariance();
 }
 
-void InsGnssFilter::UpdateTotalCovariance() {
-  // P15 = T P T^T, T = [I_15 | (0; I_6)]: the c rows and columns are added to
-  // the bias rows and columns.
-  Eigen::Matrix<double, kAugStateDim, kErrorStateDim> A = P_.leftCols<kErrorStateDim>();
-  A.rightCols<6>() += P_.middleCols<6>(kTurnOnBg);
-  P15_ = A.topRows<kErrorStateDim>();
-  P15_.bottomRows<6>() += A.middleRows<6>(kTurnOnBg);
+ErrorStateMatrix TotalErrorCovariance(const AugStateMatrix& P) {
+  // The c rows and columns are added to the bias rows and columns.
+  Eigen::Matrix<double, kAugStateDim, kErrorStateDim> A = P.leftCols<kErrorStateDim>();
+  A.rightCols<6>() += P.middleCols<6>(kTurnOnBg);
+  ErrorStateMatrix P15 = A.topRows<kErrorStateDim>();
+  P15.bottomRows<6>() += A.middleRows<6>(kTurnOnBg);
+  return P15;
+}
+
+void InsGnssFilter::UpdateTotalCovariance() { P15_ = TotalErrorCovariance(P_); }
+
+void InsGnssFilter::SetRtsRecorder(RtsRecorder* recorder) {
+  rts_ = recorder;
+  if (rts_ != nullptr) rts_->Start(propagator_.state().t, P_);
 }
 
 void InsGnssFilter::FlushCovariance() {
@@ -307,6 +316,7 @@ void InsGnssFilter::FlushCovariance() {
   }
   PropagateCovarianceDiagonalTail<kAugStateDim, kHead>(PhiH, QdH, d, q, &P_);
   UpdateTotalCovariance();
+  if (rts_ != nullptr) rts_->Transition(PhiH, d, propagator_.state().t, P_);
   ++stats_.covariance_steps;
   interval_start_ = propagator_.state();
   interval_dt_ = 0.0;
@@ -406,6 +416,10 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
     // consistent (NIS ~ dim) and update, keeping the correlations between
     // the position/velocity error and the attitude and biases that a reset
     // would clear (see the header).
+    if (rts_ != nullptr) {
+      rts_prior_ = P_;  // the model's prior for the RTS pass (rts_smoother.h)
+      rts_prior_saved_ = true;
+    }
     ScaleCovariance(lambda, &P_);
     UpdateTotalCovariance();
     report.S = ge.enabled ? InnovationCovariance(P_, H21, m.R)
@@ -450,8 +464,13 @@ MeasJacobianN<kAugStateDim> InsGnssFilter::AugmentJacobian(const MeasJacobian& H
 
 void InsGnssFilter::CorrectWith(const MeasVector& z, const MeasJacobianN<kAugStateDim>& H,
                                 const MeasMatrix& R, const MeasMatrix& S) {
+  if (rts_ != nullptr && !rts_prior_saved_) rts_prior_ = P_;
   const AugState dx = KalmanUpdate(z, H, R, S, &P_);
   UpdateTotalCovariance();
+  if (rts_ != nullptr) {
+    rts_->Correction(propagator_.state().t, rts_prior_, dx, P_);
+    rts_prior_saved_ = false;
+  }
   propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
   offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
   gnss_err_ -= dx.segment<3>(kGnssErr);

@@ -72,6 +72,8 @@
 
 namespace bridgenav::filters {
 
+class RtsRecorder;  // filters/rts_smoother.h
+
 enum class BiasModel {
   kGaussMarkov,  // 1GMP with beta and sigma of the noise model (eq. 22)
   kRandomWalk,   // constant mean, driving PSD 2 beta sigma^2 of the model's 1GMP
@@ -91,6 +93,10 @@ constexpr int kVehicleErr = kErrorStateDim + 9;
 constexpr int kAugStateDim = kErrorStateDim + 12;
 using AugStateMatrix = Eigen::Matrix<double, kAugStateDim, kAugStateDim>;
 using AugState = Eigen::Matrix<double, kAugStateDim, 1>;
+
+// Covariance of the 15 error states with the total biases (turn-on + 1GMP):
+// T P T^T, T = [I_15 | (0; I_6) on the turn-on rows | 0].
+ErrorStateMatrix TotalErrorCovariance(const AugStateMatrix& P);
 
 // GNSS POSITION-ERROR STATES. A standalone receiver's position error is
 // time-correlated (multipath, ionosphere, ephemeris: ~1.5 m over ~60 s for
@@ -213,6 +219,10 @@ class InsGnssFilter {
   // The bias-corrected body rate at the current time [rad/s].
   Eigen::Vector3d body_rate() const { return CurrentBodyRate(); }
 
+  // Records the linear model for an RTS pass from now on (not owned; null
+  // = off): filters/rts_smoother.h.
+  void SetRtsRecorder(RtsRecorder* recorder);
+
   // Process-noise multiplier from now on (the FIS eta).
   void SetProcessNoiseScale(double eta) { eta_ = eta; }
 
@@ -321,6 +331,11 @@ class InsGnssFilter {
   InsGnssFilterStats stats_;
   Eigen::Vector3d gnss_err_ = Eigen::Vector3d::Zero();  // g of GnssErrorStates
   VehicleEstimate vehicle_;
+  RtsRecorder* rts_ = nullptr;
+  // The model's prior of the correction being made, saved before a fading
+  // factor scales P (rts_ only).
+  bool rts_prior_saved_ = false;
+  AugStateMatrix rts_prior_;
   Eigen::Matrix3d C_vb_base_ = Eigen::Matrix3d::Identity();
   bool vehicle_frame_known_ = true;
 };

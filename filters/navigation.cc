@@ -338,6 +338,7 @@ StatusOr<NavigationSummary> RunNavigation(
       used == InitMethod::kStatic || used == InitMethod::kMoving;
   filter_options.vehicle.initial_pitch_from_velocity = used == InitMethod::kMoving;
   InsGnssFilter filter(filter_options, summary.init.state, P0, imu);
+  if (options.rts != nullptr) filter.SetRtsRecorder(options.rts);
   // Before on_start: the runner sets the filter's vehicle frame.
   ConstraintRunner constraints(options, &filter, &summary.constraints);
   if (options.on_start) BRIDGENAV_RETURN_IF_ERROR(options.on_start(filter));

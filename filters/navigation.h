@@ -51,6 +51,9 @@ struct NavigationOptions {
   // (optional): the outage smoother's prior for an outage that starts
   // before the filter's first GNSS update.
   std::function<Status(const InsGnssFilter&)> on_start;
+  // Records the filter's linear model for an RTS pass (not owned; null =
+  // off; filters/rts_smoother.h).
+  RtsRecorder* rts = nullptr;
 };
 
 struct NavigationSummary {

@@ -37,9 +37,9 @@ echo "== the same filter without constraints (--constraints none: IMU + GNSS onl
   --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
   --out "$OUT/nav_fs_unconstrained.csv" --minloglevel=2
 echo
-echo "== bridgenav compare, seed $SEED: static log -> identification -> fs per method, the baselines, and the Ceres outage smoother after fs and ekf-rw (+smoother rows)"
+echo "== bridgenav compare, seed $SEED: static log -> identification -> fs per method, the baselines, and the Ceres outage smoother after fs and ekf-rw (+smoother rows) next to the RTS baseline (+rts)"
 "$BIN" compare --scenario freeway --seeds 1 --first_seed "$SEED" \
-  --solutions soekf,fs-acf6,fs-burg6,fs-ml,fs-true,soekf-gm-true,ekf-true,ekf-rw-true,fs-ml+smoother,fs-true+smoother,ekf-rw-true+smoother \
+  --solutions soekf,fs-acf6,fs-burg6,fs-ml,fs-true,soekf-gm-true,ekf-true,ekf-rw-true,fs-ml+smoother,fs-true+smoother,ekf-rw-true+smoother,ekf-rw-true+rts \
   --out "$OUT/compare" --report "$OUT/compare.html" --minloglevel=2
 echo
 echo "== bridgenav report: the fs run as one self-contained HTML page (docs/report.md)"

@@ -58,7 +58,9 @@ TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSm
                        "FS(true)+nhc+zupt+zaru+smoother", "FS(ML)+nhc+zupt+zaru+odo",
                        "FS(true)+nhc+zupt+zaru+odo", "EKF-RW(true)+nhc+zupt+zaru+odo",
                        "FS(ML)+nhc+zupt+zaru+odo+smoother",
-                       "FS(true)+nhc+zupt+zaru+odo+smoother"}));
+                       "FS(true)+nhc+zupt+zaru+odo+smoother", "FS(BURG-ARP6)+rts", "FS(ML)+rts",
+                       "FS(true)+rts",
+                       "EKF-RW(true)+rts", "EKF-RW(true)+full"}));
   // The paper's rows are unconstrained; the constrained rows carry the set.
   for (size_t k = 0; k < 24; ++k) EXPECT_EQ(AllSolutions()[k].constraints, "none") << k;
   EXPECT_EQ(AllSolutions()[24].id, "fs-ml+nhc+zupt+zaru");
@@ -76,6 +78,10 @@ TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSm
   EXPECT_EQ(AllSolutions()[17].method, identification::IdentMethod::kBurg);
   EXPECT_EQ(AllSolutions()[23].id, "fs-true+full");
   EXPECT_EQ(AllSolutions()[23].backend, Backend::kFullSmoother);
+  EXPECT_EQ(AllSolutions()[37].id, "ekf-rw-true+rts");
+  EXPECT_EQ(AllSolutions()[37].backend, Backend::kRts);
+  EXPECT_EQ(AllSolutions()[37].constraints, "none");
+  EXPECT_EQ(AllSolutions()[38].backend, Backend::kFullSmoother);
   EXPECT_EQ(AllSolutions()[16].backend, Backend::kFilter);
   const SolutionSpec& burg6 = AllSolutions()[10];
   EXPECT_EQ(burg6.id, "fs-burg6");
@@ -93,7 +99,7 @@ TEST(SolutionListTest, ListsTakeIdsOrNamesInTableOrder) {
   EXPECT_EQ(s[0].name, "SOEKF");
   EXPECT_EQ(s[1].name, "FS(BURG-ARP6)");
   EXPECT_EQ(s[2].name, "EKF-RW(true)");
-  EXPECT_EQ(Specs("all").size(), 34u);
+  EXPECT_EQ(Specs("all").size(), 39u);
   EXPECT_FALSE(NeedsIdentification(Specs("ekf-true,ekf-rw-true")));
   EXPECT_TRUE(NeedsIdentification(Specs("ekf-true,soekf")));
   EXPECT_THAT(ParseSolutionList("ekf-true,kalman").status().message(),

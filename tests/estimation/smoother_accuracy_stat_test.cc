@@ -29,7 +29,7 @@ namespace bridgenav::estimation {
 namespace {
 
 struct OutageRatios {
-  std::vector<double> filter, smoother, full;
+  std::vector<double> filter, smoother, full, rts;
 };
 
 OutageRatios RunScenario(const sim::Scenario& sc, bool with_full) {
@@ -45,6 +45,9 @@ OutageRatios RunScenario(const sim::Scenario& sc, bool with_full) {
     o.backend = Backend::kOutageSmoother;
     const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
     EXPECT_EQ(smoothed.summary.fallbacks, 0) << sc.name << " seed " << seed;
+    o.backend = Backend::kRts;
+    const DriveRun rts = RunDrive(o, r.imu, r.gnss.data.samples);
+    EXPECT_EQ(rts.summary.rts_restarts, 0) << sc.name << " seed " << seed;
     DriveRun full;
     if (with_full) {
       o.backend = Backend::kFullSmoother;
@@ -55,10 +58,13 @@ OutageRatios RunScenario(const sim::Scenario& sc, bool with_full) {
     for (const TimeWindow& w : sc.AbsoluteOutages()) {
       const double f = HorizontalErrors(filter.out, r.truth, w.start, w.end).rmse_m;
       const double s = HorizontalErrors(smoothed.out, r.truth, w.start, w.end).rmse_m;
+      const double b = HorizontalErrors(rts.out, r.truth, w.start, w.end).rmse_m;
       out.filter.push_back(f);
       out.smoother.push_back(s);
-      std::printf("%s seed %d outage %d (%.0f s): filter %.2f m, outage smoother %.2f m (%.3fx)",
-                  sc.name.c_str(), seed, ++k, w.end - w.start, f, s, s / f);
+      out.rts.push_back(b);
+      std::printf("%s seed %d outage %d (%.0f s): filter %.2f m, outage smoother %.2f m (%.3fx), "
+                  "rts %.2f m (%.3fx)",
+                  sc.name.c_str(), seed, ++k, w.end - w.start, f, s, s / f, b, b / f);
       if (with_full) {
         const double g = HorizontalErrors(full.out, r.truth, w.start, w.end).rmse_m;
         out.full.push_back(g);

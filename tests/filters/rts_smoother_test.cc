@@ -1,0 +1,265 @@
+// The RTS pass (filters/rts_smoother.h) on a linear Gaussian model run in
+// closed loop, as the filter runs: it equals the dense batch solution (the
+// minimiser of the prior, process and measurement terms, and the inverse of
+// its information matrix), to rounding.
+#include "filters/rts_smoother.h"
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include "filters/covariance.h"
+
+namespace bridgenav::filters {
+namespace {
+
+constexpr int kN = kAugStateDim;
+constexpr int kHeadDim = kGnssErr;
+constexpr int kTail = kN - kHeadDim;
+constexpr int kMeas = 6;
+using Head = Eigen::Matrix<double, kHeadDim, kHeadDim>;
+using Tail = Eigen::Matrix<double, kTail, 1>;
+using MatX = Eigen::MatrixXd;
+
+struct Step {
+  double t;
+  std::vector<Head> heads;  // covariance steps before the node (applied in order)
+  std::vector<Tail> tails;
+  std::vector<AugStateMatrix> Qs;
+  bool measured;
+  Eigen::Matrix<double, kMeas, 1> y;
+};
+
+struct Problem {
+  AugState m0;
+  AugStateMatrix P0;
+  Eigen::Matrix<double, kMeas, kN> H;
+  Eigen::Matrix<double, kMeas, kMeas> R;
+  std::vector<Step> steps;
+};
+
+AugStateMatrix RandomSpd(std::mt19937* rng, double scale) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  AugStateMatrix A;
+  for (int i = 0; i < kN; ++i) {
+    for (int j = 0; j < kN; ++j) A(i, j) = n(*rng);
+  }
+  return scale * (A * A.transpose() / kN + 0.1 * AugStateMatrix::Identity());
+}
+
+AugStateMatrix BlockDiag(const Head& h, const Tail& d) {
+  AugStateMatrix Phi = AugStateMatrix::Zero();
+  Phi.topLeftCorner<kHeadDim, kHeadDim>() = h;
+  Phi.bottomRightCorner<kTail, kTail>().diagonal() = d;
+  return Phi;
+}
+
+// Process noise with the transition's block structure (as the filter's).
+AugStateMatrix BlockQ(std::mt19937* rng) {
+  AugStateMatrix Q = RandomSpd(rng, 0.05);
+  Q.topRightCorner<kHeadDim, kTail>().setZero();
+  Q.bottomLeftCorner<kTail, kHeadDim>().setZero();
+  return Q;
+}
+
+// Node times: a measured step 1 s after the previous node (no periodic node
+// in between), an unmeasured one 2 s after (the recorder's periodic node).
+Problem MakeProblem(unsigned seed, int steps) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Problem p;
+  for (int i = 0; i < kN; ++i) p.m0(i) = n(rng);
+  p.P0 = RandomSpd(&rng, 1.0);
+  for (int i = 0; i < kMeas; ++i) {
+    for (int j = 0; j < kN; ++j) p.H(i, j) = n(rng);
+  }
+  p.R = RandomSpd(&rng, 0.2).topLeftCorner<kMeas, kMeas>();
+  double t = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    Step s;
+    s.measured = k % 3 != 1;
+    t += s.measured ? 1.0 : 2.0;
+    s.t = t;
+    const int substeps = 1 + k % 2;  // aggregated transitions too
+    for (int j = 0; j < substeps; ++j) {
+      Head h = Head::Identity();
+      for (int a = 0; a < kHeadDim; ++a) {
+        for (int b = 0; b < kHeadDim; ++b) h(a, b) += 0.08 * n(rng);
+      }
+      Tail d;
+      for (int a = 0; a < kTail; ++a) d(a) = 0.9 + 0.05 * n(rng);
+      s.heads.push_back(h);
+      s.tails.push_back(d);
+      s.Qs.push_back(BlockQ(&rng));
+    }
+    for (int i = 0; i < kMeas; ++i) s.y(i) = 3.0 * n(rng);
+    p.steps.push_back(s);
+  }
+  return p;
+}
+
+// The closed-loop filter over the problem, recorded as InsGnssFilter does:
+// the nominal x moves by the dynamics, the error estimate dx is fed back
+// (x+ = x- - dx), z = y - H x- ~ (-H) dx. Returns the nominal after each node.
+std::vector<AugState> RunClosedLoop(const Problem& p, RtsRecorder* rec, int reset_at = -1) {
+  AugState x = p.m0;
+  AugStateMatrix P = p.P0;
+  rec->Start(0.0, P);
+  std::vector<AugState> nominal{x};
+  for (size_t k = 0; k < p.steps.size(); ++k) {
+    const Step& s = p.steps[k];
+    for (size_t j = 0; j < s.heads.size(); ++j) {
+      const AugStateMatrix Phi = BlockDiag(s.heads[j], s.tails[j]);
+      x = Phi * x;
+      PropagateCovariance<kN>(Phi, s.Qs[j], &P);
+      // Earlier covariance steps half a second after the previous node (no
+      // periodic node there).
+      const double t_prev = s.t - (s.measured ? 1.0 : 2.0);
+      const double tj = j + 1 < s.heads.size() ? t_prev + 0.5 : s.t;
+      rec->Transition(s.heads[j], s.tails[j], tj, P);
+    }
+    if (static_cast<int>(k) == reset_at) {
+      rec->Reset(s.t, P);
+    } else if (s.measured) {
+      const MeasVector z = s.y - p.H * x;
+      const MeasJacobianN<kN> Hf = -p.H;
+      const MeasMatrix R = p.R;
+      const MeasMatrix S = InnovationCovariance<kN>(P, Hf, R);
+      const AugStateMatrix prior = P;
+      const AugState dx = KalmanUpdate<kN>(z, Hf, R, S, &P);
+      x -= dx;
+      rec->Correction(s.t, prior, dx, P);
+    }
+    nominal.push_back(x);
+  }
+  return nominal;
+}
+
+// The dense batch problem over states x_0..x_K: its minimiser and the
+// inverse of its information matrix.
+void SolveBatch(const Problem& p, std::vector<AugState>* x, std::vector<AugStateMatrix>* cov) {
+  const int K = static_cast<int>(p.steps.size());
+  const int dim = kN * (K + 1);
+  MatX A = MatX::Zero(dim, dim);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(dim);
+  const AugStateMatrix I0 = p.P0.inverse();
+  A.block<kN, kN>(0, 0) += I0;
+  b.segment<kN>(0) += I0 * p.m0;
+  const Eigen::Matrix<double, kMeas, kMeas> Ri = p.R.inverse();
+  for (int k = 1; k <= K; ++k) {
+    const Step& s = p.steps[k - 1];
+    AugStateMatrix Phi = AugStateMatrix::Identity(), Q = AugStateMatrix::Zero();
+    for (size_t j = 0; j < s.heads.size(); ++j) {
+      const AugStateMatrix Pj = BlockDiag(s.heads[j], s.tails[j]);
+      Phi = (Pj * Phi).eval();
+      Q = (Pj * Q * Pj.transpose() + s.Qs[j]).eval();
+    }
+    // (x_k - Phi x_{k-1})^T Q^-1 (...)
+    const AugStateMatrix Qi = Q.inverse();
+    const int a = kN * (k - 1), c = kN * k;
+    A.block<kN, kN>(a, a) += Phi.transpose() * Qi * Phi;
+    A.block<kN, kN>(a, c) -= Phi.transpose() * Qi;
+    A.block<kN, kN>(c, a) -= Qi * Phi;
+    A.block<kN, kN>(c, c) += Qi;
+    if (s.measured) {
+      A.block<kN, kN>(c, c) += p.H.transpose() * Ri * p.H;
+      b.segment<kN>(c) += p.H.transpose() * Ri * s.y;
+    }
+  }
+  const Eigen::LDLT<MatX> ldlt(A);
+  const Eigen::VectorXd sol = ldlt.solve(b);
+  const MatX Ainv = ldlt.solve(MatX::Identity(dim, dim));
+  for (int k = 0; k <= K; ++k) {
+    x->push_back(sol.segment<kN>(kN * k));
+    cov->push_back(Ainv.block<kN, kN>(kN * k, kN * k));
+  }
+}
+
+TEST(RtsSmootherTest, EqualsTheDenseBatchSolutionOfALinearModel) {
+  const Problem p = MakeProblem(7, 9);
+  RtsRecorder rec(1.0);
+  const std::vector<AugState> nominal = RunClosedLoop(p, &rec);
+  std::vector<RtsNode>& nodes = rec.nodes();
+  // One node per step (periodic ones at the unmeasured steps), plus the start.
+  ASSERT_EQ(nodes.size(), p.steps.size() + 1);
+  for (size_t k = 0; k < p.steps.size(); ++k) {
+    EXPECT_DOUBLE_EQ(nodes[k + 1].t, p.steps[k].t);
+    EXPECT_EQ(nodes[k + 1].dx.isZero(), !p.steps[k].measured) << k;
+  }
+  EXPECT_EQ(SmoothRts(&nodes), 0);
+  std::vector<AugState> xb;
+  std::vector<AugStateMatrix> Pb;
+  SolveBatch(p, &xb, &Pb);
+  double max_x = 0.0, max_p = 0.0;
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    const AugState xs = nominal[k] - nodes[k].e;  // truth = x+ - e
+    max_x = std::max(max_x, (xs - xb[k]).cwiseAbs().maxCoeff() / xb[k].cwiseAbs().maxCoeff());
+    max_p = std::max(max_p, (nodes[k].P - Pb[k]).cwiseAbs().maxCoeff() /
+                                Pb[k].cwiseAbs().maxCoeff());
+  }
+  // Rounding of a 27 x 10 dense solve against the recursion: 1e-8 relative.
+  EXPECT_LT(max_x, 1e-8);
+  EXPECT_LT(max_p, 1e-8);
+  // Not the filter's own answer: the pass moved the earlier nodes.
+  EXPECT_GT(nodes[1].e.norm(), 1e-3);
+}
+
+TEST(RtsSmootherTest, InactiveStatesDropOut) {
+  // The filter's unused augmented rows are zero: the pass works on the rest
+  // and leaves them at zero.
+  Problem p = MakeProblem(11, 5);
+  constexpr int kUnused = kN - 3;
+  p.P0.row(kUnused).setZero();
+  p.P0.col(kUnused).setZero();
+  p.m0(kUnused) = 0.0;
+  for (Step& s : p.steps) {
+    for (AugStateMatrix& Q : s.Qs) {
+      Q.row(kUnused).setZero();
+      Q.col(kUnused).setZero();
+    }
+  }
+  p.H.col(kUnused).setZero();
+  RtsRecorder rec(1.0);
+  RunClosedLoop(p, &rec);
+  SmoothRts(&rec.nodes());
+  for (const RtsNode& n : rec.nodes()) {
+    ASSERT_TRUE(n.e.allFinite());
+    EXPECT_EQ(n.e(kUnused), 0.0);
+    EXPECT_EQ(n.P(kUnused, kUnused), 0.0);
+  }
+}
+
+TEST(RtsSmootherTest, ARestartsTheChainAndInterpolatesBetweenNodes) {
+  const Problem p = MakeProblem(3, 8);
+  RtsRecorder whole(1.0), cut(1.0);
+  RunClosedLoop(p, &whole, 3);  // step 3 (node 4) re-initialises
+  EXPECT_EQ(SmoothRts(&whole.nodes()), 1);
+  EXPECT_TRUE(whole.nodes()[3].e.isZero());  // the node before the reset: filtered
+  EXPECT_FALSE(whole.nodes()[2].e.isZero());
+  // The nodes before the reset equal a pass over them alone.
+  Problem head = p;
+  head.steps.resize(3);
+  RunClosedLoop(head, &cut);
+  SmoothRts(&cut.nodes());
+  for (size_t k = 0; k < cut.nodes().size(); ++k) {
+    EXPECT_LT((whole.nodes()[k].e - cut.nodes()[k].e).norm(), 1e-12) << k;
+  }
+  // Half-way between nodes 1 and 2: the mean of e after node 1 and e before
+  // node 2, in the 15 states with the total biases.
+  const std::vector<RtsNode>& n = whole.nodes();
+  size_t hint = 0;
+  ErrorState e;
+  ErrorStateMatrix P;
+  ASSERT_TRUE(SmoothedErrorAt(n, 0.5 * (n[1].t + n[2].t), &hint, &e, &P));
+  const AugState mid = 0.5 * (n[1].e + n[2].e_prior);
+  EXPECT_NEAR(e(kPos), mid(kPos), 1e-12);
+  EXPECT_NEAR(e(kBg), mid(kBg) + mid(kTurnOnBg), 1e-12);
+  EXPECT_NEAR(P(kPos, kPos), 0.5 * (n[1].P(kPos, kPos) + n[2].P(kPos, kPos)), 1e-12);
+  EXPECT_FALSE(SmoothedErrorAt(n, -1.0, &hint, &e, &P));
+}
+
+}  // namespace
+}  // namespace bridgenav::filters
