@@ -128,7 +128,11 @@ void BM_FilterDowntown(benchmark::State& state) { RunDowntown(state, Backend::kF
 void BM_FullSmootherDowntown(benchmark::State& state) {
   RunDowntown(state, Backend::kFullSmoother);
 }
+// The RTS baseline (filters/rts_smoother.h): the filter, its recording and
+// the backward pass.
+void BM_RtsDowntown(benchmark::State& state) { RunDowntown(state, Backend::kRts); }
 BENCHMARK(BM_FilterDowntown)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_RtsDowntown)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_FullSmootherDowntown)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
