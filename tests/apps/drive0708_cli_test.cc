@@ -3,6 +3,7 @@
 // `bridgenav evaluate`, as scripts/drive0708_protocol_v1.sh does. Skipped
 // when the shared data are absent.
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -113,6 +114,32 @@ TEST_F(Drive0708CliTest, OutageSmootherProtocolV1BelowTargetAndTheFilter) {
   }
   EXPECT_LT(smoother.mean(), 2.5);
   EXPECT_LT(smoother.outside, 2.0);
+}
+
+// The RTS baseline (--backend rts, filters/rts_smoother.h) on the same
+// protocol after fs. Measured (docs/results.md): 0.86 m mean outage RMSE,
+// every outage below the filter's, 0.74 m outside, 505 nodes, no restart;
+// every output epoch is the pass's (source=smoother). Limits: the issue-9
+// target 2.5 m, every outage below the filter's, 2 m outside.
+TEST_F(Drive0708CliTest, RtsBaselineProtocolV1BelowTargetAndTheFilter) {
+  Scored filter, rts;
+  ASSERT_NO_FATAL_FAILURE(RunAndScore("filter", "--backend filter", &filter));
+  ASSERT_NO_FATAL_FAILURE(RunAndScore("rts", "--backend rts", &rts));
+  EXPECT_NE(rts.run_output.find("0 restart(s) at filter re-initialisations"), std::string::npos)
+      << rts.run_output;
+  for (size_t k = 0; k < 8; ++k) EXPECT_LT(rts.rmse[k], filter.rmse[k]) << "outage " << k + 1;
+  EXPECT_LT(rts.mean(), 2.5);
+  EXPECT_LT(rts.outside, 2.0);
+  // The source column: `smoother` on every epoch (none is `filter`).
+  std::ifstream csv(Path("rts.csv"));
+  std::string line;
+  int smoother = 0, filter_rows = 0;
+  while (std::getline(csv, line)) {
+    if (line.size() > 9 && line.compare(line.size() - 9, 9, ",smoother") == 0) ++smoother;
+    if (line.size() > 7 && line.compare(line.size() - 7, 7, ",filter") == 0) ++filter_rows;
+  }
+  EXPECT_GT(smoother, 50000);
+  EXPECT_EQ(filter_rows, 0);
 }
 
 // Issue 11 on the same protocol: fs with nhc,zupt,zaru (docs/constraints.md).
