@@ -75,7 +75,7 @@ init:
   reference_file: ""      # reference trajectory (required by mode reference; --reference)
 
 smoother:
-  backend: filter         # filter | outage-smoother | full-smoother (--backend)
+  backend: filter         # filter | outage-smoother | full-smoother | rts (--backend)
   t_pre_s: 30             # window before the outage start [s]
   t_post_s: 30            # window after GNSS returns [s]
   node_spacing_s: 1       # node spacing inside the gap [s]

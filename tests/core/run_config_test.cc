@@ -133,6 +133,28 @@ TEST(RunConfigTest, GnssErrorStatesReadsTrueFalseAndAuto) {
   EXPECT_THAT(bad.status().message(), HasSubstr("false | true | auto"));
 }
 
+TEST(RunConfigTest, BackendReadsEveryChoiceIncludingRts) {
+  const std::string dir = TestDir();
+  for (const auto& [text, backend] :
+       {std::pair{"filter", Backend::kFilter}, std::pair{"outage-smoother", Backend::kOutageSmoother},
+        std::pair{"full-smoother", Backend::kFullSmoother}, std::pair{"rts", Backend::kRts}}) {
+    const StatusOr<RunConfig> c = ReadRunConfig(
+        WriteText(dir, "b.yaml", std::string("smoother:\n  backend: ") + text + "\n"));
+    ASSERT_TRUE(c.ok()) << c.status().message();
+    EXPECT_EQ(c->smoother.backend, backend) << text;
+    EXPECT_STREQ(ToString(backend), text);
+  }
+  EXPECT_TRUE(SolvesWindows(Backend::kOutageSmoother));
+  EXPECT_TRUE(SolvesWindows(Backend::kFullSmoother));
+  EXPECT_FALSE(SolvesWindows(Backend::kRts));
+  EXPECT_FALSE(SolvesWindows(Backend::kFilter));
+  const StatusOr<RunConfig> bad =
+      ReadRunConfig(WriteText(dir, "b.yaml", "smoother:\n  backend: rauch\n"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("smoother.backend"));
+  EXPECT_THAT(bad.status().message(), HasSubstr("rts"));
+}
+
 TEST(RunConfigTest, PartialSectionKeepsOtherDefaults) {
   const std::string path = WriteText(TestDir(), "a.yaml",
                                      "smoother:\n  t_post_s: 45\nsensor:\n"
