@@ -1,0 +1,80 @@
+// The Ceres outage smoother against the RTS baseline (--backend rts) after
+// the paper's FS(BURG-ARP6) filter, as a user runs it: `bridgenav compare
+// --scenario freeway-v1 --seeds 5 --solutions fs-burg6+smoother,fs-burg6+rts`
+// (identification from each seed's simulated static log). That model's 1GMP
+// has far too much process noise, its filter drifts 1.4x further than with
+// the true model, and an RTS pass linearized around it keeps that model;
+// the Ceres window re-linearizes and refines beta and sigma.
+//
+// Measured (docs/results.md, "The RTS baseline"): mean outage RMSE 8.80 m
+// against 16.12 m; geometric mean of the per-outage ratio 0.71, the Ceres
+// smoother lower in 20 of 25 outages. Asserted: the geometric mean at most
+// 0.85 (a fifth of the gap to 1 as margin for the seed-to-seed spread) and
+// the mean RMSE at most 0.7x the RTS pass's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "tests/apps/cli_runner.h"
+#include "tests/test_util/files.h"
+
+namespace bridgenav {
+namespace {
+
+using ::bridgenav::testing::ReadText;
+using testing::CliResult;
+using testing::RunCli;
+
+// rmse_h_m per (seed, outage) of one solution in runs.csv
+// (seed,solution,status,error,window,rmse_h_m,...).
+std::map<std::pair<int, int>, double> OutageRmse(const std::string& csv,
+                                                const std::string& solution) {
+  std::map<std::pair<int, int>, double> out;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    std::string cell;
+    while (std::getline(fields, cell, ',')) f.push_back(cell);
+    if (f.size() < 6 || f[1] != solution || f[2] != "ok") continue;
+    if (f[4].empty() || !std::isdigit(static_cast<unsigned char>(f[4][0]))) continue;
+    out[{std::stoi(f[0]), std::stoi(f[4])}] = std::stod(f[5]);
+  }
+  return out;
+}
+
+class CompareRtsTest : public testing::TempDirTest {};
+
+TEST_F(CompareRtsTest, CeresOutageSmootherBeatsTheRtsPassWithThePapersBurgModel) {
+  const CliResult r = RunCli(
+      "compare --scenario freeway-v1 --seeds 5 --solutions fs-burg6+smoother,fs-burg6+rts "
+      "--threads 2 --minloglevel=2 --out " +
+      Path("c"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string runs = ReadText(Path("c/runs.csv"));
+  const auto ceres = OutageRmse(runs, "FS(BURG-ARP6)+smoother");
+  const auto rts = OutageRmse(runs, "FS(BURG-ARP6)+rts");
+  ASSERT_EQ(ceres.size(), 25u) << runs;
+  ASSERT_EQ(rts.size(), 25u);
+  double log_sum = 0.0, sum_c = 0.0, sum_r = 0.0;
+  for (const auto& [key, c] : ceres) {
+    const double b = rts.at(key);
+    log_sum += std::log(c / b);
+    sum_c += c;
+    sum_r += b;
+  }
+  const double g = std::exp(log_sum / 25.0);
+  std::printf("FS(BURG-ARP6): outage smoother %.2f m, rts %.2f m mean; geometric mean %.3f\n",
+              sum_c / 25.0, sum_r / 25.0, g);
+  EXPECT_LE(g, 0.85);
+  EXPECT_LE(sum_c, 0.7 * sum_r);
+}
+
+}  // namespace
+}  // namespace bridgenav
