@@ -7,24 +7,99 @@
 
 namespace bridgenav::filters {
 
-void RtsRecorder::Start(double t, const AugStateMatrix& P) {
-  nodes_.clear();
-  AddNode(t, P, AugState::Zero(), P, false);
+namespace {
+
+using Dyn = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kAugStateDim, kAugStateDim>;
+using DynCols = Eigen::Matrix<double, kAugStateDim, Eigen::Dynamic, 0, kAugStateDim, kAugStateDim>;
+
+// C = P+ Phi^T (P-)^-1 on the states with a positive prior variance (the
+// others' columns stay zero): C^T = (P-)^-1 Phi P+ there. Also returns
+// C P- C^T.
+void RtsGain(const AugStateMatrix& P_post, const AugStateMatrix& Phi,
+             const AugStateMatrix& P_prior, AugStateMatrix* C, AugStateMatrix* CPC) {
+  int active[kAugStateDim];
+  int n = 0;
+  for (int i = 0; i < kAugStateDim; ++i) {
+    if (P_prior(i, i) > 0.0) active[n++] = i;
+  }
+  const AugStateMatrix PhiP = Phi * P_post;
+  Dyn Pm(n, n);
+  Dyn B(n, kAugStateDim);
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) Pm(a, b) = P_prior(active[a], active[b]);
+    B.row(a) = PhiP.row(active[a]);
+  }
+  const DynCols Cn = Eigen::LDLT<Dyn>(Pm).solve(B).transpose();
+  C->setZero();
+  for (int a = 0; a < n; ++a) C->col(active[a]) = Cn.col(a);
+  // C P- C^T = C (Phi P+) restricted = Cn B.
+  *CPC = Cn * B;
+  *CPC = 0.5 * (*CPC + CPC->transpose()).eval();
 }
 
-void RtsRecorder::AddNode(double t, const AugStateMatrix& P_prior, const AugState& dx,
-                          const AugStateMatrix& P_post, bool reset) {
+}  // namespace
+
+void RtsRecorder::Start(double t, const AugStateMatrix& P) {
+  nodes_.clear();
+  folded_.clear();
+  finished_ = false;
+  head_.setIdentity();
+  tail_.setOnes();
+  G_.setIdentity();
+  A_.setZero();
+  g_.setZero();
+  P_last_ = P;
   RtsNode& n = nodes_.emplace_back();
   n.t = t;
-  n.Phi.setZero();
-  n.Phi.topLeftCorner<kGnssErr, kGnssErr>() = head_;
-  n.Phi.bottomRightCorner<kAugStateDim - kGnssErr, kAugStateDim - kGnssErr>().diagonal() = tail_;
-  n.P_prior = P_prior;
+  n.P = P;
+}
+
+void RtsRecorder::Keep(double t, const AugState& dx, const AugStateMatrix& P_post, bool reset) {
+  RtsNode& prev = nodes_.back();
+  if (!reset) {
+    prev.G = G_;
+    prev.g = g_;
+    prev.A = A_;
+  }
+  RtsNode& n = nodes_.emplace_back();
+  n.t = t;
   n.P = P_post;
   n.dx = dx;
   n.reset = reset;
+  G_.setIdentity();
+  A_.setZero();
+  g_.setZero();
+  P_last_ = P_post;
+}
+
+void RtsRecorder::CloseSegment() {
+  // e_last = 0 and Ps_last = P+_last: e_kept = g_, Ps_kept = A_ + G_ P+ G_^T.
+  RtsNode& prev = nodes_.back();
+  prev.G.setZero();
+  prev.g = g_;
+  prev.A = A_ + G_ * P_last_ * G_.transpose();
+}
+
+void RtsRecorder::Arrive(double t, const AugStateMatrix& P_prior, const AugState& dx,
+                         const AugStateMatrix& P_post, bool keep) {
+  AugStateMatrix Phi = AugStateMatrix::Zero();
+  Phi.topLeftCorner<kGnssErr, kGnssErr>() = head_;
+  Phi.bottomRightCorner<kAugStateDim - kGnssErr, kAugStateDim - kGnssErr>().diagonal() = tail_;
   head_.setIdentity();
   tail_.setOnes();
+  AugStateMatrix C, CPC;
+  RtsGain(P_last_, Phi, P_prior, &C, &CPC);
+  // e_last = C e-_new: Ps_last = P+_last - C P- C^T + C Ps_new C^T.
+  A_ += G_ * (P_last_ - CPC) * G_.transpose();
+  G_ = (G_ * C).eval();
+  // e-_new = e_new + dx.
+  g_ += G_ * dx;
+  P_last_ = P_post;
+  if (keep) {
+    Keep(t, dx, P_post, false);
+  } else {
+    folded_.push_back({nodes_.size() - 1, t, dx});
+  }
 }
 
 void RtsRecorder::Transition(const Eigen::Matrix<double, kGnssErr, kGnssErr>& head,
@@ -35,61 +110,45 @@ void RtsRecorder::Transition(const Eigen::Matrix<double, kGnssErr, kGnssErr>& he
   // Strictly more than the interval (plus a covariance step's slack): with
   // GNSS every max_node_interval_s the correction nodes suffice.
   if (!nodes_.empty() && t - nodes_.back().t > 1.05 * max_node_interval_s_) {
-    AddNode(t, P, AugState::Zero(), P, false);
+    Arrive(t, P, AugState::Zero(), P, true);
   }
 }
 
 void RtsRecorder::Correction(double t, const AugStateMatrix& P_prior, const AugState& dx,
                              const AugStateMatrix& P_post) {
-  AddNode(t, P_prior, dx, P_post, false);
+  const bool keep = t - nodes_.back().t >= 0.95 * max_node_interval_s_;
+  Arrive(t, P_prior, dx, P_post, keep);
 }
 
 void RtsRecorder::Reset(double t, const AugStateMatrix& P) {
-  AddNode(t, P, AugState::Zero(), P, true);
+  CloseSegment();
+  head_.setIdentity();
+  tail_.setOnes();
+  Keep(t, AugState::Zero(), P, true);
 }
 
-int SmoothRts(std::vector<RtsNode>* nodes) {
-  std::vector<RtsNode>& v = *nodes;
-  if (v.empty()) return 0;
+void RtsRecorder::Finish() {
+  if (finished_ || nodes_.empty()) return;
+  CloseSegment();
+  finished_ = true;
+}
+
+int SmoothRts(RtsNodes* nodes) {
+  RtsNodes& v = *nodes;
   int restarts = 0;
-  RtsNode& last = v.back();
-  last.e.setZero();
-  last.e_prior = last.reset ? AugState::Zero() : last.dx;
-  using Dyn = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kAugStateDim, kAugStateDim>;
-  using DynCols =
-      Eigen::Matrix<double, kAugStateDim, Eigen::Dynamic, 0, kAugStateDim, kAugStateDim>;
-  int active[kAugStateDim];
-  for (size_t k = v.size() - 1; k-- > 0;) {
+  for (size_t k = v.size(); k-- > 0;) {
     RtsNode& cur = v[k];
-    const RtsNode& next = v[k + 1];
-    if (next.reset) {
-      // The linear chain ends at a re-initialisation: restart (filtered).
-      ++restarts;
-      cur.e.setZero();
+    if (k + 1 < v.size()) {
+      const RtsNode& next = v[k + 1];
+      if (next.reset) ++restarts;
+      cur.e = cur.G * next.e + cur.g;
+      cur.P = cur.A + cur.G * next.P * cur.G.transpose();
     } else {
-      int n = 0;
-      for (int i = 0; i < kAugStateDim; ++i) {
-        if (next.P_prior(i, i) > 0.0) active[n++] = i;
-      }
-      // C = P+ Phi^T (P-)^-1 on the active states: C^T = (P-)^-1 Phi P+.
-      const AugStateMatrix PhiP = next.Phi * cur.P;
-      Dyn Pm(n, n), Ps_minus_Pm(n, n);
-      Dyn B(n, kAugStateDim);
-      Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kAugStateDim, 1> en(n);
-      for (int a = 0; a < n; ++a) {
-        for (int b = 0; b < n; ++b) {
-          Pm(a, b) = next.P_prior(active[a], active[b]);
-          Ps_minus_Pm(a, b) = next.P(active[a], active[b]) - Pm(a, b);
-        }
-        B.row(a) = PhiP.row(active[a]);
-        en(a) = next.e_prior(active[a]);
-      }
-      const DynCols C = Eigen::LDLT<Dyn>(Pm).solve(B).transpose();
-      cur.e = C * en;
-      cur.P += C * Ps_minus_Pm * C.transpose();
-      cur.P = 0.5 * (cur.P + cur.P.transpose()).eval();
+      cur.e = cur.g;
+      cur.P = cur.A;
     }
-    cur.e_prior = cur.reset ? AugState::Zero() : AugState(cur.e + cur.dx);
+    cur.P = 0.5 * (cur.P + cur.P.transpose()).eval();
+    cur.e_prior = cur.e + cur.dx;
   }
   return restarts;
 }
@@ -104,23 +163,35 @@ ErrorState TotalBiasError(const AugState& e) {
 
 }  // namespace
 
-bool SmoothedErrorAt(const std::vector<RtsNode>& nodes, double t, size_t* hint, ErrorState* e,
-                     ErrorStateMatrix* P) {
+bool SmoothedErrorAt(const RtsRecorder& record, double t, size_t* hint, size_t* folded_hint,
+                     ErrorState* e, ErrorStateMatrix* P) {
+  const RtsNodes& nodes = record.nodes();
+  const std::deque<RtsFolded>& folded = record.folded();
   if (nodes.empty() || t < nodes.front().t - 1e-9) return false;
   size_t k = std::min(*hint, nodes.size() - 1);
   if (nodes[k].t > t + 1e-9) k = 0;
-  // The last node at or before t (an output after a correction at t is after it).
+  // The last kept node at or before t.
   while (k + 1 < nodes.size() && nodes[k + 1].t <= t + 1e-9) ++k;
   *hint = k;
-  if (k + 1 == nodes.size() || nodes[k + 1].reset) {
-    *e = TotalBiasError(nodes[k].e);
-    *P = TotalErrorCovariance(nodes[k].P);
-    return true;
+  // The folded corrections of segment k: D(t) up to t, and their total.
+  size_t f = std::min(*folded_hint, folded.size());
+  if (f > 0 && folded[f - 1].node >= k) f = 0;
+  while (f < folded.size() && folded[f].node < k) ++f;
+  *folded_hint = f;
+  AugState D = AugState::Zero(), D_total = AugState::Zero();
+  for (size_t i = f; i < folded.size() && folded[i].node == k; ++i) {
+    D_total += folded[i].dx;
+    if (folded[i].t <= t + 1e-9) D += folded[i].dx;
   }
   const RtsNode& a = nodes[k];
+  if (k + 1 == nodes.size() || nodes[k + 1].reset) {
+    *e = TotalBiasError(AugState(a.e - D));
+    *P = TotalErrorCovariance(a.P);
+    return true;
+  }
   const RtsNode& b = nodes[k + 1];
   const double w = (t - a.t) / (b.t - a.t);
-  *e = TotalBiasError((1.0 - w) * a.e + w * b.e_prior);
+  *e = TotalBiasError(AugState((1.0 - w) * a.e + w * (b.e_prior + D_total) - D));
   *P = TotalErrorCovariance((1.0 - w) * a.P + w * b.P);
   return true;
 }
@@ -138,14 +209,14 @@ StatusOr<RtsNavigationSummary> RunRtsNavigation(
                                                           points.push_back(p);
                                                           return Status::Ok();
                                                         }));
-  std::vector<RtsNode>& nodes = recorder.nodes();
-  summary.nodes = static_cast<int64_t>(nodes.size());
-  summary.restarts = SmoothRts(&nodes);
-  size_t hint = 0;
+  recorder.Finish();
+  summary.nodes = static_cast<int64_t>(recorder.nodes().size());
+  summary.restarts = SmoothRts(&recorder.nodes());
+  size_t hint = 0, folded_hint = 0;
   for (TrajectoryPoint& p : points) {
     ErrorState e;
     ErrorStateMatrix P;
-    if (SmoothedErrorAt(nodes, p.state.t, &hint, &e, &P)) {
+    if (SmoothedErrorAt(recorder, p.state.t, &hint, &folded_hint, &e, &P)) {
       const double t = p.state.t;
       p.state = Plus(p.state, ErrorState(-e));
       p.state.t = t;

@@ -26,6 +26,8 @@ using MatX = Eigen::MatrixXd;
 
 struct Step {
   double t;
+  double gap;  // since the previous step
+  bool kept;   // the recorder keeps a node here (else the correction is folded)
   std::vector<Head> heads;  // covariance steps before the node (applied in order)
   std::vector<Tail> tails;
   std::vector<AugStateMatrix> Qs;
@@ -65,9 +67,12 @@ AugStateMatrix BlockQ(std::mt19937* rng) {
   return Q;
 }
 
-// Node times: a measured step 1 s after the previous node (no periodic node
-// in between), an unmeasured one 2 s after (the recorder's periodic node).
-Problem MakeProblem(unsigned seed, int steps) {
+// Node times (recorder interval 1 s): a measured step 1 s after the
+// previous kept node (kept; no periodic node before it), an unmeasured one
+// 2 s after (the recorder's periodic node) and, with `folded`, measured
+// steps 0.3 s apart between them (folded into the segment: 0.3, 0.6, then
+// kept at 1.0).
+Problem MakeProblem(unsigned seed, int steps, bool folded = false) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
   Problem p;
@@ -78,10 +83,21 @@ Problem MakeProblem(unsigned seed, int steps) {
   }
   p.R = RandomSpd(&rng, 0.2).topLeftCorner<kMeas, kMeas>();
   double t = 0.0;
+  int in_segment = 0;  // folded steps since the last kept node
   for (int k = 0; k < steps; ++k) {
     Step s;
-    s.measured = k % 3 != 1;
-    t += s.measured ? 1.0 : 2.0;
+    if (folded && k % 4 != 3 && in_segment < 2) {
+      s.measured = true;
+      s.gap = 0.3;
+      s.kept = false;
+      ++in_segment;
+    } else {
+      s.measured = k % 3 != 1 || in_segment > 0;
+      s.gap = in_segment > 0 ? 1.0 - 0.3 * in_segment : (s.measured ? 1.0 : 2.0);
+      s.kept = true;
+      in_segment = 0;
+    }
+    t += s.gap;
     s.t = t;
     const int substeps = 1 + k % 2;  // aggregated transitions too
     for (int j = 0; j < substeps; ++j) {
@@ -115,10 +131,8 @@ std::vector<AugState> RunClosedLoop(const Problem& p, RtsRecorder* rec, int rese
       const AugStateMatrix Phi = BlockDiag(s.heads[j], s.tails[j]);
       x = Phi * x;
       PropagateCovariance<kN>(Phi, s.Qs[j], &P);
-      // Earlier covariance steps half a second after the previous node (no
-      // periodic node there).
-      const double t_prev = s.t - (s.measured ? 1.0 : 2.0);
-      const double tj = j + 1 < s.heads.size() ? t_prev + 0.5 : s.t;
+      // Earlier covariance steps half-way (no periodic node there).
+      const double tj = j + 1 < s.heads.size() ? s.t - 0.5 * s.gap : s.t;
       rec->Transition(s.heads[j], s.tails[j], tj, P);
     }
     if (static_cast<int>(k) == reset_at) {
@@ -135,6 +149,7 @@ std::vector<AugState> RunClosedLoop(const Problem& p, RtsRecorder* rec, int rese
     }
     nominal.push_back(x);
   }
+  rec->Finish();
   return nominal;
 }
 
@@ -178,26 +193,40 @@ void SolveBatch(const Problem& p, std::vector<AugState>* x, std::vector<AugState
   }
 }
 
-TEST(RtsSmootherTest, EqualsTheDenseBatchSolutionOfALinearModel) {
-  const Problem p = MakeProblem(7, 9);
+// The kept nodes against the batch solution at their steps; `folded`
+// corrections in between enter through the recorder's composition.
+void ExpectEqualsBatch(const Problem& p) {
   RtsRecorder rec(1.0);
   const std::vector<AugState> nominal = RunClosedLoop(p, &rec);
-  std::vector<RtsNode>& nodes = rec.nodes();
-  // One node per step (periodic ones at the unmeasured steps), plus the start.
-  ASSERT_EQ(nodes.size(), p.steps.size() + 1);
+  RtsNodes& nodes = rec.nodes();
+  // The start, then one node per kept step (periodic ones at the unmeasured
+  // steps); the other corrections folded.
+  std::vector<size_t> at{0};  // nominal/batch index of each node
+  size_t folded = 0;
   for (size_t k = 0; k < p.steps.size(); ++k) {
-    EXPECT_DOUBLE_EQ(nodes[k + 1].t, p.steps[k].t);
-    EXPECT_EQ(nodes[k + 1].dx.isZero(), !p.steps[k].measured) << k;
+    if (p.steps[k].kept) {
+      at.push_back(k + 1);
+    } else {
+      ++folded;
+    }
+  }
+  ASSERT_EQ(nodes.size(), at.size());
+  EXPECT_EQ(rec.folded().size(), folded);
+  for (size_t i = 1; i < nodes.size(); ++i) {
+    const Step& s = p.steps[at[i] - 1];
+    EXPECT_NEAR(nodes[i].t, s.t, 1e-12);
+    EXPECT_EQ(nodes[i].dx.isZero(), !s.measured) << i;
   }
   EXPECT_EQ(SmoothRts(&nodes), 0);
   std::vector<AugState> xb;
   std::vector<AugStateMatrix> Pb;
   SolveBatch(p, &xb, &Pb);
   double max_x = 0.0, max_p = 0.0;
-  for (size_t k = 0; k < nodes.size(); ++k) {
-    const AugState xs = nominal[k] - nodes[k].e;  // truth = x+ - e
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const size_t k = at[i];
+    const AugState xs = nominal[k] - nodes[i].e;  // truth = x+ - e
     max_x = std::max(max_x, (xs - xb[k]).cwiseAbs().maxCoeff() / xb[k].cwiseAbs().maxCoeff());
-    max_p = std::max(max_p, (nodes[k].P - Pb[k]).cwiseAbs().maxCoeff() /
+    max_p = std::max(max_p, (nodes[i].P - Pb[k]).cwiseAbs().maxCoeff() /
                                 Pb[k].cwiseAbs().maxCoeff());
   }
   // Rounding of a 27 x 10 dense solve against the recursion: 1e-8 relative.
@@ -205,6 +234,35 @@ TEST(RtsSmootherTest, EqualsTheDenseBatchSolutionOfALinearModel) {
   EXPECT_LT(max_p, 1e-8);
   // Not the filter's own answer: the pass moved the earlier nodes.
   EXPECT_GT(nodes[1].e.norm(), 1e-3);
+}
+
+TEST(RtsSmootherTest, EqualsTheDenseBatchSolutionOfALinearModel) {
+  ExpectEqualsBatch(MakeProblem(7, 9));
+}
+
+TEST(RtsSmootherTest, FoldedCorrectionsKeepTheKeptNodesExact) {
+  const Problem p = MakeProblem(5, 12, true);
+  int folded = 0;
+  for (const Step& s : p.steps) folded += s.kept ? 0 : 1;
+  ASSERT_GE(folded, 4);
+  ExpectEqualsBatch(p);
+  // Between kept nodes the output takes the folded corrections off: the
+  // smoothed state (nominal - e) does not jump where the nominal does, e
+  // drops by the correction dx at its time (15 states, total biases).
+  RtsRecorder rec(1.0);
+  RunClosedLoop(p, &rec);
+  SmoothRts(&rec.nodes());
+  ASSERT_FALSE(rec.folded().empty());
+  for (const RtsFolded& f : rec.folded()) {
+    size_t hint = 0, folded_hint = 0;
+    ErrorState before, after;
+    ErrorStateMatrix P;
+    ASSERT_TRUE(SmoothedErrorAt(rec, f.t - 1e-7, &hint, &folded_hint, &before, &P));
+    ASSERT_TRUE(SmoothedErrorAt(rec, f.t, &hint, &folded_hint, &after, &P));
+    ErrorState dx15 = f.dx.head<kErrorStateDim>();
+    dx15.segment<6>(kBg) += f.dx.segment<6>(kTurnOnBg);
+    EXPECT_LT((before - after - dx15).norm(), 1e-5 * (1.0 + dx15.norm())) << f.t;
+  }
 }
 
 TEST(RtsSmootherTest, InactiveStatesDropOut) {
@@ -249,16 +307,17 @@ TEST(RtsSmootherTest, ARestartsTheChainAndInterpolatesBetweenNodes) {
   }
   // Half-way between nodes 1 and 2: the mean of e after node 1 and e before
   // node 2, in the 15 states with the total biases.
-  const std::vector<RtsNode>& n = whole.nodes();
-  size_t hint = 0;
+  const RtsNodes& n = whole.nodes();
+  size_t hint = 0, folded_hint = 0;
   ErrorState e;
   ErrorStateMatrix P;
-  ASSERT_TRUE(SmoothedErrorAt(n, 0.5 * (n[1].t + n[2].t), &hint, &e, &P));
+  ASSERT_TRUE(SmoothedErrorAt(whole, 0.5 * (n[1].t + n[2].t), &hint, &folded_hint, &e, &P));
   const AugState mid = 0.5 * (n[1].e + n[2].e_prior);
   EXPECT_NEAR(e(kPos), mid(kPos), 1e-12);
   EXPECT_NEAR(e(kBg), mid(kBg) + mid(kTurnOnBg), 1e-12);
   EXPECT_NEAR(P(kPos, kPos), 0.5 * (n[1].P(kPos, kPos) + n[2].P(kPos, kPos)), 1e-12);
-  EXPECT_FALSE(SmoothedErrorAt(n, -1.0, &hint, &e, &P));
+  hint = folded_hint = 0;
+  EXPECT_FALSE(SmoothedErrorAt(whole, -1.0, &hint, &folded_hint, &e, &P));
 }
 
 }  // namespace
