@@ -4,6 +4,7 @@
 #include <utility>
 
 #include <Eigen/Cholesky>
+#include <glog/logging.h>
 
 namespace bridgenav::filters {
 
@@ -116,11 +117,13 @@ void RtsRecorder::Transition(const Eigen::Matrix<double, kGnssErr, kGnssErr>& he
 
 void RtsRecorder::Correction(double t, const AugStateMatrix& P_prior, const AugState& dx,
                              const AugStateMatrix& P_post) {
+  CHECK(!nodes_.empty()) << "RtsRecorder: Start() before the first correction";
   const bool keep = t - nodes_.back().t >= 0.95 * max_node_interval_s_;
   Arrive(t, P_prior, dx, P_post, keep);
 }
 
 void RtsRecorder::Reset(double t, const AugStateMatrix& P) {
+  CHECK(!nodes_.empty()) << "RtsRecorder: Start() before a reset";
   CloseSegment();
   head_.setIdentity();
   tail_.setOnes();
