@@ -4,7 +4,7 @@
 // simulator's truth at the 10 Hz output. Issue 9's targets: the smoother
 // below the filter in every outage, at most 0.15x as a geometric mean over
 // the outages of seeds 1-5, no outage above 0.4x; the offline refinement no
-// worse than the outage smoother.
+// worse than the outage smoother (both drives).
 //
 // Measured (this test's printout; docs/results.md): downtown geometric mean
 // 0.044x, every outage below the filter, and one outage above 0.4x: seed 4
@@ -103,17 +103,26 @@ void ExpectRtsBaseline(const OutageRatios& r, const char* name, double max_rts_r
   EXPECT_LE(g_vs, 1.10) << name;
 }
 
-TEST(SmootherAccuracyTest, Downtown) {
-  const OutageRatios r = RunScenario(sim::DowntownScenario(), false);
+TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
+  const OutageRatios r = RunScenario(sim::DowntownScenario(), true);
   ASSERT_EQ(r.filter.size(), 25u);
   const double g = GeometricMeanRatio(r.smoother, r.filter);
   std::printf("downtown: geometric mean smoother / filter %.3f\n", g);
   EXPECT_LE(g, 0.15);
   ExpectRtsBaseline(r, "downtown", 0.1);
+  double sum_s = 0.0, sum_full = 0.0;
   for (size_t i = 0; i < r.filter.size(); ++i) {
     EXPECT_LT(r.smoother[i], r.filter[i]) << i;
     EXPECT_LE(r.smoother[i], 0.5 * r.filter[i]) << i;  // issue: 0.4x (header comment)
+    sum_s += r.smoother[i];
+    sum_full += r.full[i];
   }
+  // The offline refinement sees the whole drive after each outage: no worse
+  // than the outage smoother on the mean (measured 21.1 m against 23.9 m in
+  // compare's evaluation).
+  std::printf("downtown: mean outage RMSE outage smoother %.2f m, full %.2f m\n", sum_s / 25,
+              sum_full / 25);
+  EXPECT_LE(sum_full, sum_s);
 }
 
 TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
