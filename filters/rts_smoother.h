@@ -20,13 +20,14 @@
 //   Ps_j = P+_j + C_j (Ps_{j+1} - P-_{j+1}) C_j^T,
 // on the states whose prior variance is positive (the unused augmented rows
 // are zero and drop out). C_j needs only filtered quantities, so the
-// recorder composes it forward: between two KEPT nodes a and b (at most
+// recorder composes it forward: between two KEPT nodes a and b (about
 // max_node_interval_s apart: a node is kept at a correction at least 0.95 of
 // that after the previous one, at a re-initialisation, and, without a
-// correction, after 1.05 of it) the corrections in between are folded into
+// correction, at the first covariance step after 1.05 of it) the
+// corrections in between are folded into
 //   e_a = G e_b + g,   Ps_a = A + G Ps_b G^T
-// (G = prod C_j, g = sum G_j dx_j, A = sum G_j (P+_j - C_j P-_{j+1} C_j^T)
-// G_j^T), so memory holds three 27 x 27 matrices per kept node (about one
+// (with G_j = C_a ... C_{j-1} the product up to correction j: G = G_b,
+// g = sum G_j dx_j, A = sum G_j (P+_j - C_j P-_{j+1} C_j^T) G_j^T), so memory holds three 27 x 27 matrices per kept node (about one
 // a second), whatever the correction rate (10 Hz with the aided NHC). The
 // backward pass is then e_a = G e_b + g over the kept nodes. A
 // re-initialisation breaks the linear chain: the pass restarts there (the
