@@ -246,6 +246,12 @@ ErrorStateMatrix TotalErrorCovariance(const AugStateMatrix& P) {
   return P15;
 }
 
+ErrorState TotalErrorVector(const AugState& e) {
+  ErrorState e15 = e.head<kErrorStateDim>();
+  e15.segment<6>(kBg) += e.segment<6>(kTurnOnBg);
+  return e15;
+}
+
 void InsGnssFilter::UpdateTotalCovariance() { P15_ = TotalErrorCovariance(P_); }
 
 void InsGnssFilter::SetRtsRecorder(RtsRecorder* recorder) {

@@ -97,6 +97,8 @@ using AugState = Eigen::Matrix<double, kAugStateDim, 1>;
 // Covariance of the 15 error states with the total biases (turn-on + 1GMP):
 // T P T^T, T = [I_15 | (0; I_6) on the turn-on rows | 0].
 ErrorStateMatrix TotalErrorCovariance(const AugStateMatrix& P);
+// The same for an error vector: T e.
+ErrorState TotalErrorVector(const AugState& e);
 
 // GNSS POSITION-ERROR STATES. A standalone receiver's position error is
 // time-correlated (multipath, ionosphere, ephemeris: ~1.5 m over ~60 s for

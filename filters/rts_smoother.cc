@@ -1,7 +1,6 @@
 #include "filters/rts_smoother.h"
 
-#include <cmath>
-#include <utility>
+#include <algorithm>
 
 #include <Eigen/Cholesky>
 #include <glog/logging.h>
@@ -40,16 +39,20 @@ void RtsGain(const AugStateMatrix& P_post, const AugStateMatrix& Phi,
 
 }  // namespace
 
+void RtsRecorder::BeginSegment(const AugStateMatrix& P_post) {
+  G_.setIdentity();
+  A_.setZero();
+  g_.setZero();
+  P_last_ = P_post;
+}
+
 void RtsRecorder::Start(double t, const AugStateMatrix& P) {
   nodes_.clear();
   folded_.clear();
   finished_ = false;
   head_.setIdentity();
   tail_.setOnes();
-  G_.setIdentity();
-  A_.setZero();
-  g_.setZero();
-  P_last_ = P;
+  BeginSegment(P);
   RtsNode& n = nodes_.emplace_back();
   n.t = t;
   n.P = P;
@@ -67,10 +70,7 @@ void RtsRecorder::Keep(double t, const AugState& dx, const AugStateMatrix& P_pos
   n.P = P_post;
   n.dx = dx;
   n.reset = reset;
-  G_.setIdentity();
-  A_.setZero();
-  g_.setZero();
-  P_last_ = P_post;
+  BeginSegment(P_post);
 }
 
 void RtsRecorder::CloseSegment() {
@@ -95,10 +95,10 @@ void RtsRecorder::Arrive(double t, const AugStateMatrix& P_prior, const AugState
   G_ = (G_ * C).eval();
   // e-_new = e_new + dx.
   g_ += G_ * dx;
-  P_last_ = P_post;
   if (keep) {
-    Keep(t, dx, P_post, false);
+    Keep(t, dx, P_post, false);  // a new segment from P_post
   } else {
+    P_last_ = P_post;
     folded_.push_back({nodes_.size() - 1, t, dx});
   }
 }
@@ -156,16 +156,6 @@ int SmoothRts(RtsNodes* nodes) {
   return restarts;
 }
 
-namespace {
-
-ErrorState TotalBiasError(const AugState& e) {
-  ErrorState e15 = e.head<kErrorStateDim>();
-  e15.segment<6>(kBg) += e.segment<6>(kTurnOnBg);
-  return e15;
-}
-
-}  // namespace
-
 bool SmoothedErrorAt(const RtsRecorder& record, double t, size_t* hint, size_t* folded_hint,
                      ErrorState* e, ErrorStateMatrix* P) {
   const RtsNodes& nodes = record.nodes();
@@ -188,13 +178,13 @@ bool SmoothedErrorAt(const RtsRecorder& record, double t, size_t* hint, size_t* 
   }
   const RtsNode& a = nodes[k];
   if (k + 1 == nodes.size() || nodes[k + 1].reset) {
-    *e = TotalBiasError(AugState(a.e - D));
+    *e = TotalErrorVector(AugState(a.e - D));
     *P = TotalErrorCovariance(a.P);
     return true;
   }
   const RtsNode& b = nodes[k + 1];
   const double w = (t - a.t) / (b.t - a.t);
-  *e = TotalBiasError(AugState((1.0 - w) * a.e + w * (b.e_prior + D_total) - D));
+  *e = TotalErrorVector(AugState((1.0 - w) * a.e + w * (b.e_prior + D_total) - D));
   *P = TotalErrorCovariance((1.0 - w) * a.P + w * b.P);
   return true;
 }

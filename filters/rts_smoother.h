@@ -109,6 +109,8 @@ class RtsRecorder {
   void Arrive(double t, const AugStateMatrix& P_prior, const AugState& dx,
               const AugStateMatrix& P_post, bool keep);
   void Keep(double t, const AugState& dx, const AugStateMatrix& P_post, bool reset);
+  // An empty segment after a kept node whose P+ is P_post.
+  void BeginSegment(const AugStateMatrix& P_post);
   // Ends the segment of the last kept node with the error after the last
   // correction at 0 (before a reset, at the end).
   void CloseSegment();

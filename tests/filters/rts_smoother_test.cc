@@ -259,8 +259,7 @@ TEST(RtsSmootherTest, FoldedCorrectionsKeepTheKeptNodesExact) {
     ErrorStateMatrix P;
     ASSERT_TRUE(SmoothedErrorAt(rec, f.t - 1e-7, &hint, &folded_hint, &before, &P));
     ASSERT_TRUE(SmoothedErrorAt(rec, f.t, &hint, &folded_hint, &after, &P));
-    ErrorState dx15 = f.dx.head<kErrorStateDim>();
-    dx15.segment<6>(kBg) += f.dx.segment<6>(kTurnOnBg);
+    const ErrorState dx15 = TotalErrorVector(f.dx);
     EXPECT_LT((before - after - dx15).norm(), 1e-5 * (1.0 + dx15.norm())) << f.t;
   }
 }
