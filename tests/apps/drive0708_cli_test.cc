@@ -76,6 +76,15 @@ class Drive0708CliTest : public bridgenav::testing::TempDirTest {
     ParseTable(r.output, &out->rmse, &out->outside);
     ASSERT_EQ(out->rmse.size(), 8u) << r.output;
   }
+  // Issue 9's limits for a smoothed run: every outage below the filter's,
+  // a mean outage RMSE under the 2.5 m target, and 2 m outside the outages.
+  static void ExpectBelowTargetAndTheFilter(const Scored& smoothed, const Scored& filter) {
+    for (size_t k = 0; k < 8; ++k) {
+      EXPECT_LT(smoothed.rmse[k], filter.rmse[k]) << "outage " << k + 1;
+    }
+    EXPECT_LT(smoothed.mean(), 2.5);
+    EXPECT_LT(smoothed.outside, 2.0);
+  }
   const std::string data_ = std::string(BRIDGENAV_SHARED_DATA_DIR) + "/drive_0708";
 };
 
@@ -109,11 +118,7 @@ TEST_F(Drive0708CliTest, OutageSmootherProtocolV1BelowTargetAndTheFilter) {
   ASSERT_NO_FATAL_FAILURE(RunAndScore("smoother", "--backend outage-smoother", &smoother));
   EXPECT_NE(smoother.run_output.find("8 window(s), 8 smoothed, 0 kept"), std::string::npos)
       << smoother.run_output;
-  for (size_t k = 0; k < 8; ++k) {
-    EXPECT_LT(smoother.rmse[k], filter.rmse[k]) << "outage " << k + 1;
-  }
-  EXPECT_LT(smoother.mean(), 2.5);
-  EXPECT_LT(smoother.outside, 2.0);
+  ExpectBelowTargetAndTheFilter(smoother, filter);
 }
 
 // The RTS baseline (--backend rts, filters/rts_smoother.h) on the same
@@ -127,9 +132,7 @@ TEST_F(Drive0708CliTest, RtsBaselineProtocolV1BelowTargetAndTheFilter) {
   ASSERT_NO_FATAL_FAILURE(RunAndScore("rts", "--backend rts", &rts));
   EXPECT_NE(rts.run_output.find("0 restart(s) at filter re-initialisations"), std::string::npos)
       << rts.run_output;
-  for (size_t k = 0; k < 8; ++k) EXPECT_LT(rts.rmse[k], filter.rmse[k]) << "outage " << k + 1;
-  EXPECT_LT(rts.mean(), 2.5);
-  EXPECT_LT(rts.outside, 2.0);
+  ExpectBelowTargetAndTheFilter(rts, filter);
   // The source column: `smoother` on every epoch (none is `filter`).
   std::ifstream csv(Path("rts.csv"));
   std::string line;

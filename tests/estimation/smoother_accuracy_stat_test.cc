@@ -88,65 +88,63 @@ double GeometricMeanRatio(const std::vector<double>& a, const std::vector<double
   return std::exp(s / static_cast<double>(a.size()));
 }
 
-// The RTS baseline (filters/rts_smoother.h) over the same filter: it cuts
-// the filter's outage error too, and the Ceres outage smoother must be at
-// least as good. Measured (compare's 10 Hz evaluation, docs/results.md):
-// RTS / filter 0.04x downtown, 0.13-0.18x freeway; outage smoother / RTS
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+// What every scenario asserts: 25 outages, the smoother at most 0.15x of
+// the filter as a geometric mean, and the RTS baseline
+// (filters/rts_smoother.h) over the same filter: it cuts the filter's
+// outage error too, and the Ceres outage smoother must be at least as
+// good. Measured (compare's 10 Hz evaluation, docs/results.md): RTS /
+// filter 0.04x downtown, 0.13-0.18x freeway; outage smoother / RTS
 // 0.80-1.05x (the RTS sees the whole drive after an outage, the window 30 s
 // of it: 1.10x allows for that).
-void ExpectRtsBaseline(const OutageRatios& r, const char* name, double max_rts_ratio) {
+void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rts_ratio) {
+  ASSERT_EQ(r.filter.size(), 25u) << name;
+  const double g = GeometricMeanRatio(r.smoother, r.filter);
   const double g_rts = GeometricMeanRatio(r.rts, r.filter);
   const double g_vs = GeometricMeanRatio(r.smoother, r.rts);
-  std::printf("%s: geometric mean rts / filter %.3f, outage smoother / rts %.3f\n", name, g_rts,
-              g_vs);
+  std::printf("%s: geometric mean smoother / filter %.3f, rts / filter %.3f, outage smoother / "
+              "rts %.3f\n",
+              name, g, g_rts, g_vs);
+  EXPECT_LE(g, 0.15) << name;
   EXPECT_LE(g_rts, max_rts_ratio) << name;
   EXPECT_LE(g_vs, 1.10) << name;
 }
 
 TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), true);
-  ASSERT_EQ(r.filter.size(), 25u);
-  const double g = GeometricMeanRatio(r.smoother, r.filter);
-  std::printf("downtown: geometric mean smoother / filter %.3f\n", g);
-  EXPECT_LE(g, 0.15);
-  ExpectRtsBaseline(r, "downtown", 0.1);
-  double sum_s = 0.0, sum_full = 0.0;
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown", 0.1));
   for (size_t i = 0; i < r.filter.size(); ++i) {
     EXPECT_LT(r.smoother[i], r.filter[i]) << i;
     EXPECT_LE(r.smoother[i], 0.5 * r.filter[i]) << i;  // issue: 0.4x (header comment)
-    sum_s += r.smoother[i];
-    sum_full += r.full[i];
   }
   // The offline refinement sees the whole drive after each outage: no worse
   // than the outage smoother on the mean (measured 21.1 m against 23.9 m in
   // compare's evaluation).
-  std::printf("downtown: mean outage RMSE outage smoother %.2f m, full %.2f m\n", sum_s / 25,
-              sum_full / 25);
-  EXPECT_LE(sum_full, sum_s);
+  std::printf("downtown: mean outage RMSE outage smoother %.2f m, full %.2f m\n",
+              Mean(r.smoother), Mean(r.full));
+  EXPECT_LE(Mean(r.full), Mean(r.smoother));
 }
 
 TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), true);
-  ASSERT_EQ(r.filter.size(), 25u);
-  const double g = GeometricMeanRatio(r.smoother, r.filter);
-  std::printf("freeway: geometric mean smoother / filter %.3f\n", g);
-  EXPECT_LE(g, 0.15);
-  ExpectRtsBaseline(r, "freeway", 0.3);
-  double sum_s = 0.0, sum_full = 0.0;
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway", 0.3));
   for (size_t i = 0; i < r.filter.size(); ++i) {
     if (r.filter[i] > 10.0) {
       EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
     } else {
       EXPECT_LT(r.smoother[i], 4.5) << i;  // 2x the GNSS floor (header comment)
     }
-    sum_s += r.smoother[i];
-    sum_full += r.full[i];
   }
   // The offline refinement: no worse than the outage smoother on the mean
   // over the 25 outages (5% for the different windows' GNSS weighting).
-  std::printf("freeway: mean outage RMSE outage smoother %.2f m, full %.2f m\n", sum_s / 25,
-              sum_full / 25);
-  EXPECT_LE(sum_full, 1.05 * sum_s);
+  std::printf("freeway: mean outage RMSE outage smoother %.2f m, full %.2f m\n",
+              Mean(r.smoother), Mean(r.full));
+  EXPECT_LE(Mean(r.full), 1.05 * Mean(r.smoother));
 }
 
 // After the KF-GINS-style filter (ekf-rw, random-walk biases, no FIS),
@@ -160,21 +158,13 @@ TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
 // worst 1.21x; seed 2 #1: filter 10.8 m, smoother 6.6 m, RTS 6.0 m).
 TEST(SmootherAccuracyTest, DowntownAfterTheRandomWalkBiasFilter) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kEkfRw);
-  ASSERT_EQ(r.filter.size(), 25u);
-  const double g = GeometricMeanRatio(r.smoother, r.filter);
-  std::printf("downtown ekf-rw: geometric mean smoother / filter %.3f\n", g);
-  EXPECT_LE(g, 0.15);
-  ExpectRtsBaseline(r, "downtown ekf-rw", 0.1);
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown ekf-rw", 0.1));
   for (size_t i = 0; i < r.filter.size(); ++i) EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
 }
 
 TEST(SmootherAccuracyTest, FreewayAfterTheRandomWalkBiasFilter) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kEkfRw);
-  ASSERT_EQ(r.filter.size(), 25u);
-  const double g = GeometricMeanRatio(r.smoother, r.filter);
-  std::printf("freeway ekf-rw: geometric mean smoother / filter %.3f\n", g);
-  EXPECT_LE(g, 0.15);
-  ExpectRtsBaseline(r, "freeway ekf-rw", 0.3);
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway ekf-rw", 0.3));
   for (size_t i = 0; i < r.filter.size(); ++i) {
     EXPECT_LT(r.smoother[i], r.filter[i]) << i;
     if (r.filter[i] > 20.0) {
