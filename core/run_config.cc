@@ -254,6 +254,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("ar_weight", c.smoother.ar_weight);
   v("compute_covariance", c.smoother.compute_covariance);
   v("summary_file", c.smoother.summary_file);
+  v("gnss_error_states", c.smoother.gnss_error_states);
   v.Section("constraints");
   v("enabled", c.constraints.enabled);
   v("nhc_interval_s", c.constraints.nhc_interval_s);

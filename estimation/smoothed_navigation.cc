@@ -55,6 +55,7 @@ FilterEpoch EpochFromFilter(const filters::InsGnssFilter& f) {
   e.turn_on_bg = f.turn_on_gyro_bias();
   e.turn_on_ba = f.turn_on_accel_bias();
   e.P = f.augmented_covariance();
+  e.gnss_error = f.gnss_error_estimate();
   e.history = f.last_increment();
   e.frame = f.vehicle_frame();
   e.frame_known = f.vehicle_frame_known();
@@ -98,6 +99,11 @@ StatusOr<WindowResult> SolveAndReplace(const SmoothedNavigationOptions& o, int i
   std::vector<ImuSample> samples;
   for (const ImuSample& s : imu) {
     if (s.t > first_epoch_t - 1.0 && s.t - s.dt < t_end + 1e-9) samples.push_back(s);
+  }
+  for (const TrajectoryPoint& p : *points) {
+    if (p.state.t + 1e-9 >= first_epoch_t && p.state.t <= t_end + 1e-9) {
+      in.filter_speed.emplace_back(p.state.t, p.state.v_n.norm());
+    }
   }
   StatusOr<WindowResult> res_or = Status::Error("no window");
   if (in.epochs.empty() || samples.empty()) {
@@ -286,6 +292,12 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.lever_arm_b_m = nav.filter.lever_arm_b_m;
   s.gnss_std = nav.filter.gnss_std;
   s.use_velocity = nav.filter.use_velocity;
+  // The window's GNSS error states: the filter's (auto), or on/off on their
+  // own; without the filter's, node 0's g has the 1GMP's stationary prior.
+  s.gnss_error = nav.filter.gnss_error;
+  if (c.smoother.gnss_error_states != GnssErrorStatesMode::kAuto) {
+    s.gnss_error.enabled = c.smoother.gnss_error_states == GnssErrorStatesMode::kOn;
+  }
   s.node_spacing_s = c.smoother.node_spacing_s;
   s.covariance_interval_s = nav.filter.covariance_interval_s;
   s.robust_loss = c.smoother.robust_loss;
@@ -316,6 +328,12 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
     s.zupt_window_s = nav.constraints.zupt_window_s;
     s.zupt_threshold_scale = nav.constraints.zupt_threshold_scale;
     s.zupt_max_speed_mps = nav.constraints.zupt_max_speed_mps;
+  }
+  if (nav.constraints.zaru) {
+    s.zupt_window_s = nav.constraints.zupt_window_s;
+    s.zupt_threshold_scale = nav.constraints.zupt_threshold_scale;
+    s.zupt_max_speed_mps = nav.constraints.zupt_max_speed_mps;
+    s.zaru_std_scale = nav.constraints.zaru_std_scale;
   }
   s.estimate_stochastic = c.smoother.estimate_stochastic;
   s.log_beta_prior_sd = c.smoother.log_beta_prior_sd;

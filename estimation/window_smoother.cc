@@ -18,11 +18,13 @@
 #include "core/time.h"
 #include "estimation/chain_covariance.h"
 #include "factors/gm_bias_factor.h"
+#include "factors/gnss_error_factor.h"
 #include "factors/gnss_factor.h"
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
 #include "factors/nhc_factor.h"
 #include "factors/odometer_factor.h"
+#include "factors/zaru_factor.h"
 #include "factors/zupt_factor.h"
 #include "filters/constraints.h"
 #include "factors/prior_factor.h"
@@ -46,7 +48,8 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 struct Node {
   NodeBlocks b;
-  int epoch = -1;  // index into input.epochs, -1 for a gap node
+  double ge[3] = {0.0, 0.0, 0.0};  // GNSS position-error state g (when enabled)
+  int epoch = -1;                  // index into input.epochs, -1 for a gap node
 };
 
 const AxisNoiseModel& Axis(const ImuNoiseModel& m, int a) {
@@ -125,6 +128,22 @@ bool OdometerSpeedAt(const std::vector<OdometerSample>& odo, double t, double de
   return false;
 }
 
+// The speed that gates the stationary factors at a node: the filter's at
+// the node time (within 1 ms) where the window has it, else the node's
+// initial estimate. Inside an outage the initial values are a free IMU
+// propagation, metres per second off after a minute, while the filter's
+// trajectory carries its constraint updates (ZUPT at stops); the IMU-only
+// detector alone cannot tell a stop from a steady cruise.
+double NodeSpeed(const WindowInput& in, double t, const NavState<double>& initial) {
+  const auto& fs = in.filter_speed;
+  auto it = std::lower_bound(fs.begin(), fs.end(), t - 1e-3,
+                             [](const std::pair<double, double>& p, double x) {
+                               return p.first < x;
+                             });
+  if (it != fs.end() && std::abs(it->first - t) <= 1e-3) return it->second;
+  return initial.v_n.norm();
+}
+
 }  // namespace
 
 Status SmootherOptions::Validate() const {
@@ -137,6 +156,7 @@ Status SmootherOptions::Validate() const {
     return Status::Error("smoother: odo_lever_arm_m must be finite");
   }
   if (!(zupt_std_mps >= 0.0)) return Status::Error("smoother: zupt_std_mps must be >= 0");
+  if (!(zaru_std_scale >= 0.0)) return Status::Error("smoother: zaru_std_scale must be >= 0");
   if (!(covariance_interval_s >= 0.0)) {
     return Status::Error("smoother: covariance_interval_s must be >= 0");
   }
@@ -151,6 +171,7 @@ Status SmootherOptions::Validate() const {
     return Status::Error("smoother: the log-parameter prior deviations must be > 0");
   }
   if (!(ar_weight >= 0.0)) return Status::Error("smoother: ar_weight must be >= 0");
+  if (gnss_error.enabled) BRIDGENAV_RETURN_IF_ERROR(gnss_error.Validate());
   if (!(process_noise_scale > 0.0)) {
     return Status::Error("smoother: process_noise_scale must be > 0");
   }
@@ -169,9 +190,12 @@ Status SmootherOptions::Validate() const {
 }
 
 double GnssChi2(const NavState<double>& x, const Eigen::Vector3d& w_ib_b, const GnssSample& g,
-                const SmootherOptions& o) {
-  const filters::GnssMeasurement m =
+                const SmootherOptions& o, const Eigen::Vector3d& gnss_error_m) {
+  filters::GnssMeasurement m =
       filters::BuildGnssMeasurement(x, w_ib_b, g, o.lever_arm_b_m, o.gnss_std, o.use_velocity);
+  if (o.gnss_error.enabled) {
+    m.z.head<3>() -= o.gnss_error.Scale(m.R.diagonal().head<3>()).cwiseProduct(gnss_error_m);
+  }
   double chi2 = 0.0;
   for (int i = 0; i < m.dim; ++i) chi2 += m.z[i] * m.z[i] / m.R(i, i);
   return chi2;
@@ -301,6 +325,18 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       x = f;
       factors::SetNodeBlocks(x, &nodes[i].b);
     }
+    // GNSS error states: the filter's estimate at epochs, its decay (the
+    // filter's prediction) in gaps.
+    if (o.gnss_error.enabled) {
+      for (int i = 0; i < n_nodes; ++i) {
+        Node& n = nodes[i];
+        for (int k = 0; k < 3; ++k) {
+          n.ge[k] = n.epoch >= 0 ? in.epochs[n.epoch].gnss_error[k]
+                                 : nodes[i - 1].ge[k] * std::exp(-(n.b.t - nodes[i - 1].b.t) /
+                                                                 o.gnss_error.gm_tc_s[k]);
+        }
+      }
+    }
     // Node biases hold the 1GMP parts (the total minus the window's c).
     for (Node& n : nodes) {
       for (int k = 0; k < 3; ++k) {
@@ -390,6 +426,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     problem.AddParameterBlock(n.b.lla, 3, &lla_manifold);
     problem.AddParameterBlock(n.b.v, 3);
     problem.AddParameterBlock(n.b.q, 4, &att_manifold);
+    if (o.gnss_error.enabled) problem.AddParameterBlock(n.ge, 3);
   }
   problem.AddParameterBlock(cg, 3);
   problem.AddParameterBlock(ca, 3);
@@ -398,15 +435,30 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
 
   // Prior on node 0.
   {
-    // The filter's [dr dv psi dg c] block; its GNSS position-error states
-    // (filters/ins_gnss_filter.h, off by default) are not smoother states:
-    // their correlation with the rest is dropped (the marginal of the 21).
-    factors::PriorMatrix P = first.P.topLeftCorner<factors::kPriorDim, factors::kPriorDim>();
-    if (!gm) {
-      P.bottomRightCorner<6, 6>().setIdentity();
-      P.bottomRows<6>().leftCols<15>().setZero();
-      P.rightCols<6>().topRows<15>().setZero();
+    // The filter's [dr dv psi dg c | g_gnss] block (the GNSS position-error
+    // states follow the 21 in the augmented state: kGnssErr).
+    static_assert(filters::kGnssErr == factors::kPriorDim);
+    constexpr int kPriorDimG = factors::kPriorDim;  // the first g row
+    factors::GnssErrorJointCovariance Pj =
+        first.P.topLeftCorner<factors::kPriorDim + 3, factors::kPriorDim + 3>();
+    if (o.gnss_error.enabled && !(Pj(kPriorDimG, kPriorDimG) > 0.0)) {
+      // The filter has no GNSS error states: the 1GMP's stationary prior,
+      // independent of the rest (WindowInput's gnss_error is then 0).
+      Pj.middleRows<3>(kPriorDimG).setZero();
+      Pj.middleCols<3>(kPriorDimG).setZero();
+      for (int k = 0; k < 3; ++k) {
+        Pj(kPriorDimG + k, kPriorDimG + k) =
+            o.gnss_error.gm_sigma_m[k] * o.gnss_error.gm_sigma_m[k];
+      }
     }
+    if (!gm) {
+      Pj.block<6, 6>(15, 15).setIdentity();
+      Pj.middleRows<6>(15).leftCols<15>().setZero();
+      Pj.middleRows<6>(15).rightCols<3>().setZero();
+      Pj.middleCols<6>(15).topRows<15>().setZero();
+      Pj.middleCols<6>(15).bottomRows<3>().setZero();
+    }
+    const factors::PriorMatrix P = Pj.topLeftCorner<factors::kPriorDim, factors::kPriorDim>();
     StatusOr<factors::PriorMatrix> S = factors::PriorSqrtInformation(P);
     if (!S.ok()) return fail(S.status().message());
     NavState<double> xbar = first.state;
@@ -420,6 +472,19 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
         new ceres::AutoDiffCostFunction<factors::NodePriorFactor, factors::kPriorDim, 3, 3, 4, 3,
                                         3, 3, 3>(new factors::NodePriorFactor(xbar, cbar, *S)),
         nullptr, nodes[0].b.lla, nodes[0].b.v, nodes[0].b.q, bg_of(0), ba_of(0), cg, ca);
+    if (o.gnss_error.enabled) {
+      Eigen::Matrix<double, 3, factors::kPriorDim> K;
+      Eigen::Matrix3d Sg;
+      if (Status st = factors::GnssErrorPriorFactor::Conditional(Pj, &K, &Sg); !st.ok()) {
+        return fail(st.message());
+      }
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::GnssErrorPriorFactor, 3, 3, 3, 4, 3, 3, 3, 3,
+                                          3>(
+              new factors::GnssErrorPriorFactor(xbar, cbar, first.gnss_error, K, Sg)),
+          nullptr, nodes[0].b.lla, nodes[0].b.v, nodes[0].b.q, bg_of(0), ba_of(0), cg, ca,
+          nodes[0].ge);
+    }
   }
   if (!gm) {
     problem.SetParameterBlockConstant(cg);
@@ -450,10 +515,19 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
         x, w_ib, g, o.lever_arm_b_m, o.gnss_std, o.use_velocity);
     const Eigen::Vector3d pos_std(std::sqrt(m.R(0, 0)), std::sqrt(m.R(1, 1)),
                                   std::sqrt(m.R(2, 2)));
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<factors::GnssPositionFactor, 3, 3, 4>(
-            new factors::GnssPositionFactor(g.lla, pos_std, o.lever_arm_b_m)),
-        make_loss(), nodes[i].b.lla, nodes[i].b.q);
+    if (o.gnss_error.enabled) {
+      const Eigen::Vector3d s = o.gnss_error.Scale(m.R.diagonal().head<3>());
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::GnssErrorPositionFactor, 3, 3, 4, 3>(
+              new factors::GnssErrorPositionFactor(
+                  g.lla, s, s.cwiseProduct(o.gnss_error.white_sigma_m), o.lever_arm_b_m)),
+          make_loss(), nodes[i].b.lla, nodes[i].b.q, nodes[i].ge);
+    } else {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::GnssPositionFactor, 3, 3, 4>(
+              new factors::GnssPositionFactor(g.lla, pos_std, o.lever_arm_b_m)),
+          make_loss(), nodes[i].b.lla, nodes[i].b.q);
+    }
     if (m.has_velocity) {
       const Eigen::Vector3d vel_std(std::sqrt(m.R(3, 3)), std::sqrt(m.R(4, 4)),
                                     std::sqrt(m.R(5, 5)));
@@ -465,6 +539,16 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     }
     gnss_nodes.push_back(i);
     res.gnss_epochs++;
+  }
+  // The GNSS error states' 1GMP chain over all nodes.
+  if (o.gnss_error.enabled) {
+    for (int i = 0; i + 1 < n_nodes; ++i) {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::GnssErrorGmFactor, 3, 3, 3>(
+              new factors::GnssErrorGmFactor(nodes[i + 1].b.t - nodes[i].b.t,
+                                             o.gnss_error.gm_tc_s, o.gnss_error.gm_sigma_m)),
+          nullptr, nodes[i].ge, nodes[i + 1].ge);
+    }
   }
   // Non-holonomic constraint at every node (the body rate of the segment
   // ending there; node 0: the filter's last increment), in the filter's
@@ -537,11 +621,11 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       ++res.odometer_nodes;
     }
   }
-  // Zero-velocity factors at the nodes found at rest.
-  if (o.zupt_std_mps > 0.0) {
+  // Zero-velocity and zero-rate factors at the nodes found at rest.
+  if (o.zupt_std_mps > 0.0 || o.zaru_std_scale > 0.0) {
     for (int i = 0; i < n_nodes; ++i) {
       const NavState<double> x = node_state(i);
-      if (!(x.v_n.norm() < o.zupt_max_speed_mps)) continue;
+      if (!(NodeSpeed(in, nodes[i].b.t, x) < o.zupt_max_speed_mps)) continue;
       const double t = nodes[i].b.t;
       const ImuSample* end = std::upper_bound(
           in.imu_begin, in.imu_end, t, [](double a, const ImuSample& s) { return a < s.t; });
@@ -552,13 +636,26 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
                                            o.zupt_threshold_scale);
       detector.SetGravity(NormalGravity<double>(x.lla.x(), x.lla.z()));
       const ImuSample* begin = std::max(in.imu_begin, end - detector.window_samples());
+      Eigen::Vector3d rate_sum = Eigen::Vector3d::Zero();
       for (const ImuSample* s = begin; s < end; ++s) {
         detector.Push(s->dvel / s->dt - x.ba, s->dtheta / s->dt - x.bg);
+        rate_sum += s->dtheta / s->dt;
       }
       if (!detector.stationary()) continue;
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::ZuptFactor, 3, 3>(
-                                   new factors::ZuptFactor(o.zupt_std_mps)),
-                               nullptr, nodes[i].b.v);
+      if (o.zupt_std_mps > 0.0) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::ZuptFactor, 3, 3>(
+                                     new factors::ZuptFactor(o.zupt_std_mps)),
+                                 nullptr, nodes[i].b.v);
+      }
+      const int n_samples = static_cast<int>(end - begin);
+      if (o.zaru_std_scale > 0.0 && n_samples == detector.window_samples()) {
+        const double sd = o.zaru_std_scale * detector.rate_sigma() / std::sqrt(n_samples);
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<factors::ZaruFactor, 3, 4, 3, 3>(
+                new factors::ZaruFactor(rate_sum / n_samples, EarthRateEnu<double>(x.lla.x()),
+                                        sd)),
+            nullptr, nodes[i].b.q, bg_of(i), cg);
+      }
       ++res.zupt_nodes;
     }
   }
@@ -623,6 +720,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
         stages.back().push_back(n.b.bg);
         stages.back().push_back(n.b.ba);
       }
+      if (o.gnss_error.enabled) stages.back().push_back(n.ge);
     }
     if (constant_bias) {
       border.push_back(nodes[0].b.bg);
@@ -764,8 +862,9 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     res.sigma_refined[a] = gm ? std::exp(log_sigma[a]) : kNaN;
   }
   for (int i : gnss_nodes) {
-    res.gnss_chi2_smoother += GnssChi2(node_state(i), segments[i - 1].rate_j,
-                                       in.epochs[nodes[i].epoch].fix, o);
+    res.gnss_chi2_smoother +=
+        GnssChi2(node_state(i), segments[i - 1].rate_j, in.epochs[nodes[i].epoch].fix, o,
+                 Eigen::Vector3d(nodes[i].ge[0], nodes[i].ge[1], nodes[i].ge[2]));
   }
   if (!std::isfinite(res.final_cost)) return fail("the solution is not finite");
   if (res.gnss_chi2_smoother > res.gnss_chi2_filter) {
@@ -781,9 +880,11 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     if (cov.ok()) {
       res.covariance_ok = true;
       for (int i = 0; i < n_nodes; ++i) {
-        // Navigation block (the bias rows stay NaN for kConstant).
+        // Navigation block (the bias rows stay NaN for kConstant; the GNSS
+        // error states, after it, are not output).
         const Eigen::MatrixXd& S = cov->diagonal[i];
-        node_cov[i].topLeftCorner(S.rows(), S.cols()) = S;
+        const int nav_dim = constant_bias ? 9 : 15;
+        node_cov[i].topLeftCorner(nav_dim, nav_dim) = S.topLeftCorner(nav_dim, nav_dim);
       }
     } else {
       LOG(WARNING) << "smoother window " << in.index

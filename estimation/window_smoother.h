@@ -48,6 +48,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -111,12 +112,17 @@ struct SmootherOptions {
   // Zero-velocity factor (factors/zupt_factor.h) at every node the
   // stationary detector of filters/constraints.h marks as at rest on the
   // window's IMU samples before it (bias-corrected by the node's initial
-  // estimate; the node's initial speed below zupt_max_speed_mps): its sigma
+  // estimate; the filter's speed there, WindowInput::filter_speed, or the
+  // node's initial one, below zupt_max_speed_mps): its sigma
   // [m/s] (0 = off) and the detector settings.
   double zupt_std_mps = 0.0;
   double zupt_window_s = 0.5;
   double zupt_threshold_scale = 1.0;
   double zupt_max_speed_mps = 1.0;
+  // Zero-angular-rate factor (factors/zaru_factor.h) at the same nodes
+  // (found by the same detector): sigma = zaru_std_scale times the white
+  // noise of the detector window's mean rate, the filter's (0 = off).
+  double zaru_std_scale = 0.0;
   // Odometer factor (factors/odometer_factor.h) at every node with an
   // odometer reading: the samples (not owned; nullptr = off), the sigma when
   // a sample has none, the IMU-to-wheel lever arm (body RFU). The window
@@ -124,6 +130,12 @@ struct SmootherOptions {
   const std::vector<OdometerSample>* odometer = nullptr;
   double odo_std_mps = 0.05;
   Eigen::Vector3d odo_lever_arm_b_m = Eigen::Vector3d::Zero();
+  // GNSS position-error states (factors/gnss_error_factor.h): with
+  // `enabled` (the filter's, filters/ins_gnss_filter.h) every node carries
+  // the 1GMP g of the fix's error, the position factors take the white part
+  // only, and node 0's g has the filter's estimate and joint covariance as
+  // prior.
+  filters::GnssErrorStates gnss_error;
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;
@@ -136,6 +148,7 @@ struct FilterEpoch {
   NavState<double> state;  // total biases
   Eigen::Vector3d turn_on_bg = Eigen::Vector3d::Zero(), turn_on_ba = Eigen::Vector3d::Zero();
   filters::AugStateMatrix P = filters::AugStateMatrix::Zero();  // augmented covariance
+  Eigen::Vector3d gnss_error = Eigen::Vector3d::Zero();  // the filter's g (GnssErrorStates)
   ImuIncrement<double> history;  // the filter's last bias-corrected increment
   // The filter's vehicle frame (mounting and vehicle-state estimates) and
   // whether it is known (an automatic mounting estimate may be pending).
@@ -154,6 +167,9 @@ struct WindowInput {
   // GNSS epochs, in time order.
   std::vector<FilterEpoch> epochs;
   double t_end = 0.0;
+  // The filter's speed |v_n| at its output times over the window, in time
+  // order (may be empty): the speed gate of the stationary factors.
+  std::vector<std::pair<double, double>> filter_speed;
 };
 
 struct WindowResult {
@@ -163,7 +179,7 @@ struct WindowResult {
   int nodes = 0, gnss_epochs = 0, imu_steps = 0;
   int iterations = 0, relinearizations = 0, em_steps = 0;
   int relinearized_segments = 0;  // re-propagations after the first (all solves)
-  int zupt_nodes = 0;             // nodes with a zero-velocity factor
+  int zupt_nodes = 0;             // stationary nodes (zero-velocity and -rate factors)
   int odometer_nodes = 0;         // nodes with an odometer factor
   // The window's refined vehicle block (m_pitch, m_yaw [rad], odometer scale
   // factor k; the filter's values where it does not estimate them).
@@ -196,9 +212,12 @@ std::string WindowSummaryCsvHeader();
 std::string WindowSummaryCsvRow(int index, const WindowResult& r);
 
 // Sum of squared whitened GNSS residuals of state x (total biases) at fix
-// g, with the smoother's R (the filter's, filters/gnss_measurement.h).
+// g, with the smoother's R (the filter's, filters/gnss_measurement.h, the
+// reported std). With the GNSS error states the predicted fix includes s
+// gnss_error_m (the filter's innovation does the same).
 double GnssChi2(const NavState<double>& x, const Eigen::Vector3d& w_ib_b, const GnssSample& g,
-                const SmootherOptions& options);
+                const SmootherOptions& options,
+                const Eigen::Vector3d& gnss_error_m = Eigen::Vector3d::Zero());
 // The same for an innovation z (measured - predicted; 3 or 6 rows) at g.
 double InnovationChi2(const Eigen::VectorXd& z, const GnssSample& g,
                       const SmootherOptions& options);

@@ -22,6 +22,16 @@
 
 namespace bridgenav::factors {
 
+// The predicted antenna's offset from the fix lla_gnss, ENU [m].
+template <typename T>
+Vec3<T> AntennaOffsetFromFix(const Eigen::Vector3d& lla_gnss, const T* lla, const T* q,
+                             const Eigen::Vector3d& lever_arm_b_m) {
+  const Eigen::Quaternion<T> q_nb(q[3], q[0], q[1], q[2]);
+  const Vec3<T> offset = q_nb * lever_arm_b_m.cast<T>();
+  const Vec3<T> lla_a = ApplyCurvilinearOffset<T>(Vec3<T>(lla[0], lla[1], lla[2]), offset);
+  return CurvilinearOffset<T>(lla_gnss.cast<T>(), lla_a);
+}
+
 class GnssPositionFactor {
  public:
   GnssPositionFactor(const Eigen::Vector3d& lla_gnss, const Eigen::Vector3d& std_enu_m,
@@ -30,10 +40,7 @@ class GnssPositionFactor {
 
   template <typename T>
   bool operator()(const T* lla, const T* q, T* residual) const {
-    const Eigen::Quaternion<T> q_nb(q[3], q[0], q[1], q[2]);
-    const Vec3<T> offset = q_nb * lever_.cast<T>();
-    const Vec3<T> lla_a = ApplyCurvilinearOffset<T>(Vec3<T>(lla[0], lla[1], lla[2]), offset);
-    const Vec3<T> d = CurvilinearOffset<T>(lla_.cast<T>(), lla_a);
+    const Vec3<T> d = AntennaOffsetFromFix<T>(lla_, lla, q, lever_);
     for (int k = 0; k < 3; ++k) residual[k] = d[k] * T(inv_std_[k]);
     return true;
   }

@@ -22,6 +22,23 @@ namespace bridgenav::factors {
 constexpr int kPriorDim = 21;
 using PriorMatrix = Eigen::Matrix<double, kPriorDim, kPriorDim>;
 
+// e above, the node's deviation from the prior in the filter's augmented
+// error state (shared with factors/gnss_error_factor.h).
+template <typename T>
+Eigen::Matrix<T, kPriorDim, 1> PriorError(const NavState<double>& xbar,
+                                          const Eigen::Matrix<double, 6, 1>& cbar, const T* lla,
+                                          const T* v, const T* q, const T* bg, const T* ba,
+                                          const T* cg, const T* ca) {
+  const NavState<T> x = NavFromBlocks<T>(lla, v, q, bg, ba);
+  Eigen::Matrix<T, kPriorDim, 1> e;
+  e.template head<15>() = Minus<T>(x, xbar.template Cast<T>());
+  for (int k = 0; k < 3; ++k) {
+    e[15 + k] = cg[k] - T(cbar[k]);
+    e[18 + k] = ca[k] - T(cbar[3 + k]);
+  }
+  return e;
+}
+
 class NodePriorFactor {
  public:
   // xbar: the prior state with the 1GMP parts as biases; cbar: [cg | ca].
@@ -33,15 +50,8 @@ class NodePriorFactor {
   template <typename T>
   bool operator()(const T* lla, const T* v, const T* q, const T* bg, const T* ba, const T* cg,
                   const T* ca, T* residual) const {
-    const NavState<T> x = NavFromBlocks<T>(lla, v, q, bg, ba);
-    Eigen::Matrix<T, kPriorDim, 1> e;
-    e.template head<15>() = Minus<T>(x, xbar_.template Cast<T>());
-    for (int k = 0; k < 3; ++k) {
-      e[15 + k] = cg[k] - T(cbar_[k]);
-      e[18 + k] = ca[k] - T(cbar_[3 + k]);
-    }
     Eigen::Map<Eigen::Matrix<T, kPriorDim, 1>> r(residual);
-    r = S_.template cast<T>() * e;
+    r = S_.template cast<T>() * PriorError<T>(xbar_, cbar_, lla, v, q, bg, ba, cg, ca);
     return true;
   }
 

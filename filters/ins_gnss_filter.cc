@@ -375,9 +375,8 @@ UpdateReport InsGnssFilter::Update(const GnssSample& g, const MeasVector& r_scal
   Eigen::Vector3d s_gnss = Eigen::Vector3d::Zero();
   const GnssErrorStates& ge = options_.gnss_error;
   if (ge.enabled) {
+    s_gnss = ge.Scale(m.R.diagonal().head<3>());
     for (int i = 0; i < 3; ++i) {
-      const double nominal = std::hypot(ge.gm_sigma_m[i], ge.white_sigma_m[i]);
-      s_gnss[i] = std::sqrt(m.R(i, i)) / nominal;
       m.R(i, i) = s_gnss[i] * s_gnss[i] * ge.white_sigma_m[i] * ge.white_sigma_m[i];
       m.z(i) -= s_gnss[i] * gnss_err_[i];
     }

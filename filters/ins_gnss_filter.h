@@ -58,6 +58,7 @@
 #ifndef BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 #define BRIDGENAV_FILTERS_INS_GNSS_FILTER_H_
 
+#include <cmath>
 #include <cstdint>
 
 #include "core/error_state_model.h"
@@ -117,6 +118,15 @@ struct GnssErrorStates {
   Eigen::Vector3d gm_tc_s = Eigen::Vector3d::Constant(60.0);       // ENU
   Eigen::Vector3d white_sigma_m = Eigen::Vector3d(0.7, 0.7, 1.4);  // ENU
   Status Validate() const;
+  // s per axis for a fix whose position R diagonal (reported std squared)
+  // is r_pos.
+  Eigen::Vector3d Scale(const Eigen::Vector3d& r_pos) const {
+    Eigen::Vector3d s;
+    for (int i = 0; i < 3; ++i) {
+      s[i] = std::sqrt(r_pos[i]) / std::hypot(gm_sigma_m[i], white_sigma_m[i]);
+    }
+    return s;
+  }
 };
 
 // VEHICLE STATES (filters/constraints.h, docs/constraints.md). With

@@ -5,6 +5,10 @@ imu:
   format: drive0708
 gnss:
   velocity_std_mps: 0.1
+  # The protocol's GNSS error is white by construction (its README: 2 m / 4 m
+  # white noise added to RTK), so the GNSS position-error states (a 1GMP of
+  # a standalone receiver, on with the constraints by default) do not apply.
+  error_states: false
 sensor:
   # Antenna 5 cm left of the IMU (README: [0, -0.05, 0] m forward, right,
   # down) = (-0.05, 0, 0) right, forward, up.

@@ -61,7 +61,7 @@ RunConfig AllFieldsChanged() {
   c.init = {InitMode::kReference, 2.5, 4.5, "ref.asc"};
   c.smoother = {Backend::kFullSmoother, 12.5, 7.25, 0.2, LinearSolver::kDenseSchur, 7, 0.5, 2,
                 RobustLoss::kCauchy, 2.5, 4.5, 3, 0.375, false, 0.25, 0.75, 0.5, false,
-                "windows.csv"};
+                "windows.csv", GnssErrorStatesMode::kOn};
   c.output = {"out/traj.csv", 10.0, "debug", false};
   return c;
 }

@@ -155,6 +155,44 @@ TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
   EXPECT_LT(ps.pos_std.head<2>().norm(), pf.pos_std.head<2>().norm());
 }
 
+// A stop inside an outage with the land-vehicle constraints (downtown seed
+// 1, outage 3: 120 s from 1100 s, the vehicle at rest at 1138-1193 s). The
+// window's initial values inside the gap are a free IMU propagation, metres
+// per second off by then, so the stationary factors are gated by the
+// filter's speed (which its ZUPT holds at 0): the stop's nodes get the ZUPT
+// and ZARU factors, and the smoother beats the filter over the outage. When
+// the gate used the initial values, the smoother let the stop drift 10 m and
+// came out at 6.2 m against the filter's 1.9 m (commit f613291). With the
+// GNSS position-error states (on with the constraints) every window is
+// smoothed; before they were smoother states, two of this drive's five
+// windows failed the GNSS-fit check against the filter's innovations.
+TEST(OutageSmootherTest, StopInsideAnOutageIsHeldByTheStationaryFactors) {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
+  const sim::Scenario sc = sim::DowntownScenario();
+  sim::SimulationResult r = sim::RunSimulation(sc, imu, gp, 1);
+  Truncate(1300.0, &r);
+  SmoothedNavigationOptions o = DriveOptions(Solution::kFs, Backend::kOutageSmoother,
+                                             sim::TrueNoiseModel(imu), imu, gp, "nhc,zupt,zaru");
+  o.smoother.max_solver_time_s = 600.0;
+  const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.backend = Backend::kFilter;
+  const DriveRun filter = RunDrive(o, r.imu, r.gnss.data.samples);
+  ASSERT_EQ(smoothed.summary.windows, 3);
+  EXPECT_EQ(smoothed.summary.smoothed, 3);
+  const TimeWindow outage = sc.AbsoluteOutages()[2];
+  const WindowErrors es = HorizontalErrors(smoothed.out, r.truth, outage.start, outage.end);
+  const WindowErrors ef = HorizontalErrors(filter.out, r.truth, outage.start, outage.end);
+  std::printf("downtown seed 1, outage 3 (a 55 s stop): RMSE filter %.2f m, smoother %.2f m, "
+              "max %.2f / %.2f m; %d stationary nodes\n",
+              ef.rmse_m, es.rmse_m, ef.max_m, es.max_m, smoothed.windows[2].zupt_nodes);
+  // Measured 1.32 m against 1.86 m (max 1.69 against 6.15 m).
+  EXPECT_LT(es.rmse_m, 0.85 * ef.rmse_m);
+  EXPECT_LT(es.max_m, 2.5);
+  // The stop's 55 nodes and those of the stops in the 30 s margins.
+  EXPECT_GE(smoothed.windows[2].zupt_nodes, 60);
+}
+
 // The per-window summary row has one field per header column, and its last
 // four are the odometer nodes and the refined vehicle block (degrees for
 // the mounting angles).

@@ -40,11 +40,13 @@
 #include "core/earth.h"
 #include "core/error_state_model.h"
 #include "factors/gm_bias_factor.h"
+#include "factors/gnss_error_factor.h"
 #include "factors/gnss_factor.h"
 #include "factors/imu_factor.h"
 #include "factors/nav_blocks.h"
 #include "factors/nhc_factor.h"
 #include "factors/odometer_factor.h"
+#include "factors/zaru_factor.h"
 #include "factors/zupt_factor.h"
 #include "factors/prior_factor.h"
 #include "factors/stochastic_factors.h"
@@ -383,6 +385,44 @@ TEST(ZuptFactorGradientTest, JacobianIsTheInverseSigma) {
   EXPECT_NEAR(r[0], 15.0, 1e-12);  // 0.3 m/s at 0.02 m/s: 15 sigma
 }
 
+TEST(ZaruFactorGradientTest, JacobiansMatch) {
+  std::mt19937 gen{2027};
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> x = RandomState(0.6, &gen);
+    const Eigen::Vector3d w_ie_n = EarthRateEnu<double>(0.6);
+    const Eigen::Vector3d w_mean(2e-3, -1e-3, 4e-4);
+    ceres::AutoDiffCostFunction<ZaruFactor, 3, 4, 3, 3> f(new ZaruFactor(w_mean, w_ie_n, 2e-4));
+    NodeBlocks n;
+    SetNodeBlocks(x, &n);
+    double cg[3] = {5e-4, -3e-4, 1e-4};
+    const AttitudeManifold att;
+    ExpectNavJacobiansMatch(f, {&att, nullptr, nullptr}, {n.q, n.bg, cg});
+  }
+}
+
+TEST(ZaruFactorTest, ZeroAtRestWithTheTrueBias) {
+  // At rest the gyro reads the total bias plus the Earth rate in the body
+  // frame: with that bias the residual is 0; 1e-5 rad/s of bias error is
+  // 1e-5 / sigma.
+  std::mt19937 gen{32};
+  const NavState<double> x = RandomState(0.6, &gen);
+  const Eigen::Vector3d w_ie_n = EarthRateEnu<double>(0.6);
+  NodeBlocks n;
+  SetNodeBlocks(x, &n);
+  double cg[3] = {5e-4, -3e-4, 1e-4};
+  const Eigen::Vector3d total = Eigen::Vector3d(n.bg[0], n.bg[1], n.bg[2]) +
+                                Eigen::Vector3d(cg[0], cg[1], cg[2]);
+  const Eigen::Vector3d w_mean = total + x.q_nb.conjugate() * w_ie_n;
+  const double sd = 2e-4;
+  double r[3];
+  ASSERT_TRUE(ZaruFactor(w_mean, w_ie_n, sd)(n.q, n.bg, cg, r));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r[k], 0.0, 1e-10) << k;
+  n.bg[2] -= 1e-5;
+  ASSERT_TRUE(ZaruFactor(w_mean, w_ie_n, sd)(n.q, n.bg, cg, r));
+  EXPECT_NEAR(r[2], 1e-5 / sd, 1e-9);
+}
+
 // ----------------------------------------------------------------- GNSS
 
 TEST(GnssFactorGradientTest, PositionJacobiansMatchWithLeverArm) {
@@ -468,6 +508,130 @@ TEST(NodePriorFactorGradientTest, JacobiansMatch) {
     const AttitudeManifold att;
     ExpectNavJacobiansMatch(f, {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr},
                          {n.lla, n.v, n.q, n.bg, n.ba, cg, ca});
+  }
+}
+
+// ------------------------------------------------ GNSS error states
+
+TEST(GnssErrorFactorGradientTest, PositionJacobiansMatchWithLeverArm) {
+  std::mt19937 gen{2026};
+  const Eigen::Vector3d lever(0.35, 1.20, 0.95);
+  for (double lat : {0.6, 1.4}) {
+    for (int trial = 0; trial < 3; ++trial) {
+      SCOPED_TRACE(::testing::Message() << "lat " << lat << " trial " << trial);
+      const NavState<double> x = RandomState(lat, &gen);
+      const NavState<double> fix_state = Plus(x, RandomError(NodeErrorSigma(), &gen));
+      const Eigen::Vector3d lla_gnss =
+          ApplyCurvilinearOffset<double>(fix_state.lla, fix_state.q_nb * lever);
+      const Eigen::Vector3d s(1.3, 0.8, 2.0);
+      ceres::AutoDiffCostFunction<GnssErrorPositionFactor, 3, 3, 4, 3> f(
+          new GnssErrorPositionFactor(lla_gnss, s, s.cwiseProduct(Eigen::Vector3d(0.7, 0.7, 1.4)),
+                                      lever));
+      NodeBlocks n;
+      SetNodeBlocks(x, &n);
+      double g[3] = {1.1, -0.4, 2.3};
+      const LlaManifold lla;
+      const AttitudeManifold att;
+      ExpectNavJacobiansMatch(f, {&lla, &att, nullptr}, {n.lla, n.q, g});
+    }
+  }
+}
+
+TEST(GnssErrorFactorTest, PositionResidualIsTheWhitePartOfTheFixError) {
+  // A fix displaced from the antenna by s (g + w): the residual is -w /
+  // white, whatever g is, once the factor is given the same g.
+  std::mt19937 gen{31};
+  const Eigen::Vector3d lever(0.0, 0.5, 1.2);
+  const NavState<double> x = RandomState(0.6, &gen);
+  const Eigen::Vector3d s(1.3, 0.8, 2.0), white(0.7, 0.7, 1.4), g(1.1, -0.4, 2.3),
+      w(0.3, -0.2, 0.5);
+  const Eigen::Vector3d antenna = ApplyCurvilinearOffset<double>(x.lla, x.q_nb * lever);
+  const Eigen::Vector3d lla_gnss =
+      ApplyCurvilinearOffset<double>(antenna, s.cwiseProduct(g + w));
+  const GnssErrorPositionFactor f(lla_gnss, s, s.cwiseProduct(white), lever);
+  NodeBlocks n;
+  SetNodeBlocks(x, &n);
+  double r[3];
+  ASSERT_TRUE(f(n.lla, n.q, g.data(), r));
+  // The curvilinear offset applied at the antenna and measured from the
+  // fix is a first-order map: its round trip over these ~3 m is good to
+  // ~2e-6 m (measured 1.9e-6 whitened). A wrong sign or scale of s g is an
+  // O(1) error.
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r[k], -w[k] / white[k], 1e-5) << k;
+}
+
+TEST(GnssErrorFactorTest, GaussMarkovResidualIsTheExactDiscretisation) {
+  const Eigen::Vector3d tc(60.0, 30.0, 120.0), sigma(1.5, 1.0, 3.0);
+  const double dt = 7.0;
+  const GnssErrorGmFactor f(dt, tc, sigma);
+  const double gi[3] = {1.0, -2.0, 0.5}, gj[3] = {0.4, 0.3, -1.0};
+  double r[3];
+  ASSERT_TRUE(f(gi, gj, r));
+  for (int k = 0; k < 3; ++k) {
+    const double phi = std::exp(-dt / tc[k]);
+    const double q = sigma[k] * sigma[k] * (1.0 - phi * phi);
+    EXPECT_NEAR(r[k], (gj[k] - phi * gi[k]) / std::sqrt(q), 1e-12) << k;
+  }
+}
+
+// The node prior (the marginal of the 21) and the conditional prior on g
+// together are the filter's joint Gaussian on the 24 states: the two costs
+// sum to e24^T P24^-1 e24 / 2 exactly, and the Jacobians match.
+TEST(GnssErrorFactorGradientTest, ConditionalPriorCompletesTheJointGaussian) {
+  std::mt19937 gen{78};
+  std::normal_distribution<double> n01;
+  constexpr int kN = kPriorDim + 3;
+  Eigen::Matrix<double, kN, 1> sigma;
+  sigma << NodeErrorSigma(), Eigen::Vector3d::Constant(2e-3), Eigen::Vector3d::Constant(0.1),
+      Eigen::Vector3d(1.5, 1.5, 3.0);
+  GnssErrorJointCovariance A;
+  for (int r = 0; r < kN; ++r) {
+    for (int c = 0; c < kN; ++c) A(r, c) = n01(gen);
+  }
+  const GnssErrorJointCovariance corr =
+      A * A.transpose() / kN + 0.5 * GnssErrorJointCovariance::Identity();
+  const GnssErrorJointCovariance P = sigma.asDiagonal() * corr * sigma.asDiagonal();
+  auto S = PriorSqrtInformation(P.topLeftCorner<kPriorDim, kPriorDim>());
+  ASSERT_TRUE(S.ok()) << S.status().message();
+  Eigen::Matrix<double, 3, kPriorDim> K;
+  Eigen::Matrix3d Sg;
+  ASSERT_TRUE(GnssErrorPriorFactor::Conditional(P, &K, &Sg).ok());
+  const GnssErrorJointCovariance Pinv = P.inverse();
+
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> xbar = RandomState(0.6, &gen);
+    Eigen::Matrix<double, 6, 1> cbar;
+    cbar << 1e-3, -2e-3, 5e-4, 0.05, -0.1, 0.08;
+    const Eigen::Vector3d gbar(0.8, -1.2, 2.0);
+    const NavState<double> x = Plus(xbar, RandomError(NodeErrorSigma(), &gen));
+    double cg[3], ca[3], g[3];
+    for (int k = 0; k < 3; ++k) {
+      cg[k] = cbar[k] + 1e-3 * n01(gen);
+      ca[k] = cbar[3 + k] + 0.05 * n01(gen);
+      g[k] = gbar[k] + 1.5 * n01(gen);
+    }
+    NodeBlocks n;
+    SetNodeBlocks(x, &n);
+    ceres::AutoDiffCostFunction<NodePriorFactor, kPriorDim, 3, 3, 4, 3, 3, 3, 3> marginal(
+        new NodePriorFactor(xbar, cbar, *S));
+    ceres::AutoDiffCostFunction<GnssErrorPriorFactor, 3, 3, 3, 4, 3, 3, 3, 3, 3> conditional(
+        new GnssErrorPriorFactor(xbar, cbar, gbar, K, Sg));
+    const double* blocks[] = {n.lla, n.v, n.q, n.bg, n.ba, cg, ca, g};
+    Eigen::Matrix<double, kPriorDim, 1> rm;
+    Eigen::Vector3d rc;
+    ASSERT_TRUE(marginal.Evaluate(blocks, rm.data(), nullptr));
+    ASSERT_TRUE(conditional.Evaluate(blocks, rc.data(), nullptr));
+    Eigen::Matrix<double, kN, 1> e;
+    e.head<kPriorDim>() = PriorError<double>(xbar, cbar, n.lla, n.v, n.q, n.bg, n.ba, cg, ca);
+    e.tail<3>() = Eigen::Vector3d(g[0], g[1], g[2]) - gbar;
+    const double joint = e.dot(Pinv * e);
+    EXPECT_NEAR(rm.squaredNorm() + rc.squaredNorm(), joint, 1e-9 * joint);
+    const LlaManifold lla;
+    const AttitudeManifold att;
+    ExpectNavJacobiansMatch(conditional,
+                            {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr, nullptr},
+                            {n.lla, n.v, n.q, n.bg, n.ba, cg, ca, g});
   }
 }
 
