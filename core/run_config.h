@@ -109,8 +109,8 @@
 //     ar_weight: 1             weight of the AR(1) noise-fit residuals (>= 0; 0 = off)
 //     compute_covariance: true std columns from ceres::Covariance (NaN when off)
 //     summary_file: ""         per-window summary CSV; "" = none
-//     gnss_error_states: auto  false | true | auto (= the filter's, gnss.error_states):
-//                              the GNSS position-error 1GMP as window states
+//     gnss_error_states: auto  false | true | auto (on unless gnss.error_states is
+//                              false): the GNSS position-error 1GMP as window states
 //   constraints:               land-vehicle pseudo-measurements (docs/constraints.md)
 //     enabled: none            nhc,zupt,zaru (any subset, comma separated) | none
 //     nhc_interval_s: 1        NHC (and ZUPT) update spacing [s] (> 0)

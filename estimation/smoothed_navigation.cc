@@ -292,12 +292,15 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.lever_arm_b_m = nav.filter.lever_arm_b_m;
   s.gnss_std = nav.filter.gnss_std;
   s.use_velocity = nav.filter.use_velocity;
-  // The window's GNSS error states: the filter's (auto), or on/off on their
-  // own; without the filter's, node 0's g has the 1GMP's stationary prior.
+  // The window's GNSS error states (docs/smoother.md): on unless
+  // gnss.error_states is false (the filter's `auto` is about its reported
+  // std with the constraints; a batch window gains from the model either
+  // way), or as smoother.gnss_error_states says. Without the filter's
+  // states node 0's g has the 1GMP's stationary prior.
   s.gnss_error = nav.filter.gnss_error;
-  if (c.smoother.gnss_error_states != GnssErrorStatesMode::kAuto) {
-    s.gnss_error.enabled = c.smoother.gnss_error_states == GnssErrorStatesMode::kOn;
-  }
+  s.gnss_error.enabled = c.smoother.gnss_error_states == GnssErrorStatesMode::kAuto
+                             ? c.gnss.error_states != GnssErrorStatesMode::kOff
+                             : c.smoother.gnss_error_states == GnssErrorStatesMode::kOn;
   s.node_spacing_s = c.smoother.node_spacing_s;
   s.covariance_interval_s = nav.filter.covariance_interval_s;
   s.robust_loss = c.smoother.robust_loss;

@@ -93,6 +93,7 @@ smoother:
   ar_weight: 1            # weight of the AR(1) noise-fit residuals (0 = off)
   compute_covariance: true  # std columns from ceres::Covariance
   summary_file: ""        # per-window summary CSV; "" = none
+  gnss_error_states: auto # GNSS position-error 1GMP as window states (auto: unless gnss.error_states is false)
 
 constraints:              # land-vehicle constraints (docs/constraints.md)
   enabled: auto           # auto (nhc,zupt,zaru + odo with an odometer) | nhc,zupt,zaru,odo | none

@@ -6,19 +6,21 @@
 // the outages of seeds 1-5, no outage above 0.4x; the offline refinement no
 // worse than the outage smoother (both drives).
 //
-// Measured (this test's printout; docs/results.md): downtown geometric mean
-// 0.044x, every outage below the filter, and one outage above 0.4x: seed 4
-// #2 (110 s), 10.8 m against a filter that happened to end at 24.6 m
-// (0.44x); the issue's 0.4x is therefore asserted as 0.5x there, and the
-// miss is reported in docs/results.md. Freeway geometric
-// mean 0.144x; there the 30 s outages #1 and #5 are the exception: the
-// filter's error over them is 1.3-9 m, near the GNSS error on both sides of
-// the outage (a 1GMP of 1.5 m per axis, 60 s correlation, plus 0.7 m white:
-// 2.2 m horizontal RMS), which the smoother inherits and cannot remove (its
-// RMSE over them is 1.8-4.2 m, like its 2.4 m outside the outages). So on
-// the freeway the 0.4x rule is asserted for outages where the filter's
-// error exceeds 10 m, and for the others the smoother must stay within
-// 2x the GNSS floor (4.5 m).
+// Measured (this test's printout; docs/results.md), with the GNSS
+// position-error states in the windows (the smoother's default, since
+// commit 5c7ff08; docs/smoother.md): downtown geometric mean 0.039x, every
+// outage below the filter, and one outage above 0.4x: seed 4 #2 (110 s),
+// 11.7 m against a filter that happened to end at 24.6 m (0.47x); the
+// issue's 0.4x is therefore asserted as 0.5x there, and the miss is
+// reported in docs/results.md. Freeway geometric mean 0.109x, every outage
+// below the filter; the 30 s outages #1 and #5 are the exception to 0.4x:
+// the filter's error over them is 1.5-9 m, a few times the GNSS error on
+// both sides of the outage (a 1GMP of 1.5 m per axis, 60 s correlation,
+// plus 0.7 m white), and the smoother's RMSE over them is 0.8-2.7 m (three
+// at 0.41-0.52x). So on the freeway the 0.4x rule is asserted for outages
+// where the filter's error exceeds 10 m, and 0.6x for the others. Before
+// the GNSS error states (commit f613291) the freeway's worst was 1.38x
+// (seed 3 #1, the smoother at 2 m against a lucky filter at 1.5 m).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -98,10 +100,10 @@ double Mean(const std::vector<double>& v) {
 // the filter as a geometric mean, and the RTS baseline
 // (filters/rts_smoother.h) over the same filter: it cuts the filter's
 // outage error too, and the Ceres outage smoother must be at least as
-// good. Measured (compare's 10 Hz evaluation, docs/results.md): RTS /
-// filter 0.04x downtown, 0.13-0.18x freeway; outage smoother / RTS
-// 0.80-1.05x (the RTS sees the whole drive after an outage, the window 30 s
-// of it: 1.10x allows for that).
+// good. Measured (this printout): RTS / filter 0.04x downtown, 0.13-0.18x
+// freeway; outage smoother / RTS 0.61-0.94x with the GNSS error states in
+// the windows (0.80-1.05x without them, commit f613291: the RTS sees the
+// whole drive after an outage, the window 30 s of it), asserted at most 1.
 void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rts_ratio) {
   ASSERT_EQ(r.filter.size(), 25u) << name;
   const double g = GeometricMeanRatio(r.smoother, r.filter);
@@ -112,7 +114,7 @@ void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rt
               name, g, g_rts, g_vs);
   EXPECT_LE(g, 0.15) << name;
   EXPECT_LE(g_rts, max_rts_ratio) << name;
-  EXPECT_LE(g_vs, 1.10) << name;
+  EXPECT_LE(g_vs, 1.0) << name;
 }
 
 TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
@@ -123,8 +125,7 @@ TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
     EXPECT_LE(r.smoother[i], 0.5 * r.filter[i]) << i;  // issue: 0.4x (header comment)
   }
   // The offline refinement sees the whole drive after each outage: no worse
-  // than the outage smoother on the mean (measured 21.1 m against 23.9 m in
-  // compare's evaluation).
+  // than the outage smoother on the mean (measured 19.9 m against 23.0 m).
   std::printf("downtown: mean outage RMSE outage smoother %.2f m, full %.2f m\n",
               Mean(r.smoother), Mean(r.full));
   EXPECT_LE(Mean(r.full), Mean(r.smoother));
@@ -134,11 +135,9 @@ TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), true);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway", 0.3));
   for (size_t i = 0; i < r.filter.size(); ++i) {
-    if (r.filter[i] > 10.0) {
-      EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
-    } else {
-      EXPECT_LT(r.smoother[i], 4.5) << i;  // 2x the GNSS floor (header comment)
-    }
+    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
+    // Measured worst 0.10x above 10 m, 0.52x below (header comment).
+    EXPECT_LE(r.smoother[i], (r.filter[i] > 10.0 ? 0.4 : 0.6) * r.filter[i]) << i;
   }
   // The offline refinement: no worse than the outage smoother on the mean
   // over the 25 outages (5% for the different windows' GNSS weighting).
@@ -149,13 +148,11 @@ TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
 
 // After the KF-GINS-style filter (ekf-rw, random-walk biases, no FIS),
 // whose priors the FIS does not rescale: the issue's targets hold in full
-// on downtown (measured: every outage below the filter, geometric mean
-// 0.038x, worst 0.12x), and on the freeway every outage is below the filter
-// (geometric mean 0.13x). There the 0.4x rule is asserted where the filter's
-// error exceeds 20 m (about 10x the 2.2 m GNSS floor; measured worst 0.17x);
-// on the short outages below that, which the GNSS floor limits, the
-// smoother stays within 1.3x of the RTS pass over the same data (measured
-// worst 1.21x; seed 2 #1: filter 10.8 m, smoother 6.6 m, RTS 6.0 m).
+// on both drives: every outage below the filter and at most 0.4x of it
+// (measured worst 0.11x downtown, 0.36x on the freeway's 30 s outages,
+// seed 5 #5: filter 5.7 m, smoother 2.1 m; geometric means 0.034x and
+// 0.092x). Before the GNSS error states in the windows (commit f613291) the
+// freeway's 30 s outages reached 0.65x.
 TEST(SmootherAccuracyTest, DowntownAfterTheRandomWalkBiasFilter) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kEkfRw);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown ekf-rw", 0.1));
@@ -165,14 +162,7 @@ TEST(SmootherAccuracyTest, DowntownAfterTheRandomWalkBiasFilter) {
 TEST(SmootherAccuracyTest, FreewayAfterTheRandomWalkBiasFilter) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kEkfRw);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway ekf-rw", 0.3));
-  for (size_t i = 0; i < r.filter.size(); ++i) {
-    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    if (r.filter[i] > 20.0) {
-      EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
-    } else {
-      EXPECT_LE(r.smoother[i], 1.3 * r.rts[i]) << i;
-    }
-  }
+  for (size_t i = 0; i < r.filter.size(); ++i) EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
 }
 
 }  // namespace
