@@ -5,10 +5,6 @@ imu:
   format: drive0708
 gnss:
   velocity_std_mps: 0.1
-  # The protocol's GNSS error is white by construction (its README: 2 m / 4 m
-  # white noise added to RTK), so the GNSS position-error states (a 1GMP of
-  # a standalone receiver, on with the constraints by default) do not apply.
-  error_states: false
 sensor:
   # Antenna 5 cm left of the IMU (README: [0, -0.05, 0] m forward, right,
   # down) = (-0.05, 0, 0) right, forward, up.
@@ -30,3 +26,10 @@ constraints:
   # filter alone; `--constraints nhc,zupt,zaru` adds the land-vehicle set
   # (docs/constraints.md), which is `run`'s default elsewhere.
   enabled: none
+smoother:
+  # The protocol's GNSS error is white by construction (its README: 2 m / 4 m
+  # white noise added to RTK), so the windows do not model it as the 1GMP of
+  # a standalone receiver (docs/smoother.md). The filter keeps its GNSS error
+  # states when the constraints turn them on: there they keep its reported
+  # std honest (position NEES 1.0 against 6.0, docs/constraints.md).
+  gnss_error_states: false

@@ -5,14 +5,19 @@
 //  - the constrained filter (nhc,zupt,zaru) cuts the mean outage RMSE over
 //    the 25 outages by at least 3x against the same filter without;
 //  - the constrained outage smoother is at least as good as the
-//    unconstrained one outage by outage, as the mean over the five seeds
-//    (single outages at the GNSS floor go either way by a few decimetres).
-// Measured (this printout; `bridgenav compare --scenario S --seeds 5
+//    unconstrained one outage by outage, as the mean over the five seeds,
+//  - and below the constrained filter outage by outage (the same means).
+// Measured (compare's evaluation, `bridgenav compare --scenario S --seeds 5
 // --solutions fs-true,fs-true+nhc+zupt+zaru,fs-true+smoother,
-// fs-true+nhc+zupt+zaru+smoother` gives the same comparison against the
-// reference): freeway 160.8 -> 43.3 m (3.71x), smoother 7.14 -> 5.10 m;
-// downtown 878.6 -> 43.2 m (20.4x), smoother 23.8 -> 6.8 m (with the NHC and
-// ZUPT smoother factors); every outage's mean lower for the smoother on both.
+// fs-true+nhc+zupt+zaru+smoother`; docs/constraints.md): freeway-v1 filter
+// 160.8 -> 38.5 m (4.2x), smoother 6.37 -> 2.77 m, every outage's
+// constrained smoother at most 0.5x of the constrained filter; downtown
+// filter 879.7 -> 11.0 m (80x), smoother 23.0 -> 1.60 m (the constrained
+// filter's outage 3 at 1.91 m, the smoother at 1.25 m). Before the GNSS
+// position-error states were window states and the stationary factors
+// were gated by the filter's speed (commit f613291) the constrained
+// smoother was 4.02 m and 6.03 m, and above the constrained filter on
+// downtown outage 3 (3.63 m against 1.91 m).
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -72,6 +77,7 @@ void Check(const sim::Scenario& sc) {
                 sc.name.c_str(), i + 1, p.filter[i], p.filter_c[i], p.smoother[i],
                 p.smoother_c[i]);
     EXPECT_LE(p.smoother_c[i], p.smoother[i]) << sc.name << " outage " << i + 1;
+    EXPECT_LT(p.smoother_c[i], p.filter_c[i]) << sc.name << " outage " << i + 1;
   }
   const double ratio = Mean(p.filter) / Mean(p.filter_c);
   std::printf("%s: mean outage RMSE filter %.2f -> %.2f m (%.2fx), smoother %.2f -> %.2f m\n",
