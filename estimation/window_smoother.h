@@ -13,7 +13,10 @@
 //
 // FACTORS (factors/): the prior on node 0; an IMU factor per consecutive
 // pair; GNSS position (and velocity) factors at every epoch after node 0
-// with the robust loss; per bias model
+// with the robust loss; with gnss_error, a GNSS position-error 1GMP g per
+// node (factors/gnss_error_factor.h: the position factors take the white
+// part, a GM chain, a conditional prior on node 0's g); NHC, odometer,
+// ZUPT and ZARU factors with the constraints; per bias model
 //   kGaussMarkov: node biases are the 1GMP parts g, the window has turn-on
 //     constants c (in the prior); per axis the GmBiasFactor chain; the EM
 //     step's problem has per axis ExpectedGmFactor, GmLogDetFactor, the
