@@ -326,18 +326,14 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
     s.odo_std_mps = nav.constraints.odo_std_mps;
     s.odo_lever_arm_b_m = nav.constraints.odo_lever_arm_b_m;
   }
-  if (nav.constraints.zupt) {
-    s.zupt_std_mps = nav.constraints.zupt_std_mps;
+  // ZUPT and ZARU share the stationary detector and its speed gate.
+  if (nav.constraints.zupt || nav.constraints.zaru) {
     s.zupt_window_s = nav.constraints.zupt_window_s;
     s.zupt_threshold_scale = nav.constraints.zupt_threshold_scale;
     s.zupt_max_speed_mps = nav.constraints.zupt_max_speed_mps;
   }
-  if (nav.constraints.zaru) {
-    s.zupt_window_s = nav.constraints.zupt_window_s;
-    s.zupt_threshold_scale = nav.constraints.zupt_threshold_scale;
-    s.zupt_max_speed_mps = nav.constraints.zupt_max_speed_mps;
-    s.zaru_std_scale = nav.constraints.zaru_std_scale;
-  }
+  if (nav.constraints.zupt) s.zupt_std_mps = nav.constraints.zupt_std_mps;
+  if (nav.constraints.zaru) s.zaru_std_scale = nav.constraints.zaru_std_scale;
   s.estimate_stochastic = c.smoother.estimate_stochastic;
   s.log_beta_prior_sd = c.smoother.log_beta_prior_sd;
   s.log_sigma_prior_sd = c.smoother.log_sigma_prior_sd;

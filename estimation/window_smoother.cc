@@ -475,7 +475,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     if (o.gnss_error.enabled) {
       Eigen::Matrix<double, 3, factors::kPriorDim> K;
       Eigen::Matrix3d Sg;
-      if (Status st = factors::GnssErrorPriorFactor::Conditional(Pj, &K, &Sg); !st.ok()) {
+      if (Status st = factors::GnssErrorPriorFactor::Conditional(Pj, *S, &K, &Sg); !st.ok()) {
         return fail(st.message());
       }
       problem.AddResidualBlock(
@@ -513,8 +513,6 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     const Eigen::Vector3d w_ib = segments[i - 1].rate_j;
     const filters::GnssMeasurement m = filters::BuildGnssMeasurement(
         x, w_ib, g, o.lever_arm_b_m, o.gnss_std, o.use_velocity);
-    const Eigen::Vector3d pos_std(std::sqrt(m.R(0, 0)), std::sqrt(m.R(1, 1)),
-                                  std::sqrt(m.R(2, 2)));
     if (o.gnss_error.enabled) {
       const Eigen::Vector3d s = o.gnss_error.Scale(m.R.diagonal().head<3>());
       problem.AddResidualBlock(
@@ -523,6 +521,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
                   g.lla, s, s.cwiseProduct(o.gnss_error.white_sigma_m), o.lever_arm_b_m)),
           make_loss(), nodes[i].b.lla, nodes[i].b.q, nodes[i].ge);
     } else {
+      const Eigen::Vector3d pos_std = m.R.diagonal().head<3>().cwiseSqrt();
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<factors::GnssPositionFactor, 3, 3, 4>(
               new factors::GnssPositionFactor(g.lla, pos_std, o.lever_arm_b_m)),

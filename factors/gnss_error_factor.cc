@@ -5,17 +5,12 @@
 namespace bridgenav::factors {
 
 Status GnssErrorPriorFactor::Conditional(const GnssErrorJointCovariance& P,
+                                         const PriorMatrix& S21,
                                          Eigen::Matrix<double, 3, kPriorDim>* K,
                                          Eigen::Matrix3d* sqrt_info) {
   const GnssErrorJointCovariance Ps = 0.5 * (P + P.transpose());
-  const PriorMatrix P21 = Ps.topLeftCorner<kPriorDim, kPriorDim>();
   const Eigen::Matrix<double, 3, kPriorDim> Pg = Ps.bottomLeftCorner<3, kPriorDim>();
-  Eigen::LLT<PriorMatrix> llt(P21);
-  if (llt.info() != Eigen::Success) {
-    return Status::Error("the prior covariance of the window's first node is not positive "
-                         "definite");
-  }
-  *K = llt.solve(Pg.transpose()).transpose();
+  *K = (Pg * S21.transpose()) * S21;
   const Eigen::Matrix3d Pc = Ps.bottomRightCorner<3, 3>() - *K * Pg.transpose();
   Eigen::LLT<Eigen::Matrix3d> lc(0.5 * (Pc + Pc.transpose()));
   if (lc.info() != Eigen::Success) {

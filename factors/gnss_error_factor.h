@@ -96,9 +96,10 @@ class GnssErrorPriorFactor {
     return true;
   }
 
-  // K and Lc^-1 from the joint covariance of [e21 | g] (symmetrised); an
-  // error when it is not positive definite.
-  static Status Conditional(const GnssErrorJointCovariance& P,
+  // K and Lc^-1 from the joint covariance of [e21 | g] (symmetrised) and
+  // the node prior's S21 = PriorSqrtInformation(P21) (so P21^-1 = S21^T
+  // S21); an error when Pc is not positive definite.
+  static Status Conditional(const GnssErrorJointCovariance& P, const PriorMatrix& S21,
                             Eigen::Matrix<double, 3, kPriorDim>* K, Eigen::Matrix3d* sqrt_info);
 
  private:

@@ -425,6 +425,14 @@ TEST(ZaruFactorTest, ZeroAtRestWithTheTrueBias) {
 
 // ----------------------------------------------------------------- GNSS
 
+// A GNSS fix for the position factors: the antenna of a state a few metres
+// from x.
+Eigen::Vector3d FixNear(const NavState<double>& x, const Eigen::Vector3d& lever,
+                        std::mt19937* gen) {
+  const NavState<double> fix_state = Plus(x, RandomError(NodeErrorSigma(), gen));
+  return ApplyCurvilinearOffset<double>(fix_state.lla, fix_state.q_nb * lever);
+}
+
 TEST(GnssFactorGradientTest, PositionJacobiansMatchWithLeverArm) {
   std::mt19937 gen{2024};
   const Eigen::Vector3d lever(0.35, 1.20, 0.95);  // right, forward, up [m]
@@ -432,10 +440,7 @@ TEST(GnssFactorGradientTest, PositionJacobiansMatchWithLeverArm) {
     for (int trial = 0; trial < 3; ++trial) {
       SCOPED_TRACE(::testing::Message() << "lat " << lat << " trial " << trial);
       const NavState<double> x = RandomState(lat, &gen);
-      // The fix: the antenna of a state a few metres away.
-      const NavState<double> fix_state = Plus(x, RandomError(NodeErrorSigma(), &gen));
-      const Eigen::Vector3d lla_gnss =
-          ApplyCurvilinearOffset<double>(fix_state.lla, fix_state.q_nb * lever);
+      const Eigen::Vector3d lla_gnss = FixNear(x, lever, &gen);
       ceres::AutoDiffCostFunction<GnssPositionFactor, 3, 3, 4> f(
           new GnssPositionFactor(lla_gnss, Eigen::Vector3d(1.5, 1.5, 3.0), lever));
       NodeBlocks n;
@@ -520,9 +525,7 @@ TEST(GnssErrorFactorGradientTest, PositionJacobiansMatchWithLeverArm) {
     for (int trial = 0; trial < 3; ++trial) {
       SCOPED_TRACE(::testing::Message() << "lat " << lat << " trial " << trial);
       const NavState<double> x = RandomState(lat, &gen);
-      const NavState<double> fix_state = Plus(x, RandomError(NodeErrorSigma(), &gen));
-      const Eigen::Vector3d lla_gnss =
-          ApplyCurvilinearOffset<double>(fix_state.lla, fix_state.q_nb * lever);
+      const Eigen::Vector3d lla_gnss = FixNear(x, lever, &gen);
       const Eigen::Vector3d s(1.3, 0.8, 2.0);
       ceres::AutoDiffCostFunction<GnssErrorPositionFactor, 3, 3, 4, 3> f(
           new GnssErrorPositionFactor(lla_gnss, s, s.cwiseProduct(Eigen::Vector3d(0.7, 0.7, 1.4)),
@@ -595,7 +598,7 @@ TEST(GnssErrorFactorGradientTest, ConditionalPriorCompletesTheJointGaussian) {
   ASSERT_TRUE(S.ok()) << S.status().message();
   Eigen::Matrix<double, 3, kPriorDim> K;
   Eigen::Matrix3d Sg;
-  ASSERT_TRUE(GnssErrorPriorFactor::Conditional(P, &K, &Sg).ok());
+  ASSERT_TRUE(GnssErrorPriorFactor::Conditional(P, *S, &K, &Sg).ok());
   const GnssErrorJointCovariance Pinv = P.inverse();
 
   for (int trial = 0; trial < 3; ++trial) {
