@@ -16,7 +16,7 @@
 // below the filter; the 30 s outages #1 and #5 are the exception to 0.4x:
 // the filter's error over them is 1.5-9 m, a few times the GNSS error on
 // both sides of the outage (a 1GMP of 1.5 m per axis, 60 s correlation,
-// plus 0.7 m white), and the smoother's RMSE over them is 0.8-2.7 m (three
+// plus 0.7 m white), and the smoother's RMSE over them is 0.7-3.6 m (three
 // at 0.41-0.52x). So on the freeway the 0.4x rule is asserted for outages
 // where the filter's error exceeds 10 m, and 0.6x for the others. Before
 // the GNSS error states (commit f613291) the freeway's worst was 1.38x
