@@ -23,7 +23,13 @@
 //               correlation time (the conditional mean of a 1GMP). What no
 //               causal filter can beat on average;
 //   white-only  the true state, the IMU corrected by the true bias history:
-//               the drift of the white noise (and quantisation) alone.
+//               the drift of the white noise (and quantisation) alone;
+//   oracle-acf  as `oracle`, but knowing only the coloured total at the start,
+//               not its split: the total predicted by its normalised
+//               two-exponential ACF (s1^2 e^{-t/T1} + s2^2 e^{-t/T2}) /
+//               (s1^2 + s2^2). What a filter with both components as states
+//               could reach if the GNSS before the outage told it the total
+//               exactly and nothing about the split.
 // Printed: the horizontal RMSE over the outage [m] of the solution itself and
 // of each start, and the errors at the start (horizontal velocity [m/s],
 // tilt and heading [deg], horizontal and vertical gyro bias [deg/h],
@@ -94,7 +100,8 @@ StatusOr<double> FreeInertialRmse(const NavState<double>& x0, double t_end,
                                   const std::vector<ImuSample>& imu,
                                   const sim::SimulatedTruth& truth,
                                   const sim::ImuErrorComponents* bias_history,
-                                  const sim::ImuErrorProfile* predict = nullptr, size_t k0 = 0) {
+                                  const sim::ImuErrorProfile* predict = nullptr, size_t k0 = 0,
+                                  bool total_only = false) {
   std::vector<ImuSample> seg;
   for (size_t k = 0; k < imu.size(); ++k) {
     if (imu[k].t <= x0.t + 1e-9) continue;
@@ -106,6 +113,23 @@ StatusOr<double> FreeInertialRmse(const NavState<double>& x0, double t_end,
       auto decay = [dt](const Eigen::Vector3d& tc) {
         return Eigen::Vector3d((-dt / tc.array()).exp());
       };
+      // The coloured total's conditional mean given only its value at k0:
+      // the normalised two-exponential ACF, rho = (s1^2 e1 + s2^2 e2) / (s1^2 + s2^2).
+      auto rho = [&decay](const sim::TriadErrorParams& p) {
+        const Eigen::Array3d v1 = p.gm_sigma.array().square(), v2 = p.gm2_sigma.array().square();
+        return Eigen::Vector3d((v1 * decay(p.gm_tc_s).array() + v2 * decay(p.gm2_tc_s).array()) /
+                               (v1 + v2));
+      };
+      if (total_only) {
+        const Eigen::Vector3d bg =
+            c.gyro_turn_on + (c.gyro_gm[k0] + c.gyro_gm2[k0]).cwiseProduct(rho(predict->gyro));
+        const Eigen::Vector3d ba = c.accel_turn_on + (c.accel_gm[k0] + c.accel_gm2[k0])
+                                                         .cwiseProduct(rho(predict->accel));
+        s.dtheta -= bg * s.dt;
+        s.dvel -= ba * s.dt;
+        seg.push_back(s);
+        continue;
+      }
       const Eigen::Vector3d bg =
           c.gyro_turn_on + c.gyro_gm[k0].cwiseProduct(decay(predict->gyro.gm_tc_s)) +
           c.gyro_gm2[k0].cwiseProduct(decay(predict->gyro.gm2_tc_s));
@@ -160,8 +184,8 @@ Status Run(const Args& a) {
   config = compare::SimulationRunConfig(config, setup);
   const std::vector<TimeWindow> outages = scenario.AbsoluteOutages();
   const char* kRows[] = {"solution", "filter",  "true-nav",  "true-bias",
-                         "oracle-hold", "oracle", "white-only"};
-  constexpr int kNumRows = 7;
+                         "oracle-hold", "oracle", "white-only", "oracle-acf"};
+  constexpr int kNumRows = 8;
   std::vector<std::vector<double>> sums(kNumRows, std::vector<double>(outages.size(), 0.0));
   int seeds = 0;
   for (int seed = a.seed_first; seed <= a.seed_last; ++seed) {
@@ -188,8 +212,9 @@ Status Run(const Args& a) {
                                })
             .status());
     std::printf("seed %d\n", seed);
-    std::printf("%-3s %8s %8s %8s %9s %11s %8s %10s | %6s %6s %6s %7s %7s %6s\n", "#",
-                kRows[0], kRows[1], kRows[2], kRows[3], kRows[4], kRows[5], kRows[6], "dv_h",
+    std::printf("%-3s %8s %8s %8s %9s %11s %8s %10s %10s | %6s %6s %6s %7s %7s %6s\n", "#",
+                kRows[0], kRows[1], kRows[2], kRows[3], kRows[4], kRows[5], kRows[6], kRows[7],
+                "dv_h",
                 "tilt", "head", "dbg_h", "dbg_u", "dba_h");
     for (size_t i = 0; i < outages.size(); ++i) {
       const TimeWindow& w = outages[i];
@@ -251,14 +276,17 @@ Status Run(const Args& a) {
                                                            &r.imu_errors, &setup.imu_profile, k));
       BRIDGENAV_ASSIGN_OR_RETURN(rmse[6],
                                  FreeInertialRmse(bare, w.end, r.imu, r.truth, &r.imu_errors));
+      BRIDGENAV_ASSIGN_OR_RETURN(rmse[7], FreeInertialRmse(bare, w.end, r.imu, r.truth,
+                                                           &r.imu_errors, &setup.imu_profile, k,
+                                                           /*total_only=*/true));
       for (int j = 0; j < kNumRows; ++j) sums[j][i] += rmse[j];
       const Eigen::Vector3d att = AttitudeError(xf, xt) * kRadToDeg;
       const Eigen::Vector3d dbg_n = xf.q_nb * (xf.bg - bg) * kRadToDeg * 3600.0;
       const Eigen::Vector3d dba_n = xf.q_nb * (xf.ba - ba) / kStandardGravity * 1e3;
       std::printf(
-          "%-3zu %8.1f %8.1f %8.1f %9.1f %11.1f %8.1f %10.1f | %6.3f %6.3f %6.2f %7.2f %7.2f "
-          "%6.2f\n",
-          i + 1, rmse[0], rmse[1], rmse[2], rmse[3], rmse[4], rmse[5], rmse[6],
+          "%-3zu %8.1f %8.1f %8.1f %9.1f %11.1f %8.1f %10.1f %10.1f | %6.3f %6.3f %6.2f %7.2f "
+          "%7.2f %6.2f\n",
+          i + 1, rmse[0], rmse[1], rmse[2], rmse[3], rmse[4], rmse[5], rmse[6], rmse[7],
                   (xf.v_n - xt.v_n).head<2>().norm(), att.head<2>().norm(), att[2],
                   dbg_n.head<2>().norm(), dbg_n[2], dba_n.head<2>().norm());
     }
