@@ -111,6 +111,9 @@
 //     summary_file: ""         per-window summary CSV; "" = none
 //     gnss_error_states: auto  false | true | auto (on unless gnss.error_states is
 //                              false): the GNSS position-error 1GMP as window states
+//     white_filter_prior_shift: true  with those states after a filter without
+//                              them: node 0's prior is the filter's state shifted by
+//                              the receiver's error s g_0 (docs/smoother.md)
 //   constraints:               land-vehicle pseudo-measurements (docs/constraints.md)
 //     enabled: none            nhc,zupt,zaru (any subset, comma separated) | none
 //     nhc_interval_s: 1        NHC (and ZUPT) update spacing [s] (> 0)
@@ -278,6 +281,7 @@ struct RunConfig {
     bool compute_covariance = true;
     std::string summary_file;
     GnssErrorStatesMode gnss_error_states = GnssErrorStatesMode::kAuto;
+    bool white_filter_prior_shift = true;
   };
   struct Output {
     std::string file;

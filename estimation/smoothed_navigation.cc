@@ -301,6 +301,7 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.gnss_error.enabled = c.smoother.gnss_error_states == GnssErrorStatesMode::kAuto
                              ? c.gnss.error_states != GnssErrorStatesMode::kOff
                              : c.smoother.gnss_error_states == GnssErrorStatesMode::kOn;
+  s.white_filter_prior_shift = c.smoother.white_filter_prior_shift;
   s.node_spacing_s = c.smoother.node_spacing_s;
   s.covariance_interval_s = nav.filter.covariance_interval_s;
   s.robust_loss = c.smoother.robust_loss;

@@ -441,7 +441,10 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     constexpr int kPriorDimG = factors::kPriorDim;  // the first g row
     factors::GnssErrorJointCovariance Pj =
         first.P.topLeftCorner<factors::kPriorDim + 3, factors::kPriorDim + 3>();
-    if (o.gnss_error.enabled && !(Pj(kPriorDimG, kPriorDimG) > 0.0)) {
+    // The filter takes the GNSS error as white: its position carries it
+    // (NodePriorOfWhiteFilterFactor).
+    const bool white_filter = o.gnss_error.enabled && !(Pj(kPriorDimG, kPriorDimG) > 0.0);
+    if (white_filter) {
       // The filter has no GNSS error states: the 1GMP's stationary prior,
       // independent of the rest (WindowInput's gnss_error is then 0).
       Pj.middleRows<3>(kPriorDimG).setZero();
@@ -468,10 +471,22 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     }
     Eigen::Matrix<double, 6, 1> cbar;
     cbar << cg[0], cg[1], cg[2], ca[0], ca[1], ca[2];
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<factors::NodePriorFactor, factors::kPriorDim, 3, 3, 4, 3,
-                                        3, 3, 3>(new factors::NodePriorFactor(xbar, cbar, *S)),
-        nullptr, nodes[0].b.lla, nodes[0].b.v, nodes[0].b.q, bg_of(0), ba_of(0), cg, ca);
+    if (white_filter && o.white_filter_prior_shift) {
+      const filters::GnssMeasurement m = filters::BuildGnssMeasurement(
+          first.state, Eigen::Vector3d::Zero(), first.fix, o.lever_arm_b_m, o.gnss_std, false);
+      const Eigen::Vector3d s0 = o.gnss_error.Scale(m.R.diagonal().head<3>());
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::NodePriorOfWhiteFilterFactor,
+                                          factors::kPriorDim, 3, 3, 4, 3, 3, 3, 3, 3>(
+              new factors::NodePriorOfWhiteFilterFactor(xbar, cbar, *S, s0)),
+          nullptr, nodes[0].b.lla, nodes[0].b.v, nodes[0].b.q, bg_of(0), ba_of(0), cg, ca,
+          nodes[0].ge);
+    } else {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<factors::NodePriorFactor, factors::kPriorDim, 3, 3, 4,
+                                          3, 3, 3, 3>(new factors::NodePriorFactor(xbar, cbar, *S)),
+          nullptr, nodes[0].b.lla, nodes[0].b.v, nodes[0].b.q, bg_of(0), ba_of(0), cg, ca);
+    }
     if (o.gnss_error.enabled) {
       Eigen::Matrix<double, 3, factors::kPriorDim> K;
       Eigen::Matrix3d Sg;

@@ -139,6 +139,11 @@ struct SmootherOptions {
   // only, and node 0's g has the filter's estimate and joint covariance as
   // prior.
   filters::GnssErrorStates gnss_error;
+  // With gnss_error on after a filter without GNSS error states: node 0's
+  // prior is the filter's state shifted by s g_0
+  // (factors/gnss_error_factor.h, NodePriorOfWhiteFilterFactor); false:
+  // the plain node prior (the window's g_0 then only has its N(0, sigma^2)).
+  bool white_filter_prior_shift = true;
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;

@@ -24,6 +24,15 @@
 // so the NodePriorFactor and this factor together are the filter's joint
 // Gaussian on the 24 states (the marginal times the conditional).
 //   BLOCKS: lla [3], v [3], q [4], bg [3], ba [3], cg [3], ca [3], g [3].
+// Node prior after a filter that takes the GNSS error as white
+// (NodePriorOfWhiteFilterFactor): such a filter follows the fixes, so its
+// position estimate carries the receiver's correlated error. Its state is
+// then taken as an estimate of node 0 with the position shifted by s g_0:
+//   r = S21 (e21 + [s g_0; 0]),   S21 from the filter's P (as NodePriorFactor),
+// with g_0 ~ N(0, sigma^2) (GnssErrorPriorFactor with K = 0). Without the
+// shift the filter's position, accurate to its (white-noise) P, would pin
+// node 0 to the fixes' correlated error.
+//   BLOCKS: lla [3], v [3], q [4], bg [3], ba [3], cg [3], ca [3], g [3].
 #ifndef BRIDGENAV_FACTORS_GNSS_ERROR_FACTOR_H_
 #define BRIDGENAV_FACTORS_GNSS_ERROR_FACTOR_H_
 
@@ -108,6 +117,31 @@ class GnssErrorPriorFactor {
   Eigen::Vector3d gbar_;
   Eigen::Matrix<double, 3, kPriorDim> K_;
   Eigen::Matrix3d S_;
+};
+
+class NodePriorOfWhiteFilterFactor {
+ public:
+  // xbar, cbar, sqrt_info as NodePriorFactor's; scale: s at node 0's fix.
+  NodePriorOfWhiteFilterFactor(const NavState<double>& xbar,
+                               const Eigen::Matrix<double, 6, 1>& cbar,
+                               const PriorMatrix& sqrt_info, const Eigen::Vector3d& scale)
+      : xbar_(xbar), cbar_(cbar), S_(sqrt_info), s_(scale) {}
+
+  template <typename T>
+  bool operator()(const T* lla, const T* v, const T* q, const T* bg, const T* ba, const T* cg,
+                  const T* ca, const T* g, T* residual) const {
+    Eigen::Matrix<T, kPriorDim, 1> e = PriorError<T>(xbar_, cbar_, lla, v, q, bg, ba, cg, ca);
+    for (int k = 0; k < 3; ++k) e[k] += T(s_[k]) * g[k];
+    Eigen::Map<Eigen::Matrix<T, kPriorDim, 1>> r(residual);
+    r = S_.template cast<T>() * e;
+    return true;
+  }
+
+ private:
+  NavState<double> xbar_;
+  Eigen::Matrix<double, 6, 1> cbar_;
+  PriorMatrix S_;
+  Eigen::Vector3d s_;
 };
 
 }  // namespace bridgenav::factors

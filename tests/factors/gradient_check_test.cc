@@ -638,6 +638,69 @@ TEST(GnssErrorFactorGradientTest, ConditionalPriorCompletesTheJointGaussian) {
   }
 }
 
+// After a filter that takes the GNSS error as white, node 0's prior is the
+// filter's state shifted by s g_0: the residual at (x, g) is the plain node
+// prior's at x moved by s g in position, and the Jacobians match.
+TEST(GnssErrorFactorGradientTest, WhiteFilterPriorIsThePriorOfTheShiftedPosition) {
+  std::mt19937 gen{79};
+  std::normal_distribution<double> n01;
+  Eigen::Matrix<double, kPriorDim, 1> sigma;
+  sigma << NodeErrorSigma(), Eigen::Vector3d::Constant(2e-3), Eigen::Vector3d::Constant(0.1);
+  PriorMatrix A;
+  for (int r = 0; r < kPriorDim; ++r) {
+    for (int c = 0; c < kPriorDim; ++c) A(r, c) = n01(gen);
+  }
+  const PriorMatrix P =
+      sigma.asDiagonal() * (A * A.transpose() / kPriorDim + 0.5 * PriorMatrix::Identity()) *
+      sigma.asDiagonal();
+  auto S = PriorSqrtInformation(P);
+  ASSERT_TRUE(S.ok()) << S.status().message();
+  const Eigen::Vector3d s(1.3, 0.8, 2.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const NavState<double> xbar = RandomState(0.6, &gen);
+    Eigen::Matrix<double, 6, 1> cbar;
+    cbar << 1e-3, -2e-3, 5e-4, 0.05, -0.1, 0.08;
+    const NavState<double> x = Plus(xbar, RandomError(NodeErrorSigma(), &gen));
+    double cg[3], ca[3], g[3];
+    for (int k = 0; k < 3; ++k) {
+      cg[k] = cbar[k] + 1e-3 * n01(gen);
+      ca[k] = cbar[3 + k] + 0.05 * n01(gen);
+      g[k] = 1.5 * n01(gen);
+    }
+    NodeBlocks n;
+    SetNodeBlocks(x, &n);
+    ceres::AutoDiffCostFunction<NodePriorOfWhiteFilterFactor, kPriorDim, 3, 3, 4, 3, 3, 3, 3, 3>
+        f(new NodePriorOfWhiteFilterFactor(xbar, cbar, *S, s));
+    const double* blocks[] = {n.lla, n.v, n.q, n.bg, n.ba, cg, ca, g};
+    Eigen::Matrix<double, kPriorDim, 1> r;
+    ASSERT_TRUE(f.Evaluate(blocks, r.data(), nullptr));
+    // The same node moved by s g (position only) under the plain prior.
+    Eigen::Matrix<double, 15, 1> shift = Eigen::Matrix<double, 15, 1>::Zero();
+    shift.head<3>() = s.cwiseProduct(Eigen::Vector3d(g[0], g[1], g[2]));
+    NodeBlocks moved;
+    SetNodeBlocks(Plus(x, shift), &moved);
+    ceres::AutoDiffCostFunction<NodePriorFactor, kPriorDim, 3, 3, 4, 3, 3, 3, 3> plain(
+        new NodePriorFactor(xbar, cbar, *S));
+    const double* moved_blocks[] = {moved.lla, moved.v, moved.q, moved.bg, moved.ba, cg, ca};
+    Eigen::Matrix<double, kPriorDim, 1> r_moved;
+    ASSERT_TRUE(plain.Evaluate(moved_blocks, r_moved.data(), nullptr));
+    // The curvilinear offsets are scaled at x in Plus and at xbar in Minus:
+    // over the node's few metres from xbar that differs by ~1e-6 of the
+    // few-metre shift, ~1e-6 m, whitened by the prior's metre-level position
+    // sigmas; dropping the shift or flipping its sign moves r by O(1).
+    EXPECT_LT((r - r_moved).cwiseAbs().maxCoeff(), 1e-4) << (r - r_moved).transpose();
+    const double* unshifted_blocks[] = {n.lla, n.v, n.q, n.bg, n.ba, cg, ca};
+    Eigen::Matrix<double, kPriorDim, 1> r_plain;
+    ASSERT_TRUE(plain.Evaluate(unshifted_blocks, r_plain.data(), nullptr));
+    EXPECT_GT((r - r_plain).norm(), 0.3);
+    const LlaManifold lla;
+    const AttitudeManifold att;
+    ExpectNavJacobiansMatch(f, {&lla, nullptr, &att, nullptr, nullptr, nullptr, nullptr, nullptr},
+                            {n.lla, n.v, n.q, n.bg, n.ba, cg, ca, g});
+  }
+}
+
 // ------------------------------------------------------ 1GMP (analytic)
 
 // Bias states of a gyro (rad/s) and an accelerometer (m/s^2) axis at
