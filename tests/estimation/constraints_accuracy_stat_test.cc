@@ -10,9 +10,9 @@
 // Measured (compare's evaluation, `bridgenav compare --scenario S --seeds 5
 // --solutions fs-true,fs-true+nhc+zupt+zaru,fs-true+smoother,
 // fs-true+nhc+zupt+zaru+smoother`; docs/constraints.md): freeway-v1 filter
-// 160.8 -> 38.5 m (4.2x), smoother 6.37 -> 2.77 m, every outage's
+// 160.8 -> 38.5 m (4.2x), smoother 6.19 -> 2.77 m, every outage's
 // constrained smoother at most 0.5x of the constrained filter; downtown
-// filter 879.7 -> 11.0 m (80x), smoother 23.0 -> 1.60 m (the constrained
+// filter 879.7 -> 11.0 m (80x), smoother 22.7 -> 1.60 m (the constrained
 // filter's outage 3 at 1.91 m, the smoother at 1.25 m). Before the GNSS
 // position-error states were window states and the stationary factors
 // were gated by the filter's speed (commit f613291) the constrained

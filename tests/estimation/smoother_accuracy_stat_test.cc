@@ -8,19 +8,23 @@
 //
 // Measured (this test's printout; docs/results.md), with the GNSS
 // position-error states in the windows (the smoother's default, since
-// commit 5c7ff08; docs/smoother.md): downtown geometric mean 0.039x, every
-// outage below the filter, and one outage above 0.4x: seed 4 #2 (110 s),
-// 11.7 m against a filter that happened to end at 24.6 m (0.47x); the
-// issue's 0.4x is therefore asserted as 0.5x there, and the miss is
-// reported in docs/results.md. Freeway geometric mean 0.109x, every outage
+// commit 5c7ff08) and node 0's prior shifted by the receiver's error after
+// this filter, which takes it as white (since commit 6f8d4af;
+// docs/smoother.md): downtown geometric mean 0.039x, every outage below the
+// filter, and one outage above 0.4x: seed 4 #2 (110 s), 11.0 m against a
+// filter that happened to be at 24.6 m over it (0.45x; the RTS pass and the
+// offline refinement over the random-walk filter get 10.5-10.9 m there);
+// the issue's 0.4x is therefore asserted as 0.5x there, and the miss is
+// reported in docs/results.md. Freeway geometric mean 0.099x, every outage
 // below the filter; the 30 s outages #1 and #5 are the exception to 0.4x:
 // the filter's error over them is 1.5-9 m, a few times the GNSS error on
 // both sides of the outage (a 1GMP of 1.5 m per axis, 60 s correlation,
-// plus 0.7 m white), and the smoother's RMSE over them is 0.7-3.6 m (three
-// at 0.41-0.52x). So on the freeway the 0.4x rule is asserted for outages
-// where the filter's error exceeds 10 m, and 0.6x for the others. Before
-// the GNSS error states (commit f613291) the freeway's worst was 1.38x
-// (seed 3 #1, the smoother at 2 m against a lucky filter at 1.5 m).
+// plus 0.7 m white), and the smoother's RMSE over them is 0.5-3.3 m (one
+// at 0.51x: 0.76 m against a filter at 1.49 m). So on the freeway the 0.4x
+// rule is asserted for outages where the filter's error exceeds 10 m, and
+// 0.6x for the others. Before the GNSS error states (commit f613291) the
+// freeway's worst was 1.38x (seed 3 #1, the smoother at 2 m against a lucky
+// filter at 1.5 m).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -103,7 +107,7 @@ double Mean(const std::vector<double>& v) {
 // (filters/rts_smoother.h) over the same filter: it cuts the filter's
 // outage error too, and the Ceres outage smoother must be at least as
 // good. Measured (this printout): RTS / filter 0.04x downtown, 0.13-0.18x
-// freeway; outage smoother / RTS 0.61-0.94x with the GNSS error states in
+// freeway; outage smoother / RTS 0.50-0.93x with the GNSS error states in
 // the windows (0.80-1.05x without them, commit f613291: the RTS sees the
 // whole drive after an outage, the window 30 s of it), asserted at most 1.
 void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rts_ratio) {
@@ -127,7 +131,7 @@ TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
     EXPECT_LE(r.smoother[i], 0.5 * r.filter[i]) << i;  // issue: 0.4x (header comment)
   }
   // The offline refinement sees the whole drive after each outage: no worse
-  // than the outage smoother on the mean (measured 19.9 m against 23.0 m).
+  // than the outage smoother on the mean (measured 19.9 m against 22.6 m).
   std::printf("downtown: mean outage RMSE outage smoother %.2f m, full %.2f m\n",
               Mean(r.smoother), Mean(r.full));
   EXPECT_LE(Mean(r.full), Mean(r.smoother));
@@ -138,7 +142,7 @@ TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway", 0.3));
   for (size_t i = 0; i < r.filter.size(); ++i) {
     EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    // Measured worst 0.10x above 10 m, 0.52x below (header comment).
+    // Measured worst 0.19x above 10 m, 0.51x below (header comment).
     EXPECT_LE(r.smoother[i], (r.filter[i] > 10.0 ? 0.4 : 0.6) * r.filter[i]) << i;
   }
   // The offline refinement: no worse than the outage smoother on the mean
@@ -151,9 +155,9 @@ TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
 // After the KF-GINS-style filter (ekf-rw, random-walk biases, no FIS),
 // whose priors the FIS does not rescale: the issue's targets hold in full
 // on both drives: every outage below the filter and at most 0.4x of it
-// (measured worst 0.11x downtown, 0.36x on the freeway's 30 s outages,
-// seed 5 #5: filter 5.7 m, smoother 2.1 m; geometric means 0.034x and
-// 0.092x). Before the GNSS error states in the windows (commit f613291) the
+// (measured worst 0.11x downtown, 0.31x on the freeway's 30 s outages,
+// seed 2 #1: filter 10.8 m, smoother 3.3 m; geometric means 0.033x and
+// 0.086x). Before the GNSS error states in the windows (commit f613291) the
 // freeway's 30 s outages reached 0.65x.
 TEST(SmootherAccuracyTest, DowntownAfterTheRandomWalkBiasFilter) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kEkfRw);
