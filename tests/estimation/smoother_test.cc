@@ -1,8 +1,10 @@
 // The outage smoother and the offline refinement on simulated drives: a
 // zero-noise IMU with perfect GNSS reproduces the truth through an outage, a
 // forced solver failure keeps the filter's segment (marked), the backends
-// leave the output outside the windows to the filter, and the smoother
-// cuts the filter's outage error on the freeway's first outages.
+// leave the output outside the windows to the filter, the smoother cuts
+// the filter's outage error on the freeway's first outages, and after a
+// white-GNSS filter node 0's prior is shifted by the receiver's error.
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -191,6 +193,61 @@ TEST(OutageSmootherTest, StopInsideAnOutageIsHeldByTheStationaryFactors) {
   EXPECT_LT(es.max_m, 2.5);
   // The stop's 55 nodes and those of the stops in the 30 s margins.
   EXPECT_GE(smoothed.windows[2].zupt_nodes, 60);
+}
+
+// Horizontal NEES (2-dof, 2 when consistent) of the output's position std
+// against the truth over [a, b].
+double HorizontalNees(const Trajectory& out, const sim::SimulatedTruth& truth, double a,
+                      double b) {
+  double sum = 0.0;
+  int n = 0;
+  for (const TrajectoryPoint& p : out) {
+    if (p.state.t < a || p.state.t > b) continue;
+    const Eigen::Vector3d d = EnuDifference(truth.Interpolate(p.state.t).lla, p.state.lla);
+    sum += std::pow(d[0] / p.pos_std[0], 2) + std::pow(d[1] / p.pos_std[1], 2);
+    ++n;
+  }
+  return sum / n;
+}
+
+// After a filter that takes the GNSS error as white (fs without
+// constraints), node 0's prior is the filter's state shifted by the
+// receiver's error s g_0 (factors/gnss_error_factor.h). Without the shift
+// the filter's position, whose P knows nothing of the 1.5 m correlated
+// error, pins node 0 to it: over the freeway's first outage (30 s, seed 1)
+// the smoothed error is larger and its std too small.
+TEST(OutageSmootherTest, WhiteFilterPriorShiftFreesNodeZeroFromTheFixesError) {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
+  const sim::Scenario sc = sim::FreewayV1Scenario();
+  sim::SimulationResult r = sim::RunSimulation(sc, imu, gp, 1);
+  Truncate(200.0, &r);
+  SmoothedNavigationOptions o = DriveOptions(Solution::kFs, Backend::kOutageSmoother,
+                                             sim::TrueNoiseModel(imu), imu, gp);
+  o.smoother.max_solver_time_s = 600.0;
+  ASSERT_TRUE(o.smoother.gnss_error.enabled);
+  ASSERT_FALSE(o.nav.filter.gnss_error.enabled);
+  const DriveRun shifted = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.smoother.white_filter_prior_shift = false;
+  const DriveRun plain = RunDrive(o, r.imu, r.gnss.data.samples);
+  ASSERT_EQ(shifted.summary.smoothed, 1);
+  ASSERT_EQ(plain.summary.smoothed, 1);
+  const TimeWindow outage = sc.AbsoluteOutages()[0];
+  const WindowErrors es = HorizontalErrors(shifted.out, r.truth, outage.start, outage.end);
+  const WindowErrors ep = HorizontalErrors(plain.out, r.truth, outage.start, outage.end);
+  const double ns = HorizontalNees(shifted.out, r.truth, outage.start, outage.end);
+  const double np = HorizontalNees(plain.out, r.truth, outage.start, outage.end);
+  std::printf("freeway-v1 seed 1, outage 1 (30 s): RMSE shifted %.2f m, plain %.2f m; "
+              "horizontal NEES %.2f / %.2f\n",
+              es.rmse_m, ep.rmse_m, ns, np);
+  // Measured 1.64 m against 2.27 m, NEES 2.66 against 6.21. One outage of
+  // one seed, deterministic: the bounds sit between the two, a third of the
+  // way from the measured values (0.85 of 2.27 m, 4 and 0.6 x 6.21); over seeds 1-5
+  // the shift takes the freeway's mean outage RMSE from 6.37 to 6.20 m
+  // (docs/smoother.md).
+  EXPECT_LT(es.rmse_m, 0.85 * ep.rmse_m);
+  EXPECT_LT(ns, 4.0);
+  EXPECT_LT(ns, 0.6 * np);
 }
 
 // The per-window summary row has one field per header column, and its last
