@@ -7,11 +7,15 @@
 // means, intervals), the issue-3 estimator (plain likelihood of the
 // demeaned block means), the full-rate polish (`full_rate`), and the oracle
 // of the issue (Burg AR(1) on the noise-free 1GMP path, beta =
-// -ln(a1)/dt). Printed: the table of docs/identification.md, section 9
-// (issue 8). Asserted: neither the default nor the full-rate estimate is
-// worse than the issue-3 one (RMSE of beta and sigma), the default's 95%
-// intervals hold the truth in 90-99% of the records, and the reported
-// Cramer-Rao bound is below the empirical spread.
+// -ln(a1)/dt), and a split-half jackknife of the default (Quenouille;
+// Phillips & Yu 2005 for the mean-reversion rate: 2 beta - (beta_1 +
+// beta_2) / 2 over the two halves of the record, which removes the O(1/T)
+// bias). Printed: the table of docs/identification.md, section 9 (issue 8).
+// Asserted: neither the default nor the full-rate estimate is worse than the
+// issue-3 one (RMSE of beta and sigma), the default's 95% intervals hold the
+// truth in 90-99% of the records, the reported Cramer-Rao bound is below the
+// empirical spread, and the jackknife removes most of the median bias of
+// beta without reaching the oracle's RMSE.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -59,6 +63,16 @@ double Median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+// The default estimate of beta on part `i` of `parts` equal parts of y.
+double BetaOfPart(const std::vector<double>& y, int parts, int i) {
+  const size_t n = y.size() / parts;
+  const std::vector<double> part(y.begin() + i * n, y.begin() + (i + 1) * n);
+  GmWhiteMlOptions o;
+  o.intervals = false;
+  auto f = FitGaussMarkovWhiteMl(part, kDt, o);
+  return f.ok() ? f->beta_per_s : NAN;
+}
+
 double Rms(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x * x;
@@ -77,7 +91,7 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
       "|---|---|---|---|---|---|\n");
   for (const Kind& k : kinds) {
     std::vector<double> path, y;
-    std::vector<double> block_b, block_s, full_b, full_s, def_b, def_s, oracle_b, oracle_s;
+    std::vector<double> block_b, block_s, full_b, full_s, def_b, def_s, oracle_b, oracle_s, jack_b;
     int beta_in = 0, sigma_in = 0, white_in = 0;
     double crb = 0.0, crb0 = 0.0, ntc = 0.0, log_beta_sd = 0.0;
     const double beta = 1.0 / k.tc_s;
@@ -104,6 +118,16 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
       def_s.push_back(ff->sigma / k.sigma - 1.0);
       oracle_b.push_back(oracle->beta_per_s / beta - 1.0);
       oracle_s.push_back(std::sqrt(oracle->sigma2) / k.sigma - 1.0);
+      const double halves = 0.5 * (BetaOfPart(y, 2, 0) + BetaOfPart(y, 2, 1));
+      ASSERT_TRUE(std::isfinite(halves));
+      double jack = 2.0 * ff->beta_per_s - halves;
+      // A negative rate (the halves far above the whole): the log-domain
+      // jackknife, which stays positive.
+      if (!(jack > 0.0)) {
+        jack = std::exp(2.0 * std::log(ff->beta_per_s) -
+                        0.5 * (std::log(BetaOfPart(y, 2, 0)) + std::log(BetaOfPart(y, 2, 1))));
+      }
+      jack_b.push_back(jack / beta - 1.0);
       beta_in += ff->beta_ci95.lo <= beta && beta <= ff->beta_ci95.hi;
       sigma_in += ff->sigma_ci95.lo <= k.sigma && k.sigma <= ff->sigma_ci95.hi;
       white_in += ff->white_density_ci95.lo <= k.density && k.density <= ff->white_density_ci95.hi;
@@ -121,11 +145,13 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
                 "| %s | issue-3 ml (block means, mean subtracted) | %+.0f%% | %.0f%% | %+.1f%% | "
                 "%.1f%% |\n"
                 "| %s | oracle: Burg AR(1) on the noise-free path | %+.0f%% | %.0f%% | %+.1f%% | "
-                "%.1f%% |\n",
+                "%.1f%% |\n"
+                "| %s | split-half jackknife of the default (beta only) | %+.0f%% | %.0f%% | | |\n",
                 k.name, 100 * Median(full_b), 100 * Rms(full_b), 100 * Median(full_s),
                 100 * Rms(full_s), k.name, 100 * Median(block_b), 100 * Rms(block_b),
                 100 * Median(block_s), 100 * Rms(block_s), k.name, 100 * Median(oracle_b),
-                100 * Rms(oracle_b), 100 * Median(oracle_s), 100 * Rms(oracle_s));
+                100 * Rms(oracle_b), 100 * Median(oracle_s), 100 * Rms(oracle_s), k.name,
+                100 * Median(jack_b), 100 * Rms(jack_b));
     std::printf("| %s | coverage of the 95%% intervals: beta %d%%, sigma %d%%, white %d%% | "
                 "mean T/Tc-hat %.1f | mean CRB sd(beta)/beta %.0f%% (noise-free %.0f%%) | "
                 "mean sd(log beta) reported %.2f |\n",
@@ -145,6 +171,11 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
     }
     // The bound is a lower bound on the spread.
     EXPECT_LT(crb, Rms(def_b)) << k.name;
+    // The jackknife removes most of the median bias (measured +16% -> +3%
+    // gyro, +21% -> +7% accel) but hardly the RMSE (53% -> 51%, 55% ->
+    // 55%): the spread, not the bias, keeps the gyro above 1.1x the oracle.
+    EXPECT_LT(std::abs(Median(jack_b)), 0.5 * std::abs(Median(def_b))) << k.name;
+    EXPECT_GT(Rms(jack_b), 0.9 * Rms(def_b)) << k.name;
   }
 }
 
