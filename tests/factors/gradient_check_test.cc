@@ -479,18 +479,33 @@ TEST(GnssFactorGradientTest, VelocityJacobiansMatchWithLeverArm) {
 
 // ---------------------------------------------------------------- prior
 
+// The sigmas of the node prior's 21 states: the filter's at a node, then the
+// turn-on constants (gyro, accelerometer).
+Eigen::Matrix<double, kPriorDim, 1> PriorSigma() {
+  Eigen::Matrix<double, kPriorDim, 1> sigma;
+  sigma << NodeErrorSigma(), Eigen::Vector3d::Constant(2e-3), Eigen::Vector3d::Constant(0.1);
+  return sigma;
+}
+
+// A dense covariance: the given sigmas with random correlations
+// (A A^T / N + I / 2, A standard normal, drawn with n01 from gen).
+template <int N>
+Eigen::Matrix<double, N, N> RandomDenseCovariance(const Eigen::Matrix<double, N, 1>& sigma,
+                                                  std::normal_distribution<double>* n01,
+                                                  std::mt19937* gen) {
+  Eigen::Matrix<double, N, N> A;
+  for (int r = 0; r < N; ++r) {
+    for (int c = 0; c < N; ++c) A(r, c) = (*n01)(*gen);
+  }
+  const Eigen::Matrix<double, N, N> corr =
+      A * A.transpose() / N + 0.5 * Eigen::Matrix<double, N, N>::Identity();
+  return sigma.asDiagonal() * corr * sigma.asDiagonal();
+}
+
 TEST(NodePriorFactorGradientTest, JacobiansMatch) {
   std::mt19937 gen{77};
   std::normal_distribution<double> n01;
-  // A dense covariance: the filter's sigmas with random correlations.
-  Eigen::Matrix<double, kPriorDim, 1> sigma;
-  sigma << NodeErrorSigma(), Eigen::Vector3d::Constant(2e-3), Eigen::Vector3d::Constant(0.1);
-  PriorMatrix A;
-  for (int r = 0; r < kPriorDim; ++r) {
-    for (int c = 0; c < kPriorDim; ++c) A(r, c) = n01(gen);
-  }
-  const PriorMatrix corr = A * A.transpose() / kPriorDim + 0.5 * PriorMatrix::Identity();
-  const PriorMatrix P = sigma.asDiagonal() * corr * sigma.asDiagonal();
+  const PriorMatrix P = RandomDenseCovariance<kPriorDim>(PriorSigma(), &n01, &gen);
   auto S = PriorSqrtInformation(P);
   ASSERT_TRUE(S.ok()) << S.status().message();
 
@@ -585,15 +600,8 @@ TEST(GnssErrorFactorGradientTest, ConditionalPriorCompletesTheJointGaussian) {
   std::normal_distribution<double> n01;
   constexpr int kN = kPriorDim + 3;
   Eigen::Matrix<double, kN, 1> sigma;
-  sigma << NodeErrorSigma(), Eigen::Vector3d::Constant(2e-3), Eigen::Vector3d::Constant(0.1),
-      Eigen::Vector3d(1.5, 1.5, 3.0);
-  GnssErrorJointCovariance A;
-  for (int r = 0; r < kN; ++r) {
-    for (int c = 0; c < kN; ++c) A(r, c) = n01(gen);
-  }
-  const GnssErrorJointCovariance corr =
-      A * A.transpose() / kN + 0.5 * GnssErrorJointCovariance::Identity();
-  const GnssErrorJointCovariance P = sigma.asDiagonal() * corr * sigma.asDiagonal();
+  sigma << PriorSigma(), Eigen::Vector3d(1.5, 1.5, 3.0);
+  const GnssErrorJointCovariance P = RandomDenseCovariance<kN>(sigma, &n01, &gen);
   auto S = PriorSqrtInformation(P.topLeftCorner<kPriorDim, kPriorDim>());
   ASSERT_TRUE(S.ok()) << S.status().message();
   Eigen::Matrix<double, 3, kPriorDim> K;
@@ -644,15 +652,7 @@ TEST(GnssErrorFactorGradientTest, ConditionalPriorCompletesTheJointGaussian) {
 TEST(GnssErrorFactorGradientTest, WhiteFilterPriorIsThePriorOfTheShiftedPosition) {
   std::mt19937 gen{79};
   std::normal_distribution<double> n01;
-  Eigen::Matrix<double, kPriorDim, 1> sigma;
-  sigma << NodeErrorSigma(), Eigen::Vector3d::Constant(2e-3), Eigen::Vector3d::Constant(0.1);
-  PriorMatrix A;
-  for (int r = 0; r < kPriorDim; ++r) {
-    for (int c = 0; c < kPriorDim; ++c) A(r, c) = n01(gen);
-  }
-  const PriorMatrix P =
-      sigma.asDiagonal() * (A * A.transpose() / kPriorDim + 0.5 * PriorMatrix::Identity()) *
-      sigma.asDiagonal();
+  const PriorMatrix P = RandomDenseCovariance<kPriorDim>(PriorSigma(), &n01, &gen);
   auto S = PriorSqrtInformation(P);
   ASSERT_TRUE(S.ok()) << S.status().message();
   const Eigen::Vector3d s(1.3, 0.8, 2.0);
