@@ -26,6 +26,24 @@ void Truncate(double seconds, sim::SimulationResult* r) {
   while (!g.empty() && g.back().t > t_end) g.pop_back();
 }
 
+// The first `seconds` of scenario `sc`, seed 1, with the micro-iBB-like IMU
+// and the u-blox-7-like GNSS, and the outage smoother's options for
+// `solution` with the true noise model and `constraints`.
+struct SeedOneDrive {
+  sim::SimulationResult r;
+  SmoothedNavigationOptions o;
+};
+SeedOneDrive MakeSeedOneDrive(const sim::Scenario& sc, double seconds, Solution solution,
+                              const std::string& constraints = "none") {
+  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
+  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
+  SeedOneDrive d{sim::RunSimulation(sc, imu, gp, 1), {}};
+  Truncate(seconds, &d.r);
+  d.o = DriveOptions(solution, Backend::kOutageSmoother, sim::TrueNoiseModel(imu), imu, gp,
+                     constraints);
+  return d;
+}
+
 // Zero-noise IMU, error-free GNSS (no lever arm: the simulator's antenna
 // velocity differs from the lever-arm term by up to 8 mm/s at motion-segment
 // boundaries, tests/filters/ins_gnss_filter_test.cc): over the freeway's
@@ -72,12 +90,7 @@ TEST(OutageSmootherTest, ZeroNoiseImuReproducesTheTruthThroughAnOutage) {
 // A forced solver failure keeps the filter's output (bit for bit) over the
 // window, marks it filter-fallback, and the run completes.
 TEST(OutageSmootherTest, ForcedFailureKeepsTheFiltersSegment) {
-  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
-  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
-  sim::SimulationResult r = sim::RunSimulation(sim::FreewayScenario(), imu, gp, 1);
-  Truncate(160.0, &r);
-  SmoothedNavigationOptions o =
-      DriveOptions(Solution::kEkf, Backend::kOutageSmoother, sim::TrueNoiseModel(imu), imu, gp);
+  auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kEkf);
   o.smoother.inject_failure = [](int) { return true; };
   const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
   o.backend = Backend::kFilter;
@@ -111,12 +124,7 @@ TEST(OutageSmootherTest, ForcedFailureKeepsTheFiltersSegment) {
 // outside the window the output is the filter's, and the offline refinement
 // is no worse than the outage smoother over the outage.
 TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
-  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
-  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
-  sim::SimulationResult r = sim::RunSimulation(sim::FreewayScenario(), imu, gp, 1);
-  Truncate(160.0, &r);
-  SmoothedNavigationOptions o =
-      DriveOptions(Solution::kFs, Backend::kOutageSmoother, sim::TrueNoiseModel(imu), imu, gp);
+  auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kFs);
   const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
   o.backend = Backend::kFilter;
   const DriveRun filter = RunDrive(o, r.imu, r.gnss.data.samples);
@@ -169,13 +177,8 @@ TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
 // smoothed; before they were smoother states, two of this drive's five
 // windows failed the GNSS-fit check against the filter's innovations.
 TEST(OutageSmootherTest, StopInsideAnOutageIsHeldByTheStationaryFactors) {
-  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
-  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
   const sim::Scenario sc = sim::DowntownScenario();
-  sim::SimulationResult r = sim::RunSimulation(sc, imu, gp, 1);
-  Truncate(1300.0, &r);
-  SmoothedNavigationOptions o = DriveOptions(Solution::kFs, Backend::kOutageSmoother,
-                                             sim::TrueNoiseModel(imu), imu, gp, "nhc,zupt,zaru");
+  auto [r, o] = MakeSeedOneDrive(sc, 1300.0, Solution::kFs, "nhc,zupt,zaru");
   o.smoother.max_solver_time_s = 600.0;
   const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
   o.backend = Backend::kFilter;
@@ -217,13 +220,8 @@ double HorizontalNees(const Trajectory& out, const sim::SimulatedTruth& truth, d
 // error, pins node 0 to it: over the freeway's first outage (30 s, seed 1)
 // the smoothed error is larger and its std too small.
 TEST(OutageSmootherTest, WhiteFilterPriorShiftFreesNodeZeroFromTheFixesError) {
-  const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
-  const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
   const sim::Scenario sc = sim::FreewayV1Scenario();
-  sim::SimulationResult r = sim::RunSimulation(sc, imu, gp, 1);
-  Truncate(200.0, &r);
-  SmoothedNavigationOptions o = DriveOptions(Solution::kFs, Backend::kOutageSmoother,
-                                             sim::TrueNoiseModel(imu), imu, gp);
+  auto [r, o] = MakeSeedOneDrive(sc, 200.0, Solution::kFs);
   o.smoother.max_solver_time_s = 600.0;
   ASSERT_TRUE(o.smoother.gnss_error.enabled);
   ASSERT_FALSE(o.nav.filter.gnss_error.enabled);
