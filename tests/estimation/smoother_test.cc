@@ -116,13 +116,12 @@ TEST(OutageSmootherTest, ForcedFailureKeepsTheFiltersSegment) {
 }
 
 // The same first 160 s with the true noise: the outage smoother's RMSE over
-// the 30 s outage is below the filter's (seed 1: 3.12 m against 4.79 m; the
-// floor is the GNSS error on both sides of the outage, a 1GMP of 1.5 m per
-// axis with a 60 s correlation time plus 0.7 m white, which a smoother
-// cannot remove: 2.2 m horizontal RMS), outside the window the output is
-// the filter's,
-// outside the window the output is the filter's, and the offline refinement
-// is no worse than the outage smoother over the outage.
+// the 30 s outage is below the filter's (seed 1: 1.64 m against 4.78 m, the
+// offline refinement 1.86 m; before the windows modelled the GNSS error on
+// both sides of the outage, a 1GMP of 1.5 m per axis with a 60 s
+// correlation time plus 0.7 m white, the smoother was at 3.12 m), outside
+// the window the output is the filter's, and the offline refinement is no
+// worse than the outage smoother over the outage.
 TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
   auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kFs);
   const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
