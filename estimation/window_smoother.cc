@@ -455,11 +455,9 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       }
     }
     if (!gm) {
+      Pj.middleRows<6>(15).setZero();
+      Pj.middleCols<6>(15).setZero();
       Pj.block<6, 6>(15, 15).setIdentity();
-      Pj.middleRows<6>(15).leftCols<15>().setZero();
-      Pj.middleRows<6>(15).rightCols<3>().setZero();
-      Pj.middleCols<6>(15).topRows<15>().setZero();
-      Pj.middleCols<6>(15).bottomRows<3>().setZero();
     }
     const factors::PriorMatrix P = Pj.topLeftCorner<factors::kPriorDim, factors::kPriorDim>();
     StatusOr<factors::PriorMatrix> S = factors::PriorSqrtInformation(P);
