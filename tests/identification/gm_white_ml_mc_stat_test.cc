@@ -118,14 +118,13 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
       def_s.push_back(ff->sigma / k.sigma - 1.0);
       oracle_b.push_back(oracle->beta_per_s / beta - 1.0);
       oracle_s.push_back(std::sqrt(oracle->sigma2) / k.sigma - 1.0);
-      const double halves = 0.5 * (BetaOfPart(y, 2, 0) + BetaOfPart(y, 2, 1));
-      ASSERT_TRUE(std::isfinite(halves));
-      double jack = 2.0 * ff->beta_per_s - halves;
+      const double b1 = BetaOfPart(y, 2, 0), b2 = BetaOfPart(y, 2, 1);
+      ASSERT_TRUE(std::isfinite(b1) && std::isfinite(b2));
+      double jack = 2.0 * ff->beta_per_s - 0.5 * (b1 + b2);
       // A negative rate (the halves far above the whole): the log-domain
       // jackknife, which stays positive.
       if (!(jack > 0.0)) {
-        jack = std::exp(2.0 * std::log(ff->beta_per_s) -
-                        0.5 * (std::log(BetaOfPart(y, 2, 0)) + std::log(BetaOfPart(y, 2, 1))));
+        jack = std::exp(2.0 * std::log(ff->beta_per_s) - 0.5 * (std::log(b1) + std::log(b2)));
       }
       jack_b.push_back(jack / beta - 1.0);
       beta_in += ff->beta_ci95.lo <= beta && beta <= ff->beta_ci95.hi;
