@@ -340,6 +340,11 @@ Status Run() {
                 "(source=filter-fallback), %.2f s in the smoother\n",
                 ToString(config.smoother.backend), run.windows, run.smoothed, run.fallbacks,
                 run.solve_time_s);
+    if (config.smoother.reinit_filter && config.smoother.backend == Backend::kOutageSmoother) {
+      std::printf("outage-smoother: the filter continued from %d window end state(s) "
+                  "(smoother.reinit_filter)\n",
+                  run.reinits);
+    }
     if (run.fallbacks > 0) {
       std::cerr << "warning: " << run.fallbacks << " smoother window(s) failed or were "
                 << "rejected; the filter's output stands there (source=filter-fallback; "

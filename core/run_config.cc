@@ -256,6 +256,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("summary_file", c.smoother.summary_file);
   v("gnss_error_states", c.smoother.gnss_error_states);
   v("white_filter_prior_shift", c.smoother.white_filter_prior_shift);
+  v("reinit_filter", c.smoother.reinit_filter);
   v.Section("constraints");
   v("enabled", c.constraints.enabled);
   v("nhc_interval_s", c.constraints.nhc_interval_s);

@@ -114,6 +114,8 @@
 //     white_filter_prior_shift: true  with those states after a filter without
 //                              them: node 0's prior is the filter's state shifted by
 //                              the receiver's error s g_0 (docs/smoother.md)
+//     reinit_filter: false     outage-smoother: the filter continues from each
+//                              window's end state (docs/smoother.md)
 //   constraints:               land-vehicle pseudo-measurements (docs/constraints.md)
 //     enabled: none            nhc,zupt,zaru (any subset, comma separated) | none
 //     nhc_interval_s: 1        NHC (and ZUPT) update spacing [s] (> 0)
@@ -282,6 +284,7 @@ struct RunConfig {
     std::string summary_file;
     GnssErrorStatesMode gnss_error_states = GnssErrorStatesMode::kAuto;
     bool white_filter_prior_shift = true;
+    bool reinit_filter = false;
   };
   struct Output {
     std::string file;

@@ -15,9 +15,9 @@ namespace {
 // A callback that runs the caller's `first` (if any), then `then`: the
 // backends add their bookkeeping to the navigation callbacks the caller set.
 template <typename Arg, typename Then>
-std::function<Status(const Arg&)> After(std::function<Status(const Arg&)> first, Then then) {
+std::function<Status(Arg)> After(std::function<Status(Arg)> first, Then then) {
   if (!first) return then;
-  return [first = std::move(first), then = std::move(then)](const Arg& a) -> Status {
+  return [first = std::move(first), then = std::move(then)](Arg a) -> Status {
     BRIDGENAV_RETURN_IF_ERROR(first(a));
     return then(a);
   };
@@ -182,6 +182,10 @@ StatusOr<SmoothedNavigationSummary> RunOutageSmoother(
     }
     return Status::Ok();
   };
+  // The window end state the filter continues from (reinit_filter).
+  bool reinit_pending = false;
+  NavState<double> reinit_state;
+  Eigen::Vector3d reinit_gnss_error = Eigen::Vector3d::Zero();
   auto solve = [&](double t_end) -> Status {
     // The first node: the earliest epoch at or after t_a - t_pre.
     double first_t = win_t_a;
@@ -194,7 +198,11 @@ StatusOr<SmoothedNavigationSummary> RunOutageSmoother(
     BRIDGENAV_ASSIGN_OR_RETURN(const WindowResult res,
                                SolveAndReplace(o, index++, recorder.samples(), epochs, first_t,
                                                win_t_a, t_end, &queue, &summary));
-    (void)res;
+    if (o.reinit_filter && res.ok && !res.trajectory.empty()) {
+      reinit_pending = true;
+      reinit_state = res.trajectory.back().state;
+      reinit_gnss_error = res.end_gnss_error_m;
+    }
     window_active = false;
     return Status::Ok();
   };
@@ -225,10 +233,25 @@ StatusOr<SmoothedNavigationSummary> RunOutageSmoother(
   auto on_point = [&](const TrajectoryPoint& p) -> Status {
     queue.push_back(p);
     if (window_active && p.state.t >= win_t_end - 1e-9) {
-      BRIDGENAV_RETURN_IF_ERROR(solve(win_t_end));
+      // With the re-initialisation the window ends at the filter's time.
+      BRIDGENAV_RETURN_IF_ERROR(solve(o.reinit_filter ? p.state.t : win_t_end));
     }
     return release(window_active ? win_t_a : t_last_fix);
   };
+  if (o.reinit_filter) {
+    nav.after_output = After(nav.after_output, [&](filters::InsGnssFilter* f) -> Status {
+      if (!reinit_pending) return Status::Ok();
+      reinit_pending = false;
+      // The window ends at the filter's time unless the IMU data ended
+      // first (the last window of a drive): nothing to continue then.
+      if (std::abs(reinit_state.t - f->state().t) > 1e-6) return Status::Ok();
+      f->ReplaceEstimate(reinit_state, &reinit_gnss_error);
+      ++summary.reinits;
+      VLOG(1) << "filter re-initialised from smoother window " << index - 1 << " at "
+              << FormatGpst(reinit_state.t);
+      return Status::Ok();
+    });
+  }
   BRIDGENAV_ASSIGN_OR_RETURN(summary.nav,
                              filters::RunNavigation(nav, &recorder, gnss, reference, on_point));
   if (window_active && !queue.empty()) {
@@ -281,6 +304,7 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   o.t_pre_s = c.smoother.t_pre_s;
   o.t_post_s = c.smoother.t_post_s;
   o.min_outage_s = c.smoother.min_outage_s;
+  o.reinit_filter = c.smoother.reinit_filter;
   SmootherOptions& s = o.smoother;
   s.noise = nav.filter.noise;
   switch (nav.filter.bias_model) {

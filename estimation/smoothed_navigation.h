@@ -48,6 +48,12 @@ struct SmoothedNavigationOptions {
   double t_pre_s = 30.0;
   double t_post_s = 30.0;
   double min_outage_s = 3.0;
+  // kOutageSmoother: after a window that replaced the filter's segment, the
+  // filter continues from the window's end state (ReplaceEstimate: the
+  // navigation state, biases and GNSS error estimate; its P stays). The
+  // window then ends at the filter's time (the output point that triggered
+  // it). Off by default: docs/smoother.md, "Re-initialising the filter".
+  bool reinit_filter = false;
   // Called after every window with its result (summary files, logs).
   std::function<Status(const WindowResult&)> on_window;
 };
@@ -59,6 +65,7 @@ struct SmoothedNavigationSummary {
   int fallbacks = 0;  // windows where the filter's segment was kept
   double solve_time_s = 0.0;  // total of the windows' total_time_s
   int64_t smoothed_points = 0, fallback_points = 0;
+  int reinits = 0;  // kOutageSmoother with reinit_filter: filter re-initialisations
   // kRts: the pass's nodes and its restarts at filter re-initialisations.
   int64_t rts_nodes = 0;
   int rts_restarts = 0;

@@ -204,6 +204,9 @@ struct WindowResult {
   // The refined trajectory at IMU rate over (t0, t_end] (source smoother;
   // biases are the total biases).
   Trajectory trajectory;
+  // The refined GNSS position-error state g at t_end (ENU, at the nominal
+  // std, as the filter's; zero without the GNSS error states).
+  Eigen::Vector3d end_gnss_error_m = Eigen::Vector3d::Zero();
 };
 
 // Solves one window; an error only for inconsistent input (a failed solve

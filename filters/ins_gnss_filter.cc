@@ -485,6 +485,20 @@ void InsGnssFilter::CorrectWith(const MeasVector& z, const MeasJacobianN<kAugSta
   interval_start_ = propagator_.state();
 }
 
+void InsGnssFilter::ReplaceEstimate(const NavState<double>& x, const Eigen::Vector3d* gnss_error_m) {
+  CHECK_LT(std::abs(x.t - propagator_.state().t), 1e-6)
+      << "ReplaceEstimate at " << x.t << " with the state at " << propagator_.state().t;
+  CHECK(rts_ == nullptr) << "ReplaceEstimate with an RTS recorder";
+  FlushCovariance();
+  NavState<double> y = x;
+  y.t = propagator_.state().t;
+  y.bg -= offset_source_.bg_offset();
+  y.ba -= offset_source_.ba_offset();
+  propagator_.SetState(y);
+  if (options_.gnss_error.enabled && gnss_error_m != nullptr) gnss_err_ = *gnss_error_m;
+  interval_start_ = propagator_.state();
+}
+
 UpdateReport InsGnssFilter::UpdatePseudo(const PseudoMeasurement& m) {
   FlushCovariance();
   MeasJacobianN<kAugStateDim> H21 = AugmentJacobian(m.H);

@@ -238,6 +238,18 @@ class InsGnssFilter {
   // Process-noise multiplier from now on (the FIS eta).
   void SetProcessNoiseScale(double eta) { eta_ = eta; }
 
+  // Replaces the estimate at the current time by x (total biases, x.t the
+  // filter's time, CHECKed to 1 us) and, with GnssErrorStates and a non-null
+  // gnss_error_m, the GNSS error estimate: the outage smoother's
+  // re-initialisation from a window's end state (smoother.reinit_filter).
+  // The turn-on constants stay; the bias change goes to the 1GMP parts. P,
+  // the vehicle states and the FIS state stay: at a window's end the
+  // smoothed estimate has the filtered one's covariance (a smoother
+  // improves the past, not the last state), so the filter's P describes the
+  // replaced estimate as well as its own. Not for runs with an RTS recorder
+  // (its chain would break without a reset).
+  void ReplaceEstimate(const NavState<double>& x, const Eigen::Vector3d* gnss_error_m);
+
   // The navigation state with the total biases (turn-on + 1GMP).
   NavState<double> state() const;
   // Covariance of the 15 error states of state() (total biases).

@@ -393,7 +393,8 @@ StatusOr<NavigationSummary> RunNavigation(
     SetStdFromCovariance(filter.covariance(), &p);
     last_output_t = t;
     ++summary.outputs;
-    return on_output(p);
+    BRIDGENAV_RETURN_IF_ERROR(on_output(p));
+    return options.after_output ? options.after_output(&filter) : Status::Ok();
   };
   BRIDGENAV_RETURN_IF_ERROR(emit(true));
   size_t next = 0;

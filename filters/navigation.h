@@ -51,6 +51,10 @@ struct NavigationOptions {
   // (optional): the outage smoother's prior for an outage that starts
   // before the filter's first GNSS update.
   std::function<Status(const InsGnssFilter&)> on_start;
+  // Called after every output point has gone to on_output, with the filter
+  // at that point's time (optional): the outage smoother replaces its
+  // estimate there by a window's end state (smoother.reinit_filter).
+  std::function<Status(InsGnssFilter*)> after_output;
   // Records the filter's linear model for an RTS pass (not owned; null =
   // off; filters/rts_smoother.h).
   RtsRecorder* rts = nullptr;

@@ -95,6 +95,7 @@ smoother:
   summary_file: ""        # per-window summary CSV; "" = none
   gnss_error_states: auto # GNSS position-error 1GMP as window states (auto: unless gnss.error_states is false)
   white_filter_prior_shift: true # after a filter without GNSS error states: its state shifted by s g_0
+  reinit_filter: false    # outage-smoother: the filter continues from each window's end state
 
 constraints:              # land-vehicle constraints (docs/constraints.md)
   enabled: auto           # auto (nhc,zupt,zaru + odo with an odometer) | nhc,zupt,zaru,odo | none

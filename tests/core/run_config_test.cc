@@ -157,11 +157,13 @@ TEST(RunConfigTest, BackendReadsEveryChoiceIncludingRts) {
 
 TEST(RunConfigTest, PartialSectionKeepsOtherDefaults) {
   const std::string path = WriteText(TestDir(), "a.yaml",
-                                     "smoother:\n  t_post_s: 45\nsensor:\n"
+                                     "smoother:\n  t_post_s: 45\n  reinit_filter: true\nsensor:\n"
                                      "  lever_arm_m: [0.1, 0.2, 1.5]\n");
   StatusOr<RunConfig> c = ReadRunConfig(path);
   ASSERT_TRUE(c.ok()) << c.status().message();
   EXPECT_EQ(c->smoother.t_post_s, 45.0);
+  EXPECT_TRUE(c->smoother.reinit_filter);
+  EXPECT_FALSE(RunConfig().smoother.reinit_filter);
   EXPECT_EQ(c->smoother.t_pre_s, 30.0);
   EXPECT_EQ(c->sensor.lever_arm_m, (std::array<double, 3>{0.1, 0.2, 1.5}));
 }

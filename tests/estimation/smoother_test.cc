@@ -5,6 +5,7 @@
 // the filter's outage error on the freeway's first outages, and after a
 // white-GNSS filter node 0's prior is shifted by the receiver's error.
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -245,6 +246,55 @@ TEST(OutageSmootherTest, WhiteFilterPriorShiftFreesNodeZeroFromTheFixesError) {
   EXPECT_LT(es.rmse_m, 0.85 * ep.rmse_m);
   EXPECT_LT(ns, 4.0);
   EXPECT_LT(ns, 0.6 * np);
+}
+
+// smoother.reinit_filter: the filter continues from the window's end state.
+// The window then ends at the output point that triggered it, and the
+// first output after it is one propagation step (0.1 s) from the smoothed
+// end state, where without the option the filter's own estimate stands,
+// about a metre away (freeway-v1 seed 1, the first outage, with the
+// constraints and so the filter's GNSS error states, which are replaced
+// too).
+TEST(OutageSmootherTest, ReinitFilterContinuesFromTheWindowsEndState) {
+  const sim::Scenario sc = sim::FreewayV1Scenario();
+  auto [r, o] = MakeSeedOneDrive(sc, 200.0, Solution::kFs, "nhc,zupt,zaru");
+  o.smoother.max_solver_time_s = 600.0;
+  ASSERT_TRUE(o.nav.filter.gnss_error.enabled);
+  const DriveRun plain = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.reinit_filter = true;
+  const DriveRun reinit = RunDrive(o, r.imu, r.gnss.data.samples);
+  ASSERT_EQ(plain.summary.smoothed, 1);
+  ASSERT_EQ(reinit.summary.smoothed, 1);
+  EXPECT_EQ(plain.summary.reinits, 0);
+  EXPECT_EQ(reinit.summary.reinits, 1);
+  // The jump from the last smoothed point to the first filter point after
+  // it, less the motion v dt.
+  const auto jump = [](const DriveRun& run, double* t_end) {
+    for (size_t i = 1; i < run.out.size(); ++i) {
+      const TrajectoryPoint &a = run.out[i - 1], &b = run.out[i];
+      if (a.source != SolutionSource::kSmoother || b.source == SolutionSource::kSmoother) continue;
+      *t_end = a.state.t;
+      const Eigen::Vector3d d = EnuDifference(a.state.lla, b.state.lla);
+      return (d - a.state.v_n * (b.state.t - a.state.t)).norm();
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  double t_plain = 0.0, t_reinit = 0.0;
+  const double j_plain = jump(plain, &t_plain), j_reinit = jump(reinit, &t_reinit);
+  std::printf("freeway-v1 seed 1, window 1: jump after the window %.3f m without the "
+              "re-initialisation, %.4f m with it\n",
+              j_plain, j_reinit);
+  EXPECT_NEAR(t_reinit, reinit.windows[0].t_end, 1e-6);
+  EXPECT_NEAR(t_reinit, t_plain, 0.11);  // the triggering output point
+  // 0.1 s of propagation: the acceleration term a dt^2 / 2, centimetres.
+  EXPECT_LT(j_reinit, 0.05);
+  EXPECT_GT(j_plain, 0.2);
+  // The filter's own estimate takes over before the window's end point in
+  // the output: the points before the window are the same.
+  ASSERT_EQ(plain.out.size(), reinit.out.size());
+  for (size_t i = 0; i < plain.out.size() && plain.out[i].state.t < reinit.windows[0].t0; ++i) {
+    EXPECT_EQ(plain.out[i].state.lla, reinit.out[i].state.lla);
+  }
 }
 
 // The per-window summary row has one field per header column, and its last

@@ -128,6 +128,57 @@ TEST(InsGnssFilterTest, EstimatesConstantBiases) {
               (res.end.ba - ba).norm() / MilliGToMps2(1.0), res.max_h_m);
 }
 
+// ReplaceEstimate (the outage smoother's re-initialisation): state() reads
+// back the given state with its total biases, the turn-on constants and P
+// stay, the GNSS error estimate is replaced only when the filter has those
+// states, and the filter propagates on from the new state.
+TEST(InsGnssFilterTest, ReplaceEstimateKeepsPAndTheTurnOnConstants) {
+  sim::ImuErrorProfile p = sim::ZeroImuErrorProfile();
+  p.gyro.turn_on_bias_max = DegToRad(0.2);
+  p.accel.turn_on_bias_max = MilliGToMps2(20.0);
+  const sim::SimulationResult r = Simulate(p, Eigen::Vector3d::Zero());
+  for (const bool with_gnss_error : {true, false}) {
+    InsGnssFilterOptions o = Options(p, Eigen::Vector3d::Zero());
+    o.gnss_error.enabled = with_gnss_error;
+    VectorImuSource src(r.imu);
+    InsGnssFilter f(o, r.truth.states.front(), SmallP0(), &src);
+    for (const GnssSample& g : r.gnss.data.samples) {
+      if (g.t <= r.truth.states.front().t) continue;
+      if (g.t > r.truth.states.front().t + 60.0) break;
+      ASSERT_TRUE(f.PropagateTo(g.t).value());
+      f.Update(g);
+    }
+    // Right after an update: no covariance interval pending, so P must
+    // read back exactly.
+    const Eigen::Vector3d c_g = f.turn_on_gyro_bias(), c_a = f.turn_on_accel_bias();
+    ASSERT_GT(c_g.norm(), DegToRad(0.01));  // the constants moved from 0
+    NavState<double> x = f.state();
+    x.lla = OffsetLla(x.lla, Eigen::Vector3d(1.0, -2.0, 0.5));
+    x.v_n += Eigen::Vector3d(0.1, -0.2, 0.05);
+    x.q_nb = QuaternionExp(Eigen::Vector3d(0.001, -0.002, 0.01)) * x.q_nb;
+    x.bg += Eigen::Vector3d(1e-4, -2e-4, 3e-4);
+    x.ba += Eigen::Vector3d(1e-3, 2e-3, -3e-3);
+    const Eigen::Vector3d g_new(0.3, -0.4, 0.5);
+    const AugStateMatrix p_before = f.augmented_covariance();
+    f.ReplaceEstimate(x, &g_new);
+    const AugStateMatrix P = f.augmented_covariance();
+    const NavState<double> y = f.state();
+    EXPECT_LT(EnuDifference(x.lla, y.lla).norm(), 1e-9);
+    EXPECT_EQ(y.v_n, x.v_n);
+    EXPECT_LT((y.q_nb.coeffs() - x.q_nb.coeffs()).norm(), 1e-15);
+    EXPECT_LT((y.bg - x.bg).norm(), 1e-18);
+    EXPECT_LT((y.ba - x.ba).norm(), 1e-16);
+    EXPECT_EQ(f.turn_on_gyro_bias(), c_g);
+    EXPECT_EQ(f.turn_on_accel_bias(), c_a);
+    EXPECT_EQ(f.gnss_error_estimate(), with_gnss_error ? g_new : Eigen::Vector3d::Zero());
+    EXPECT_EQ(P, p_before);
+    // The next step starts from x: 10 ms later the position is v dt from
+    // x's (about 0.3 m), not from the old estimate's, 2.3 m away.
+    ASSERT_TRUE(f.PropagateTo(y.t + 0.01).value());
+    EXPECT_NEAR(EnuDifference(x.lla, f.state().lla).norm(), x.v_n.norm() * 0.01, 0.005);
+  }
+}
+
 // ekf-rw: the random-walk bias PSD is the used 1GMP's 2 beta sigma^2, never
 // the noise model's informative Allan random walk (issue 7; here set 100x
 // sigma per sqrt(s), which would dominate). Without updates the bias rows
