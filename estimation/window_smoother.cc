@@ -938,7 +938,8 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   }
   res.vehicle = Eigen::Vector3d(vehicle[0], vehicle[1], vehicle[2]);
   if (o.gnss_error.enabled) {
-    res.end_gnss_error_m = Eigen::Vector3d(nodes.back().ge[0], nodes.back().ge[1], nodes.back().ge[2]);
+    const double* g = nodes.back().ge;
+    res.end_gnss_error_m = Eigen::Vector3d(g[0], g[1], g[2]);
   }
   res.ok = true;
   res.total_time_s = Seconds(t_start);

@@ -485,7 +485,8 @@ void InsGnssFilter::CorrectWith(const MeasVector& z, const MeasJacobianN<kAugSta
   interval_start_ = propagator_.state();
 }
 
-void InsGnssFilter::ReplaceEstimate(const NavState<double>& x, const Eigen::Vector3d* gnss_error_m) {
+void InsGnssFilter::ReplaceEstimate(const NavState<double>& x,
+                                    const Eigen::Vector3d* gnss_error_m) {
   CHECK_LT(std::abs(x.t - propagator_.state().t), 1e-6)
       << "ReplaceEstimate at " << x.t << " with the state at " << propagator_.state().t;
   CHECK(rts_ == nullptr) << "ReplaceEstimate with an RTS recorder";
