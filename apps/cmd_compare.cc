@@ -176,7 +176,9 @@ Status Compare() {
                                      : FLAGS_scenario + ", seeds " +
                                            std::to_string(FLAGS_first_seed) + "-" +
                                            std::to_string(FLAGS_first_seed + n - 1);
-  const std::string md = evaluation::ComparisonMarkdown(summary, what, interval);
+  std::string md = evaluation::ComparisonMarkdown(summary, what, interval);
+  const std::string beta_md = compare::SmootherBetaMarkdown(solutions, windows, true_noise);
+  if (!beta_md.empty()) md += "\n" + beta_md;
   std::cout << md << std::flush;
   if (!FLAGS_report.empty()) {
     report::HtmlDocument doc("bridgenav compare: " + what);

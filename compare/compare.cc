@@ -275,6 +275,84 @@ std::string SmootherWindowsCsv(const std::vector<SolutionSpec>& solutions,
   return out;
 }
 
+namespace {
+
+// Median of the finite values; NaN when there are none.
+double FiniteMedian(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }),
+          v.end());
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string BetaCell(double v) {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string SmootherBetaMarkdown(const std::vector<SolutionSpec>& solutions,
+                                 const std::vector<std::vector<std::vector<SmootherWindowRow>>>& w,
+                                 const std::optional<ImuNoiseModel>& true_noise) {
+  std::string out;
+  for (size_t i = 0; i < solutions.size(); ++i) {
+    size_t n_windows = 0;
+    for (const auto& seed : w) {
+      if (i < seed.size()) n_windows = std::max(n_windows, seed[i].size());
+    }
+    if (n_windows == 0) continue;
+    bool any_refined = false;
+    for (const auto& seed : w) {
+      if (i >= seed.size()) continue;
+      for (const SmootherWindowRow& r : seed[i]) {
+        for (double b : r.beta_refined) any_refined = any_refined || (r.ok && std::isfinite(b));
+      }
+    }
+    if (out.empty()) {
+      out = "### Refined 1GMP beta per smoother window [1/s]\n\nMedians over the seeds of the "
+            "windows that were smoothed; window k is outage k unless outages joined "
+            "(smoother_windows.csv has every window).\n";
+    }
+    if (!any_refined) {
+      out += "\n" + solutions[i].name +
+             ": no refined beta (random-walk or constant biases, or no window smoothed).\n";
+      continue;
+    }
+    out += "\n" + solutions[i].name + "\n\n| axis | true | identified |";
+    std::string rule = "|---|---:|---:|";
+    for (size_t j = 0; j < n_windows; ++j) {
+      out += " window " + std::to_string(j + 1) + " |";
+      rule += "---:|";
+    }
+    out += "\n" + rule + "\n";
+    for (int a = 0; a < 6; ++a) {
+      const double truth =
+          true_noise ? (a < 3 ? true_noise->gyro[a] : true_noise->accel[a - 3]).gm_beta_per_s
+                     : std::nan("");
+      std::vector<double> identified;
+      std::vector<std::vector<double>> refined(n_windows);
+      for (const auto& seed : w) {
+        if (i >= seed.size()) continue;
+        for (size_t j = 0; j < seed[i].size(); ++j) {
+          const SmootherWindowRow& r = seed[i][j];
+          if (j == 0) identified.push_back(r.beta_identified[a]);
+          if (r.ok) refined[j].push_back(r.beta_refined[a]);
+        }
+      }
+      out += std::string("| ") + (a < 3 ? "gyro " : "accel ") + "xyz"[a % 3] + " | " +
+             BetaCell(truth) + " | " + BetaCell(FiniteMedian(identified)) + " |";
+      for (size_t j = 0; j < n_windows; ++j) out += " " + BetaCell(FiniteMedian(refined[j])) + " |";
+      out += "\n";
+    }
+  }
+  return out;
+}
+
 bool NeedsIdentification(const std::vector<SolutionSpec>& solutions) {
   return std::any_of(solutions.begin(), solutions.end(), [](const SolutionSpec& s) {
     return s.noise == NoiseSource::kIdentified;

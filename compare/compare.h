@@ -196,6 +196,16 @@ std::string SmootherWindowsCsv(const std::vector<SolutionSpec>& solutions,
                                const std::vector<std::vector<std::vector<SmootherWindowRow>>>& w,
                                const std::optional<ImuNoiseModel>& true_noise);
 
+// The same windows as Markdown (compare.md and stdout): per smoother row, a
+// table of beta [1/s] per axis with the true value, the identified one and
+// the refined one of each window (window k of every seed; on the simulated
+// drives window k is outage k unless outages joined), as medians over the
+// seeds ("-" where no seed's window k was smoothed, or the row refines no
+// beta: random-walk and constant bias models). Empty without smoother rows.
+std::string SmootherBetaMarkdown(const std::vector<SolutionSpec>& solutions,
+                                 const std::vector<std::vector<std::vector<SmootherWindowRow>>>& w,
+                                 const std::optional<ImuNoiseModel>& true_noise);
+
 // True when some solution needs the static log.
 bool NeedsIdentification(const std::vector<SolutionSpec>& solutions);
 

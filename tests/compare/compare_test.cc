@@ -251,6 +251,49 @@ TEST_F(CompareOnDriveTest, BadOptionsAreAnError) {
               HasSubstr("threads"));
 }
 
+// compare.md's beta table: per smoother row and axis the true, the
+// identified and each window's refined beta as medians over the seeds
+// whose window was smoothed; a filter row gets no table, a row without
+// refined beta a note.
+TEST(SmootherBetaMarkdownTest, MediansOverTheSeedsOfTheSmoothedWindows) {
+  const std::vector<SolutionSpec> specs = Specs("fs-ml,fs-ml+smoother,ekf-rw-true+smoother");
+  ASSERT_EQ(specs.size(), 3u);
+  auto row = [](bool ok, double identified, double refined) {
+    SmootherWindowRow r;
+    r.ok = ok;
+    r.beta_identified.fill(identified);
+    r.beta_refined.fill(refined);
+    return r;
+  };
+  const double nan = std::nan("");
+  // Seed 1: two windows; seed 2: the second fell back; seed 3: one window.
+  std::vector<std::vector<std::vector<SmootherWindowRow>>> w(3);
+  w[0] = {{}, {row(true, 0.01, 0.011), row(true, 0.01, 0.02)}, {row(true, nan, nan)}};
+  w[1] = {{}, {row(true, 0.02, 0.013), row(false, 0.02, 0.5)}, {row(true, nan, nan)}};
+  w[2] = {{}, {row(true, 0.03, 0.012)}, {row(true, nan, nan)}};
+  ImuNoiseModel truth;
+  for (int a = 0; a < 3; ++a) {
+    truth.gyro[a].gm_beta_per_s = 0.001 * (a + 1);
+    truth.accel[a].gm_beta_per_s = 0.0005;
+  }
+  const std::string md = SmootherBetaMarkdown(specs, w, truth);
+  EXPECT_THAT(md, HasSubstr("### Refined 1GMP beta per smoother window [1/s]"));
+  EXPECT_THAT(md, HasSubstr("FS(ML)+smoother\n\n| axis | true | identified | window 1 | "
+                            "window 2 |\n|---|---:|---:|---:|---:|\n"));
+  // Window 1: median of 0.011, 0.013, 0.012; window 2: seed 1's only (the
+  // fallback's 0.5 is left out); identified: median of 0.01, 0.02, 0.03.
+  EXPECT_THAT(md, HasSubstr("| gyro x | 0.001 | 0.02 | 0.012 | 0.02 |\n"));
+  EXPECT_THAT(md, HasSubstr("| gyro z | 0.003 | 0.02 | 0.012 | 0.02 |\n"));
+  EXPECT_THAT(md, HasSubstr("| accel y | 0.0005 | 0.02 | 0.012 | 0.02 |\n"));
+  EXPECT_THAT(md, HasSubstr("EKF-RW(true)+smoother: no refined beta"));
+  EXPECT_EQ(md.find("FS(ML)\n"), std::string::npos);  // the filter row
+  // No smoother windows at all: no section.
+  EXPECT_EQ(SmootherBetaMarkdown(Specs("fs-ml"), {{{}}}, std::nullopt), "");
+  // Without a true model the column reads "-".
+  EXPECT_THAT(SmootherBetaMarkdown(specs, w, std::nullopt),
+              HasSubstr("| gyro x | - | 0.02 | 0.012 | 0.02 |\n"));
+}
+
 TEST(LoadDriveTest, MissingInputsNameTheFlagOrFile) {
   EXPECT_THAT(LoadDrive({"", "g.csv", "r.csv", "", "", "", "", 0.0}).status().message(),
               HasSubstr("field 'imu'"));
