@@ -183,6 +183,7 @@ Status Compare() {
   if (!FLAGS_report.empty()) {
     report::HtmlDocument doc("bridgenav compare: " + what);
     report::AppendComparisonSections(summary, what, interval, &doc);
+    if (!beta_md.empty()) doc.Markdown(beta_md);
     report_file.stream() << doc.Html();
   }
   if (FLAGS_out.empty()) return CommitReport(&report_file);

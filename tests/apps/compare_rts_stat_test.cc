@@ -74,6 +74,17 @@ TEST_F(CompareRtsTest, CeresOutageSmootherBeatsTheRtsPassWithThePapersBurgModel)
               sum_c / 25.0, sum_r / 25.0, g);
   EXPECT_LE(g, 0.85);
   EXPECT_LE(sum_c, 0.7 * sum_r);
+  // compare.md (as printed) shows the smoother row's refined beta per
+  // window (five windows, one per outage) beside the identified and true
+  // values; the RTS row has no windows.
+  const std::string md = ReadText(Path("c/compare.md"));
+  EXPECT_NE(md.find("### Refined 1GMP beta per smoother window [1/s]"), std::string::npos);
+  EXPECT_NE(md.find("FS(BURG-ARP6)+smoother\n\n| axis | true | identified | window 1 | "
+                    "window 2 | window 3 | window 4 | window 5 |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("FS(BURG-ARP6)+rts\n"), std::string::npos);
+  EXPECT_NE(r.output.find(md), std::string::npos);
 }
 
 }  // namespace
