@@ -6,11 +6,12 @@
 // the true model, and an RTS pass linearized around it keeps that model;
 // the Ceres window re-linearizes and refines beta and sigma.
 //
-// Measured (docs/results.md, "The RTS baseline"): mean outage RMSE 8.80 m
-// against 16.12 m; geometric mean of the per-outage ratio 0.71, the Ceres
-// smoother lower in 20 of 25 outages. Asserted: the geometric mean at most
-// 0.85 (a fifth of the gap to 1 as margin for the seed-to-seed spread) and
-// the mean RMSE at most 0.7x the RTS pass's.
+// Measured (docs/results.md, "The RTS baseline"; this printout): mean
+// outage RMSE 7.71 m against 16.12 m; geometric mean of the per-outage ratio
+// 0.48, the Ceres smoother lower in 24 of 25 outages (8.80 m, 0.71 and 20 of
+// 25 before the windows modelled the receiver's correlated error). Asserted:
+// the geometric mean at most 0.85 and the mean RMSE at most 0.7x the RTS
+// pass's, the bounds set at the earlier, weaker measurement.
 #include <gtest/gtest.h>
 
 #include <cmath>
