@@ -10,8 +10,9 @@
 // outage RMSE 7.71 m against 16.12 m; geometric mean of the per-outage ratio
 // 0.48, the Ceres smoother lower in 24 of 25 outages (8.80 m, 0.71 and 20 of
 // 25 before the windows modelled the receiver's correlated error). Asserted:
-// the geometric mean at most 0.85 and the mean RMSE at most 0.7x the RTS
-// pass's, the bounds set at the earlier, weaker measurement.
+// both at most 0.6 (a quarter above the measured 0.48, for the fixed seeds'
+// sensitivity to the solver's path; the earlier 0.71 would fail) and the
+// smoother lower in at least 22 of 25 outages.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,17 +65,21 @@ TEST_F(CompareRtsTest, CeresOutageSmootherBeatsTheRtsPassWithThePapersBurgModel)
   ASSERT_EQ(ceres.size(), 25u) << runs;
   ASSERT_EQ(rts.size(), 25u);
   double log_sum = 0.0, sum_c = 0.0, sum_r = 0.0;
+  int lower = 0;
   for (const auto& [key, c] : ceres) {
     const double b = rts.at(key);
     log_sum += std::log(c / b);
+    if (c < b) ++lower;
     sum_c += c;
     sum_r += b;
   }
   const double g = std::exp(log_sum / 25.0);
-  std::printf("FS(BURG-ARP6): outage smoother %.2f m, rts %.2f m mean; geometric mean %.3f\n",
-              sum_c / 25.0, sum_r / 25.0, g);
-  EXPECT_LE(g, 0.85);
-  EXPECT_LE(sum_c, 0.7 * sum_r);
+  std::printf("FS(BURG-ARP6): outage smoother %.2f m, rts %.2f m mean; geometric mean %.3f; "
+              "lower in %d of 25\n",
+              sum_c / 25.0, sum_r / 25.0, g, lower);
+  EXPECT_LE(g, 0.6);
+  EXPECT_LE(sum_c, 0.6 * sum_r);
+  EXPECT_GE(lower, 22);
   // compare.md (as printed) shows the smoother row's refined beta per
   // window (five windows, one per outage) beside the identified and true
   // values; the RTS row has no windows.
