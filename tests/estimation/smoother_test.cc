@@ -254,7 +254,7 @@ TEST(OutageSmootherTest, WhiteFilterPriorShiftFreesNodeZeroFromTheFixesError) {
 // end state, where without the option the filter's own estimate stands,
 // about a metre away (freeway-v1 seed 1, the first outage, with the
 // constraints and so the filter's GNSS error states, which are replaced
-// too).
+// too). A failed window leaves the filter alone.
 TEST(OutageSmootherTest, ReinitFilterContinuesFromTheWindowsEndState) {
   const sim::Scenario sc = sim::FreewayV1Scenario();
   auto [r, o] = MakeSeedOneDrive(sc, 200.0, Solution::kFs, "nhc,zupt,zaru");
@@ -294,6 +294,18 @@ TEST(OutageSmootherTest, ReinitFilterContinuesFromTheWindowsEndState) {
   ASSERT_EQ(plain.out.size(), reinit.out.size());
   for (size_t i = 0; i < plain.out.size() && plain.out[i].state.t < reinit.windows[0].t0; ++i) {
     EXPECT_EQ(plain.out[i].state.lla, reinit.out[i].state.lla);
+  }
+  // A window that fails keeps the filter's segment and does not touch the
+  // filter: the output is the filter's own run, point for point.
+  o.smoother.inject_failure = [](int) { return true; };
+  const DriveRun failed = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.backend = Backend::kFilter;
+  const DriveRun filter = RunDrive(o, r.imu, r.gnss.data.samples);
+  EXPECT_EQ(failed.summary.fallbacks, 1);
+  EXPECT_EQ(failed.summary.reinits, 0);
+  ASSERT_EQ(failed.out.size(), filter.out.size());
+  for (size_t i = 0; i < filter.out.size(); ++i) {
+    EXPECT_EQ(failed.out[i].state.lla, filter.out[i].state.lla) << filter.out[i].state.t;
   }
 }
 
