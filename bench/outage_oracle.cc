@@ -107,6 +107,8 @@ StatusOr<double> FreeInertialRmse(const NavState<double>& x0, double t_end,
     if (imu[k].t <= x0.t + 1e-9) continue;
     if (imu[k].t > t_end + 1e-9) break;
     ImuSample s = imu[k];
+    // The bias the IMU is corrected by (zero without a history).
+    Eigen::Vector3d bg = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
     if (bias_history && predict) {
       const sim::ImuErrorComponents& c = *bias_history;
       const double dt = imu[k].t - imu[k0].t;
@@ -121,31 +123,22 @@ StatusOr<double> FreeInertialRmse(const NavState<double>& x0, double t_end,
                                (v1 + v2));
       };
       if (total_only) {
-        const Eigen::Vector3d bg =
-            c.gyro_turn_on + (c.gyro_gm[k0] + c.gyro_gm2[k0]).cwiseProduct(rho(predict->gyro));
-        const Eigen::Vector3d ba = c.accel_turn_on + (c.accel_gm[k0] + c.accel_gm2[k0])
-                                                         .cwiseProduct(rho(predict->accel));
-        s.dtheta -= bg * s.dt;
-        s.dvel -= ba * s.dt;
-        seg.push_back(s);
-        continue;
+        bg = c.gyro_turn_on + (c.gyro_gm[k0] + c.gyro_gm2[k0]).cwiseProduct(rho(predict->gyro));
+        ba = c.accel_turn_on +
+             (c.accel_gm[k0] + c.accel_gm2[k0]).cwiseProduct(rho(predict->accel));
+      } else {
+        bg = c.gyro_turn_on + c.gyro_gm[k0].cwiseProduct(decay(predict->gyro.gm_tc_s)) +
+             c.gyro_gm2[k0].cwiseProduct(decay(predict->gyro.gm2_tc_s));
+        ba = c.accel_turn_on + c.accel_gm[k0].cwiseProduct(decay(predict->accel.gm_tc_s)) +
+             c.accel_gm2[k0].cwiseProduct(decay(predict->accel.gm2_tc_s));
       }
-      const Eigen::Vector3d bg =
-          c.gyro_turn_on + c.gyro_gm[k0].cwiseProduct(decay(predict->gyro.gm_tc_s)) +
-          c.gyro_gm2[k0].cwiseProduct(decay(predict->gyro.gm2_tc_s));
-      const Eigen::Vector3d ba =
-          c.accel_turn_on + c.accel_gm[k0].cwiseProduct(decay(predict->accel.gm_tc_s)) +
-          c.accel_gm2[k0].cwiseProduct(decay(predict->accel.gm2_tc_s));
-      s.dtheta -= bg * s.dt;
-      s.dvel -= ba * s.dt;
     } else if (bias_history) {
-      const Eigen::Vector3d bg = bias_history->gyro_turn_on + bias_history->gyro_gm[k] +
-                                 bias_history->gyro_gm2[k];
-      const Eigen::Vector3d ba = bias_history->accel_turn_on + bias_history->accel_gm[k] +
-                                 bias_history->accel_gm2[k];
-      s.dtheta -= bg * s.dt;
-      s.dvel -= ba * s.dt;
+      const sim::ImuErrorComponents& c = *bias_history;
+      bg = c.gyro_turn_on + c.gyro_gm[k] + c.gyro_gm2[k];
+      ba = c.accel_turn_on + c.accel_gm[k] + c.accel_gm2[k];
     }
+    s.dtheta -= bg * s.dt;
+    s.dvel -= ba * s.dt;
     seg.push_back(s);
   }
   VectorImuSource source(seg);

@@ -306,11 +306,27 @@ std::string SmootherBetaMarkdown(const std::vector<SolutionSpec>& solutions,
       if (i < seed.size()) n_windows = std::max(n_windows, seed[i].size());
     }
     if (n_windows == 0) continue;
+    // Per axis: true, identified, then each window's refined median.
+    std::vector<std::vector<double>> cells(6);
     bool any_refined = false;
-    for (const auto& seed : w) {
-      if (i >= seed.size()) continue;
-      for (const SmootherWindowRow& r : seed[i]) {
-        for (double b : r.beta_refined) any_refined = any_refined || (r.ok && std::isfinite(b));
+    for (int a = 0; a < 6; ++a) {
+      std::vector<double> identified;
+      std::vector<std::vector<double>> refined(n_windows);
+      for (const auto& seed : w) {
+        if (i >= seed.size()) continue;
+        for (size_t j = 0; j < seed[i].size(); ++j) {
+          const SmootherWindowRow& r = seed[i][j];
+          if (j == 0) identified.push_back(r.beta_identified[a]);
+          if (r.ok) refined[j].push_back(r.beta_refined[a]);
+        }
+      }
+      cells[a].push_back(true_noise ? (a < 3 ? true_noise->gyro[a] : true_noise->accel[a - 3])
+                                          .gm_beta_per_s
+                                    : std::nan(""));
+      cells[a].push_back(FiniteMedian(identified));
+      for (const std::vector<double>& v : refined) {
+        cells[a].push_back(FiniteMedian(v));
+        any_refined = any_refined || std::isfinite(cells[a].back());
       }
     }
     if (out.empty()) {
@@ -331,22 +347,8 @@ std::string SmootherBetaMarkdown(const std::vector<SolutionSpec>& solutions,
     }
     out += "\n" + rule + "\n";
     for (int a = 0; a < 6; ++a) {
-      const double truth =
-          true_noise ? (a < 3 ? true_noise->gyro[a] : true_noise->accel[a - 3]).gm_beta_per_s
-                     : std::nan("");
-      std::vector<double> identified;
-      std::vector<std::vector<double>> refined(n_windows);
-      for (const auto& seed : w) {
-        if (i >= seed.size()) continue;
-        for (size_t j = 0; j < seed[i].size(); ++j) {
-          const SmootherWindowRow& r = seed[i][j];
-          if (j == 0) identified.push_back(r.beta_identified[a]);
-          if (r.ok) refined[j].push_back(r.beta_refined[a]);
-        }
-      }
-      out += std::string("| ") + (a < 3 ? "gyro " : "accel ") + "xyz"[a % 3] + " | " +
-             BetaCell(truth) + " | " + BetaCell(FiniteMedian(identified)) + " |";
-      for (size_t j = 0; j < n_windows; ++j) out += " " + BetaCell(FiniteMedian(refined[j])) + " |";
+      out += std::string("| ") + (a < 3 ? "gyro " : "accel ") + "xyz"[a % 3] + " |";
+      for (double v : cells[a]) out += " " + BetaCell(v) + " |";
       out += "\n";
     }
   }
