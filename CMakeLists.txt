@@ -15,6 +15,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(BRIDGENAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BRIDGENAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(BRIDGENAV_WERROR "Treat warnings as errors" OFF)
+# Unity build of the libraries and the CLI (not of the tests): each folder's
+# sources compile as a few large translation units, so Eigen's and Ceres'
+# templates are instantiated and optimised once per batch, not once per file.
+# With clang-14 on two cores the CLI builds in about half the time
+# (docs/building.md has the measurement); the binary's outputs are unchanged.
+option(BRIDGENAV_UNITY_BUILD "Unity-build the libraries and the CLI" ON)
+set(BRIDGENAV_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit")
 # libFuzzer targets of every parser (fuzz/, docs/reliability.md): needs clang;
 # core and sim are built with ASan + UBSan, nothing else is built.
 option(BRIDGENAV_FUZZ "Build only the libFuzzer targets (clang, ASan, UBSan)" OFF)

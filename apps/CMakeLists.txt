@@ -1,5 +1,6 @@
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/apps/*.cc")
 add_executable(bridgenav ${app_srcs})
+bridgenav_unity(bridgenav)
 target_link_libraries(bridgenav PRIVATE bridgenav_core gflags glog::glog)
 foreach(lib bridgenav_sim bridgenav_identification bridgenav_filters bridgenav_evaluation
             bridgenav_compare bridgenav_report

@@ -1,3 +1,13 @@
+# bridgenav_unity(<target>): a unity build of the target when
+# BRIDGENAV_UNITY_BUILD is on (top-level CMakeLists.txt). A source file that
+# cannot share a translation unit sets SKIP_UNITY_BUILD_INCLUDE.
+function(bridgenav_unity target)
+  if(BRIDGENAV_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON
+                          UNITY_BUILD_BATCH_SIZE ${BRIDGENAV_UNITY_BATCH_SIZE})
+  endif()
+endfunction()
+
 # bridgenav_library(NAME <target> DIR <folder> DEPS <targets...>)
 # Globs the folder's sources so that adding a file needs no CMake edit.
 function(bridgenav_library)
@@ -6,6 +16,7 @@ function(bridgenav_library)
        "${CMAKE_SOURCE_DIR}/${ARG_DIR}/*.cc")
   if(srcs)
     add_library(${ARG_NAME} STATIC ${srcs})
+    bridgenav_unity(${ARG_NAME})
   else()
     add_library(${ARG_NAME} INTERFACE)
   endif()

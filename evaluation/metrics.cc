@@ -14,7 +14,7 @@ namespace {
 // 95% ellipse of a 2-D Gaussian is (dE/sE)^2 + (dN/sN)^2 <= this.
 const double kChi2TwoDof95 = -2.0 * std::log(0.05);
 // Hold-time comparisons tolerate the round-off of GPS seconds [s].
-constexpr double kTimeTolerance = 1e-6;
+constexpr double kHoldToleranceS = 1e-6;
 
 struct Accumulator {
   int64_t n = 0;
@@ -84,7 +84,7 @@ double RecoveryTime(const std::vector<AlignedEpoch>& epochs, const TimeWindow& w
     if (t >= stop_t) break;
     if (epochs[i].horizontal_error() < options.recovery_threshold_m) {
       if (std::isnan(candidate)) candidate = t;
-      if (t - candidate >= options.recovery_hold_s - kTimeTolerance)
+      if (t - candidate >= options.recovery_hold_s - kHoldToleranceS)
         return candidate - window.end;
     } else {
       candidate = kNaN;

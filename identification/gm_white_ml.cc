@@ -14,7 +14,7 @@
 namespace bridgenav::identification {
 namespace {
 
-constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+constexpr double kNoLikelihood = -std::numeric_limits<double>::infinity();
 // Bounds of log(sigma_v^2 / sigma^2): white noise from 1e-13 to 1e13 times
 // the 1GMP variance.
 constexpr double kLogRatioMin = -30.0;
@@ -106,12 +106,12 @@ InnovationSums Innovations(const std::vector<double>& z, double gamma0,
 // the contrasts free of the unknown mean,
 //   -1/2 [(n-1) log 2pi + (n-1) log s2 + D + log Q1 + (Q - C^2/Q1) / s2].
 double LogLikFromSums(const InnovationSums& s, size_t n_obs, double log_s2) {
-  if (!s.ok) return kNegInf;
+  if (!s.ok) return kNoLikelihood;
   const double n = static_cast<double>(n_obs);
   if (!s.restricted) {
     return -0.5 * (n * std::log(2.0 * kPi) + n * log_s2 + s.d + s.q / std::exp(log_s2));
   }
-  if (!(s.q1 > 0.0)) return kNegInf;
+  if (!(s.q1 > 0.0)) return kNoLikelihood;
   const double qp = s.q - s.c * s.c / s.q1;
   return -0.5 * ((n - 1.0) * (std::log(2.0 * kPi) + log_s2) + s.d + std::log(s.q1) +
                  qp / std::exp(log_s2));
@@ -119,16 +119,16 @@ double LogLikFromSums(const InnovationSums& s, size_t n_obs, double log_s2) {
 
 // Same with sigma^2 concentrated out; *sigma2 gets it.
 double ConcentratedFromSums(const InnovationSums& s, size_t n_obs, double* sigma2) {
-  if (!s.ok) return kNegInf;
+  if (!s.ok) return kNoLikelihood;
   const double n = static_cast<double>(n_obs);
   double dof = n, qp = s.q, extra = 0.0;
   if (s.restricted) {
-    if (!(s.q1 > 0.0)) return kNegInf;
+    if (!(s.q1 > 0.0)) return kNoLikelihood;
     dof = n - 1.0;
     qp = s.q - s.c * s.c / s.q1;
     extra = std::log(s.q1);
   }
-  if (!(qp > 0.0) || !(dof > 0.0)) return kNegInf;
+  if (!(qp > 0.0) || !(dof > 0.0)) return kNoLikelihood;
   const double s2 = qp / dof;
   if (sigma2 != nullptr) *sigma2 = s2;
   return -0.5 * (dof * std::log(2.0 * kPi) + dof * std::log(s2) + s.d + extra + dof);
@@ -183,7 +183,7 @@ struct PassResult {
   double log_beta = 0.0;
   double log_ratio = 0.0;
   double sigma2 = 0.0;
-  double loglik = kNegInf;
+  double loglik = kNoLikelihood;
   bool at_edge = false;
 };
 
@@ -350,7 +350,7 @@ InnovationSums KalmanSums(const std::vector<double>& y, double beta_dt, double r
 // point found (x0 if nothing better).
 struct Newton2Result {
   Eigen::Vector2d x = Eigen::Vector2d::Zero();
-  double f = kNegInf;
+  double f = kNoLikelihood;
   Eigen::Matrix2d hessian = Eigen::Matrix2d::Zero();
   bool hessian_ok = false;  // negative definite at the returned point
   int evaluations = 0;
@@ -482,14 +482,14 @@ BlockMeanAutocovariance GmWhiteBlockMeanAutocovariance(double sigma2,
 double Arma11ExactLogLikelihood(const std::vector<double>& z, double gamma0,
                                 double gamma1, double pole) {
   const InnovationSums s = Innovations(z, gamma0, gamma1, pole);
-  if (!s.ok) return kNegInf;
+  if (!s.ok) return kNoLikelihood;
   const double n = static_cast<double>(z.size());
   return -0.5 * (n * std::log(2.0 * kPi) + s.d + s.q);
 }
 
 double GmWhiteFullRateLogLikelihood(const std::vector<double>& y, double sigma2,
                                     double beta_per_s, double sigma_v2, double dt_s) {
-  if (!(sigma2 > 0.0) || !(sigma_v2 >= 0.0) || !std::isfinite(sigma2)) return kNegInf;
+  if (!(sigma2 > 0.0) || !(sigma_v2 >= 0.0) || !std::isfinite(sigma2)) return kNoLikelihood;
   const InnovationSums s = KalmanSums(y, beta_per_s * dt_s, sigma_v2 / sigma2);
   return LogLikFromSums(s, y.size(), std::log(sigma2));
 }
@@ -497,7 +497,7 @@ double GmWhiteFullRateLogLikelihood(const std::vector<double>& y, double sigma2,
 double GmWhiteBlockRestrictedLogLikelihood(const std::vector<double>& z, double sigma2,
                                            double beta_per_s, double sigma_v2, double dt_s,
                                            int64_t m) {
-  if (!(sigma2 > 0.0) || !(beta_per_s > 0.0) || !(sigma_v2 >= 0.0) || m < 1) return kNegInf;
+  if (!(sigma2 > 0.0) || !(beta_per_s > 0.0) || !(sigma_v2 >= 0.0) || m < 1) return kNoLikelihood;
   const BlockMeanAutocovariance g =
       GmWhiteBlockMeanAutocovariance(sigma2, beta_per_s, sigma_v2, dt_s, m);
   // Sums at the given scale: LogLikFromSums with log_s2 = 0.
@@ -694,7 +694,7 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
     const size_t n = yc.size();
     auto full = [&](const Eigen::Vector2d& x) {
       if (!(x[1] >= kLogRatioMin && x[1] <= kLogRatioMax) || !std::isfinite(x[0])) {
-        return kNegInf;
+        return kNoLikelihood;
       }
       return ConcentratedFromSums(
           KalmanSums(yc, std::exp(x[0]) * dt_s, std::exp(x[1]), options.restricted), n,
@@ -782,7 +782,7 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
     Eigen::Vector2d warm(pass.log_beta, pass.log_ratio);
     auto sigma_profile = [&](double ls2) {
       auto f = [&](const Eigen::Vector2d& x) {
-        if (!(x[1] >= kLogRatioMin && x[1] <= kLogRatioMax)) return kNegInf;
+        if (!(x[1] >= kLogRatioMin && x[1] <= kLogRatioMax)) return kNoLikelihood;
         return LogLikFromSums(lik.Sums(x[0], x[1]), lik.size(), ls2);
       };
       const Newton2Result r = NewtonMaximize2(f, warm, Eigen::Vector2d(0.02, 0.05),

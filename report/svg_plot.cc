@@ -661,7 +661,10 @@ std::string BarChart::Svg(const std::string& id) const {
   const int height = static_cast<int>(height_px_ + legend_rows * kLegendRow + bottom - 40);
   const double pt = kTitleHeight + legend_rows * kLegendRow + 6;
   const double pb = height - bottom;
-  const auto [y0, y1] = YRange();
+  // Plain doubles, not a structured binding: C++17 lambdas cannot capture those
+  // (clang rejects it; scripts/build.sh builds with clang-14).
+  const std::pair<double, double> y_range = YRange();
+  const double y0 = y_range.first, y1 = y_range.second;
   auto ty = [&](double v) { return pb - (v - y0) / (y1 - y0) * (pb - pt); };
   const std::vector<double> ticks = NiceTicks(y0, y1);
   const double ystep = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;

@@ -16,7 +16,7 @@
 namespace bridgenav::sim {
 namespace {
 
-enum Stream : uint64_t { kGm = 201, kWhite = 202, kVel = 203, kOutlier = 204 };
+enum GnssStream : uint64_t { kGm = 201, kWhite = 202, kVel = 203, kOutlier = 204 };
 
 }  // namespace
 

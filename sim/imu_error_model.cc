@@ -17,7 +17,7 @@ namespace bridgenav::sim {
 namespace {
 
 // Random stream identifiers (sim/random.h).
-enum Stream : uint64_t {
+enum ImuStream : uint64_t {
   kGyroTurnOn = 1,
   kAccelTurnOn = 2,
   kGyroWhite = 3,

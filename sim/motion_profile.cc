@@ -6,13 +6,6 @@
 #include <glog/logging.h>
 
 namespace bridgenav::sim {
-namespace {
-
-// C1 smoothstep and its derivative with respect to u.
-double Smooth(double u) { return u * u * (3.0 - 2.0 * u); }
-double SmoothDot(double u) { return 6.0 * u * (1.0 - u); }
-
-}  // namespace
 
 MotionProfile::MotionProfile(std::vector<MotionSegment> segments, double roll_per_lateral_accel)
     : segments_(std::move(segments)), roll_per_lateral_accel_(roll_per_lateral_accel) {
@@ -42,7 +35,7 @@ Kinematics MotionProfile::Evaluate(double t_s) const {
                              [](double t, const MotionSegment& s) { return t < s.t_start_s; });
   const MotionSegment& s = *(it == segments_.begin() ? it : it - 1);
   const double u = std::clamp((t_s - s.t_start_s) / s.duration_s, 0.0, 1.0);
-  const double su = Smooth(u), sdot = SmoothDot(u) / s.duration_s;
+  const double su = SmoothStep(u), sdot = SmoothStepDot(u) / s.duration_s;
   Kinematics k;
   k.speed_mps = s.start_speed_mps + (s.end_speed_mps - s.start_speed_mps) * su;
   k.accel_mps2 = (s.end_speed_mps - s.start_speed_mps) * sdot;

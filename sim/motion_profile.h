@@ -18,6 +18,10 @@
 
 namespace bridgenav::sim {
 
+// The smoothstep s(u) = 3u^2 - 2u^3 on u in [0, 1] and its derivative ds/du.
+inline double SmoothStep(double u) { return u * u * (3.0 - 2.0 * u); }
+inline double SmoothStepDot(double u) { return 6.0 * u * (1.0 - u); }
+
 // One segment: over duration_s the speed goes smoothly from its start value
 // to end_speed_mps, the heading changes by heading_change_rad (clockwise
 // positive) and the pitch goes to end_pitch_rad.

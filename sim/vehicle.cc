@@ -8,6 +8,7 @@
 #include <glog/logging.h>
 
 #include "core/units.h"
+#include "sim/motion_profile.h"
 #include "sim/profile_yaml.h"
 #include "sim/random.h"
 #include "sim/truth.h"
@@ -18,8 +19,6 @@ namespace {
 // Random stream identifiers (sim/random.h; IMU 1-8, satellites 101, GNSS 201-205).
 constexpr uint64_t kVibrationStream = 401;
 constexpr uint64_t kOdometerStream = 301;
-
-double Smooth(double u) { return u * u * (3.0 - 2.0 * u); }
 
 }  // namespace
 
@@ -71,7 +70,7 @@ Vibration::Vibration(const VehicleDynamics& d, uint64_t seed)
 }
 
 Eigen::Vector3d Vibration::Evaluate(double t_s, double speed_mps) const {
-  const double g = Smooth(std::min(std::abs(speed_mps) / full_speed_, 1.0));
+  const double g = SmoothStep(std::min(std::abs(speed_mps) / full_speed_, 1.0));
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
   if (g == 0.0) return out;
   for (int c = 0; c < 3; ++c) {
