@@ -14,6 +14,7 @@
 #include "identification/allan_fit.h"
 #include "identification/gm2_white_ml.h"
 #include "identification/gm_white_ml.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -24,7 +25,7 @@ const std::vector<double>& Axis() {
     const double phi = std::exp(-dt / tc);
     const double white = DegToRad(0.03) / std::sqrt(dt);
     std::mt19937_64 gen(99);
-    std::normal_distribution<double> n(0.0, 1.0);
+    bridgenav::sim::Normal n(0.0, 1.0);
     std::vector<double> out(1440000);
     double b = sigma * n(gen);
     for (double& v : out) {
@@ -61,7 +62,7 @@ const std::vector<std::vector<double>>& SixAxes() {
     const double dt = 1.0 / 200.0;
     std::vector<std::vector<double>> out;
     std::mt19937_64 gen(2026);
-    std::normal_distribution<double> n(0.0, 1.0);
+    bridgenav::sim::Normal n(0.0, 1.0);
     for (int a = 0; a < 6; ++a) {
       const bool gyro = a < 3;
       const double sigma = gyro ? DegToRad(0.01) : MicroGToMps2(1000.0);

@@ -7,13 +7,14 @@
 #include <vector>
 
 #include "identification/wavelet.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
 
 std::vector<double> Signal(size_t n) {
   std::mt19937_64 gen(11);
-  std::normal_distribution<double> nd(0.0, 1.0);
+  bridgenav::sim::Normal nd(0.0, 1.0);
   std::vector<double> x(n);
   for (double& v : x) v = nd(gen);
   return x;

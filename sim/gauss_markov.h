@@ -13,6 +13,8 @@
 
 #include <random>
 
+#include "sim/random.h"
+
 namespace bridgenav::sim {
 
 // Transition factor phi and driving-noise standard deviation of one step.
@@ -42,7 +44,7 @@ class GaussMarkovProcess {
   // Cache of the last step (IMU data are nearly always regularly sampled).
   double cached_dt_s_ = -1.0;
   GaussMarkovStep cached_step_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  Normal normal_;
 };
 
 }  // namespace bridgenav::sim

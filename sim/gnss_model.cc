@@ -172,8 +172,8 @@ GnssSimulation SimulateGnss(const SimulatedTruth& truth, const GnssErrorProfile&
   if (degraded != nullptr) CHECK_EQ(degraded->size(), epoch_t.size());
   std::mt19937_64 rng_gm = MakeStream(seed, kGm), rng_white = MakeStream(seed, kWhite),
                   rng_vel = MakeStream(seed, kVel), rng_out = MakeStream(seed, kOutlier);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Normal normal(0.0, 1.0);
+  Uniform uniform(0.0, 1.0);
   std::vector<GaussMarkovProcess> gm;
   for (int i = 0; i < 3; ++i) {
     gm.emplace_back(profile.gm_sigma_m[i], profile.gm_tc_s[i]);

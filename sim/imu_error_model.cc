@@ -126,10 +126,10 @@ class TriadCorrupter {
     std::mt19937_64 rng_on = MakeStream(seed, turn_on_stream);
     for (int i = 0; i < 3; ++i) {
       if (dist == TurnOnBiasDistribution::kUniform) {
-        std::uniform_real_distribution<double> u(-p.turn_on_bias_max, p.turn_on_bias_max);
+        Uniform u(-p.turn_on_bias_max, p.turn_on_bias_max);
         turn_on_[i] = p.turn_on_bias_max > 0.0 ? u(rng_on) : 0.0;
       } else {
-        std::normal_distribution<double> n(0.0, 1.0);
+        Normal n(0.0, 1.0);
         turn_on_[i] = std::clamp(n(rng_on) * p.turn_on_bias_max / 3.0, -p.turn_on_bias_max,
                                  p.turn_on_bias_max);
       }
@@ -181,7 +181,7 @@ class TriadCorrupter {
   Eigen::Vector3d carry_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_white_, rng_gm_, rng_gm2_;
   std::vector<GaussMarkovProcess> gm_, gm2_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  Normal normal_;
 };
 
 const char* QuantizationName(QuantizationMode m) {

@@ -18,7 +18,7 @@ std::vector<int> SimulateSatelliteCounts(const std::vector<double>& t_s,
   CHECK_GE(options.open_sky_min, 6) << "open sky must give a normal (6+) fix";
   CHECK_GE(options.open_sky_max, options.open_sky_min);
   std::mt19937_64 rng = MakeStream(seed, /*stream=*/101);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Uniform uniform(0.0, 1.0);
   int open_sky = (options.open_sky_min + options.open_sky_max + 1) / 2;
   std::vector<int> counts(t_s.size());
   for (size_t k = 0; k < t_s.size(); ++k) {
@@ -67,7 +67,7 @@ std::vector<bool> PartialFixesInOutages(const std::vector<double>& t_s,
   if (!(probability > 0.0)) return degraded;
   std::mt19937_64 rng_block = MakeStream(seed, /*stream=*/102);
   std::mt19937_64 rng_count = MakeStream(seed, /*stream=*/103);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Uniform uniform(0.0, 1.0);
   for (const TimeWindow& w : outages) {
     const int blocks = static_cast<int>(std::ceil(w.duration() / block_s - 1e-9));
     for (int b = 0; b < blocks; ++b) {

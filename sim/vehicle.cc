@@ -56,8 +56,8 @@ Status VehicleDynamics::Validate(const std::string& file) const {
 Vibration::Vibration(const VehicleDynamics& d, uint64_t seed)
     : full_speed_(d.vibration_full_speed_mps) {
   std::mt19937_64 rng = MakeStream(seed, kVibrationStream);
-  std::uniform_real_distribution<double> freq(d.vibration_min_hz, d.vibration_max_hz);
-  std::uniform_real_distribution<double> phase(0.0, 2.0 * kPi);
+  Uniform freq(d.vibration_min_hz, d.vibration_max_hz);
+  Uniform phase(0.0, 2.0 * kPi);
   const double amp[3] = {d.vibration_roll_rad, d.vibration_pitch_rad,
                          d.vibration_vertical_mps2};
   for (int c = 0; c < 3; ++c) {
@@ -235,7 +235,7 @@ std::vector<OdometerSample> SimulateOdometer(const SimulatedTruth& truth,
     return d > 0.0 ? std::floor(measured / d) * d : measured;
   };
   std::mt19937_64 rng = MakeStream(seed, kOdometerStream);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  Normal normal(0.0, 1.0);
   std::vector<OdometerSample> out;
   if (true_forward_mps != nullptr) true_forward_mps->clear();
   const double std_mps = profile.ReportedStd();

@@ -9,6 +9,7 @@
 
 #include "core/geodesy.h"
 #include "core/units.h"
+#include "sim/random.h"
 
 namespace bridgenav {
 namespace {
@@ -102,7 +103,7 @@ TEST(MechanizationTest, ConstantVelocityStraightDrive) {
 
 TEST(MechanizationTest, InverseIsExactForArbitraryMotion) {
   std::mt19937_64 gen(12345);
-  std::normal_distribution<double> n(0.0, 1.0);
+  bridgenav::sim::Normal n(0.0, 1.0);
   NavState<double> prev =
       MakeState(45.5, -73.5, 30.0, Eigen::Vector3d(10, 15, 0.5), 0.05, -0.02, 1.0);
   ImuIncrement<double> imu_prev;

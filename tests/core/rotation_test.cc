@@ -6,6 +6,7 @@
 
 #include "core/conventions.h"
 #include "core/units.h"
+#include "sim/random.h"
 
 namespace bridgenav {
 namespace {
@@ -17,7 +18,7 @@ TEST(RotationTest, SkewIsCrossProduct) {
 
 TEST(RotationTest, ExpLogRoundTripIncludingTinyAndNearPi) {
   std::mt19937_64 gen(12345);
-  std::normal_distribution<double> n(0.0, 1.0);
+  bridgenav::sim::Normal n(0.0, 1.0);
   for (double angle : {0.0, 1e-12, 1e-6, 0.1, 1.0, 3.0, kPi - 1e-9}) {
     for (int i = 0; i < 20; ++i) {
       Eigen::Vector3d axis(n(gen), n(gen), n(gen));

@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include "estimation/chain_covariance.h"
+#include "sim/random.h"
 
 namespace bridgenav::estimation {
 namespace {
@@ -91,7 +92,7 @@ struct Chain {
 
   Chain() : x(kStages), q(kStages), problem(Options()) {
     std::mt19937 gen(42);
-    std::normal_distribution<double> n01;
+    bridgenav::sim::Normal n01;
     for (int i = 0; i < kStages; ++i) {
       for (int k = 0; k < 3; ++k) x[i][k] = i + 0.3 * n01(gen);
       Eigen::Quaterniond qi(Eigen::AngleAxisd(0.02 * i + 0.05 * n01(gen),

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "tests/evaluation/straight_line.h"
+#include "sim/random.h"
 
 namespace bridgenav::evaluation {
 namespace {
@@ -101,7 +102,7 @@ TEST(NeesTest, GaussianErrorsWithMatchingStdGiveNeesThreeAnd95PercentCoverage) {
   constexpr int kEpochs = 20000;
   const Eigen::Vector3d sigma(1.0, 2.0, 3.0);
   std::mt19937 gen{12345};
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   std::vector<Eigen::Vector3d> errors(kEpochs);
   for (Eigen::Vector3d& e : errors) {
     for (int k = 0; k < 3; ++k) e[k] = sigma[k] * normal(gen);

@@ -19,6 +19,7 @@
 #include "sim/motion_profile.h"
 #include "sim/scenarios.h"
 #include "sim/truth.h"
+#include "sim/random.h"
 
 namespace bridgenav::factors::testing {
 
@@ -66,7 +67,7 @@ inline NavState<double> BiasedTruth(const sim::SimulatedTruth& truth, size_t k) 
 
 // Error vector with N(0, sigma_i^2) components.
 inline ErrorState RandomError(const ErrorState& sigma, std::mt19937* gen) {
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   ErrorState e;
   for (int i = 0; i < kErrorStateDim; ++i) e[i] = sigma[i] * n01(*gen);
   return e;
@@ -85,7 +86,7 @@ inline ErrorState NodeErrorSigma() {
 // direction, any heading, roll and pitch of a few degrees, biases as above
 // scaled by random factors.
 inline NavState<double> RandomState(double lat_rad, std::mt19937* gen) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  bridgenav::sim::Uniform u(-1.0, 1.0);
   NavState<double> x;
   x.t = 1000.0;
   x.lla = Eigen::Vector3d(lat_rad + 0.05 * u(*gen), DegToRad(-73.5) + 0.1 * u(*gen),

@@ -51,6 +51,7 @@
 #include "factors/prior_factor.h"
 #include "factors/stochastic_factors.h"
 #include "tests/factors/factor_test_data.h"
+#include "sim/random.h"
 
 namespace bridgenav::factors {
 namespace {
@@ -491,7 +492,7 @@ Eigen::Matrix<double, kPriorDim, 1> PriorSigma() {
 // (A A^T / N + I / 2, A standard normal, drawn with n01 from gen).
 template <int N>
 Eigen::Matrix<double, N, N> RandomDenseCovariance(const Eigen::Matrix<double, N, 1>& sigma,
-                                                  std::normal_distribution<double>* n01,
+                                                  bridgenav::sim::Normal* n01,
                                                   std::mt19937* gen) {
   Eigen::Matrix<double, N, N> A;
   for (int r = 0; r < N; ++r) {
@@ -504,7 +505,7 @@ Eigen::Matrix<double, N, N> RandomDenseCovariance(const Eigen::Matrix<double, N,
 
 TEST(NodePriorFactorGradientTest, JacobiansMatch) {
   std::mt19937 gen{77};
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   const PriorMatrix P = RandomDenseCovariance<kPriorDim>(PriorSigma(), &n01, &gen);
   auto S = PriorSqrtInformation(P);
   ASSERT_TRUE(S.ok()) << S.status().message();
@@ -597,7 +598,7 @@ TEST(GnssErrorFactorTest, GaussMarkovResidualIsTheExactDiscretisation) {
 // sum to e24^T P24^-1 e24 / 2 exactly, and the Jacobians match.
 TEST(GnssErrorFactorGradientTest, ConditionalPriorCompletesTheJointGaussian) {
   std::mt19937 gen{78};
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   constexpr int kN = kPriorDim + 3;
   Eigen::Matrix<double, kN, 1> sigma;
   sigma << PriorSigma(), Eigen::Vector3d(1.5, 1.5, 3.0);
@@ -651,7 +652,7 @@ TEST(GnssErrorFactorGradientTest, ConditionalPriorCompletesTheJointGaussian) {
 // prior's at x moved by s g in position, and the Jacobians match.
 TEST(GnssErrorFactorGradientTest, WhiteFilterPriorIsThePriorOfTheShiftedPosition) {
   std::mt19937 gen{79};
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   const PriorMatrix P = RandomDenseCovariance<kPriorDim>(PriorSigma(), &n01, &gen);
   auto S = PriorSqrtInformation(P);
   ASSERT_TRUE(S.ok()) << S.status().message();

@@ -28,6 +28,7 @@
 #include "filters/ins_gnss_filter.h"
 #include "sim/scenarios.h"
 #include "sim/simulation.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -75,7 +76,7 @@ struct RunStats {
 
 // Multivariate normal sample with covariance P (diagonal here).
 ErrorState Sample(const ErrorStateMatrix& P, std::mt19937_64* rng) {
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   ErrorState e;
   for (int i = 0; i < kErrorStateDim; ++i) e(i) = std::sqrt(P(i, i)) * n01(*rng);
   return e;

@@ -10,6 +10,7 @@
 #include "core/earth.h"
 #include "core/rotation.h"
 #include "filters/constraints.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -216,7 +217,7 @@ TEST(ConstraintsTest, DetectorSeparatesRestFromMotion) {
   }
   const double rate = 200.0;
   std::mt19937 gen(3);
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   const double sf = 2e-3 * std::sqrt(rate), sw = 1e-3 * std::sqrt(rate);
   auto run = [&](const Eigen::Vector3d& f, const Eigen::Vector3d& w, int windows) {
     StationaryDetector d(noise, rate, 0.5, 1.0);
@@ -256,7 +257,7 @@ TEST(ConstraintsTest, DetectorStatisticEqualsTheDirectSum) {
   const int n = d.window_samples();
   const double sf = 2e-3 * std::sqrt(rate), sw = 1e-3 * std::sqrt(rate);
   std::mt19937 gen(11);
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   std::deque<Eigen::Vector3d> f_win, w_win;
   for (int k = 0; k < 200000; ++k) {
     // Rest, then stretches of motion (acceleration and turning) every 10 s.

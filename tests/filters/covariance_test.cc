@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "filters/covariance.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -12,7 +13,7 @@ namespace {
 TEST(CovarianceTest, DiagonalTailPropagationEqualsTheFullProduct) {
   constexpr int N = 27, M = 21, T = N - M;
   std::mt19937 gen(5);
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   Eigen::Matrix<double, N, N> G;
   for (int i = 0; i < N; ++i) {
     for (int j = 0; j < N; ++j) G(i, j) = n01(gen);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "filters/fis_adapter.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -24,7 +25,7 @@ TEST(FisAdapterStatTest, ConsistentFilterDoesNotDriftOverLongRuns) {
 
   const Eigen::Vector3d s_true(4.0, 9.0, 1.0);
   std::mt19937 gen{12345};
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   Eigen::Vector3d mu = Eigen::Vector3d::Ones();
   constexpr int kEpochs = 20000;
   constexpr int kBlock = 2000;

@@ -24,6 +24,7 @@
 
 #include "tests/test_util/files.h"
 #include "tests/test_util/temp_dir.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -65,7 +66,7 @@ class ClosedLoop {
 
   std::vector<Scales> Run(const Eigen::VectorXd& s_true, const Eigen::VectorXd& s_model,
                           int n) {
-    std::normal_distribution<double> normal(0.0, 1.0);
+    bridgenav::sim::Normal normal(0.0, 1.0);
     const int m = static_cast<int>(mu_.size());
     Eigen::VectorXd v(m);
     Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(m, m);
@@ -326,7 +327,7 @@ TEST(FisAdapterTest, ResetReturnsToNeutral) {
 TEST(FisAdapterTest, KindsKeepSeparateWindows) {
   FisAdapter fis = MakeAdapter();
   std::mt19937 gen{12345};
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   Eigen::Vector3d mu_pos = Eigen::Vector3d::Ones();
   Scales pos_vel;
   for (int k = 0; k < 60; ++k) {
@@ -478,7 +479,7 @@ TEST(FisRuleFileTest, DefaultRuleBaseWorksFromAnyDirectory) {
   std::filesystem::current_path(cwd);
   ASSERT_TRUE(b.ok()) << b.status().message();
   std::mt19937 rng(3);
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 4.0;
   for (int k = 0; k < 60; ++k) {
     Eigen::Vector3d v(n01(rng), n01(rng), n01(rng));  // innovations 1/2 of predicted

@@ -15,6 +15,7 @@
 #include "filters/constraints.h"
 #include "sim/scenarios.h"
 #include "sim/simulation.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -240,7 +241,7 @@ TEST(InsGnssFilterTest, FiveHertzAndIrregularTimeStampsWork) {
   const sim::SimulationResult r = Simulate(sim::ZeroImuErrorProfile(), Eigen::Vector3d::Zero(), 5.0);
   std::vector<GnssSample> gnss;
   std::mt19937 gen{12345};
-  std::uniform_real_distribution<double> jitter(-0.04, 0.04);
+  bridgenav::sim::Uniform jitter(-0.04, 0.04);
   for (const GnssSample& g0 : r.gnss.data.samples) {
     GnssSample g = g0;
     g.t += jitter(gen);

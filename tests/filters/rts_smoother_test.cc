@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "filters/covariance.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -44,7 +45,7 @@ struct Problem {
 };
 
 AugStateMatrix RandomSpd(std::mt19937* rng, double scale) {
-  std::normal_distribution<double> n(0.0, 1.0);
+  bridgenav::sim::Normal n(0.0, 1.0);
   AugStateMatrix A;
   for (int i = 0; i < kN; ++i) {
     for (int j = 0; j < kN; ++j) A(i, j) = n(*rng);
@@ -74,7 +75,7 @@ AugStateMatrix BlockQ(std::mt19937* rng) {
 // kept at 1.0).
 Problem MakeProblem(unsigned seed, int steps, bool folded = false) {
   std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
+  bridgenav::sim::Normal n(0.0, 1.0);
   Problem p;
   for (int i = 0; i < kN; ++i) p.m0(i) = n(rng);
   p.P0 = RandomSpd(&rng, 1.0);

@@ -22,6 +22,7 @@
 #include "core/rotation.h"
 #include "core/units.h"
 #include "filters/gnss_measurement.h"
+#include "sim/random.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -229,7 +230,7 @@ TEST(SecondOrderTest, ExpectationsMatchMonteCarlo) {
   ErrorStateMatrix P = ErrorStateMatrix::Identity();
   Eigen::Matrix<double, kSubDim, kSubDim> L = Eigen::Matrix<double, kSubDim, kSubDim>::Zero();
   std::mt19937_64 rng(7);
-  std::normal_distribution<double> n01;
+  bridgenav::sim::Normal n01;
   for (int i = 0; i < kSubDim; ++i) {
     for (int j = 0; j <= i; ++j) L(i, j) = (i == j ? 0.05 : 0.01) * (1.0 + 0.3 * n01(rng));
   }

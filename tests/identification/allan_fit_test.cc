@@ -13,6 +13,7 @@
 #include "core/units.h"
 #include "identification/allan.h"
 #include "tests/identification/reference_data.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -142,7 +143,7 @@ TEST(AllanFit, RecoversWhitePlusGaussMarkovFromExactCurve) {
 // octave points that the independent-points covariance ignores).
 TEST(AllanFit, SimulatedWhiteAndRateRandomWalk) {
   std::mt19937_64 gen(20261213);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   const double dt = 0.01, n_density = 2e-3, k_density = 5e-5;
   std::vector<double> y(400000);
   double walk = 0.0;
@@ -277,7 +278,7 @@ TEST(AllanFitRobust, WhitePlusOneGaussMarkovDoesNotCollapse) {
   for (uint64_t seed = 1; seed <= 6; ++seed) {
     const Case& c = seed <= 3 ? gyro : accel;
     std::mt19937_64 gen(seed);
-    std::normal_distribution<double> normal(0.0, 1.0);
+    bridgenav::sim::Normal normal(0.0, 1.0);
     const double phi = std::exp(-dt / c.tc);
     const double white = c.density / std::sqrt(dt);
     double x = 0.0;  // started at zero, as gnss-ins-sim does

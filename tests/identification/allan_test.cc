@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "tests/identification/reference_data.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -189,7 +190,7 @@ TEST(AllanAdis16405, PublishedMaximalOverlapAvarAtEveryTau) {
 // standard deviation is ~sqrt(2/edf) ~ 0.8%, so 4 sigma = 3.5%.
 TEST(AllanSynthetic, WhiteNoiseFollowsMinusOneSlope) {
   std::mt19937_64 gen(12345);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   std::vector<double> y(200000);
   for (double& v : y) v = 0.3 * normal(gen) + 5.0;  // offset: mean removal
   auto curve = OverlappingAllanVariance(y, 0.01, {1, 10, 100});

@@ -8,6 +8,7 @@
 
 #include "identification/series_ops.h"
 #include "tests/identification/reference_data.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -151,7 +152,7 @@ TEST(ArModelsTest, RecoversSimulatedAr2WithinAsymptoticBounds) {
   const double a1 = 1.5, a2 = -0.7, sigma = 0.3;
   const int n = 200000, burn_in = 1000;
   std::mt19937_64 gen(20240613);
-  std::normal_distribution<double> normal(0.0, sigma);
+  bridgenav::sim::Normal normal(0.0, sigma);
   std::vector<double> x(n);
   double z1 = 0.0, z2 = 0.0;
   for (int i = -burn_in; i < n; ++i) {
@@ -224,7 +225,7 @@ TEST(ArModelsTest, GaussMarkovMappingFormulasAndInvalidPoles) {
   EXPECT_FALSE(GaussMarkovFromAr1(ar, dt).ok());
   // White noise alone: a_1 ~ 0 -> may be slightly negative -> must not give NaN.
   std::mt19937_64 gen(3);
-  std::normal_distribution<double> normal;
+  bridgenav::sim::Normal normal;
   std::vector<double> w(5000);
   for (double& v : w) v = normal(gen);
   const auto r = GaussMarkovByAr1(w, dt, ArMethod::kBurg);

@@ -14,6 +14,7 @@
 #include "identification/gm_acf_fit.h"
 #include "identification/series_ops.h"
 #include "identification/wavelet.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -29,7 +30,7 @@ TEST(ArRecipeStatTest, PaperRecipeIsBiasedOnMicroIbbLikeGyro) {
   const int n = static_cast<int>(t_total * rate_hz);
   const double phi = std::exp(-beta * dt);
   std::mt19937_64 gen(2026);
-  std::normal_distribution<double> normal;
+  bridgenav::sim::Normal normal;
   std::vector<double> x(n);
   double state = sigma * normal(gen);
   const double drive = sigma * std::sqrt(1.0 - phi * phi);

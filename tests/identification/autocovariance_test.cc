@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/identification/reference_data.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -61,7 +62,7 @@ TEST(AutocovarianceTest, LagZeroIsVariance) {
 // far above the FFT rounding (~ eps log2 n) and far below any real defect.
 TEST(AutocovarianceTest, FftEqualsDirectAtAllLags) {
   std::mt19937_64 gen(7);
-  std::normal_distribution<double> normal;
+  bridgenav::sim::Normal normal;
   std::vector<double> x(12345);
   double state = 0.0;
   for (double& v : x) {

@@ -16,6 +16,7 @@
 
 #include "core/units.h"
 #include "identification/gm2_white_ml.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -37,7 +38,7 @@ TEST(TwoGmWhiteMlStat, SelectionRates) {
   };
   const int runs = 20;
   std::mt19937_64 gen(808);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   std::printf("| record (2 h, 200 Hz) | two chosen | median LR | median fast beta / truth |\n"
               "|---|---|---|---|\n");
   for (const Case& c : cases) {

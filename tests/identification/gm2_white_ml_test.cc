@@ -11,13 +11,14 @@
 
 #include "core/units.h"
 #include "identification/gm_white_ml.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
 
 std::vector<double> RandomSeries(int n, uint64_t seed) {
   std::mt19937_64 gen(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   std::vector<double> z(n);
   for (double& v : z) v = normal(gen);
   return z;
@@ -85,7 +86,7 @@ TEST(GmSumWhiteBlock, TwoComponentsEqualDenseGaussian) {
 TEST(TwoGmWhiteMl, SelectsTwoComponentsAndRecoversTheFastOne) {
   const double dt = 0.005;
   std::mt19937_64 gen(5);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   const double s1 = DegToRad(0.020), tc1 = 60.0, s2 = DegToRad(0.030), tc2 = 3.0;
   const double white = DegToRad(0.03) / std::sqrt(dt);
   const double p1 = std::exp(-dt / tc1), p2 = std::exp(-dt / tc2);

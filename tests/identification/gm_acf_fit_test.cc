@@ -7,6 +7,7 @@
 
 #include "identification/autocovariance.h"
 #include "tests/identification/reference_data.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -158,7 +159,7 @@ TEST(GmAcfFitTest, RecoversSimulatedGaussMarkov) {
   const int n = static_cast<int>(t_total / dt);
   const double phi = std::exp(-beta * dt);
   std::mt19937_64 gen(99);
-  std::normal_distribution<double> normal;
+  bridgenav::sim::Normal normal;
   std::vector<double> x(n);
   double state = std::sqrt(sigma2) * normal(gen);  // stationary start
   const double drive = std::sqrt(sigma2 * (1.0 - phi * phi));

@@ -27,6 +27,7 @@
 #include "core/units.h"
 #include "identification/ar_models.h"
 #include "identification/gm_white_ml.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -42,7 +43,7 @@ constexpr double kDuration = 7200.0;
 // The 1GMP path (gnss-ins-sim recursion from zero) and path + white noise.
 void Simulate(const Kind& k, std::mt19937_64* gen, std::vector<double>* path,
               std::vector<double>* y) {
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   const int64_t n = std::llround(kDuration / kDt);
   const double a = 1.0 - kDt / k.tc_s;
   const double b = k.sigma * std::sqrt(1.0 - std::exp(-2.0 * kDt / k.tc_s));

@@ -16,6 +16,7 @@
 #include "identification/ar_models.h"
 #include "identification/gm_white_ml.h"
 #include "identification/wavelet.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -26,7 +27,7 @@ struct SimCase {
 };
 
 std::vector<double> Simulate(const SimCase& c, std::mt19937_64* gen) {
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   const int64_t n = std::llround(c.duration_s / c.dt_s);
   const double phi0 = std::exp(-c.dt_s / c.tc_s);
   const double q = c.sigma * std::sqrt(1.0 - phi0 * phi0);

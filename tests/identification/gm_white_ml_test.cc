@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/units.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -29,7 +30,7 @@ std::vector<double> Simulate(const SimCase& c, uint64_t seed,
                              double sigma2_extra = 0.0,
                              double tc_extra_s = 1.0) {
   std::mt19937_64 gen(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   const int64_t n = static_cast<int64_t>(std::llround(c.duration_s / c.dt_s));
   const double phi0 = std::exp(-c.dt_s / c.tc_s);
   const double q = c.sigma * std::sqrt(1.0 - phi0 * phi0);
@@ -77,7 +78,7 @@ TEST(GmWhiteMl, BlockMeanAutocovarianceMatchesBruteForce) {
 // -1/2 (n log 2pi + log det G + z' G^-1 z) of the Toeplitz covariance.
 TEST(GmWhiteMl, InnovationsLikelihoodEqualsDenseGaussian) {
   std::mt19937_64 gen(7);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   const int n = 300;
   std::vector<double> z(n);
   for (double& v : z) v = normal(gen);
@@ -108,7 +109,7 @@ TEST(GmWhiteMl, InnovationsLikelihoodEqualsDenseGaussian) {
 
 std::vector<double> RandomNormals(int n, uint64_t seed) {
   std::mt19937_64 gen(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   std::vector<double> z(n);
   for (double& v : z) v = 0.3 + normal(gen);
   return z;
@@ -148,7 +149,7 @@ double DenseFullRateLogLikelihood(const std::vector<double>& y, double sigma2, d
 // likelihood at m = 1 (two independent O(N) implementations).
 TEST(GmWhiteMl, FullRateKalmanLikelihoodEqualsDenseGaussian) {
   std::mt19937_64 gen(8);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   struct Case {
     int n;
     double sigma2, beta, sigma_v2;
@@ -360,7 +361,7 @@ TEST(GmWhiteMl, BadInputGivesStatus) {
   EXPECT_FALSE(FitGaussMarkovWhiteMl(short_series, 0.01).ok());
   std::vector<double> y(10000, 0.0);
   std::mt19937_64 gen(3);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   for (double& v : y) v = normal(gen);
   EXPECT_FALSE(FitGaussMarkovWhiteMl(y, -1.0).ok());
   y[17] = std::nan("");

@@ -11,6 +11,7 @@
 #include "identification/autocovariance.h"
 #include "identification/gm_acf_fit.h"
 #include "tests/test_util/temp_dir.h"
+#include "sim/random.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 // not depend on the axis order of the arrays.
 std::array<std::vector<double>, kNumAxes> SmallRecord(uint64_t seed, double dt) {
   std::mt19937_64 gen(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  bridgenav::sim::Normal normal(0.0, 1.0);
   const int n = 1 << 15;
   std::array<std::vector<double>, kNumAxes> s;
   int draw = 0;

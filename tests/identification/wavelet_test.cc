@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "tests/identification/reference_data.h"
+#include "sim/random.h"
 
 namespace bridgenav {
 namespace identification {
@@ -27,7 +28,7 @@ WaveletFilters Make(const std::string& name) {
 
 std::vector<double> RandomSignal(size_t n, uint64_t seed) {
   std::mt19937_64 gen(seed);
-  std::normal_distribution<double> normal;
+  bridgenav::sim::Normal normal;
   std::vector<double> x(n);
   double walk = 0.0;
   for (size_t i = 0; i < n; ++i) {
@@ -311,7 +312,7 @@ TEST(WaveletTransformTest, ThresholdDenoisingRemovesWhiteNoise) {
   // much closer to the clean one than the noisy input.
   const size_t n = 1 << 16;
   std::mt19937_64 gen(42);
-  std::normal_distribution<double> normal;
+  bridgenav::sim::Normal normal;
   std::vector<double> clean(n), x(n);
   for (size_t i = 0; i < n; ++i) {
     clean[i] = std::sin(2.0 * M_PI * i / 4096.0);
