@@ -21,7 +21,7 @@ option(BRIDGENAV_WERROR "Treat warnings as errors" OFF)
 # With clang-14 on two cores the CLI builds in about half the time
 # (docs/building.md has the measurement); the binary's outputs are unchanged.
 option(BRIDGENAV_UNITY_BUILD "Unity-build the libraries and the CLI" ON)
-set(BRIDGENAV_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit")
+set(BRIDGENAV_UNITY_BATCH_SIZE 16 CACHE STRING "Source files per unity translation unit")
 # libFuzzer targets of every parser (fuzz/, docs/reliability.md): needs clang;
 # core and sim are built with ASan + UBSan, nothing else is built.
 option(BRIDGENAV_FUZZ "Build only the libFuzzer targets (clang, ASan, UBSan)" OFF)
