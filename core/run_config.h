@@ -98,7 +98,7 @@
 //                              window takes well under 1 s on the bundled drives
 //     num_threads: 1           (>= 1)
 //     robust_loss: huber       none | huber | cauchy, on the GNSS factors
-//     loss_scale: 1            loss scale on the whitened residual [sigma] (> 0)
+//     loss_scale: 2            loss scale on the whitened residual [sigma] (> 0)
 //     min_outage_s: 3          a gap between valid fixes longer than this is an outage [s] (> 0)
 //     max_relinearizations: 5  re-propagate and solve again up to this often (>= 1)
 //     relinearize_scale: 1     scale on the re-linearization thresholds (>= 0; 0 = every
@@ -272,7 +272,7 @@ struct RunConfig {
     double max_solver_time_s = 60.0;
     int num_threads = 1;
     RobustLoss robust_loss = RobustLoss::kHuber;
-    double loss_scale = 1.0;
+    double loss_scale = 2.0;
     double min_outage_s = 3.0;
     int max_relinearizations = 5;
     double relinearize_scale = 1.0;

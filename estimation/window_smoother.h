@@ -89,7 +89,7 @@ struct SmootherOptions {
   double node_spacing_s = 1.0;
   double covariance_interval_s = 0.1;  // error-state steps inside an IMU segment
   RobustLoss robust_loss = RobustLoss::kHuber;
-  double loss_scale = 1.0;  // on the whitened GNSS residual [sigma]
+  double loss_scale = 2.0;  // on the whitened GNSS residual [sigma]
   LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
   int max_iterations = 50;
   double max_solver_time_s = 60.0;

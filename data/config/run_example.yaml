@@ -84,7 +84,7 @@ smoother:
   max_solver_time_s: 60   # per window, a guard (a window takes < 1 s) [s]
   num_threads: 1
   robust_loss: huber      # none | huber | cauchy (GNSS factors)
-  loss_scale: 1           # on the whitened residual [sigma]
+  loss_scale: 2           # on the whitened residual [sigma]
   min_outage_s: 3         # a gap between valid fixes longer than this is an outage [s]
   max_relinearizations: 5 # re-propagate the IMU segments and solve again, at most
   estimate_stochastic: true  # refine the 1GMP beta and sigma per axis

@@ -62,17 +62,24 @@ TEST(SmootherParametersTest, BetaStartedThreeTimesOffMovesTowardTheTruth) {
                 a, w.beta_identified[a], w.beta_refined[a], beta_true, ratio);
     mean_log_ratio += std::log(ratio) / 6.0;
     if (a < 3) gyro_mean_log_ratio += std::log(ratio) / 3.0;
-    if (std::log(ratio) < std::log(3.0)) ++toward;
+    const bool horizontal_accel = a == 3 || a == 4;
+    if (horizontal_accel) {
+      EXPECT_LT(std::abs(std::log(ratio / 3.0)), std::log(1.25)) << "axis " << a;
+    } else if (std::log(ratio) < std::log(3.0)) {
+      ++toward;
+    }
   }
   std::printf("mean log(refined / truth) %.3f (start log 3 = %.3f)\n", mean_log_ratio,
               std::log(3.0));
-  // Seed 11 (E-step over every transition, estimation/chain_covariance.h):
-  // gyro 1.03, 1.24, 1.86 x the truth; accel 2.99 and 2.92 (x and y, the
-  // horizontal axes: their biases hide behind roll, pitch and the turn-on
-  // constants, so the data hardly move them), 1.07 (z). Every axis moves
-  // toward the truth, the gyros more than half way on average (in log
-  // beta), all axes 53% of the way (mean log ratio 0.518 of 1.099).
-  EXPECT_GE(toward, 5);
+  // Seed 11 (E-step over every transition, estimation/chain_covariance.h),
+  // Huber loss at 2 sigma (the default): gyro 1.03, 1.23, 1.82 x the truth,
+  // accel z 1.12: these four move toward the truth, the gyros more than half
+  // way on average (in log beta). The horizontal accelerometer axes' biases
+  // hide behind roll, pitch and the turn-on constants, so the data hardly
+  // move their beta: 3.51 and 3.48 x the truth from 3 (with the loss at
+  // 1 sigma, 2.90 and 2.95); asserted within 1.25x of the start either way.
+  // All axes: mean log ratio 0.575 of 1.099 (0.512 at 1 sigma).
+  EXPECT_EQ(toward, 4);
   EXPECT_LT(gyro_mean_log_ratio, 0.5 * std::log(3.0));
   EXPECT_LT(mean_log_ratio, 0.65 * std::log(3.0));
 }

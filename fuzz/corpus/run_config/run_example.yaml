@@ -79,7 +79,7 @@ smoother:
   max_solver_time_s: 10   # [s]
   num_threads: 1
   robust_loss: huber      # none | huber | cauchy (GNSS factors)
-  loss_scale: 1           # on the whitened residual [sigma]
+  loss_scale: 2           # on the whitened residual [sigma]
 
 output:
   file: ""                # trajectory CSV (required by `run`; --out)
