@@ -15,14 +15,15 @@
 // filter that happened to be at 24.6 m over it (0.45x; the RTS pass and the
 // offline refinement over the random-walk filter get 10.5-10.9 m there);
 // the 0.4x is therefore asserted as 0.5x there, and the miss is
-// reported in docs/results.md. Freeway geometric mean 0.099x, every outage
-// below the filter; the 30 s outages #1 and #5 are the exception to 0.4x:
+// reported in docs/results.md. Freeway geometric mean 0.088x (0.099x with
+// the GNSS factors' Huber loss at 1 sigma, the default before 2), every
+// outage below the filter; the 30 s outages #1 and #5 are the exception to 0.4x:
 // the filter's error over them is 1.5-9 m, a few times the GNSS error on
 // both sides of the outage (a 1GMP of 1.5 m per axis, 60 s correlation,
 // plus 0.7 m white), and the smoother's RMSE over them is 0.5-3.3 m (one
-// at 0.51x: 0.76 m against a filter at 1.49 m). So on the freeway the 0.4x
-// rule is asserted for outages where the filter's error exceeds 10 m, and
-// 0.6x for the others. Before the GNSS error states (commit f613291) the
+// at 0.408x: 0.61 m against a filter at 1.49 m; 0.51x with the 1-sigma
+// loss). So on the freeway the 0.4x rule is asserted for outages where the
+// filter's error exceeds 10 m, and 0.5x for the others. Before the GNSS error states (commit f613291) the
 // freeway's worst was 1.38x (seed 3 #1, the smoother at 2 m against a lucky
 // filter at 1.5 m).
 #include <cmath>
@@ -142,8 +143,8 @@ TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway", 0.3));
   for (size_t i = 0; i < r.filter.size(); ++i) {
     EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    // Measured worst 0.19x above 10 m, 0.51x below (header comment).
-    EXPECT_LE(r.smoother[i], (r.filter[i] > 10.0 ? 0.4 : 0.6) * r.filter[i]) << i;
+    // Measured worst 0.19x above 10 m, 0.408x below (header comment).
+    EXPECT_LE(r.smoother[i], (r.filter[i] > 10.0 ? 0.4 : 0.5) * r.filter[i]) << i;
   }
   // The offline refinement: no worse than the outage smoother on the mean
   // over the 25 outages (5% for the different windows' GNSS weighting).
@@ -175,9 +176,9 @@ TEST(SmootherAccuracyTest, FreewayAfterTheRandomWalkBiasFilter) {
 // t_post_s): 1.5 correlation times of the receiver's position error (60 s),
 // the states the windows carry since commit 5c7ff08. More fixes on both
 // sides pin that error at the outage's ends. Measured (this printout):
-// freeway every outage at most 0.38x (the 30 s outages were 0.41-0.58x with
-// 30 s margins), geometric mean 0.089x; downtown 0.037x, one outage above
-// 0.4x: seed 4 #2 (110 s), 11.2 m against a filter at 24.6 m (0.45x; the
+// freeway every outage at most 0.36x (0.38x with the 1-sigma loss),
+// geometric mean 0.084x; downtown 0.037x, one outage above
+// 0.4x: seed 4 #2 (110 s), 11.0 m against a filter at 24.6 m (0.45x; the
 // RTS pass over the same filter is at 8.4 m there, the offline refinement
 // at 10.9 m). So the freeway asserts the 0.4x in every outage, and
 // downtown 0.5x, as with 30 s margins.
