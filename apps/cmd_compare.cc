@@ -177,12 +177,15 @@ Status Compare() {
                                            std::to_string(FLAGS_first_seed) + "-" +
                                            std::to_string(FLAGS_first_seed + n - 1);
   std::string md = evaluation::ComparisonMarkdown(summary, what, interval);
+  const std::string ratio_md = compare::SmootherRatioMarkdown(solutions, runs, seeds);
+  if (!ratio_md.empty()) md += "\n" + ratio_md;
   const std::string beta_md = compare::SmootherBetaMarkdown(solutions, windows, true_noise);
   if (!beta_md.empty()) md += "\n" + beta_md;
   std::cout << md << std::flush;
   if (!FLAGS_report.empty()) {
     report::HtmlDocument doc("bridgenav compare: " + what);
     report::AppendComparisonSections(summary, what, interval, &doc);
+    if (!ratio_md.empty()) doc.Markdown(ratio_md);
     if (!beta_md.empty()) doc.Markdown(beta_md);
     report_file.stream() << doc.Html();
   }

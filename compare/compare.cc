@@ -355,6 +355,66 @@ std::string SmootherBetaMarkdown(const std::vector<SolutionSpec>& solutions,
   return out;
 }
 
+std::string SmootherRatioMarkdown(const std::vector<SolutionSpec>& solutions,
+                                  const std::vector<evaluation::SolutionRuns>& runs,
+                                  const std::vector<int>& seeds) {
+  auto same_filter = [](const SolutionSpec& a, const SolutionSpec& b) {
+    return a.solution == b.solution && a.noise == b.noise && a.method == b.method &&
+           a.lod == b.lod && a.constraints == b.constraints;
+  };
+  std::string rows;
+  for (size_t i = 0; i < solutions.size() && i < runs.size(); ++i) {
+    if (solutions[i].backend == Backend::kFilter) continue;
+    size_t f = 0;
+    while (f < solutions.size() &&
+           !(solutions[f].backend == Backend::kFilter && same_filter(solutions[f], solutions[i]))) {
+      ++f;
+    }
+    if (f == solutions.size() || f >= runs.size()) continue;
+    int count = 0, above_04 = 0, above_1 = 0;
+    double log_sum = 0.0, worst = -1.0;
+    std::string worst_at;
+    const size_t n_runs = std::min(runs[i].runs.size(), runs[f].runs.size());
+    for (size_t k = 0; k < n_runs; ++k) {
+      const evaluation::SolutionRun& a = runs[i].runs[k];
+      const evaluation::SolutionRun& b = runs[f].runs[k];
+      if (!a.ok || !b.ok) continue;
+      const size_t n_out = std::min(a.report.outages.size(), b.report.outages.size());
+      for (size_t j = 0; j < n_out; ++j) {
+        const double num = a.report.outages[j][evaluation::kRmseH];
+        const double den = b.report.outages[j][evaluation::kRmseH];
+        if (!std::isfinite(num) || !std::isfinite(den) || !(den > 0.0) || !(num > 0.0)) continue;
+        const double r = num / den;
+        ++count;
+        log_sum += std::log(r);
+        above_04 += r > 0.4;
+        above_1 += r > 1.0;
+        if (r > worst) {
+          worst = r;
+          worst_at = (k < seeds.size() ? "seed " + std::to_string(seeds[k]) : std::string("drive")) +
+                     " #" + std::to_string(j + 1);
+        }
+      }
+    }
+    char line[256];
+    if (count == 0) {
+      std::snprintf(line, sizeof(line), "| %s | %s | 0 | - | - | - | - |\n",
+                    solutions[i].name.c_str(), solutions[f].name.c_str());
+    } else {
+      std::snprintf(line, sizeof(line), "| %s | %s | %d | %.3fx | %.3fx (%s) | %d | %d |\n",
+                    solutions[i].name.c_str(), solutions[f].name.c_str(), count,
+                    std::exp(log_sum / count), worst, worst_at.c_str(), above_04, above_1);
+    }
+    rows += line;
+  }
+  if (rows.empty()) return "";
+  return "### Smoother / filter horizontal RMSE per outage\n\nThe ratio of each smoother row's "
+         "horizontal RMSE to its filter's, per outage and seed where both ran.\n\n"
+         "| solution | filter | outages | geometric mean | worst | above 0.4x | above 1x |\n"
+         "|---|---|---:|---:|---|---:|---:|\n" +
+         rows;
+}
+
 bool NeedsIdentification(const std::vector<SolutionSpec>& solutions) {
   return std::any_of(solutions.begin(), solutions.end(), [](const SolutionSpec& s) {
     return s.noise == NoiseSource::kIdentified;

@@ -206,6 +206,18 @@ std::string SmootherBetaMarkdown(const std::vector<SolutionSpec>& solutions,
                                  const std::vector<std::vector<std::vector<SmootherWindowRow>>>& w,
                                  const std::optional<ImuNoiseModel>& true_noise);
 
+// Smoother rows against their own filter (compare.md and stdout): for every
+// row whose backend is not the filter ("+smoother", "+full", "+rts") and
+// whose filter row (the same solution, noise model and constraints) is in
+// the comparison, the ratio of the horizontal RMSE to the filter's per
+// outage and seed where both ran and the filter's is positive: their
+// number, geometric mean, worst (with its seed and outage), how many are
+// above 0.4x (issue 9's rule) and above 1x. `seeds` labels the runs (empty:
+// one drive, labelled "drive"). Empty when no row has its filter row.
+std::string SmootherRatioMarkdown(const std::vector<SolutionSpec>& solutions,
+                                  const std::vector<evaluation::SolutionRuns>& runs,
+                                  const std::vector<int>& seeds);
+
 // True when some solution needs the static log.
 bool NeedsIdentification(const std::vector<SolutionSpec>& solutions);
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -292,6 +293,48 @@ TEST(SmootherBetaMarkdownTest, MediansOverTheSeedsOfTheSmoothedWindows) {
   // Without a true model the column reads "-".
   EXPECT_THAT(SmootherBetaMarkdown(specs, w, std::nullopt),
               HasSubstr("| gyro x | - | 0.02 | 0.012 | 0.02 |\n"));
+}
+
+// compare.md's ratio table: each smoother row against its own filter row,
+// per outage and seed; failed runs and NaN outages are left out, and a row
+// whose filter is absent gets no line.
+TEST(SmootherRatioMarkdownTest, GeometricMeanWorstAndCountsPerSmootherRow) {
+  const std::vector<SolutionSpec> specs =
+      Specs("fs-ml,fs-ml+smoother,ekf-rw-true+smoother,fs-true+smoother,fs-true");
+  ASSERT_EQ(specs.size(), 5u);
+  auto run = [](std::vector<double> rmse) {
+    evaluation::SolutionRun r;
+    r.ok = true;
+    for (double v : rmse) {
+      evaluation::WindowMetrics w;
+      w.values[evaluation::kRmseH] = v;
+      r.report.outages.push_back(w);
+    }
+    return r;
+  };
+  evaluation::SolutionRun failed;
+  const double nan = std::nan("");
+  const std::map<std::string, std::vector<evaluation::SolutionRun>> by_name = {
+      {"FS(ML)", {run({10.0, 2.0}), run({4.0, 8.0}), run({1.0, 1.0})}},
+      {"FS(ML)+smoother", {run({1.0, 1.0}), run({2.0, nan}), failed}},
+      {"EKF-RW(true)+smoother", {run({1.0}), run({1.0}), run({1.0})}},  // no filter row
+      {"FS(true)+smoother", {run({3.0}), run({1.0}), run({1.0})}},
+      {"FS(true)", {run({2.0}), run({2.0}), run({2.0})}}};
+  std::vector<evaluation::SolutionRuns> runs;  // in the specs' (table) order
+  for (const SolutionSpec& spec : specs) runs.push_back({spec.name, by_name.at(spec.name)});
+  const std::string md = SmootherRatioMarkdown(specs, runs, {1, 2, 3});
+  EXPECT_THAT(md, HasSubstr("### Smoother / filter horizontal RMSE per outage"));
+  // 0.1, 0.5 (seed 1) and 0.5 (seed 2 #1): geometric mean (0.025)^(1/3) = 0.292.
+  EXPECT_THAT(md, HasSubstr("| FS(ML)+smoother | FS(ML) | 3 | 0.292x | 0.500x (seed 1 #2) | 2 | 0 |\n"));
+  // 1.5, 0.5, 0.5: the filter row may come after the smoother row.
+  EXPECT_THAT(md, HasSubstr("| FS(true)+smoother | FS(true) | 3 | 0.721x | 1.500x (seed 1 #1) | 3 | 1 |\n"));
+  EXPECT_EQ(md.find("EKF-RW(true)+smoother"), std::string::npos);
+  // One drive (no seeds) is labelled "drive"; without filter rows, no section.
+  EXPECT_THAT(SmootherRatioMarkdown(specs, runs, {}), HasSubstr("(drive #1)"));
+  EXPECT_EQ(SmootherRatioMarkdown(Specs("ekf-rw-true+smoother"),
+                                  {{"EKF-RW(true)+smoother", by_name.at("EKF-RW(true)+smoother")}},
+                                  {1, 2, 3}),
+            "");
 }
 
 TEST(LoadDriveTest, MissingInputsNameTheFlagOrFile) {
