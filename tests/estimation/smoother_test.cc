@@ -45,6 +45,21 @@ SeedOneDrive MakeSeedOneDrive(const sim::Scenario& sc, double seconds, Solution 
   return d;
 }
 
+// The drive with every window's solve forced to fail, then the same options'
+// filter alone: a failed window must leave the filter's output as it is.
+struct FailedAndFilterRuns {
+  DriveRun failed, filter;
+};
+FailedAndFilterRuns RunForcedFailureAndFilter(SmoothedNavigationOptions o,
+                                              const sim::SimulationResult& r) {
+  o.smoother.inject_failure = [](int) { return true; };
+  FailedAndFilterRuns runs;
+  runs.failed = RunDrive(o, r.imu, r.gnss.data.samples);
+  o.backend = Backend::kFilter;
+  runs.filter = RunDrive(o, r.imu, r.gnss.data.samples);
+  return runs;
+}
+
 // Zero-noise IMU, error-free GNSS (no lever arm: the simulator's antenna
 // velocity differs from the lever-arm term by up to 8 mm/s at motion-segment
 // boundaries, tests/filters/ins_gnss_filter_test.cc): over the freeway's
@@ -91,11 +106,8 @@ TEST(OutageSmootherTest, ZeroNoiseImuReproducesTheTruthThroughAnOutage) {
 // A forced solver failure keeps the filter's output (bit for bit) over the
 // window, marks it filter-fallback, and the run completes.
 TEST(OutageSmootherTest, ForcedFailureKeepsTheFiltersSegment) {
-  auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kEkf);
-  o.smoother.inject_failure = [](int) { return true; };
-  const DriveRun smoothed = RunDrive(o, r.imu, r.gnss.data.samples);
-  o.backend = Backend::kFilter;
-  const DriveRun filter = RunDrive(o, r.imu, r.gnss.data.samples);
+  const auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kEkf);
+  const auto [smoothed, filter] = RunForcedFailureAndFilter(o, r);
   ASSERT_EQ(smoothed.summary.windows, 1);
   EXPECT_EQ(smoothed.summary.fallbacks, 1);
   EXPECT_EQ(smoothed.windows[0].reason, "forced failure (test hook)");
@@ -297,10 +309,7 @@ TEST(OutageSmootherTest, ReinitFilterContinuesFromTheWindowsEndState) {
   }
   // A window that fails keeps the filter's segment and does not touch the
   // filter: the output is the filter's own run, point for point.
-  o.smoother.inject_failure = [](int) { return true; };
-  const DriveRun failed = RunDrive(o, r.imu, r.gnss.data.samples);
-  o.backend = Backend::kFilter;
-  const DriveRun filter = RunDrive(o, r.imu, r.gnss.data.samples);
+  const auto [failed, filter] = RunForcedFailureAndFilter(o, r);
   EXPECT_EQ(failed.summary.fallbacks, 1);
   EXPECT_EQ(failed.summary.reinits, 0);
   ASSERT_EQ(failed.out.size(), filter.out.size());
