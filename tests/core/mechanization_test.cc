@@ -10,6 +10,7 @@
 #include "core/geodesy.h"
 #include "core/units.h"
 #include "sim/random.h"
+#include "tests/test_util/draw.h"
 
 namespace bridgenav {
 namespace {
@@ -113,8 +114,8 @@ TEST(MechanizationTest, InverseIsExactForArbitraryMotion) {
   for (int i = 0; i < 50; ++i) {
     ImuIncrement<double> imu;
     imu.dt = 0.005 + 0.005 * std::abs(n(gen));  // irregular sampling
-    imu.dtheta = Eigen::Vector3d(n(gen), n(gen), n(gen)) * 0.01;
-    imu.dvel = Eigen::Vector3d(n(gen), n(gen), n(gen) + 9.8) * imu.dt;
+    imu.dtheta = bridgenav::testing::Draw3(n, gen) * 0.01;
+    imu.dvel = (bridgenav::testing::Draw3(n, gen) + Eigen::Vector3d(0.0, 0.0, 9.8)) * imu.dt;
     NavState<double> next;
     StrapdownStep(prev, imu_prev, imu, &next);
     const ImuIncrement<double> back = InverseStrapdownStep(prev, imu_prev, next, imu.dt);

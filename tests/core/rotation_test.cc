@@ -7,6 +7,7 @@
 #include "core/conventions.h"
 #include "core/units.h"
 #include "sim/random.h"
+#include "tests/test_util/draw.h"
 
 namespace bridgenav {
 namespace {
@@ -21,7 +22,7 @@ TEST(RotationTest, ExpLogRoundTripIncludingTinyAndNearPi) {
   bridgenav::sim::Normal n(0.0, 1.0);
   for (double angle : {0.0, 1e-12, 1e-6, 0.1, 1.0, 3.0, kPi - 1e-9}) {
     for (int i = 0; i < 20; ++i) {
-      Eigen::Vector3d axis(n(gen), n(gen), n(gen));
+      Eigen::Vector3d axis = bridgenav::testing::Draw3(n, gen);
       axis.normalize();
       const Eigen::Vector3d rv = axis * angle;
       const Eigen::Vector3d back = QuaternionLog(QuaternionExp(rv));

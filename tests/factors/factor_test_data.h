@@ -20,6 +20,7 @@
 #include "sim/scenarios.h"
 #include "sim/truth.h"
 #include "sim/random.h"
+#include "tests/test_util/draw.h"
 
 namespace bridgenav::factors::testing {
 
@@ -89,14 +90,17 @@ inline NavState<double> RandomState(double lat_rad, std::mt19937* gen) {
   bridgenav::sim::Uniform u(-1.0, 1.0);
   NavState<double> x;
   x.t = 1000.0;
-  x.lla = Eigen::Vector3d(lat_rad + 0.05 * u(*gen), DegToRad(-73.5) + 0.1 * u(*gen),
-                          200.0 + 100.0 * u(*gen));
+  // One draw per statement or through Draw3: the order is fixed.
+  const Eigen::Vector3d dlla = bridgenav::testing::Draw3(u, *gen);
+  x.lla = Eigen::Vector3d(lat_rad + 0.05 * dlla.x(), DegToRad(-73.5) + 0.1 * dlla.y(),
+                          200.0 + 100.0 * dlla.z());
   const double course = M_PI * u(*gen);
   x.v_n = Eigen::Vector3d(20.0 * std::sin(course), 20.0 * std::cos(course), 0.5 * u(*gen));
-  x.q_nb = AttitudeToQnb(DegToRad(5.0) * u(*gen), DegToRad(5.0) * u(*gen),
-                         course + DegToRad(3.0) * u(*gen) + (course < 0 ? 2.0 * M_PI : 0.0));
-  x.bg = TestGyroBias().cwiseProduct(Eigen::Vector3d(u(*gen), u(*gen), u(*gen))) * 2.0;
-  x.ba = TestAccelBias().cwiseProduct(Eigen::Vector3d(u(*gen), u(*gen), u(*gen))) * 2.0;
+  const Eigen::Vector3d datt = bridgenav::testing::Draw3(u, *gen);
+  x.q_nb = AttitudeToQnb(DegToRad(5.0) * datt.x(), DegToRad(5.0) * datt.y(),
+                         course + DegToRad(3.0) * datt.z() + (course < 0 ? 2.0 * M_PI : 0.0));
+  x.bg = TestGyroBias().cwiseProduct(bridgenav::testing::Draw3(u, *gen)) * 2.0;
+  x.ba = TestAccelBias().cwiseProduct(bridgenav::testing::Draw3(u, *gen)) * 2.0;
   return x;
 }
 

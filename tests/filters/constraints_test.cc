@@ -11,6 +11,7 @@
 #include "core/rotation.h"
 #include "filters/constraints.h"
 #include "sim/random.h"
+#include "tests/test_util/draw.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -224,8 +225,9 @@ TEST(ConstraintsTest, DetectorSeparatesRestFromMotion) {
     d.SetGravity(9.81);
     int still = 0, total = 0;
     for (int k = 0; k < windows * d.window_samples(); ++k) {
-      d.Push(f + sf * Eigen::Vector3d(n01(gen), n01(gen), n01(gen)),
-             w + sw * Eigen::Vector3d(n01(gen), n01(gen), n01(gen)));
+      const Eigen::Vector3d df = bridgenav::testing::Draw3(n01, gen);
+      const Eigen::Vector3d dw = bridgenav::testing::Draw3(n01, gen);
+      d.Push(f + sf * df, w + sw * dw);
       if (d.full() && (k + 1) % d.window_samples() == 0) {
         ++total;
         still += d.stationary() ? 1 : 0;
@@ -263,9 +265,9 @@ TEST(ConstraintsTest, DetectorStatisticEqualsTheDirectSum) {
     // Rest, then stretches of motion (acceleration and turning) every 10 s.
     const bool moving = (k / 2000) % 2 == 1;
     const Eigen::Vector3d f = Eigen::Vector3d(0.0, moving ? 1.5 : 0.0, g) +
-                              sf * Eigen::Vector3d(n01(gen), n01(gen), n01(gen));
+                              sf * bridgenav::testing::Draw3(n01, gen);
     const Eigen::Vector3d w = Eigen::Vector3d(0.0, 0.0, moving ? 0.2 : 0.0) +
-                              sw * Eigen::Vector3d(n01(gen), n01(gen), n01(gen));
+                              sw * bridgenav::testing::Draw3(n01, gen);
     d.Push(f, w);
     f_win.push_back(f);
     w_win.push_back(w);

@@ -25,6 +25,7 @@
 #include "tests/test_util/files.h"
 #include "tests/test_util/temp_dir.h"
 #include "sim/random.h"
+#include "tests/test_util/draw.h"
 
 namespace bridgenav::filters {
 namespace {
@@ -482,7 +483,7 @@ TEST(FisRuleFileTest, DefaultRuleBaseWorksFromAnyDirectory) {
   bridgenav::sim::Normal n01;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 4.0;
   for (int k = 0; k < 60; ++k) {
-    Eigen::Vector3d v(n01(rng), n01(rng), n01(rng));  // innovations 1/2 of predicted
+    Eigen::Vector3d v = bridgenav::testing::Draw3(n01, rng);  // innovations 1/2 of predicted
     const FisAdapter::Scales sa = a->Update(0, v, cov);
     const FisAdapter::Scales sb = b->Update(0, v, cov);
     ASSERT_EQ(sa.mu.size(), sb.mu.size());
