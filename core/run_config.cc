@@ -257,6 +257,8 @@ void VisitSchema(Config& c, Visitor& v) {
   v("gnss_error_states", c.smoother.gnss_error_states);
   v("white_filter_prior_shift", c.smoother.white_filter_prior_shift);
   v("reinit_filter", c.smoother.reinit_filter);
+  v("fis_r_scales", c.smoother.fis_r_scales);
+  v("fis_q_scales", c.smoother.fis_q_scales);
   v.Section("constraints");
   v("enabled", c.constraints.enabled);
   v("nhc_interval_s", c.constraints.nhc_interval_s);

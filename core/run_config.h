@@ -116,6 +116,10 @@
 //                              the receiver's error s g_0 (docs/smoother.md)
 //     reinit_filter: false     outage-smoother: the filter continues from each
 //                              window's end state (docs/smoother.md)
+//     fis_r_scales: false      the GNSS factors' white variances times the filter's
+//                              FIS R scale (mu) at each epoch
+//     fis_q_scales: false      the IMU segments' white-noise PSDs times the filter's
+//                              FIS Q scale (eta) over each interval
 //   constraints:               land-vehicle pseudo-measurements (docs/constraints.md)
 //     enabled: none            nhc,zupt,zaru (any subset, comma separated) | none
 //     nhc_interval_s: 1        NHC (and ZUPT) update spacing [s] (> 0)
@@ -285,6 +289,8 @@ struct RunConfig {
     GnssErrorStatesMode gnss_error_states = GnssErrorStatesMode::kAuto;
     bool white_filter_prior_shift = true;
     bool reinit_filter = false;
+    bool fis_r_scales = false;
+    bool fis_q_scales = false;
   };
   struct Output {
     std::string file;

@@ -69,6 +69,8 @@ FilterEpoch MakeFilterEpoch(const filters::GnssEpochRecord& r, const SmootherOpt
   e.fix = *r.sample;
   e.state.t = r.sample->t;
   e.innovation_chi2 = InnovationChi2(r.report->z, *r.sample, o);
+  e.fis_r_scale = r.mu;
+  e.fis_q_scale = r.eta;
   return e;
 }
 
@@ -117,6 +119,7 @@ StatusOr<WindowResult> SolveAndReplace(const SmoothedNavigationOptions& o, int i
     in.imu_begin = samples.data();
     in.imu_end = samples.data() + samples.size();
     in.t_end = std::min(t_end, samples.back().t);
+    if (o.smoother.edit_input) o.smoother.edit_input(&in);
     res_or = SmoothWindow(o.smoother, in);
   }
   if (!res_or.ok()) {
@@ -330,6 +333,8 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.covariance_interval_s = nav.filter.covariance_interval_s;
   s.robust_loss = c.smoother.robust_loss;
   s.loss_scale = c.smoother.loss_scale;
+  s.fis_r_scales = c.smoother.fis_r_scales;
+  s.fis_q_scales = c.smoother.fis_q_scales;
   s.linear_solver = c.smoother.linear_solver;
   s.max_iterations = c.smoother.max_iterations;
   s.max_solver_time_s = c.smoother.max_solver_time_s;

@@ -280,6 +280,17 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
   std::vector<Node> nodes = MakeNodes(o, in);
   const int n_nodes = static_cast<int>(nodes.size());
   res.nodes = n_nodes;
+  // The white-noise PSDs of segment i (node i to i + 1): with fis_q_scales,
+  // times the filter's eta over that interval, the one recorded at the
+  // first GNSS epoch after it (after the last epoch: the last one's).
+  std::vector<NoisePsd> qc_of(std::max(0, n_nodes - 1), qc);
+  if (o.fis_q_scales) {
+    double eta = in.epochs.back().fis_q_scale;
+    for (int i = n_nodes - 2; i >= 0; --i) {
+      if (nodes[i + 1].epoch >= 0) eta = in.epochs[nodes[i + 1].epoch].fis_q_scale;
+      qc_of[i] = qc * eta;
+    }
+  }
   const FilterEpoch& first = in.epochs.front();
   double cg[3], ca[3];
   for (int k = 0; k < 3; ++k) {
@@ -299,7 +310,8 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     for (int i = 1; i < n_nodes; ++i) {
       BRIDGENAV_ASSIGN_OR_RETURN(
           ImuSegment seg, factors::PropagateImuSegment(x, history, in.imu_begin, in.imu_end,
-                                                       nodes[i].b.t, qc, o.covariance_interval_s));
+                                                       nodes[i].b.t, qc_of[i - 1],
+                                                       o.covariance_interval_s));
       history = seg.history_j;
       x = seg.xhat_j;
       if (nodes[i].epoch < 0) {
@@ -397,7 +409,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       ++*n;
       BRIDGENAV_ASSIGN_OR_RETURN(
           segments[i], factors::PropagateImuSegment(node_state(i), history_of(i), in.imu_begin,
-                                                    in.imu_end, nodes[i + 1].b.t, qc,
+                                                    in.imu_end, nodes[i + 1].b.t, qc_of[i],
                                                     o.covariance_interval_s));
     }
     return Status::Ok();
@@ -406,7 +418,7 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     for (int i = 0; i + 1 < n_nodes; ++i) {
       BRIDGENAV_ASSIGN_OR_RETURN(
           segments[i], factors::PropagateImuSegment(node_state(i), history_of(i), in.imu_begin,
-                                                    in.imu_end, nodes[i + 1].b.t, qc,
+                                                    in.imu_end, nodes[i + 1].b.t, qc_of[i],
                                                     o.covariance_interval_s));
     }
     return Status::Ok();
@@ -526,23 +538,33 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
     const Eigen::Vector3d w_ib = segments[i - 1].rate_j;
     const filters::GnssMeasurement m = filters::BuildGnssMeasurement(
         x, w_ib, g, o.lever_arm_b_m, o.gnss_std, o.use_velocity);
+    // With fis_r_scales, the standard deviations times sqrt(mu) per row.
+    Eigen::Matrix<double, 6, 1> mu_sd = Eigen::Matrix<double, 6, 1>::Ones();
+    const filters::MeasVector& mu = in.epochs[nodes[i].epoch].fis_r_scale;
+    if (o.fis_r_scales && mu.size() == m.dim) {
+      for (int r = 0; r < m.dim; ++r) mu_sd[r] = std::sqrt(mu[r]);
+    }
     if (o.gnss_error.enabled) {
       const Eigen::Vector3d s = o.gnss_error.Scale(m.R.diagonal().head<3>());
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<factors::GnssErrorPositionFactor, 3, 3, 4, 3>(
               new factors::GnssErrorPositionFactor(
-                  g.lla, s, s.cwiseProduct(o.gnss_error.white_sigma_m), o.lever_arm_b_m)),
+                  g.lla, s,
+                  s.cwiseProduct(o.gnss_error.white_sigma_m).cwiseProduct(mu_sd.head<3>()),
+                  o.lever_arm_b_m)),
           make_loss(), nodes[i].b.lla, nodes[i].b.q, nodes[i].ge);
     } else {
-      const Eigen::Vector3d pos_std = m.R.diagonal().head<3>().cwiseSqrt();
+      const Eigen::Vector3d pos_std =
+          m.R.diagonal().head<3>().cwiseSqrt().cwiseProduct(mu_sd.head<3>());
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<factors::GnssPositionFactor, 3, 3, 4>(
               new factors::GnssPositionFactor(g.lla, pos_std, o.lever_arm_b_m)),
           make_loss(), nodes[i].b.lla, nodes[i].b.q);
     }
     if (m.has_velocity) {
-      const Eigen::Vector3d vel_std(std::sqrt(m.R(3, 3)), std::sqrt(m.R(4, 4)),
-                                    std::sqrt(m.R(5, 5)));
+      const Eigen::Vector3d vel_std =
+          Eigen::Vector3d(std::sqrt(m.R(3, 3)), std::sqrt(m.R(4, 4)), std::sqrt(m.R(5, 5)))
+              .cwiseProduct(mu_sd.tail<3>());
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<factors::GnssVelocityFactor, 3, 3, 4>(
               new factors::GnssVelocityFactor(g.v_n, vel_std, o.lever_arm_b_m, w_ib,

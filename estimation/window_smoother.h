@@ -69,6 +69,8 @@ namespace bridgenav::estimation {
 
 enum class SmootherBiasModel { kGaussMarkov, kRandomWalk, kConstant };
 
+struct WindowInput;
+
 // A segment is re-linearized when Minus(node state, segment's xbar_i)
 // exceeds one of these (header comment; norms of the 3-vectors).
 struct RelinearizeThresholds {
@@ -90,6 +92,13 @@ struct SmootherOptions {
   double covariance_interval_s = 0.1;  // error-state steps inside an IMU segment
   RobustLoss robust_loss = RobustLoss::kHuber;
   double loss_scale = 2.0;  // on the whitened GNSS residual [sigma]
+  // The FIS's adaptation carried into the window (off by default;
+  // docs/smoother.md "The FIS's scales in the window"): fis_r_scales
+  // multiplies each GNSS factor's white variances by the filter's mu at that
+  // epoch; fis_q_scales multiplies each IMU segment's white-noise PSDs by
+  // the filter's eta over that interval.
+  bool fis_r_scales = false;
+  bool fis_q_scales = false;
   LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
   int max_iterations = 50;
   double max_solver_time_s = 60.0;
@@ -147,6 +156,10 @@ struct SmootherOptions {
   // Test hook: called with the window index before solving; true forces a
   // solver failure (the fallback tests).
   std::function<bool(int)> inject_failure;
+  // Test hook: called with each window's input before it is solved (the
+  // outage smoother and the offline refinement, estimation/
+  // smoothed_navigation.h); may change it.
+  std::function<void(WindowInput*)> edit_input;
   Status Validate() const;
 };
 
@@ -163,6 +176,11 @@ struct FilterEpoch {
   filters::VehicleFrame frame;
   bool frame_known = true;
   double innovation_chi2 = 0.0;  // filter's pre-update innovation, whitened by R
+  // The FIS's scales at this update (filters::GnssEpochRecord): mu of R, one
+  // per measurement row (3 or 6; empty without FIS), and eta of Q over the
+  // propagation that led to this epoch (1 without FIS).
+  filters::MeasVector fis_r_scale;
+  double fis_q_scale = 1.0;
   bool used = true;              // the fix enters the window (valid)
 };
 

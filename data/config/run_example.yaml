@@ -96,6 +96,8 @@ smoother:
   gnss_error_states: auto # GNSS position-error 1GMP as window states (auto: unless gnss.error_states is false)
   white_filter_prior_shift: true # after a filter without GNSS error states: its state shifted by s g_0
   reinit_filter: false    # outage-smoother: the filter continues from each window's end state
+  fis_r_scales: false     # GNSS factors' white variances times the filter's FIS mu at each epoch
+  fis_q_scales: false     # IMU segments' white-noise PSDs times the filter's FIS eta over each interval
 
 constraints:              # land-vehicle constraints (docs/constraints.md)
   enabled: auto           # auto (nhc,zupt,zaru + odo with an odometer) | nhc,zupt,zaru,odo | none

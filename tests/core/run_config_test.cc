@@ -62,6 +62,8 @@ RunConfig AllFieldsChanged() {
   c.smoother = {Backend::kFullSmoother, 12.5, 7.25, 0.2, LinearSolver::kDenseSchur, 7, 0.5, 2,
                 RobustLoss::kCauchy, 2.5, 4.5, 3, 0.375, false, 0.25, 0.75, 0.5, false,
                 "windows.csv", GnssErrorStatesMode::kOn};
+  c.smoother.fis_r_scales = true;
+  c.smoother.fis_q_scales = true;
   c.output = {"out/traj.csv", 10.0, "debug", false};
   return c;
 }
@@ -157,13 +159,17 @@ TEST(RunConfigTest, BackendReadsEveryChoiceIncludingRts) {
 
 TEST(RunConfigTest, PartialSectionKeepsOtherDefaults) {
   const std::string path = WriteText(TestDir(), "a.yaml",
-                                     "smoother:\n  t_post_s: 45\n  reinit_filter: true\nsensor:\n"
+                                     "smoother:\n  t_post_s: 45\n  reinit_filter: true\n"
+                                     "  fis_q_scales: true\nsensor:\n"
                                      "  lever_arm_m: [0.1, 0.2, 1.5]\n");
   StatusOr<RunConfig> c = ReadRunConfig(path);
   ASSERT_TRUE(c.ok()) << c.status().message();
   EXPECT_EQ(c->smoother.t_post_s, 45.0);
   EXPECT_TRUE(c->smoother.reinit_filter);
   EXPECT_FALSE(RunConfig().smoother.reinit_filter);
+  EXPECT_TRUE(c->smoother.fis_q_scales);
+  EXPECT_FALSE(c->smoother.fis_r_scales);
+  EXPECT_FALSE(RunConfig().smoother.fis_q_scales);
   EXPECT_EQ(c->smoother.t_pre_s, 30.0);
   EXPECT_EQ(c->sensor.lever_arm_m, (std::array<double, 3>{0.1, 0.2, 1.5}));
 }

@@ -4,6 +4,7 @@
 // leave the output outside the windows to the filter, the smoother cuts
 // the filter's outage error on the freeway's first outages, and after a
 // white-GNSS filter node 0's prior is shifted by the receiver's error.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -316,6 +317,107 @@ TEST(OutageSmootherTest, ReinitFilterContinuesFromTheWindowsEndState) {
   for (size_t i = 0; i < filter.out.size(); ++i) {
     EXPECT_EQ(failed.out[i].state.lla, filter.out[i].state.lla) << filter.out[i].state.t;
   }
+}
+
+// The largest horizontal distance between two runs' smoothed points (the
+// same output times).
+double LargestSmoothedDifference(const DriveRun& a, const DriveRun& b) {
+  EXPECT_EQ(a.out.size(), b.out.size());
+  double worst = 0.0;
+  for (size_t i = 0; i < std::min(a.out.size(), b.out.size()); ++i) {
+    if (a.out[i].source != SolutionSource::kSmoother) continue;
+    EXPECT_EQ(b.out[i].source, SolutionSource::kSmoother) << a.out[i].state.t;
+    worst = std::max(worst, EnuDifference(a.out[i].state.lla, b.out[i].state.lla)
+                                .head<2>()
+                                .norm());
+  }
+  return worst;
+}
+
+// smoother.fis_q_scales: each IMU segment's white-noise PSDs times the FIS's
+// eta over it. With every epoch's eta set to 2.5 (the test hook) the window
+// is the one with process_noise_scale 2.5 and the option off, to rounding;
+// with the filter's own eta it differs from the default (freeway seed 1, the
+// first outage, FS).
+TEST(OutageSmootherTest, FisQScalesMultiplyTheSegmentsWhiteNoise) {
+  auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kFs);
+  o.smoother.max_solver_time_s = 600.0;
+  const DriveRun plain = RunDrive(o, r.imu, r.gnss.data.samples);
+  SmoothedNavigationOptions q = o;
+  q.smoother.fis_q_scales = true;
+  const DriveRun own_eta = RunDrive(q, r.imu, r.gnss.data.samples);
+  double eta_min = 1e300, eta_max = 0.0;
+  q.smoother.edit_input = [&](WindowInput* in) {
+    for (FilterEpoch& e : in->epochs) {
+      eta_min = std::min(eta_min, e.fis_q_scale);
+      eta_max = std::max(eta_max, e.fis_q_scale);
+      e.fis_q_scale = 2.5;
+    }
+  };
+  const DriveRun fixed_eta = RunDrive(q, r.imu, r.gnss.data.samples);
+  SmoothedNavigationOptions scaled = o;
+  scaled.smoother.process_noise_scale *= 2.5;
+  const DriveRun scaled_q = RunDrive(scaled, r.imu, r.gnss.data.samples);
+  for (const DriveRun* run : {&plain, &own_eta, &fixed_eta, &scaled_q}) {
+    ASSERT_EQ(run->summary.smoothed, 1);
+  }
+  std::printf("the filter's eta over the window: %.3f - %.3f\n", eta_min, eta_max);
+  EXPECT_GT(eta_max, 1.05 * eta_min);  // the FIS moved it: the option has something to do
+  const double d_same = LargestSmoothedDifference(fixed_eta, scaled_q);
+  const double d_own = LargestSmoothedDifference(own_eta, plain);
+  const double d_fixed = LargestSmoothedDifference(fixed_eta, plain);
+  std::printf("largest horizontal difference: eta 2.5 vs process_noise_scale 2.5 %.2e m, the "
+              "filter's eta vs off %.3f m, eta 2.5 vs off %.3f m\n",
+              d_same, d_own, d_fixed);
+  EXPECT_LT(d_same, 1e-6);
+  EXPECT_GT(d_own, 1e-3);
+  EXPECT_GT(d_fixed, 1e-3);
+}
+
+// smoother.fis_r_scales: each GNSS factor's variances times the FIS's mu at
+// that epoch. Without the GNSS error states, mu = 4 on every row of every
+// epoch is the same window as every fix's reported std doubled with the
+// option off, to rounding.
+TEST(OutageSmootherTest, FisRScalesMultiplyTheGnssVariances) {
+  auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kFs);
+  o.smoother.max_solver_time_s = 600.0;
+  o.smoother.gnss_error.enabled = false;
+  const DriveRun plain = RunDrive(o, r.imu, r.gnss.data.samples);
+  SmoothedNavigationOptions mu = o;
+  mu.smoother.fis_r_scales = true;
+  const DriveRun own_mu = RunDrive(mu, r.imu, r.gnss.data.samples);
+  int scaled_rows = 0;
+  const bool use_velocity = o.smoother.use_velocity;
+  mu.smoother.edit_input = [&scaled_rows, use_velocity](WindowInput* in) {
+    for (FilterEpoch& e : in->epochs) {
+      const int dim = e.fix.has_velocity && use_velocity ? 6 : 3;
+      e.fis_r_scale.setConstant(dim, 4.0);
+      scaled_rows += dim;
+    }
+  };
+  const DriveRun fixed_mu = RunDrive(mu, r.imu, r.gnss.data.samples);
+  SmoothedNavigationOptions doubled = o;
+  doubled.smoother.edit_input = [](WindowInput* in) {
+    for (FilterEpoch& e : in->epochs) {
+      ASSERT_TRUE(e.fix.pos_std.allFinite() && e.fix.vel_std.allFinite());
+      e.fix.pos_std *= 2.0;
+      e.fix.vel_std *= 2.0;
+    }
+  };
+  const DriveRun doubled_std = RunDrive(doubled, r.imu, r.gnss.data.samples);
+  for (const DriveRun* run : {&plain, &own_mu, &fixed_mu, &doubled_std}) {
+    ASSERT_EQ(run->summary.smoothed, 1);
+  }
+  EXPECT_GT(scaled_rows, 6 * 50);  // 60 s of 1 Hz fixes with velocity
+  const double d_same = LargestSmoothedDifference(fixed_mu, doubled_std);
+  const double d_fixed = LargestSmoothedDifference(fixed_mu, plain);
+  const double d_own = LargestSmoothedDifference(own_mu, plain);
+  std::printf("largest horizontal difference: mu 4 vs std doubled %.2e m, mu 4 vs off %.3f m, "
+              "the filter's mu vs off %.3f m\n",
+              d_same, d_fixed, d_own);
+  EXPECT_LT(d_same, 1e-6);
+  EXPECT_GT(d_fixed, 1e-3);
+  EXPECT_GT(d_own, 1e-3);
 }
 
 // The per-window summary row has one field per header column, and its last
