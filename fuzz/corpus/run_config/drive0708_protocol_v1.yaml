@@ -15,9 +15,21 @@ noise:
   # idle-vibration figures are too optimistic for driving.
   process_noise_scale: 30
 filter:
-  solution: ekf-rw
+  solution: fs
 init:
   mode: static
   # The first fixes after the idle period are slow; 3 m/s would start the
   # filter after outage 1.
   min_speed_mps: 1.0
+constraints:
+  # The protocol's filter numbers (docs/results.md, issue 7) are for the
+  # filter alone; `--constraints nhc,zupt,zaru` adds the land-vehicle set
+  # (docs/constraints.md), which is `run`'s default elsewhere.
+  enabled: none
+smoother:
+  # The protocol's GNSS error is white by construction (its README: 2 m / 4 m
+  # white noise added to RTK), so the windows do not model it as the 1GMP of
+  # a standalone receiver (docs/smoother.md). The filter keeps its GNSS error
+  # states when the constraints turn them on: there they keep its reported
+  # std honest (position NEES 1.0 against 6.0, docs/constraints.md).
+  gnss_error_states: false
