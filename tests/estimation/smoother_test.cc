@@ -334,6 +334,27 @@ double LargestSmoothedDifference(const DriveRun& a, const DriveRun& b) {
   return worst;
 }
 
+// The four runs of a FIS-scale option's test: the default, the option with
+// the filter's own scales, the option with the scales fixed by the test hook,
+// and that fixed setting's equivalent without the option. Every run smooths
+// its one window; the fixed run is its equivalent to rounding, and both
+// option runs move the smoothed trajectory by more than a millimetre.
+void ExpectScaleOptionRuns(const char* fixed_name, const DriveRun& plain, const DriveRun& own,
+                           const DriveRun& fixed, const DriveRun& equivalent) {
+  for (const DriveRun* run : {&plain, &own, &fixed, &equivalent}) {
+    ASSERT_EQ(run->summary.smoothed, 1);
+  }
+  const double d_same = LargestSmoothedDifference(fixed, equivalent);
+  const double d_own = LargestSmoothedDifference(own, plain);
+  const double d_fixed = LargestSmoothedDifference(fixed, plain);
+  std::printf("largest horizontal difference: %s vs its equivalent %.2e m, the filter's scales "
+              "vs off %.3f m, %s vs off %.3f m\n",
+              fixed_name, d_same, d_own, fixed_name, d_fixed);
+  EXPECT_LT(d_same, 1e-6);
+  EXPECT_GT(d_own, 1e-3);
+  EXPECT_GT(d_fixed, 1e-3);
+}
+
 // smoother.fis_q_scales: each IMU segment's white-noise PSDs times the FIS's
 // eta over it. With every epoch's eta set to 2.5 (the test hook) the window
 // is the one with process_noise_scale 2.5 and the option off, to rounding;
@@ -358,20 +379,9 @@ TEST(OutageSmootherTest, FisQScalesMultiplyTheSegmentsWhiteNoise) {
   SmoothedNavigationOptions scaled = o;
   scaled.smoother.process_noise_scale *= 2.5;
   const DriveRun scaled_q = RunDrive(scaled, r.imu, r.gnss.data.samples);
-  for (const DriveRun* run : {&plain, &own_eta, &fixed_eta, &scaled_q}) {
-    ASSERT_EQ(run->summary.smoothed, 1);
-  }
   std::printf("the filter's eta over the window: %.3f - %.3f\n", eta_min, eta_max);
   EXPECT_GT(eta_max, 1.05 * eta_min);  // the FIS moved it: the option has something to do
-  const double d_same = LargestSmoothedDifference(fixed_eta, scaled_q);
-  const double d_own = LargestSmoothedDifference(own_eta, plain);
-  const double d_fixed = LargestSmoothedDifference(fixed_eta, plain);
-  std::printf("largest horizontal difference: eta 2.5 vs process_noise_scale 2.5 %.2e m, the "
-              "filter's eta vs off %.3f m, eta 2.5 vs off %.3f m\n",
-              d_same, d_own, d_fixed);
-  EXPECT_LT(d_same, 1e-6);
-  EXPECT_GT(d_own, 1e-3);
-  EXPECT_GT(d_fixed, 1e-3);
+  ExpectScaleOptionRuns("eta 2.5", plain, own_eta, fixed_eta, scaled_q);
 }
 
 // smoother.fis_r_scales: each GNSS factor's variances times the FIS's mu at
@@ -405,19 +415,8 @@ TEST(OutageSmootherTest, FisRScalesMultiplyTheGnssVariances) {
     }
   };
   const DriveRun doubled_std = RunDrive(doubled, r.imu, r.gnss.data.samples);
-  for (const DriveRun* run : {&plain, &own_mu, &fixed_mu, &doubled_std}) {
-    ASSERT_EQ(run->summary.smoothed, 1);
-  }
   EXPECT_GT(scaled_rows, 6 * 50);  // 60 s of 1 Hz fixes with velocity
-  const double d_same = LargestSmoothedDifference(fixed_mu, doubled_std);
-  const double d_fixed = LargestSmoothedDifference(fixed_mu, plain);
-  const double d_own = LargestSmoothedDifference(own_mu, plain);
-  std::printf("largest horizontal difference: mu 4 vs std doubled %.2e m, mu 4 vs off %.3f m, "
-              "the filter's mu vs off %.3f m\n",
-              d_same, d_fixed, d_own);
-  EXPECT_LT(d_same, 1e-6);
-  EXPECT_GT(d_fixed, 1e-3);
-  EXPECT_GT(d_own, 1e-3);
+  ExpectScaleOptionRuns("mu 4", plain, own_mu, fixed_mu, doubled_std);
 }
 
 // The per-window summary row has one field per header column, and its last
