@@ -21,6 +21,9 @@
 DEFINE_string(out_md, "", "Write the Markdown table to this file");
 DEFINE_string(out_json, "", "Write the report as JSON to this file");
 DEFINE_string(out_csv, "", "Write the report as CSV to this file");
+DEFINE_string(out_errors, "",
+              "Write every evaluated epoch's errors and the solution's 1-sigma as CSV to this "
+              "file (a time series; docs/evaluation.md)");
 
 namespace bridgenav::apps {
 namespace {
@@ -67,7 +70,8 @@ Status Evaluate() {
       ll(report.thinned), ll(report.skipped_reference_gap), outages.size(), md.c_str());
   BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_md, md));
   BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_json, evaluation::Json(report)));
-  return WriteIfRequested(FLAGS_out_csv, evaluation::CsvTable(report));
+  BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_csv, evaluation::CsvTable(report)));
+  return WriteIfRequested(FLAGS_out_errors, evaluation::ErrorSeriesCsv(alignment, outages));
 }
 
 int RunEvaluate() { return ExitCode("evaluate", Evaluate()); }
@@ -77,7 +81,7 @@ BRIDGENAV_SUBCOMMAND(Subcommand{
     "errors of a solution against a reference per GNSS outage (RMSE, max, end, recovery)",
     "bridgenav evaluate --solution traj.csv --reference reference.csv [--outages "
     "schedule.yaml | --gnss gnss.csv] [--lever_arm_m x,y,z] [--out_md F] [--out_json F] "
-    "[--out_csv F] [--eval_rate_hz HZ]",
+    "[--out_csv F] [--out_errors F] [--eval_rate_hz HZ]",
     "cmd_evaluate.cc",
     &RunEvaluate,
     {"solution", "reference", "gnss", "lever_arm_m", "outages", "eval_rate_hz", "strict_input"}});

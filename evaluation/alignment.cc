@@ -127,6 +127,8 @@ StatusOr<Alignment> AlignToReference(const Trajectory& solution,
     AlignedEpoch e;
     e.t = t;
     e.pos_std = sol.pos_std;
+    if (sol.has_velocity) e.vel_std = sol.vel_std;
+    if (sol.has_attitude) e.att_std = sol.att_std;
     Eigen::Vector3d lla = sol.state.lla;
     if (use_lever_arm) {
       if (!sol.has_attitude) {

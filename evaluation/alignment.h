@@ -44,9 +44,11 @@ struct AlignedEpoch {
   // Roll, pitch and heading differences wrapped to (-pi, pi] [rad]; NaN
   // unless both carry attitude.
   Eigen::Vector3d att_error = Eigen::Vector3d::Constant(kNaN);
-  // The solution's 1-sigma position standard deviations, ENU [m] (NaN when
-  // unknown).
+  // The solution's 1-sigma standard deviations (NaN when unknown): position
+  // ENU [m], velocity ENU [m/s], roll, pitch, heading [rad].
   Eigen::Vector3d pos_std = Eigen::Vector3d::Constant(kNaN);
+  Eigen::Vector3d vel_std = Eigen::Vector3d::Constant(kNaN);
+  Eigen::Vector3d att_std = Eigen::Vector3d::Constant(kNaN);
 
   double horizontal_error() const { return pos_error.head<2>().norm(); }
   double vertical_error() const { return pos_error.z(); }

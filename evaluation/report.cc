@@ -172,6 +172,39 @@ std::string CsvTable(const EvaluationReport& report) {
   return o.str();
 }
 
+std::string ErrorSeriesCsv(const Alignment& alignment, const std::vector<TimeWindow>& outages) {
+  std::ostringstream o;
+  o << "# bridgenav evaluate --out_errors: solution minus reference per evaluated epoch "
+       "(ENU m, m/s; roll, pitch, heading deg) and the solution's 1-sigma; outage = 1-based "
+       "window index, 0 outside (docs/evaluation.md)\n";
+  o << "t_gps_s,t_s,outage,err_e_m,err_n_m,err_u_m,err_h_m,err_ve_mps,err_vn_mps,err_vu_mps,"
+       "err_roll_deg,err_pitch_deg,err_heading_deg,std_e_m,std_n_m,std_u_m,std_ve_mps,"
+       "std_vn_mps,std_vu_mps,std_roll_deg,std_pitch_deg,std_heading_deg\n";
+  const auto field = [&o](double v) { o << ',' << io::FormatDouble(v); };
+  const auto fields = [&field](const Eigen::Vector3d& v, double scale) {
+    for (int k = 0; k < 3; ++k) field(v[k] * scale);
+  };
+  constexpr double kDeg = 180.0 / M_PI;
+  for (const AlignedEpoch& e : alignment.epochs) {
+    int outage = 0;
+    for (size_t k = 0; k < outages.size() && outage == 0; ++k) {
+      if (outages[k].Contains(e.t)) outage = static_cast<int>(k) + 1;
+    }
+    o << io::FormatDouble(e.t);
+    field(e.t - alignment.reference_start_t);
+    o << ',' << outage;
+    fields(e.pos_error, 1.0);
+    field(e.horizontal_error());
+    fields(e.vel_error, 1.0);
+    fields(e.att_error, kDeg);
+    fields(e.pos_std, 1.0);
+    fields(e.vel_std, 1.0);
+    fields(e.att_std, kDeg);
+    o << '\n';
+  }
+  return o.str();
+}
+
 std::string Json(const EvaluationReport& report) {
   const double t0 = report.reference_start_t;
   std::ostringstream o;

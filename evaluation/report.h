@@ -26,6 +26,16 @@ std::string MarkdownTable(const EvaluationReport& report);
 // metric (MetricName). Numbers in shortest round-trip form, NaN empty.
 std::string CsvTable(const EvaluationReport& report);
 
+// The aligned epochs as a time series (evaluate --out_errors): a comment
+// line, a header, one row per evaluated epoch: t_gps_s, t_s (after the first
+// reference epoch), outage (the 1-based index of the outage window holding
+// t, 0 outside every one), the errors (solution minus reference: err_e_m,
+// err_n_m, err_u_m, err_h_m, err_ve_mps, err_vn_mps, err_vu_mps,
+// err_roll_deg, err_pitch_deg, err_heading_deg) and the solution's 1-sigma
+// (std_e_m ... std_heading_deg, the same order without err_h_m). Numbers in
+// shortest round-trip form, unknown values empty.
+std::string ErrorSeriesCsv(const Alignment& alignment, const std::vector<TimeWindow>& outages);
+
 // The report as one JSON object: reference_start_gps_s, alignment counters,
 // "outages" (array), "outside" and "all" objects with the CSV's fields.
 // Numbers with 17 significant digits, NaN and infinities as null.

@@ -5,11 +5,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/geodesy.h"
 #include "core/io/readers.h"
@@ -74,6 +78,39 @@ TEST_F(EvaluateCliTest, ShiftedCopyHasTheShiftAsErrorWithDetectedOutages) {
   EXPECT_THAT(r.output,
               HasSubstr("| outside | 0.0 | 704.3 | 5.000 | 5.000 | - | 0.000 |"));
   EXPECT_EQ(ReadText(md), r.output.substr(r.output.find("| #")));
+}
+
+// --out_errors: every evaluated epoch (10 Hz over the 704.3 s drive) with
+// the shift as its error, and the outage column counting the freeway's
+// windows (the 180 s skyway: 1800 epochs at 10 Hz).
+TEST_F(EvaluateCliTest, ErrorSeriesHasEveryEvaluatedEpochWithItsOutage) {
+  const std::string errors = dir_->File("shift_errors.csv");
+  const CliResult r =
+      RunCli("evaluate --solution " + dir_->File("shifted.csv") + " --reference " +
+             File("reference.csv") + " --outages " + File("outages.yaml") + " --out_errors " +
+             errors);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream in(ReadText(errors));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("# bridgenav evaluate --out_errors", 0), 0u);
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("t_gps_s,t_s,outage,err_e_m,err_n_m,err_u_m,err_h_m,", 0), 0u);
+  int rows = 0, in_outage_2 = 0;
+  double worst = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cell;
+    for (std::istringstream cells(line); std::getline(cells, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 7u) << line;
+    ++rows;
+    if (f[2] == "2") ++in_outage_2;
+    worst = std::max(worst, std::abs(std::stod(f[6]) - 5.0));
+  }
+  EXPECT_THAT(r.output, HasSubstr(std::to_string(rows) + " epochs evaluated"));
+  EXPECT_EQ(rows, 7044);
+  EXPECT_EQ(in_outage_2, 1800);
+  EXPECT_LT(worst, 1e-6);
 }
 
 TEST_F(EvaluateCliTest, LeverArmMovesTheSolutionPoint) {

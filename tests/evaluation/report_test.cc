@@ -3,11 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace bridgenav::evaluation {
 namespace {
@@ -182,6 +185,50 @@ TEST(CsvTest, HeaderAndRowsWithEmptyNaN) {
   EXPECT_THAT(csv,
               HasSubstr("\noutside,outside outages,0,200,200,700,0,0.25,1,,,,,,,\n"));
   EXPECT_THAT(csv, HasSubstr("\nall,"));
+}
+
+// The error time series: one row per aligned epoch with the outage index
+// (half-open windows), errors and 1-sigma in the header's order, degrees for
+// the angles, unknown values empty, every row as wide as the header.
+TEST(ErrorSeriesCsvTest, OneRowPerEpochWithTheOutageIndexAndEmptyUnknowns) {
+  Alignment a;
+  a.reference_start_t = 1000.0;
+  AlignedEpoch e;
+  e.t = 1000.5;
+  e.pos_error = Eigen::Vector3d(3.0, 4.0, -1.0);
+  e.vel_error = Eigen::Vector3d(0.25, -0.5, 0.125);
+  e.att_error = Eigen::Vector3d(M_PI / 180.0, -M_PI / 90.0, M_PI / 36.0);
+  e.pos_std = Eigen::Vector3d(1.0, 2.0, 4.0);
+  e.vel_std = Eigen::Vector3d(0.5, 0.5, 0.25);
+  e.att_std = Eigen::Vector3d(M_PI / 180.0, M_PI / 180.0, M_PI / 18.0);
+  a.epochs.push_back(e);
+  AlignedEpoch bare;  // position only, no std
+  bare.t = 1010.0;
+  bare.pos_error = Eigen::Vector3d(0.0, 0.0, 2.0);
+  a.epochs.push_back(bare);
+  bare.t = 1020.0;
+  a.epochs.push_back(bare);
+  const std::vector<TimeWindow> outages = {{1000.0, 1001.0, "a"}, {1005.0, 1010.0, "b"},
+                                           {1015.0, 1025.0, "c"}};
+  const std::string csv = ErrorSeriesCsv(a, outages);
+  std::vector<std::string> lines;
+  std::string line;
+  for (std::istringstream in(csv); std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0].rfind("# bridgenav evaluate --out_errors", 0), 0u);
+  EXPECT_EQ(lines[1],
+            "t_gps_s,t_s,outage,err_e_m,err_n_m,err_u_m,err_h_m,err_ve_mps,err_vn_mps,"
+            "err_vu_mps,err_roll_deg,err_pitch_deg,err_heading_deg,std_e_m,std_n_m,std_u_m,"
+            "std_ve_mps,std_vn_mps,std_vu_mps,std_roll_deg,std_pitch_deg,std_heading_deg");
+  EXPECT_EQ(lines[2], "1000.5,0.5,1,3,4,-1,5,0.25,-0.5,0.125,1,-2,5,1,2,4,0.5,0.5,0.25,1,1,10");
+  // 1010 is the end of window b (half-open): outside; 1020 is in window c.
+  EXPECT_EQ(lines[3], "1010,10,0,0,0,2,0,,,,,,,,,,,,,,,");
+  EXPECT_EQ(lines[4], "1020,20,3,0,0,2,0,,,,,,,,,,,,,,,");
+  for (size_t i = 2; i < lines.size(); ++i) {
+    EXPECT_EQ(std::count(lines[i].begin(), lines[i].end(), ','),
+              std::count(lines[1].begin(), lines[1].end(), ','))
+        << i;
+  }
 }
 
 TEST(ComparisonTest, Figure11StyleCellsAndMismatchedOutagesRejected) {
