@@ -19,7 +19,7 @@ option(BRIDGENAV_WERROR "Treat warnings as errors" OFF)
 # sources compile as a few large translation units, so Eigen's and Ceres'
 # templates are instantiated and optimised once per batch, not once per file.
 # With clang-14 on two cores the CLI builds in about half the time
-# (docs/building.md has the measurement); the binary's outputs are unchanged.
+# (README, "Building", has the measurement); the binary's outputs are unchanged.
 option(BRIDGENAV_UNITY_BUILD "Unity-build the libraries and the CLI" ON)
 set(BRIDGENAV_UNITY_BATCH_SIZE 16 CACHE STRING "Source files per unity translation unit")
 # libFuzzer targets of every parser (fuzz/, docs/reliability.md): needs clang;

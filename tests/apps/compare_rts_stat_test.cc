@@ -11,9 +11,10 @@
 // geometric mean of the per-outage ratio 0.468, the Ceres smoother lower in
 // 22 of 25 outages (7.71 m, 0.48 and 24 of 25 with the Huber loss at 1 sigma;
 // 8.80 m, 0.71 and 20 of 25 before the windows modelled the receiver's
-// correlated error). Asserted: both at most 0.6 (a quarter above the measured
-// 0.48, for the fixed seeds' sensitivity to the solver's path; the earlier
-// 0.71 would fail) and the smoother lower in at least 22 of 25 outages.
+// correlated error). Asserted: both at most 0.6 (about a quarter above the
+// measured 0.468-0.48, for the fixed seeds' sensitivity to the solver's path;
+// the earlier 0.71 would fail) and the smoother lower in at least 22 of 25
+// outages.
 #include <gtest/gtest.h>
 
 #include <cmath>
