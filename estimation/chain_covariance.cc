@@ -169,9 +169,15 @@ StatusOr<ChainCovariance> ComputeChainCovariance(ceres::Problem* problem,
   for (int s = n_stages - 1; s >= 0; --s) {
     const int ni = dim(s);
     const auto Rt = Rii[s].triangularView<Eigen::Upper>();
-    Matrix rhs_b = Rib[s] * Sbb;
-    if (s + 1 < n_stages) rhs_b += Rin[s] * S_next_b;
-    const Matrix Sib = -Rt.solve(rhs_b);
+    // Without a border (nb = 0) Sigma_ib is ni x 0. Eigen's triangular solve
+    // binds a reference to the first coefficient of its right-hand side, so
+    // an empty one is undefined behaviour (UBSan): skip it.
+    Matrix Sib(ni, nb);
+    if (nb > 0) {
+      Matrix rhs_b = Rib[s] * Sbb;
+      if (s + 1 < n_stages) rhs_b += Rin[s] * S_next_b;
+      Sib = -Rt.solve(rhs_b);
+    }
     Matrix Sin;
     if (s + 1 < n_stages) {
       Matrix rhs_n = Rin[s] * out.diagonal[s + 1];
