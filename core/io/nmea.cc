@@ -256,7 +256,7 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
     bool p1 = false, p2 = false, p3 = false;
     if (s.type() == "GGA") {
       BRIDGENAV_RETURN_IF_ERROR(s.Require(15));
-      double tod;
+      double tod = 0.0;
       BRIDGENAV_RETURN_IF_ERROR(s.TimeOfDay(1, &tod, &p1));
       if (!p1) return s.Error(1, "GGA without UTC time");
       Pending* ep = epoch_at(tod);
@@ -295,7 +295,7 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
       ++stats.sentences_used;
     } else if (s.type() == "RMC") {
       BRIDGENAV_RETURN_IF_ERROR(s.Require(10));
-      double tod;
+      double tod = 0.0;
       BRIDGENAV_RETURN_IF_ERROR(s.TimeOfDay(1, &tod, &p1));
       if (!p1) return s.Error(1, "RMC without UTC time");
       Pending* ep = epoch_at(tod);
@@ -381,7 +381,7 @@ StatusOr<std::vector<NmeaEpoch>> ReadNmeaEpochs(const std::string& path,
       ++stats.sentences_used;
     } else if (s.type() == "GST") {
       BRIDGENAV_RETURN_IF_ERROR(s.Require(9));
-      double tod;
+      double tod = 0.0;
       BRIDGENAV_RETURN_IF_ERROR(s.TimeOfDay(1, &tod, &p1));
       if (!p1) return s.Error(1, "GST without UTC time");
       Pending* ep = epoch_at(tod);
