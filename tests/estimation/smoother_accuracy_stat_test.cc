@@ -40,14 +40,16 @@ struct OutageRatios {
 };
 
 OutageRatios RunScenario(const sim::Scenario& sc, bool with_full,
-                         Solution solution = Solution::kFs, double margins_s = 30.0) {
+                         Solution solution = Solution::kFs, double margins_s = 30.0,
+                         GnssErrorStatesMode filter_gnss_error = GnssErrorStatesMode::kAuto) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
   OutageRatios out;
   for (int seed = 1; seed <= 5; ++seed) {
     const sim::SimulationResult r = sim::RunSimulation(sc, imu, gp, seed);
     SmoothedNavigationOptions o =
-        DriveOptions(solution, Backend::kFilter, sim::TrueNoiseModel(imu), imu, gp);
+        DriveOptions(solution, Backend::kFilter, sim::TrueNoiseModel(imu), imu, gp, "none",
+                     filter_gnss_error);
     o.smoother.max_solver_time_s = 600.0;  // deterministic on a loaded machine
     o.t_pre_s = margins_s;
     o.t_post_s = margins_s;
@@ -111,7 +113,8 @@ double Mean(const std::vector<double>& v) {
 // freeway; outage smoother / RTS 0.50-0.93x with the GNSS error states in
 // the windows (0.80-1.05x without them, commit f613291: the RTS sees the
 // whole drive after an outage, the window 30 s of it), asserted at most 1.
-void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rts_ratio) {
+void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rts_ratio,
+                          double max_smoother_over_rts = 1.0) {
   ASSERT_EQ(r.filter.size(), 25u) << name;
   const double g = GeometricMeanRatio(r.smoother, r.filter);
   const double g_rts = GeometricMeanRatio(r.rts, r.filter);
@@ -121,7 +124,7 @@ void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rt
               name, g, g_rts, g_vs);
   EXPECT_LE(g, 0.15) << name;
   EXPECT_LE(g_rts, max_rts_ratio) << name;
-  EXPECT_LE(g_vs, 1.0) << name;
+  EXPECT_LE(g_vs, max_smoother_over_rts) << name;
 }
 
 TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
@@ -199,6 +202,46 @@ TEST(SmootherAccuracyTest, DowntownWithNinetySecondMargins) {
     EXPECT_LE(r.smoother[i], 0.5 * r.filter[i]) << i;  // issue: 0.4x (comment above)
   }
   std::printf("downtown 90 s: mean outage RMSE outage smoother %.2f m\n", Mean(r.smoother));
+}
+
+// The FS filter with the GNSS position-error states (gnss.error_states:
+// true; `auto` turns them on only with a land-vehicle constraint), the
+// issue's 30 s margins. Such a filter is consistent with the receiver's
+// correlated error (FilterConsistencyTest.GnssErrorStates*), so node 0's
+// prior is the filter's joint Gaussian on the navigation and GNSS error
+// states instead of the shifted white-filter prior. Measured (this printout,
+// docs/results.md "The FS filter with its GNSS error states"): the issue's
+// rules hold after FS on both drives, every outage below the filter and at
+// most 0.4x of it (worst: freeway seed 2 #1, 2.87 m against 7.83 m, 0.366x;
+// geometric means 0.076x and 0.035x); asserted as the issue states them.
+// The RTS pass over this consistent filter is as good as the window on
+// downtown (outage smoother / RTS 1.022 as a geometric mean: the pass sees
+// the whole drive after each outage, the window 30 s of it), so that
+// comparison is asserted at 1.05 there; freeway 0.896.
+TEST(SmootherAccuracyTest, FreewayAfterTheFsFilterWithGnssErrorStates) {
+  const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kFs, 30.0,
+                                     GnssErrorStatesMode::kOn);
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway fs + gnss error states", 0.3));
+  for (size_t i = 0; i < r.filter.size(); ++i) {
+    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
+    EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
+  }
+  std::printf("freeway fs + gnss error states: mean outage RMSE filter %.2f m, outage smoother "
+              "%.2f m\n",
+              Mean(r.filter), Mean(r.smoother));
+}
+
+TEST(SmootherAccuracyTest, DowntownAfterTheFsFilterWithGnssErrorStates) {
+  const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kFs, 30.0,
+                                     GnssErrorStatesMode::kOn);
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown fs + gnss error states", 0.1, 1.05));
+  for (size_t i = 0; i < r.filter.size(); ++i) {
+    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
+    EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
+  }
+  std::printf("downtown fs + gnss error states: mean outage RMSE filter %.2f m, outage smoother "
+              "%.2f m\n",
+              Mean(r.filter), Mean(r.smoother));
 }
 
 }  // namespace

@@ -27,9 +27,12 @@ inline SmoothedNavigationOptions DriveOptions(Solution solution, Backend backend
                                               const ImuNoiseModel& noise,
                                               const sim::ImuErrorProfile& imu,
                                               const sim::GnssErrorProfile& gnss,
-                                              const std::string& constraints = "none") {
+                                              const std::string& constraints = "none",
+                                              GnssErrorStatesMode gnss_error_states =
+                                                  GnssErrorStatesMode::kAuto) {
   RunConfig c;
   c.constraints.enabled = constraints;
+  c.gnss.error_states = gnss_error_states;
   c.filter.solution = solution;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   c.smoother.backend = backend;
