@@ -27,6 +27,7 @@
 // freeway's worst was 1.38x (seed 3 #1, the smoother at 2 m against a lucky
 // filter at 1.5 m).
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -218,30 +219,29 @@ TEST(SmootherAccuracyTest, DowntownWithNinetySecondMargins) {
 // downtown (outage smoother / RTS 1.022 as a geometric mean: the pass sees
 // the whole drive after each outage, the window 30 s of it), so that
 // comparison is asserted at 1.05 there; freeway 0.896.
-TEST(SmootherAccuracyTest, FreewayAfterTheFsFilterWithGnssErrorStates) {
-  const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kFs, 30.0,
-                                     GnssErrorStatesMode::kOn);
-  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway fs + gnss error states", 0.3));
+// Issue 9's per-outage rules as the issue states them, after the FS filter
+// with its GNSS error states on `sc`.
+void ExpectIssueRulesAfterFsWithGnssErrorStates(const sim::Scenario& sc, double max_rts_ratio,
+                                                double max_smoother_over_rts) {
+  const OutageRatios r =
+      RunScenario(sc, false, Solution::kFs, 30.0, GnssErrorStatesMode::kOn);
+  const std::string name = sc.name + " fs + gnss error states";
+  ASSERT_NO_FATAL_FAILURE(
+      ExpectGeometricMeans(r, name.c_str(), max_rts_ratio, max_smoother_over_rts));
   for (size_t i = 0; i < r.filter.size(); ++i) {
     EXPECT_LT(r.smoother[i], r.filter[i]) << i;
     EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
   }
-  std::printf("freeway fs + gnss error states: mean outage RMSE filter %.2f m, outage smoother "
-              "%.2f m\n",
+  std::printf("%s: mean outage RMSE filter %.2f m, outage smoother %.2f m\n", name.c_str(),
               Mean(r.filter), Mean(r.smoother));
 }
 
+TEST(SmootherAccuracyTest, FreewayAfterTheFsFilterWithGnssErrorStates) {
+  ExpectIssueRulesAfterFsWithGnssErrorStates(sim::FreewayV1Scenario(), 0.3, 1.0);
+}
+
 TEST(SmootherAccuracyTest, DowntownAfterTheFsFilterWithGnssErrorStates) {
-  const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kFs, 30.0,
-                                     GnssErrorStatesMode::kOn);
-  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown fs + gnss error states", 0.1, 1.05));
-  for (size_t i = 0; i < r.filter.size(); ++i) {
-    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
-  }
-  std::printf("downtown fs + gnss error states: mean outage RMSE filter %.2f m, outage smoother "
-              "%.2f m\n",
-              Mean(r.filter), Mean(r.smoother));
+  ExpectIssueRulesAfterFsWithGnssErrorStates(sim::DowntownScenario(), 0.1, 1.05);
 }
 
 }  // namespace
