@@ -9,10 +9,11 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 BUILD_DIR=${BUILD_DIR:-build-tidy}
 JOBS=${JOBS:-$(nproc)}
+mkdir -p "$BUILD_DIR"
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER=clang++-14 -DBRIDGENAV_UNITY_BUILD=OFF \
-  -DBRIDGENAV_BUILD_TESTS=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON > "$BUILD_DIR.configure.log" ||
-  { cat "$BUILD_DIR.configure.log"; exit 1; }
+  -DBRIDGENAV_BUILD_TESTS=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON > "$BUILD_DIR/configure.log" ||
+  { cat "$BUILD_DIR/configure.log"; exit 1; }
 CHECKS='-*,bugprone-*,-bugprone-easily-swappable-parameters,-bugprone-narrowing-conversions'
 CHECKS+=',-bugprone-implicit-widening-of-multiplication-result,-bugprone-exception-escape'
 CHECKS+=',clang-analyzer-core.*,clang-analyzer-cplusplus.*,clang-analyzer-deadcode.DeadStores'
