@@ -29,8 +29,11 @@ namespace bridgenav::apps {
 namespace {
 
 
-Status WriteIfRequested(const std::string& path, const std::string& content) {
-  return path.empty() ? Status::Ok() : io::WriteFileAtomically(path, content);
+// Writes make()'s text to path; make runs only when a path was given (the
+// error series has a row per evaluated epoch).
+template <typename Make>
+Status WriteIfRequested(const std::string& path, const Make& make) {
+  return path.empty() ? Status::Ok() : io::WriteFileAtomically(path, make());
 }
 
 Status Evaluate() {
@@ -68,10 +71,13 @@ Status Evaluate() {
       "reference gaps %lld), %zu outages\n\n%s",
       alignment.epochs.size(), ll(report.solution_epochs), ll(report.outside_reference),
       ll(report.thinned), ll(report.skipped_reference_gap), outages.size(), md.c_str());
-  BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_md, md));
-  BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_json, evaluation::Json(report)));
-  BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_csv, evaluation::CsvTable(report)));
-  return WriteIfRequested(FLAGS_out_errors, evaluation::ErrorSeriesCsv(alignment, outages));
+  BRIDGENAV_RETURN_IF_ERROR(WriteIfRequested(FLAGS_out_md, [&] { return md; }));
+  BRIDGENAV_RETURN_IF_ERROR(
+      WriteIfRequested(FLAGS_out_json, [&] { return evaluation::Json(report); }));
+  BRIDGENAV_RETURN_IF_ERROR(
+      WriteIfRequested(FLAGS_out_csv, [&] { return evaluation::CsvTable(report); }));
+  return WriteIfRequested(FLAGS_out_errors,
+                          [&] { return evaluation::ErrorSeriesCsv(alignment, outages); });
 }
 
 int RunEvaluate() { return ExitCode("evaluate", Evaluate()); }

@@ -128,13 +128,18 @@ void ExpectGeometricMeans(const OutageRatios& r, const char* name, double max_rt
   EXPECT_LE(g_vs, max_smoother_over_rts) << name;
 }
 
+// Every outage: the smoother below the filter and at most max_ratio of it.
+void ExpectEveryOutageBelowTheFilter(const OutageRatios& r, double max_ratio) {
+  for (size_t i = 0; i < r.filter.size(); ++i) {
+    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
+    EXPECT_LE(r.smoother[i], max_ratio * r.filter[i]) << i;
+  }
+}
+
 TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), true);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown", 0.1));
-  for (size_t i = 0; i < r.filter.size(); ++i) {
-    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    EXPECT_LE(r.smoother[i], 0.5 * r.filter[i]) << i;  // issue: 0.4x (header comment)
-  }
+  ExpectEveryOutageBelowTheFilter(r, 0.5);  // issue: 0.4x (header comment)
   // The offline refinement sees the whole drive after each outage: no worse
   // than the outage smoother on the mean (measured 19.9 m against 22.6 m).
   std::printf("downtown: mean outage RMSE outage smoother %.2f m, full %.2f m\n",
@@ -189,19 +194,13 @@ TEST(SmootherAccuracyTest, FreewayAfterTheRandomWalkBiasFilter) {
 TEST(SmootherAccuracyTest, FreewayWithNinetySecondMargins) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kFs, 90.0);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway 90 s", 0.3));
-  for (size_t i = 0; i < r.filter.size(); ++i) {
-    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
-  }
+  ExpectEveryOutageBelowTheFilter(r, 0.4);
 }
 
 TEST(SmootherAccuracyTest, DowntownWithNinetySecondMargins) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kFs, 90.0);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown 90 s", 0.1));
-  for (size_t i = 0; i < r.filter.size(); ++i) {
-    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    EXPECT_LE(r.smoother[i], 0.5 * r.filter[i]) << i;  // issue: 0.4x (comment above)
-  }
+  ExpectEveryOutageBelowTheFilter(r, 0.5);  // issue: 0.4x (comment above)
   std::printf("downtown 90 s: mean outage RMSE outage smoother %.2f m\n", Mean(r.smoother));
 }
 
@@ -219,8 +218,6 @@ TEST(SmootherAccuracyTest, DowntownWithNinetySecondMargins) {
 // downtown (outage smoother / RTS 1.022 as a geometric mean: the pass sees
 // the whole drive after each outage, the window 30 s of it), so that
 // comparison is asserted at 1.05 there; freeway 0.896.
-// Issue 9's per-outage rules as the issue states them, after the FS filter
-// with its GNSS error states on `sc`.
 void ExpectIssueRulesAfterFsWithGnssErrorStates(const sim::Scenario& sc, double max_rts_ratio,
                                                 double max_smoother_over_rts) {
   const OutageRatios r =
@@ -228,10 +225,7 @@ void ExpectIssueRulesAfterFsWithGnssErrorStates(const sim::Scenario& sc, double 
   const std::string name = sc.name + " fs + gnss error states";
   ASSERT_NO_FATAL_FAILURE(
       ExpectGeometricMeans(r, name.c_str(), max_rts_ratio, max_smoother_over_rts));
-  for (size_t i = 0; i < r.filter.size(); ++i) {
-    EXPECT_LT(r.smoother[i], r.filter[i]) << i;
-    EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
-  }
+  ExpectEveryOutageBelowTheFilter(r, 0.4);
   std::printf("%s: mean outage RMSE filter %.2f m, outage smoother %.2f m\n", name.c_str(),
               Mean(r.filter), Mean(r.smoother));
 }
