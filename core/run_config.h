@@ -162,8 +162,9 @@ enum class ImuAccUnit { kG, kMps2 };
 enum class ColumnDelimiter { kComma, kSemicolon, kTab, kSpace };
 enum class ImuTimeTag { kEnd, kStart };
 enum class GnssStdSource { kFixed, kHdop };
-// gnss.error_states: false | true | auto (on when any land-vehicle
-// constraint is, docs/constraints.md "Consistency of the reported std").
+// gnss.error_states: false | true | auto (= true; until 2026-12-25 it meant
+// "with the land-vehicle constraints", docs/constraints.md "Consistency of
+// the reported std"); false is the paper's filter.
 enum class GnssErrorStatesMode { kOff, kOn, kAuto };
 enum class Solution { kFs, kSoekf, kSoekfGm, kEkf, kEkfRw };
 enum class InitMode { kAuto, kStatic, kMoving, kReference };
@@ -220,8 +221,9 @@ struct RunConfig {
     std::string outages_file;
     // GNSS position-error 1GMP states (filters/ins_gnss_filter.h,
     // GnssErrorStates) with the u-blox-7-like split of the simulator
-    // (sim/gnss_model.h): auto = on whenever a land-vehicle constraint is
-    // (run's default), off with `constraints: none` (the paper's filter).
+    // (sim/gnss_model.h): auto = on (the reported std stays consistent with
+    // a time-correlated receiver error); false = the paper's filter, which
+    // takes the error as white (data/config/paper_filter.yaml).
     GnssErrorStatesMode error_states = GnssErrorStatesMode::kAuto;
     std::array<double, 3> error_gm_sigma_enu_m = {1.5, 1.5, 3.0};
     std::array<double, 3> error_gm_correlation_time_s = {60.0, 60.0, 60.0};

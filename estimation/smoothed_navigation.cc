@@ -320,10 +320,9 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.gnss_std = nav.filter.gnss_std;
   s.use_velocity = nav.filter.use_velocity;
   // The window's GNSS error states (docs/smoother.md): on unless
-  // gnss.error_states is false (the filter's `auto` is about its reported
-  // std with the constraints; a batch window gains from the model either
-  // way), or as smoother.gnss_error_states says. Without the filter's
-  // states node 0's g has the 1GMP's stationary prior.
+  // gnss.error_states is false, or as smoother.gnss_error_states says (true
+  // after the paper's white filter, data/config/paper_filter.yaml). Without
+  // the filter's states node 0's g has the 1GMP's stationary prior.
   s.gnss_error = nav.filter.gnss_error;
   s.gnss_error.enabled = c.smoother.gnss_error_states == GnssErrorStatesMode::kAuto
                              ? c.gnss.error_states != GnssErrorStatesMode::kOff

@@ -88,12 +88,11 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   o.P0 = InitialCovariance(sensor);
   BRIDGENAV_RETURN_IF_ERROR(
       ParseConstraintList(EffectiveConstraintList(c.constraints), &o.constraints));
-  // With the constraints the filter follows the GNSS closely enough that a
-  // time-correlated position error taken as white makes its std 3-8x too
-  // small (docs/constraints.md): auto models it then.
-  o.filter.gnss_error.enabled =
-      c.gnss.error_states == GnssErrorStatesMode::kOn ||
-      (c.gnss.error_states == GnssErrorStatesMode::kAuto && o.constraints.any());
+  // A receiver's position error is time-correlated; taken as white it makes
+  // the filter's position std 3-5x too small without constraints and 3-8x
+  // with them (NEES 24-180 against 2.4-7.9, docs/constraints.md), so auto
+  // models it. false is the paper's filter (data/config/paper_filter.yaml).
+  o.filter.gnss_error.enabled = c.gnss.error_states != GnssErrorStatesMode::kOff;
   o.constraints.nhc_interval_s = c.constraints.nhc_interval_s;
   o.constraints.nhc_std_mps = c.constraints.nhc_std_mps;
   o.constraints.nhc_aided_interval_s = c.constraints.nhc_aided_interval_s;

@@ -206,16 +206,23 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
   while (std::getline(in, line)) rows += !line.empty() && line[0] != '#' && line[0] != 't';
   // 1 Hz from the motion start (35 s) to the end of the IMU (704.3 s).
   EXPECT_NEAR(rows, 671, 2);
-  // The divergence reset after the 180 s outage of the unconstrained filter
-  // (with the constraints and the GNSS error states, run's default, it
-  // holds) reaches the user as a warning naming the input, not as a glog
-  // line naming the source file.
+  // The divergence reset after the 180 s outage of the paper's filter
+  // (unconstrained, the GNSS error taken as white) reaches the user as a
+  // warning naming the input, not as a glog line naming the source file.
+  // With the GNSS error states (the default) the same unconstrained filter
+  // holds.
+  const std::string paper_config = Write("paper.yaml", "gnss:\n  error_states: false\n");
+  const CliResult paper = RunCli("run" + inputs + " --solution fs --constraints none --out " +
+                                 Path("fs_paper.csv") + " --output_rate_hz 1 --run_config " +
+                                 paper_config);
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  EXPECT_THAT(paper.output,
+              HasSubstr("warning: " + Path("fw/gnss.csv") + ": the filter diverged 1 time(s)"));
+  EXPECT_THAT(paper.output, ::testing::Not(HasSubstr("ins_gnss_filter.cc")));
   const CliResult unconstrained = RunCli("run" + inputs + " --solution fs --constraints none --out " +
                                          Path("fs_none.csv") + " --output_rate_hz 1");
   ASSERT_EQ(unconstrained.exit_code, 0) << unconstrained.output;
-  EXPECT_THAT(unconstrained.output,
-              HasSubstr("warning: " + Path("fw/gnss.csv") + ": the filter diverged 1 time(s)"));
-  EXPECT_THAT(unconstrained.output, ::testing::Not(HasSubstr("ins_gnss_filter.cc")));
+  EXPECT_THAT(unconstrained.output, ::testing::Not(HasSubstr("the filter diverged")));
   r = RunCli("run" + inputs + " --solution fs --output_rate_hz 1 --out " + Path("fs.csv") +
              " --debug_out " + Path("dbg"));
   ASSERT_EQ(r.exit_code, 0) << r.output;

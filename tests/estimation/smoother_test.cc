@@ -36,13 +36,14 @@ struct SeedOneDrive {
   SmoothedNavigationOptions o;
 };
 SeedOneDrive MakeSeedOneDrive(const sim::Scenario& sc, double seconds, Solution solution,
-                              const std::string& constraints = "none") {
+                              const std::string& constraints = "none",
+                              GnssErrorStatesMode filter_gnss_error = GnssErrorStatesMode::kAuto) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
   SeedOneDrive d{sim::RunSimulation(sc, imu, gp, 1), {}};
   Truncate(seconds, &d.r);
   d.o = DriveOptions(solution, Backend::kOutageSmoother, sim::TrueNoiseModel(imu), imu, gp,
-                     constraints);
+                     constraints, filter_gnss_error);
   return d;
 }
 
@@ -226,15 +227,16 @@ double HorizontalNees(const Trajectory& out, const sim::SimulatedTruth& truth, d
   return sum / n;
 }
 
-// After a filter that takes the GNSS error as white (fs without
-// constraints), node 0's prior is the filter's state shifted by the
+// After a filter that takes the GNSS error as white (the paper's fs,
+// gnss.error_states: false), node 0's prior is the filter's state shifted by the
 // receiver's error s g_0 (factors/gnss_error_factor.h). Without the shift
 // the filter's position, whose P knows nothing of the 1.5 m correlated
 // error, pins node 0 to it: over the freeway's first outage (30 s, seed 1)
 // the smoothed error is larger and its std too small.
 TEST(OutageSmootherTest, WhiteFilterPriorShiftFreesNodeZeroFromTheFixesError) {
   const sim::Scenario sc = sim::FreewayV1Scenario();
-  auto [r, o] = MakeSeedOneDrive(sc, 200.0, Solution::kFs);
+  auto [r, o] = MakeSeedOneDrive(sc, 200.0, Solution::kFs, "none", GnssErrorStatesMode::kOff);
+  o.smoother.gnss_error.enabled = true;  // smoother.gnss_error_states: true
   o.smoother.max_solver_time_s = 600.0;
   ASSERT_TRUE(o.smoother.gnss_error.enabled);
   ASSERT_FALSE(o.nav.filter.gnss_error.enabled);

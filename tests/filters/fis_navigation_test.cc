@@ -48,6 +48,11 @@ Epochs RunDrive(Solution solution, double r_factor) {
   }
   RunConfig c;
   c.constraints.enabled = "none";  // the FIS alone
+  // The drive's GNSS error is white with the reported std, so R is right
+  // only without the GNSS error states: with them R keeps the 0.42 white
+  // share of the std (filters/ins_gnss_filter.h) and the FIS raises mu to
+  // about 5, as it should for an R that is 5x too small.
+  c.gnss.error_states = GnssErrorStatesMode::kOff;
   c.filter.solution = solution;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   NavigationOptions o = NavigationOptionsFromConfig(c, sim::TrueNoiseModel(imu)).value();

@@ -57,21 +57,20 @@ TEST(NavigationOptionsTest, SensorAxesModelIsMappedThroughTheMounting) {
   EXPECT_EQ(same->filter.noise.accel[2].gm_sigma, m.accel[2].gm_sigma);
 }
 
-// gnss.error_states auto: the GNSS position-error states come on with any
-// land-vehicle constraint (run's default) and stay off without; true and
-// false force them.
-TEST(NavigationOptionsTest, GnssErrorStatesFollowTheConstraintsInAuto) {
+// gnss.error_states auto (the default): the GNSS position-error states are
+// on with and without the land-vehicle constraints; false (the paper's
+// filter, data/config/paper_filter.yaml) and true force them.
+TEST(NavigationOptionsTest, GnssErrorStatesAreOnInAutoWithAndWithoutConstraints) {
   const ImuNoiseModel m = SensorAxesModel();
   RunConfig c = Config(0.0);
   ASSERT_EQ(c.gnss.error_states, GnssErrorStatesMode::kAuto);
-  EXPECT_FALSE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);  // none
+  EXPECT_TRUE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);  // none
   c.constraints.enabled = "auto";
-  EXPECT_TRUE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);
-  c.constraints.enabled = "zupt";
   EXPECT_TRUE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);
   c.gnss.error_states = GnssErrorStatesMode::kOff;
   EXPECT_FALSE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);
   c.constraints.enabled = "none";
+  EXPECT_FALSE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);
   c.gnss.error_states = GnssErrorStatesMode::kOn;
   EXPECT_TRUE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);
 }
