@@ -5,6 +5,12 @@ imu:
   format: drive0708
 gnss:
   velocity_std_mps: 0.1
+  # The protocol's GNSS error is white by construction (its README: 2 m / 4 m
+  # white noise added to RTK), so the filter takes it as white: the paper's
+  # filter, not the 1GMP position-error states `auto` gives a standalone
+  # receiver (docs/filters.md). With them `ekf-rw` goes from 7.33 to 8.56 m
+  # mean outage RMSE and the std becomes conservative (NEES 0.78; docs/results.md).
+  error_states: false
 sensor:
   # Antenna 5 cm left of the IMU (README: [0, -0.05, 0] m forward, right,
   # down) = (-0.05, 0, 0) right, forward, up.
@@ -27,9 +33,8 @@ constraints:
   # (docs/constraints.md), which is `run`'s default elsewhere.
   enabled: none
 smoother:
-  # The protocol's GNSS error is white by construction (its README: 2 m / 4 m
-  # white noise added to RTK), so the windows do not model it as the 1GMP of
-  # a standalone receiver (docs/smoother.md). The filter keeps its GNSS error
-  # states when the constraints turn them on: there they keep its reported
-  # std honest (position NEES 1.0 against 6.0, docs/constraints.md).
+  # White GNSS error (above): the windows do not model it either
+  # (docs/smoother.md). With `--constraints` the filter's position std is
+  # then too small (position NEES 6.0; `gnss.error_states: true` gives 1.0,
+  # docs/constraints.md).
   gnss_error_states: false

@@ -6,26 +6,25 @@
 // the outages of seeds 1-5, no outage above 0.4x; the offline refinement no
 // worse than the outage smoother (both drives).
 //
-// Measured (this test's printout; docs/results.md), with the GNSS
-// position-error states in the windows (the smoother's default, since
-// commit 5c7ff08) and node 0's prior shifted by the receiver's error after
-// this filter, which takes it as white (since commit 6f8d4af;
-// docs/smoother.md): downtown geometric mean 0.039x, every outage below the
-// filter, and one outage above 0.4x: seed 4 #2 (110 s), 11.0 m against a
-// filter that happened to be at 24.6 m over it (0.45x; the RTS pass and the
-// offline refinement over the random-walk filter get 10.5-10.9 m there);
-// the issue's 0.4x is therefore asserted as 0.5x there, and the miss is
-// reported in docs/results.md. Freeway geometric mean 0.088x (0.099x with
-// the GNSS factors' Huber loss at 1 sigma, the default before 2), every
-// outage below the filter; the 30 s outages #1 and #5 are the exception to 0.4x:
-// the filter's error over them is 1.5-9 m, a few times the GNSS error on
-// both sides of the outage (a 1GMP of 1.5 m per axis, 60 s correlation,
-// plus 0.7 m white), and the smoother's RMSE over them is 0.5-3.3 m (one
-// at 0.408x: 0.61 m against a filter at 1.49 m; 0.51x with the 1-sigma
-// loss). So on the freeway the 0.4x rule is asserted for outages where the
-// filter's error exceeds 10 m, and 0.5x for the others. Before the GNSS error states (commit f613291) the
-// freeway's worst was 1.38x (seed 3 #1, the smoother at 2 m against a lucky
-// filter at 1.5 m).
+// The filter has the GNSS position-error states (gnss.error_states: auto,
+// on since the paper's white filter stopped being the default without
+// constraints) and is consistent with the receiver's correlated error
+// (FilterConsistencyTest.GnssErrorStates*); node 0's prior is its joint
+// Gaussian on the navigation and GNSS error states. After it the issue's
+// rules are asserted as the issue states them. Measured: this printout and
+// docs/results.md "Simulated drives, seeds 1-5".
+//
+// After the paper's filter (gnss.error_states: false,
+// data/config/paper_filter.yaml), which takes the receiver's error as
+// white, the windows still model it and shift node 0's prior by it
+// (docs/smoother.md). There two outages of the 50 are above 0.4x, where
+// that filter happened to be close to the truth: downtown seed 4 #2
+// (110 s), 11.0 m against a filter at 24.6 m (0.45x; the RTS pass and the
+// offline refinement over the random-walk filter get 10.5-10.9 m there),
+// and the freeway's 30 s outage seed 3 #1, 0.61 m against a filter at
+// 1.49 m (0.408x). Those tests assert 0.5x there, and on the freeway 0.4x
+// where the filter's error exceeds 10 m. Before the GNSS error states in
+// the windows (commit f613291) the freeway's worst was 1.38x.
 #include <cmath>
 #include <string>
 
@@ -42,7 +41,7 @@ struct OutageRatios {
 
 OutageRatios RunScenario(const sim::Scenario& sc, bool with_full,
                          Solution solution = Solution::kFs, double margins_s = 30.0,
-                         GnssErrorStatesMode filter_gnss_error = GnssErrorStatesMode::kAuto) {
+                         bool paper_filter = false) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
   OutageRatios out;
@@ -50,7 +49,9 @@ OutageRatios RunScenario(const sim::Scenario& sc, bool with_full,
     const sim::SimulationResult r = sim::RunSimulation(sc, imu, gp, seed);
     SmoothedNavigationOptions o =
         DriveOptions(solution, Backend::kFilter, sim::TrueNoiseModel(imu), imu, gp, "none",
-                     filter_gnss_error);
+                     paper_filter ? GnssErrorStatesMode::kOff : GnssErrorStatesMode::kAuto);
+    // data/config/paper_filter.yaml: the windows keep the receiver's error.
+    if (paper_filter) o.smoother.gnss_error.enabled = true;
     o.smoother.max_solver_time_s = 600.0;  // deterministic on a loaded machine
     o.t_pre_s = margins_s;
     o.t_post_s = margins_s;
@@ -136,106 +137,98 @@ void ExpectEveryOutageBelowTheFilter(const OutageRatios& r, double max_ratio) {
   }
 }
 
+// The issue's rules after FS: every outage below the filter and at most
+// 0.4x of it, and the offline refinement no worse than the outage smoother
+// on the mean over the 25 outages (5% on the freeway for the different
+// windows' GNSS weighting). The offline refinement and the RTS pass over
+// the same filter both see the whole drive: the Ceres refinement must be
+// better, as a geometric mean over the outages.
+// Measured (this printout): worst outage 0.173x downtown (seed 2 #2, 12.69 m
+// against 73.36 m), 0.366x freeway (seed 2 #1, 30 s, 2.87 m against 7.83 m);
+// geometric means 0.035x and 0.076x; mean outage RMSE filter / outage
+// smoother / offline / RTS 894.7 / 22.30 / 19.56 / 21.32 m downtown,
+// 156.5 / 5.86 / 5.84 / 5.97 m freeway; offline / RTS 0.963x and 0.870x.
+void ExpectIssueRules(const OutageRatios& r, const std::string& name, double max_full_ratio) {
+  ExpectEveryOutageBelowTheFilter(r, 0.4);
+  const double full_over_rts = GeometricMeanRatio(r.full, r.rts);
+  std::printf("%s: mean outage RMSE filter %.2f m, outage smoother %.2f m, full %.2f m, rts "
+              "%.2f m; geometric mean full / rts %.3f\n",
+              name.c_str(), Mean(r.filter), Mean(r.smoother), Mean(r.full), Mean(r.rts),
+              full_over_rts);
+  EXPECT_LE(Mean(r.full), max_full_ratio * Mean(r.smoother)) << name;
+  EXPECT_LE(full_over_rts, 1.0) << name;
+}
+
+// The RTS pass over this consistent filter is about as good as the outage
+// window on downtown (outage smoother / RTS 1.022 as a geometric mean: the
+// pass sees the whole drive after each outage, the window 30 s of it), so
+// that comparison is asserted at 1.05 there; freeway 0.896.
 TEST(SmootherAccuracyTest, DowntownAndTheOfflineRefinement) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), true);
-  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown", 0.1));
-  ExpectEveryOutageBelowTheFilter(r, 0.5);  // issue: 0.4x (header comment)
-  // The offline refinement sees the whole drive after each outage: no worse
-  // than the outage smoother on the mean (measured 19.9 m against 22.6 m).
-  std::printf("downtown: mean outage RMSE outage smoother %.2f m, full %.2f m\n",
-              Mean(r.smoother), Mean(r.full));
-  EXPECT_LE(Mean(r.full), Mean(r.smoother));
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown", 0.1, 1.05));
+  ExpectIssueRules(r, "downtown", 1.0);
 }
 
 TEST(SmootherAccuracyTest, FreewayAndTheOfflineRefinement) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), true);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway", 0.3));
+  ExpectIssueRules(r, "freeway", 1.05);
+}
+
+// After the paper's white FS filter (header comment).
+TEST(SmootherAccuracyTest, DowntownAfterThePapersWhiteFsFilter) {
+  const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kFs, 30.0, true);
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown, paper's fs", 0.1));
+  ExpectEveryOutageBelowTheFilter(r, 0.5);  // issue: 0.4x (header comment)
+}
+
+TEST(SmootherAccuracyTest, FreewayAfterThePapersWhiteFsFilter) {
+  const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kFs, 30.0, true);
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway, paper's fs", 0.3));
   for (size_t i = 0; i < r.filter.size(); ++i) {
     EXPECT_LT(r.smoother[i], r.filter[i]) << i;
     // Measured worst 0.19x above 10 m, 0.408x below (header comment).
     EXPECT_LE(r.smoother[i], (r.filter[i] > 10.0 ? 0.4 : 0.5) * r.filter[i]) << i;
   }
-  // The offline refinement: no worse than the outage smoother on the mean
-  // over the 25 outages (5% for the different windows' GNSS weighting).
-  std::printf("freeway: mean outage RMSE outage smoother %.2f m, full %.2f m\n",
-              Mean(r.smoother), Mean(r.full));
-  EXPECT_LE(Mean(r.full), 1.05 * Mean(r.smoother));
 }
 
-// After the KF-GINS-style filter (ekf-rw, random-walk biases, no FIS),
-// whose priors the FIS does not rescale: the issue's targets hold in full
-// on both drives: every outage below the filter and at most 0.4x of it
-// (measured worst 0.11x downtown, 0.31x on the freeway's 30 s outages,
-// seed 2 #1: filter 10.8 m, smoother 3.3 m; geometric means 0.033x and
-// 0.086x). Before the GNSS error states in the windows (commit f613291) the
-// freeway's 30 s outages reached 0.65x.
+// After the KF-GINS-style filter (ekf-rw, random-walk biases, no FIS): the
+// issue's targets hold in full on both drives, every outage below the filter
+// and at most 0.4x of it. Measured (this printout): worst 0.112x downtown,
+// 0.393x on the freeway's 30 s outage seed 2 #1 (2.87 m against 7.30 m);
+// geometric means 0.033x and 0.078x. The RTS pass over this consistent
+// filter is as good as the outage window (outage smoother / RTS 1.007
+// downtown, 1.041 freeway: the pass sees the whole drive after each
+// outage), asserted at 1.05.
 TEST(SmootherAccuracyTest, DowntownAfterTheRandomWalkBiasFilter) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kEkfRw);
-  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown ekf-rw", 0.1));
-  for (size_t i = 0; i < r.filter.size(); ++i) EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown ekf-rw", 0.1, 1.05));
+  ExpectEveryOutageBelowTheFilter(r, 0.4);
 }
 
 TEST(SmootherAccuracyTest, FreewayAfterTheRandomWalkBiasFilter) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kEkfRw);
-  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway ekf-rw", 0.3));
-  for (size_t i = 0; i < r.filter.size(); ++i) EXPECT_LE(r.smoother[i], 0.4 * r.filter[i]) << i;
+  ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway ekf-rw", 0.3, 1.05));
+  ExpectEveryOutageBelowTheFilter(r, 0.4);
 }
 
 // Margins of 90 s instead of the issue's default 30 s (smoother.t_pre_s and
-// t_post_s): 1.5 correlation times of the receiver's position error (60 s),
-// the states the windows carry since commit 5c7ff08. More fixes on both
-// sides pin that error at the outage's ends. Measured (this printout):
-// freeway every outage at most 0.36x (0.38x with the 1-sigma loss),
-// geometric mean 0.084x; downtown 0.037x, one outage above
-// 0.4x: seed 4 #2 (110 s), 11.0 m against a filter at 24.6 m (0.45x; the
-// RTS pass over the same filter is at 8.4 m there, the offline refinement
-// at 10.9 m). So the freeway asserts the issue's 0.4x in every outage, and
-// downtown 0.5x, as with 30 s margins.
+// t_post_s): 1.5 correlation times of the receiver's position error (60 s).
+// More fixes on both sides pin that error at the outage's ends. Measured
+// (this printout): worst 0.333x freeway, 0.171x downtown; mean outage RMSE
+// 5.96 m and 20.48 m (30 s margins: 5.86 m and 22.30 m).
 TEST(SmootherAccuracyTest, FreewayWithNinetySecondMargins) {
   const OutageRatios r = RunScenario(sim::FreewayV1Scenario(), false, Solution::kFs, 90.0);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "freeway 90 s", 0.3));
   ExpectEveryOutageBelowTheFilter(r, 0.4);
+  std::printf("freeway 90 s: mean outage RMSE outage smoother %.2f m\n", Mean(r.smoother));
 }
 
 TEST(SmootherAccuracyTest, DowntownWithNinetySecondMargins) {
   const OutageRatios r = RunScenario(sim::DowntownScenario(), false, Solution::kFs, 90.0);
   ASSERT_NO_FATAL_FAILURE(ExpectGeometricMeans(r, "downtown 90 s", 0.1));
-  ExpectEveryOutageBelowTheFilter(r, 0.5);  // issue: 0.4x (comment above)
-  std::printf("downtown 90 s: mean outage RMSE outage smoother %.2f m\n", Mean(r.smoother));
-}
-
-// The FS filter with the GNSS position-error states (gnss.error_states:
-// true; `auto` turns them on only with a land-vehicle constraint), the
-// issue's 30 s margins. Such a filter is consistent with the receiver's
-// correlated error (FilterConsistencyTest.GnssErrorStates*), so node 0's
-// prior is the filter's joint Gaussian on the navigation and GNSS error
-// states instead of the shifted white-filter prior. Measured (this printout,
-// docs/results.md "The FS filter with its GNSS error states"): the issue's
-// rules hold after FS on both drives, every outage below the filter and at
-// most 0.4x of it (worst: freeway seed 2 #1, 2.87 m against 7.83 m, 0.366x;
-// geometric means 0.076x and 0.035x); asserted as the issue states them.
-// The RTS pass over this consistent filter is as good as the window on
-// downtown (outage smoother / RTS 1.022 as a geometric mean: the pass sees
-// the whole drive after each outage, the window 30 s of it), so that
-// comparison is asserted at 1.05 there; freeway 0.896.
-void ExpectIssueRulesAfterFsWithGnssErrorStates(const sim::Scenario& sc, double max_rts_ratio,
-                                                double max_smoother_over_rts) {
-  const OutageRatios r =
-      RunScenario(sc, false, Solution::kFs, 30.0, GnssErrorStatesMode::kOn);
-  const std::string name = sc.name + " fs + gnss error states";
-  ASSERT_NO_FATAL_FAILURE(
-      ExpectGeometricMeans(r, name.c_str(), max_rts_ratio, max_smoother_over_rts));
   ExpectEveryOutageBelowTheFilter(r, 0.4);
-  std::printf("%s: mean outage RMSE filter %.2f m, outage smoother %.2f m\n", name.c_str(),
-              Mean(r.filter), Mean(r.smoother));
-}
-
-TEST(SmootherAccuracyTest, FreewayAfterTheFsFilterWithGnssErrorStates) {
-  ExpectIssueRulesAfterFsWithGnssErrorStates(sim::FreewayV1Scenario(), 0.3, 1.0);
-}
-
-TEST(SmootherAccuracyTest, DowntownAfterTheFsFilterWithGnssErrorStates) {
-  ExpectIssueRulesAfterFsWithGnssErrorStates(sim::DowntownScenario(), 0.1, 1.05);
+  std::printf("downtown 90 s: mean outage RMSE outage smoother %.2f m\n", Mean(r.smoother));
 }
 
 }  // namespace
