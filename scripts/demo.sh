@@ -31,7 +31,7 @@ echo "== hybrid FIS-SOEKF (fs, static alignment, true noise model) on the simula
   --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
   --out "$OUT/nav_fs.csv" --debug_out "$OUT/debug_fs" --minloglevel=2
 echo
-echo "== the same filter without constraints (--constraints none: IMU + GNSS only, as in the paper)"
+echo "== the same filter without constraints (--constraints none: IMU + GNSS only, as in the paper; the receiver's correlated error still as filter states, which --run_config data/config/paper_filter.yaml turns off)"
 "$BIN" run --imu "$OUT/imu.csv" --gnss "$OUT/gnss.csv" --noise_model "$OUT/noise_model_true.yaml" \
   --constraints none \
   --solution fs --init static --lever_arm_m 0,0.5,1.2 --reference "$OUT/reference.csv" \
