@@ -162,7 +162,7 @@ enum class ImuAccUnit { kG, kMps2 };
 enum class ColumnDelimiter { kComma, kSemicolon, kTab, kSpace };
 enum class ImuTimeTag { kEnd, kStart };
 enum class GnssStdSource { kFixed, kHdop };
-// gnss.error_states: false | true | auto (= true; until 2026-12-25 it meant
+// gnss.error_states: false | true | auto (= true; until commit 32d87c6 it meant
 // "with the land-vehicle constraints", docs/constraints.md "Consistency of
 // the reported std"); false is the paper's filter.
 enum class GnssErrorStatesMode { kOff, kOn, kAuto };

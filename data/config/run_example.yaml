@@ -30,7 +30,7 @@ gnss:
   vertical_std_ratio: 1.5 # vertical sigma = ratio x horizontal sigma
   velocity_std_mps: 0.2   # velocity 1-sigma fallback per axis [m/s]
   outages_file: ""        # outage schedule YAML (outages.yaml of simulate): cut before the filter (--outages)
-  error_states: auto      # GNSS position error as 3 1GMP states (docs/filters.md) instead of white: true | false | auto (on with the constraints)
+  error_states: auto      # GNSS position error as 3 1GMP states (docs/filters.md) instead of white: true | false (the paper's filter) | auto (= true)
   error_gm_sigma_enu_m: [1.5, 1.5, 3]          # its correlated part, 1-sigma E/N/U [m] (at the nominal std)
   error_gm_correlation_time_s: [60, 60, 60]    # its correlation time E/N/U [s]
   error_white_sigma_enu_m: [0.7, 0.7, 1.4]     # the white part, 1-sigma E/N/U [m]
