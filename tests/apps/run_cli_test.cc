@@ -211,10 +211,10 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
   // warning naming the input, not as a glog line naming the source file.
   // With the GNSS error states (the default) the same unconstrained filter
   // holds.
-  const std::string paper_config = Write("paper.yaml", "gnss:\n  error_states: false\n");
-  const CliResult paper = RunCli("run" + inputs + " --solution fs --constraints none --out " +
-                                 Path("fs_paper.csv") + " --output_rate_hz 1 --run_config " +
-                                 paper_config);
+  const CliResult paper =
+      RunCli("run" + inputs + " --solution fs --constraints none --out " + Path("fs_paper.csv") +
+             " --output_rate_hz 1 --run_config " + BRIDGENAV_SOURCE_DIR +
+             "/data/config/paper_filter.yaml");
   ASSERT_EQ(paper.exit_code, 0) << paper.output;
   EXPECT_THAT(paper.output,
               HasSubstr("warning: " + Path("fw/gnss.csv") + ": the filter diverged 1 time(s)"));

@@ -49,9 +49,7 @@ OutageRatios RunScenario(const sim::Scenario& sc, bool with_full,
     const sim::SimulationResult r = sim::RunSimulation(sc, imu, gp, seed);
     SmoothedNavigationOptions o =
         DriveOptions(solution, Backend::kFilter, sim::TrueNoiseModel(imu), imu, gp, "none",
-                     paper_filter ? GnssErrorStatesMode::kOff : GnssErrorStatesMode::kAuto);
-    // data/config/paper_filter.yaml: the windows keep the receiver's error.
-    if (paper_filter) o.smoother.gnss_error.enabled = true;
+                     paper_filter);
     o.smoother.max_solver_time_s = 600.0;  // deterministic on a loaded machine
     o.t_pre_s = margins_s;
     o.t_post_s = margins_s;

@@ -37,13 +37,13 @@ struct SeedOneDrive {
 };
 SeedOneDrive MakeSeedOneDrive(const sim::Scenario& sc, double seconds, Solution solution,
                               const std::string& constraints = "none",
-                              GnssErrorStatesMode filter_gnss_error = GnssErrorStatesMode::kAuto) {
+                              bool paper_filter = false) {
   const sim::ImuErrorProfile imu = sim::MicroIbbLikeProfile();
   const sim::GnssErrorProfile gp = sim::Ublox7LikeProfile();
   SeedOneDrive d{sim::RunSimulation(sc, imu, gp, 1), {}};
   Truncate(seconds, &d.r);
   d.o = DriveOptions(solution, Backend::kOutageSmoother, sim::TrueNoiseModel(imu), imu, gp,
-                     constraints, filter_gnss_error);
+                     constraints, paper_filter);
   return d;
 }
 
@@ -235,8 +235,7 @@ double HorizontalNees(const Trajectory& out, const sim::SimulatedTruth& truth, d
 // the smoothed error is larger and its std too small.
 TEST(OutageSmootherTest, WhiteFilterPriorShiftFreesNodeZeroFromTheFixesError) {
   const sim::Scenario sc = sim::FreewayV1Scenario();
-  auto [r, o] = MakeSeedOneDrive(sc, 200.0, Solution::kFs, "none", GnssErrorStatesMode::kOff);
-  o.smoother.gnss_error.enabled = true;  // smoother.gnss_error_states: true
+  auto [r, o] = MakeSeedOneDrive(sc, 200.0, Solution::kFs, "none", /*paper_filter=*/true);
   o.smoother.max_solver_time_s = 600.0;
   ASSERT_TRUE(o.smoother.gnss_error.enabled);
   ASSERT_FALSE(o.nav.filter.gnss_error.enabled);

@@ -23,16 +23,20 @@ struct DriveRun {
   std::vector<WindowResult> windows;
 };
 
+// paper_filter: the settings of data/config/paper_filter.yaml (the paper's
+// filter, which takes the GNSS error as white; the windows still model it),
+// read from the shipped file.
 inline SmoothedNavigationOptions DriveOptions(Solution solution, Backend backend,
                                               const ImuNoiseModel& noise,
                                               const sim::ImuErrorProfile& imu,
                                               const sim::GnssErrorProfile& gnss,
                                               const std::string& constraints = "none",
-                                              GnssErrorStatesMode gnss_error_states =
-                                                  GnssErrorStatesMode::kAuto) {
-  RunConfig c;
+                                              bool paper_filter = false) {
+  RunConfig c = paper_filter ? ReadRunConfig(std::string(BRIDGENAV_SOURCE_DIR) +
+                                             "/data/config/paper_filter.yaml")
+                                   .value()
+                             : RunConfig{};
   c.constraints.enabled = constraints;
-  c.gnss.error_states = gnss_error_states;
   c.filter.solution = solution;
   c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
   c.smoother.backend = backend;
