@@ -126,6 +126,12 @@ const std::vector<SolutionSpec>& AllSolutions() {
     truth("ekf-true", "EKF(true)", Solution::kEkf);
     truth("ekf-rw-true", "EKF-RW(true)", Solution::kEkfRw);
     truth("fs-true", "FS(true)", Solution::kFs);
+    // The true model with both coloured components, the second as filter
+    // states (filter.second_gm_states).
+    v.push_back({"fs-true2", "FS(true, 2 GM)", Solution::kFs, NoiseSource::kTrueTwoComponents,
+                 IdentMethod::kMl, 0});
+    v.push_back({"ekf-true2", "EKF(true, 2 GM)", Solution::kEkf,
+                 NoiseSource::kTrueTwoComponents, IdentMethod::kMl, 0});
     // Derived rows: copies of a filter row with the land-vehicle constraints
     // ("+nhc+zupt+zaru", "+nhc+zupt+zaru+odo") and/or another backend
     // ("+smoother", "+full").
@@ -442,6 +448,7 @@ DriveData SimulateDrive(const SimulationSetup& setup, uint64_t seed,
   }
   d.outages = setup.scenario.AbsoluteOutages();
   d.true_noise = sim::TrueNoiseModel(setup.imu_profile);
+  d.true_noise_2gm = sim::TrueNoiseModelTwoComponents(setup.imu_profile);
   if (with_static_log) {
     d.static_imu.samples = sim::SimulateStaticImuLog(
         setup.imu_profile, setup.static_duration_s, 0.0, StaticLogSeed(seed));
@@ -549,9 +556,13 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
   for (int i = 0; i < n; ++i) {
     const SolutionSpec& s = solutions[i];
     evaluation::SolutionRun& run = result.runs[i];
-    if (s.noise == NoiseSource::kTrue) {
-      if (drive.true_noise) {
-        result.noise_models[i] = *drive.true_noise;
+    if (s.noise == NoiseSource::kTrue || s.noise == NoiseSource::kTrueTwoComponents) {
+      const std::optional<ImuNoiseModel>& m =
+          s.noise == NoiseSource::kTrueTwoComponents && drive.true_noise_2gm
+              ? drive.true_noise_2gm
+              : drive.true_noise;
+      if (m) {
+        result.noise_models[i] = *m;
       } else {
         run.error =
             "no true noise model (simulated drives have one; on user data give it)";

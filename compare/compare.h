@@ -46,6 +46,10 @@ namespace bridgenav::compare {
 enum class NoiseSource {
   kIdentified,  // BuildNoiseModel(identification, {method, lod}) on the static log
   kTrue,        // the drive's true (or user-given) noise model
+  // The drive's true model with both coloured components
+  // (sim::TrueNoiseModelTwoComponents; a user-given model as it is), so
+  // that the filter carries the second as states (filter.second_gm_states).
+  kTrueTwoComponents,
 };
 
 struct SolutionSpec {
@@ -92,6 +96,7 @@ struct DriveData {
   std::vector<TimeWindow> outages;  // GPS time
   std::vector<OdometerSample> odometer;  // empty: the +odo rows fail ("no odometer")
   std::optional<ImuNoiseModel> true_noise;
+  std::optional<ImuNoiseModel> true_noise_2gm;  // the *-true2 rows; else true_noise
   // Static record for identification at static_dt_s; no samples: the
   // identified solutions fail ("no static log").
   ImuData static_imu;

@@ -440,6 +440,35 @@ StatusOr<ImuNoiseModel> ReadNoiseModel(const std::string& path) {
   return model;
 }
 
+AxisNoiseModel CombineSecondGm(const AxisNoiseModel& axis) {
+  if (!axis.second_gm) return axis;
+  AxisNoiseModel out = axis;
+  const double v1 = axis.gm_sigma * axis.gm_sigma;
+  const double v2 = axis.second_gm->gm_sigma * axis.second_gm->gm_sigma;
+  const double var_tc = (v1 > 0.0 ? v1 / axis.gm_beta_per_s : 0.0) +
+                        v2 / axis.second_gm->gm_beta_per_s;
+  out.gm_sigma = std::sqrt(v1 + v2);
+  out.gm_beta_per_s = (v1 + v2) / var_tc;
+  out.second_gm.reset();
+  return out;
+}
+
+ImuNoiseModel CombineSecondGm(const ImuNoiseModel& model) {
+  ImuNoiseModel out = model;
+  for (int i = 0; i < 3; ++i) {
+    out.gyro[i] = CombineSecondGm(model.gyro[i]);
+    out.accel[i] = CombineSecondGm(model.accel[i]);
+  }
+  return out;
+}
+
+bool HasSecondGm(const ImuNoiseModel& model) {
+  for (int i = 0; i < 3; ++i) {
+    if (model.gyro[i].second_gm || model.accel[i].second_gm) return true;
+  }
+  return false;
+}
+
 StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
                                              const Eigen::Matrix3d& C_bs) {
   const bool identity = C_bs.isApprox(Eigen::Matrix3d::Identity(), 1e-12);
@@ -467,14 +496,24 @@ StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
     const std::array<AxisNoiseModel, 3>& in = s == 0 ? model.gyro : model.accel;
     std::array<AxisNoiseModel, 3>& body = s == 0 ? out.gyro : out.accel;
     for (int i = 0; i < 3; ++i) {
-      double white_psd = 0.0, var = 0.0, var_tc = 0.0;
       int dominant = 0;
+      for (int j = 0; j < 3; ++j) {
+        if (w(i, j) > w(i, dominant)) dominant = j;
+      }
+      // Under a permutation a second_gm is carried as it is; otherwise it is
+      // folded into the mapped 1GMP with the same moment matching.
+      const bool permutation = w(i, dominant) > 1.0 - 1e-12;
+      double white_psd = 0.0, var = 0.0, var_tc = 0.0;
       for (int j = 0; j < 3; ++j) {
         white_psd += w(i, j) * in[j].white_noise_density * in[j].white_noise_density;
         const double v = in[j].gm_sigma * in[j].gm_sigma;
         var += w(i, j) * v;
         if (v > 0.0) var_tc += w(i, j) * v / in[j].gm_beta_per_s;
-        if (w(i, j) > w(i, dominant)) dominant = j;
+        if (!permutation && in[j].second_gm) {
+          const double v2 = in[j].second_gm->gm_sigma * in[j].second_gm->gm_sigma;
+          var += w(i, j) * v2;
+          var_tc += w(i, j) * v2 / in[j].second_gm->gm_beta_per_s;
+        }
       }
       AxisNoiseModel& b = body[i];
       b = AxisNoiseModel();
@@ -500,7 +539,7 @@ StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
         scale(&u.white_noise_density, b.white_noise_density, in[dominant].white_noise_density);
         b.uncertainty = u;
       }
-      if (w(i, dominant) > 1.0 - 1e-12) b.second_gm = in[dominant].second_gm;
+      if (permutation) b.second_gm = in[dominant].second_gm;
     }
   }
   BRIDGENAV_RETURN_IF_ERROR(ValidateNoiseModel(out, "noise model in body axes"));

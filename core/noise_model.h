@@ -67,7 +67,9 @@
 // on beta. `second_gm`: when identification selected two coloured
 // components ("white + 1GMP + 1GMP", identification/gm2_white_ml.h),
 // used_by_filters holds the dominant one (larger variance) and second_gm
-// the other; the filters, which model one 1GMP per axis, do not read it.
+// the other. The filters carry it as a second set of bias states with
+// filter.second_gm_states (auto: whenever the model has one); with the
+// states off it is folded into the used 1GMP (CombineSecondGm).
 // Files without these sections (older ones) read as before.
 //
 // Reading is strict: unknown or missing keys, negative values and an
@@ -145,8 +147,9 @@ struct AxisNoiseModel {
   int lod = 0;         // wavelet level of decomposition used; 0 = none
   InformativeNoiseTerms informative;  // never used by the filters
   std::optional<AxisNoiseUncertainty> uncertainty;  // never used by the filters
-  // The other component of a two-component fit (sigma > 0, beta > 0); never
-  // used by the filters.
+  // The other component of a two-component fit (sigma > 0, beta > 0). Used
+  // by the filters with filter.second_gm_states (as states), else folded
+  // into the used 1GMP (CombineSecondGm).
   using SecondGaussMarkov = SecondGaussMarkovTerm;
   std::optional<SecondGaussMarkov> second_gm;
 };
@@ -179,6 +182,18 @@ struct ImuNoiseModel {
   std::array<AxisNoiseModel, 3> gyro;   // x, y, z of `axes`
   std::array<AxisNoiseModel, 3> accel;  // x, y, z
 };
+
+// The one 1GMP that stands for an axis's 1GMP and its second_gm together,
+// with the moment matching of the simulator's noise_model_true.yaml and of
+// NoiseModelInBodyAxes: sigma^2 = s1^2 + s2^2 and Tc = (s1^2 Tc1 + s2^2 Tc2)
+// / sigma^2 (the total variance and the zero-frequency PSD 2 sigma^2 Tc
+// kept); second_gm cleared. Axes without second_gm are returned as they
+// are; the uncertainty section is kept (it describes the fit's dominant
+// component).
+AxisNoiseModel CombineSecondGm(const AxisNoiseModel& axis);
+ImuNoiseModel CombineSecondGm(const ImuNoiseModel& model);
+// Whether any axis carries a second_gm.
+bool HasSecondGm(const ImuNoiseModel& model);
 
 // The YAML text of the model, version 2 (doubles with 17 significant digits,
 // so that reading it back gives the same values bit for bit).
@@ -216,8 +231,9 @@ Status ValidateNoiseModel(const ImuNoiseModel& model, const std::string& context
 // under a permutation; otherwise its intervals and standard errors are
 // scaled by (mapped value / sensor value) term by term (relative widths
 // kept, an approximation). second_gm is carried over from the dominant
-// axis under a permutation only (dropped otherwise). The result has axes
-// kBodyRfu.
+// axis under a permutation; otherwise each sensor axis's second_gm is
+// folded into the mapped 1GMP by the same rule (as CombineSecondGm does).
+// The result has axes kBodyRfu.
 StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
                                              const Eigen::Matrix3d& C_bs);
 

@@ -222,6 +222,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("divergence_count_after_gap", c.filter.divergence_count_after_gap);
   v("divergence_gap_s", c.filter.divergence_gap_s);
   v("divergence_inflation_max", c.filter.divergence_inflation_max);
+  v("second_gm_states", c.filter.second_gm_states);
   v.Section("fis");
   v("window_epochs", c.fis.window_epochs);
   v("rule_file", c.fis.rule_file);

@@ -74,6 +74,9 @@
 //     divergence_count_after_gap: 2  the same when no update was accepted for
 //                              divergence_gap_s (after an outage; >= 1)
 //     divergence_gap_s: 10     [s] (> 0)
+//     second_gm_states: auto   false | true | auto (on when the noise model has a
+//                              second_gm): the second 1GMP of a two-component
+//                              model as bias states; off folds it into the 1GMP
 //   fis:                       FIS adaptation (used by solution fs)
 //     window_epochs: 20        D, innovation window (>= 2)
 //     rule_file: data/fis/fis_soekf.fll  fuzzylite FLL rule base
@@ -253,6 +256,10 @@ struct RunConfig {
     int divergence_count_after_gap = 1;
     double divergence_gap_s = 10.0;
     double divergence_inflation_max = 100.0;
+    // The second 1GMP of a two-component noise model as filter states
+    // (InsGnssFilterOptions::second_gm_states); spelled like
+    // gnss.error_states. auto = on when the noise model carries a second_gm.
+    GnssErrorStatesMode second_gm_states = GnssErrorStatesMode::kAuto;
   };
   struct Fis {
     int window_epochs = 20;

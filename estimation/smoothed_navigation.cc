@@ -54,7 +54,10 @@ FilterEpoch EpochFromFilter(const filters::InsGnssFilter& f) {
   e.state = f.state();
   e.turn_on_bg = f.turn_on_gyro_bias();
   e.turn_on_ba = f.turn_on_accel_bias();
-  e.P = f.augmented_covariance();
+  // The smoother models one 1GMP per axis: the second components, if the
+  // filter carries them, are folded into it (their sum is the 1GMP part).
+  e.P = f.has_second_gm_states() ? filters::FoldSecondGm(f.augmented_covariance())
+                                 : f.augmented_covariance();
   e.gnss_error = f.gnss_error_estimate();
   e.history = f.last_increment();
   e.frame = f.vehicle_frame();
@@ -309,7 +312,8 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   o.min_outage_s = c.smoother.min_outage_s;
   o.reinit_filter = c.smoother.reinit_filter;
   SmootherOptions& s = o.smoother;
-  s.noise = nav.filter.noise;
+  // One 1GMP per axis: a second one (the filter's second_gm_states) folded in.
+  s.noise = CombineSecondGm(nav.filter.noise);
   switch (nav.filter.bias_model) {
     case filters::BiasModel::kGaussMarkov: s.bias_model = SmootherBiasModel::kGaussMarkov; break;
     case filters::BiasModel::kRandomWalk: s.bias_model = SmootherBiasModel::kRandomWalk; break;

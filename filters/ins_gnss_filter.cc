@@ -34,6 +34,44 @@ bool HoldsTurnOnOffset(const InsGnssFilterOptions& o) {
   return o.bias_model == BiasModel::kGaussMarkov;
 }
 
+// The second 1GMP of an axis (sensor 0 gyro, 1 accel), if the filter models it.
+const SecondGaussMarkovTerm* SecondGm(const InsGnssFilterOptions& o, int sensor, int axis) {
+  if (!o.second_gm_states || !HoldsTurnOnOffset(o)) return nullptr;
+  const AxisNoiseModel& a = sensor == 0 ? o.noise.gyro[axis] : o.noise.accel[axis];
+  return a.second_gm ? &*a.second_gm : nullptr;
+}
+
+bool UsesSecondGm(const InsGnssFilterOptions& o) {
+  for (int s = 0; s < 2; ++s) {
+    for (int i = 0; i < 3; ++i) {
+      if (SecondGm(o, s, i) != nullptr) return true;
+    }
+  }
+  return false;
+}
+
+// beta2 per axis of a sensor (0 where the axis has no second 1GMP).
+Eigen::Vector3d SecondGmBeta(const InsGnssFilterOptions& o, int sensor) {
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (const SecondGaussMarkovTerm* g = SecondGm(o, sensor, i)) b[i] = g->gm_beta_per_s;
+  }
+  return b;
+}
+
+// The second 1GMP states start at 0 with their stationary variance.
+AugStateMatrix WithSecondGmStates(const InsGnssFilterOptions& o, AugStateMatrix P) {
+  for (int s = 0; s < 2; ++s) {
+    for (int i = 0; i < 3; ++i) {
+      if (const SecondGaussMarkovTerm* g = SecondGm(o, s, i)) {
+        const int r = (s == 0 ? kSecondGmBg : kSecondGmBa) + i;
+        P(r, r) = g->gm_sigma * g->gm_sigma;
+      }
+    }
+  }
+  return P;
+}
+
 // kGaussMarkov: the P0 bias block goes to the turn-on constants c and the
 // 1GMP states start at their stationary variance sigma^2 (uncorrelated with
 // the rest). Otherwise the augmented rows are zero.
@@ -158,19 +196,22 @@ Status InsGnssFilterOptions::Validate() const {
 InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState<double>& initial,
                              const ErrorStateMatrix& P0, ImuSource* imu)
     : options_(options),
+      second_gm_active_(UsesSecondGm(options)),
       offset_source_(imu, HoldsTurnOnOffset(options) ? initial.bg : Eigen::Vector3d::Zero(),
                      HoldsTurnOnOffset(options) ? initial.ba : Eigen::Vector3d::Zero()),
       propagator_(HoldsTurnOnOffset(options) ? WithoutBiases(initial) : initial, &offset_source_,
                   PropagatorOptions(options)),
       P_(WithInitialMountingCorrelation(
           options, initial,
-          WithVehicleStates(options, WithGnssErrorStates(options, InitialP(options, P0))))),
+          WithSecondGmStates(options, WithVehicleStates(options, WithGnssErrorStates(
+                                                       options, InitialP(options, P0)))))),
       qc_(BiasPsd(options)),
       decay_(PropagatorOptions(options).bias_decay),
       eta_(options.process_noise_scale),
       interval_start_(propagator_.state()) {
   const Status valid = options.Validate();
   CHECK(valid.ok()) << valid.message();
+  if (second_gm_active_) offset_source_.EnableSecond(SecondGmBeta(options, 0), SecondGmBeta(options, 1));
   UpdateTotalCovariance();
   gate_[0] = 0.0;
   for (int m = 1; m <= kMaxMeasDim; ++m) {
@@ -182,8 +223,8 @@ InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState
 
 NavState<double> InsGnssFilter::state() const {
   NavState<double> x = propagator_.state();
-  x.bg += offset_source_.bg_offset();
-  x.ba += offset_source_.ba_offset();
+  x.bg += offset_source_.bg_offset() + offset_source_.bg2();
+  x.ba += offset_source_.ba_offset() + offset_source_.ba2();
   return x;
 }
 
@@ -238,18 +279,27 @@ void InsGnssFilter::AccumulateStep() {
 }
 
 ErrorStateMatrix TotalErrorCovariance(const AugStateMatrix& P) {
-  // The c rows and columns are added to the bias rows and columns.
+  // The c and g2 rows and columns are added to the bias rows and columns.
   Eigen::Matrix<double, kAugStateDim, kErrorStateDim> A = P.leftCols<kErrorStateDim>();
-  A.rightCols<6>() += P.middleCols<6>(kTurnOnBg);
+  A.rightCols<6>() += P.middleCols<6>(kTurnOnBg) + P.middleCols<6>(kSecondGmBg);
   ErrorStateMatrix P15 = A.topRows<kErrorStateDim>();
-  P15.bottomRows<6>() += A.middleRows<6>(kTurnOnBg);
+  P15.bottomRows<6>() += A.middleRows<6>(kTurnOnBg) + A.middleRows<6>(kSecondGmBg);
   return P15;
 }
 
 ErrorState TotalErrorVector(const AugState& e) {
   ErrorState e15 = e.head<kErrorStateDim>();
-  e15.segment<6>(kBg) += e.segment<6>(kTurnOnBg);
+  e15.segment<6>(kBg) += e.segment<6>(kTurnOnBg) + e.segment<6>(kSecondGmBg);
   return e15;
+}
+
+AugStateMatrix FoldSecondGm(const AugStateMatrix& P) {
+  AugStateMatrix Q = P;
+  Q.middleCols<6>(kBg) += Q.middleCols<6>(kSecondGmBg);
+  Q.middleRows<6>(kBg) += Q.middleRows<6>(kSecondGmBg);
+  Q.middleRows<6>(kSecondGmBg).setZero();
+  Q.middleCols<6>(kSecondGmBg).setZero();
+  return Q;
 }
 
 void InsGnssFilter::UpdateTotalCovariance() { P15_ = TotalErrorCovariance(P_); }
@@ -320,9 +370,39 @@ void InsGnssFilter::FlushCovariance() {
     const double qk = veh.odometer_scale_rw_per_sqrt_s * veh.odometer_scale_rw_per_sqrt_s;
     q(kVehicleErr - kHead + 2) = qk * interval_dt_;
   }
-  PropagateCovarianceDiagonalTail<kAugStateDim, kHead>(PhiH, QdH, d, q, &P_);
-  UpdateTotalCovariance();
-  if (rts_ != nullptr) rts_->Transition(PhiH, d, propagator_.state().t, P_);
+  if (second_gm_active_) {
+    // The second 1GMP components couple into the navigation rows like the
+    // biases, with their own decay: a dense step over all states.
+    AugStateMatrix Phi_full = AugStateMatrix::Zero();
+    AugStateMatrix Qd_full = AugStateMatrix::Zero();
+    Phi_full.topLeftCorner<kHead, kHead>() = PhiH;
+    Qd_full.topLeftCorner<kHead, kHead>() = QdH;
+    Phi_full.bottomRightCorner<kTail, kTail>().diagonal() = d;
+    Qd_full.bottomRightCorner<kTail, kTail>().diagonal() = q;
+    Eigen::Matrix<double, kErrorStateDim, 6> B = model.F.middleCols<6>(kBg);
+    B.middleRows<6>(kBg).setZero();
+    const double dt = interval_dt_;
+    const Eigen::Matrix<double, kErrorStateDim, 6> coupling = B * dt + model.F * B * (0.5 * dt * dt);
+    for (int s = 0; s < 2; ++s) {
+      for (int i = 0; i < 3; ++i) {
+        const SecondGaussMarkovTerm* g = SecondGm(options_, s, i);
+        if (g == nullptr) continue;
+        const int col = (s == 0 ? kSecondGmBg : kSecondGmBa) + i;
+        const double a = std::exp(-g->gm_beta_per_s * dt);
+        // The mean of the decaying g2 over the interval: (1 + a) / 2.
+        Phi_full.block<kErrorStateDim, 1>(0, col) = coupling.col(3 * s + i) * (0.5 * (1.0 + a));
+        Phi_full(col, col) = a;
+        Qd_full(col, col) = eta_ * g->gm_sigma * g->gm_sigma * (1.0 - a * a);
+      }
+    }
+    PropagateCovariance<kAugStateDim>(Phi_full, Qd_full, &P_);
+    UpdateTotalCovariance();
+    if (rts_ != nullptr) rts_->Transition(Phi_full, propagator_.state().t, P_);
+  } else {
+    PropagateCovarianceDiagonalTail<kAugStateDim, kHead>(PhiH, QdH, d, q, &P_);
+    UpdateTotalCovariance();
+    if (rts_ != nullptr) rts_->Transition(PhiH, d, propagator_.state().t, P_);
+  }
   ++stats_.covariance_steps;
   interval_start_ = propagator_.state();
   interval_dt_ = 0.0;
@@ -464,6 +544,7 @@ MeasJacobianN<kAugStateDim> InsGnssFilter::AugmentJacobian(const MeasJacobian& H
   MeasJacobianN<kAugStateDim> H21 = MeasJacobianN<kAugStateDim>::Zero(H.rows(), kAugStateDim);
   H21.leftCols<kErrorStateDim>() = H;
   H21.middleCols<6>(kTurnOnBg) = H.middleCols<6>(kBg);
+  H21.middleCols<6>(kSecondGmBg) = H.middleCols<6>(kBg);
   return H21;
 }
 
@@ -478,6 +559,9 @@ void InsGnssFilter::CorrectWith(const MeasVector& z, const MeasJacobianN<kAugSta
   }
   propagator_.SetState(Plus(propagator_.state(), ErrorState(-dx.head<kErrorStateDim>())));
   offset_source_.Correct(dx.segment<3>(kTurnOnBg), dx.segment<3>(kTurnOnBa));
+  if (second_gm_active_) {
+    offset_source_.CorrectSecond(dx.segment<3>(kSecondGmBg), dx.segment<3>(kSecondGmBa));
+  }
   gnss_err_ -= dx.segment<3>(kGnssErr);
   vehicle_.mount_pitch -= dx(kVehicleErr);
   vehicle_.mount_yaw -= dx(kVehicleErr + 1);
@@ -493,8 +577,8 @@ void InsGnssFilter::ReplaceEstimate(const NavState<double>& x,
   FlushCovariance();
   NavState<double> y = x;
   y.t = propagator_.state().t;
-  y.bg -= offset_source_.bg_offset();
-  y.ba -= offset_source_.ba_offset();
+  y.bg -= offset_source_.bg_offset() + offset_source_.bg2();
+  y.ba -= offset_source_.ba_offset() + offset_source_.ba2();
   propagator_.SetState(y);
   if (options_.gnss_error.enabled && gnss_error_m != nullptr) gnss_err_ = *gnss_error_m;
   interval_start_ = propagator_.state();

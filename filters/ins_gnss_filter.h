@@ -84,22 +84,32 @@ enum class BiasModel {
 
 // The filter's augmented error state: the 15 of core/nav_state.h plus the
 // turn-on bias constants dc_g, dc_a (kGaussMarkov only), the GNSS
-// position-error 1GMP dg_gnss (GnssErrorStates, off by default) and the
+// position-error 1GMP dg_gnss (GnssErrorStates, off by default), the
 // vehicle states [dm_pitch dm_yaw dk_odo] (VehicleStateOptions, off by
-// default). Unused rows stay zero and cost only flops.
+// default) and the second 1GMP components of the biases dg2_g, dg2_a
+// (InsGnssFilterOptions::second_gm_states, off by default). Unused rows
+// stay zero and cost only flops.
 constexpr int kTurnOnBg = kErrorStateDim;
 constexpr int kTurnOnBa = kErrorStateDim + 3;
 constexpr int kGnssErr = kErrorStateDim + 6;
 constexpr int kVehicleErr = kErrorStateDim + 9;
-constexpr int kAugStateDim = kErrorStateDim + 12;
+constexpr int kSecondGmBg = kErrorStateDim + 12;
+constexpr int kSecondGmBa = kErrorStateDim + 15;
+constexpr int kAugStateDim = kErrorStateDim + 18;
 using AugStateMatrix = Eigen::Matrix<double, kAugStateDim, kAugStateDim>;
 using AugState = Eigen::Matrix<double, kAugStateDim, 1>;
 
-// Covariance of the 15 error states with the total biases (turn-on + 1GMP):
-// T P T^T, T = [I_15 | (0; I_6) on the turn-on rows | 0].
+// Covariance of the 15 error states with the total biases (turn-on + 1GMP
+// + second 1GMP): T P T^T, T = [I_15 | (0; I_6) on the turn-on and the
+// second-1GMP rows | 0 elsewhere].
 ErrorStateMatrix TotalErrorCovariance(const AugStateMatrix& P);
 // The same for an error vector: T e.
 ErrorState TotalErrorVector(const AugState& e);
+// The augmented covariance with the second 1GMP components folded into the
+// 15-state bias rows (their rows then zero): the covariance of the state
+// whose 1GMP parts are g1 + g2, for consumers that model one 1GMP (the
+// outage smoother's prior).
+AugStateMatrix FoldSecondGm(const AugStateMatrix& P);
 
 // GNSS POSITION-ERROR STATES. A standalone receiver's position error is
 // time-correlated (multipath, ionosphere, ephemeris: ~1.5 m over ~60 s for
@@ -157,8 +167,21 @@ struct VehicleStateOptions {
 };
 
 struct InsGnssFilterOptions {
-  ImuNoiseModel noise;  // white noise + one 1GMP per axis (body RFU)
+  // White noise + one 1GMP per axis (body RFU); with second_gm_states, the
+  // axes' second_gm as well.
+  ImuNoiseModel noise;
   BiasModel bias_model = BiasModel::kGaussMarkov;
+  // SECOND 1GMP STATES (kGaussMarkov only). The bias of an axis whose noise
+  // model carries second_gm (identify --ml_two_components; the simulator's
+  // noise_model_true_2gm.yaml) is b = c + g1 + g2: the used 1GMP g1 (the
+  // 15-state bias rows) and g2 of second_gm's sigma and beta (rows
+  // kSecondGmBg/Ba, estimated; its mean decays as exp(-beta2 t), and it
+  // enters the mechanization, F and H like g1). Axes without second_gm keep
+  // zero rows. The covariance step is then dense over the 33 states (about
+  // 2x the step's cost). Off: a second_gm of the model is ignored here;
+  // NavigationOptionsFromConfig folds it into the used 1GMP first
+  // (CombineSecondGm, core/noise_model.h).
+  bool second_gm_states = false;
   // SOEKF: the second-order mean and covariance terms of filters/
   // second_order.h in the propagation and the GNSS update (eqs. 2-7).
   bool second_order = false;
@@ -255,7 +278,8 @@ class InsGnssFilter {
   // Covariance of the 15 error states of state() (total biases).
   const ErrorStateMatrix& covariance() const { return P15_; }
   // The augmented covariance (turn-on constants in rows 15..20, the GNSS
-  // position-error states in rows 21..23, the vehicle states in 24..26).
+  // position-error states in rows 21..23, the vehicle states in 24..26, the
+  // second 1GMP components in 27..32).
   const AugStateMatrix& augmented_covariance() const { return P_; }
   // The GNSS position-error estimate g (ENU, at the nominal std) [m]; zero
   // without GnssErrorStates.
@@ -284,9 +308,15 @@ class InsGnssFilter {
     return P_.diagonal().segment<3>(kVehicleErr).cwiseMax(0.0).cwiseSqrt();
   }
   // The turn-on bias estimates c (zero without 1GMP states): state() =
-  // the 1GMP parts g plus these.
+  // the 1GMP parts g plus these plus the second 1GMP parts.
   Eigen::Vector3d turn_on_gyro_bias() const { return offset_source_.bg_offset(); }
   Eigen::Vector3d turn_on_accel_bias() const { return offset_source_.ba_offset(); }
+  // The second 1GMP estimates g2 (zero without second_gm_states).
+  Eigen::Vector3d second_gm_gyro_bias() const { return offset_source_.bg2(); }
+  Eigen::Vector3d second_gm_accel_bias() const { return offset_source_.ba2(); }
+  // Whether the second 1GMP rows are in use (second_gm_states and a
+  // second_gm on at least one axis).
+  bool has_second_gm_states() const { return second_gm_active_; }
   // The last bias-corrected IMU increment (coning/sculling history).
   const ImuIncrement<double>& last_increment() const { return propagator_.last_increment(); }
   const ImuPropagatorStats& imu_stats() const { return propagator_.stats(); }
@@ -298,7 +328,9 @@ class InsGnssFilter {
   void UpdateTotalCovariance();
   Status CheckFinite() const;
 
-  // Removes the turn-on bias estimate c from the IMU increments.
+  // Removes the turn-on bias estimate c and the second 1GMP estimate g2
+  // from the IMU increments; g2 decays by exp(-beta2 dt) per sample (beta2
+  // = 0: held).
   class OffsetSource final : public ImuSource {
    public:
     OffsetSource(ImuSource* inner, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba)
@@ -306,6 +338,18 @@ class InsGnssFilter {
     StatusOr<bool> Next(ImuSample* s) override {
       BRIDGENAV_ASSIGN_OR_RETURN(const bool more, inner_->Next(s));
       if (more) {
+        if (second_) {
+          // The mean over the sample of g2 exp(-beta2 (t - t0)), to first
+          // order g2 (1 - beta2 dt / 2), then the decay.
+          for (int i = 0; i < 3; ++i) {
+            const double ag = std::exp(-beta2_g_[i] * s->dt);
+            const double aa = std::exp(-beta2_a_[i] * s->dt);
+            s->dtheta[i] -= bg2_[i] * 0.5 * (1.0 + ag) * s->dt;
+            s->dvel[i] -= ba2_[i] * 0.5 * (1.0 + aa) * s->dt;
+            bg2_[i] *= ag;
+            ba2_[i] *= aa;
+          }
+        }
         s->dtheta -= bg_ * s->dt;
         s->dvel -= ba_ * s->dt;
       }
@@ -313,14 +357,28 @@ class InsGnssFilter {
     }
     Eigen::Vector3d bg_offset() const { return bg_; }
     Eigen::Vector3d ba_offset() const { return ba_; }
+    Eigen::Vector3d bg2() const { return bg2_; }
+    Eigen::Vector3d ba2() const { return ba2_; }
     void Correct(const Eigen::Vector3d& dbg, const Eigen::Vector3d& dba) {
       bg_ -= dbg;
       ba_ -= dba;
+    }
+    void EnableSecond(const Eigen::Vector3d& beta2_g, const Eigen::Vector3d& beta2_a) {
+      second_ = true;
+      beta2_g_ = beta2_g;
+      beta2_a_ = beta2_a;
+    }
+    void CorrectSecond(const Eigen::Vector3d& dbg2, const Eigen::Vector3d& dba2) {
+      bg2_ -= dbg2;
+      ba2_ -= dba2;
     }
 
    private:
     ImuSource* inner_;
     Eigen::Vector3d bg_, ba_;
+    bool second_ = false;
+    Eigen::Vector3d bg2_ = Eigen::Vector3d::Zero(), ba2_ = Eigen::Vector3d::Zero();
+    Eigen::Vector3d beta2_g_ = Eigen::Vector3d::Zero(), beta2_a_ = Eigen::Vector3d::Zero();
   };
   void ResetFromFix(const GnssSample& g, const GnssMeasurement& m);
   // H over the augmented state from H over the 15 error states: the turn-on
@@ -332,6 +390,7 @@ class InsGnssFilter {
                    const MeasMatrix& R, const MeasMatrix& S);
 
   InsGnssFilterOptions options_;
+  bool second_gm_active_ = false;
   OffsetSource offset_source_;
   ImuPropagator propagator_;
   int consecutive_divergent_ = 0;

@@ -55,6 +55,19 @@ StatusOr<NavigationOptions> NavigationOptionsFromConfig(const RunConfig& c,
   const SensorSetup sensor = MakeSensorSetup(c.sensor);
   // The data is rotated into the body frame (MountedImuSource): so is the model.
   BRIDGENAV_ASSIGN_OR_RETURN(o.filter.noise, NoiseModelInBodyAxes(noise, sensor.C_bs));
+  // A two-component model's second 1GMP: bias states (auto: whenever the
+  // model has one and the solution has 1GMP states), else folded into the
+  // used 1GMP.
+  o.filter.second_gm_states = o.filter.bias_model == BiasModel::kGaussMarkov &&
+                              c.filter.second_gm_states != GnssErrorStatesMode::kOff &&
+                              HasSecondGm(o.filter.noise);
+  if (c.filter.second_gm_states == GnssErrorStatesMode::kOn && !o.filter.second_gm_states) {
+    return Status::Error(
+        "filter.second_gm_states: true needs a noise model with a second_gm (`bridgenav "
+        "identify --ml_two_components`, or the simulator's noise_model_true_2gm.yaml) and a "
+        "solution with 1GMP bias states (fs, soekf-gm, ekf)");
+  }
+  if (!o.filter.second_gm_states) o.filter.noise = CombineSecondGm(o.filter.noise);
   o.filter.lever_arm_b_m = sensor.l_ba_b;
   o.filter.gnss_std.position_std_m = c.gnss.position_std_m;
   o.filter.gnss_std.vertical_std_ratio = c.gnss.vertical_std_ratio;

@@ -52,6 +52,8 @@ void RtsRecorder::Start(double t, const AugStateMatrix& P) {
   finished_ = false;
   head_.setIdentity();
   tail_.setOnes();
+  dense_ = false;
+  dense_phi_.setIdentity();
   BeginSegment(P);
   RtsNode& n = nodes_.emplace_back();
   n.t = t;
@@ -86,8 +88,11 @@ void RtsRecorder::Arrive(double t, const AugStateMatrix& P_prior, const AugState
   AugStateMatrix Phi = AugStateMatrix::Zero();
   Phi.topLeftCorner<kGnssErr, kGnssErr>() = head_;
   Phi.bottomRightCorner<kAugStateDim - kGnssErr, kAugStateDim - kGnssErr>().diagonal() = tail_;
+  if (dense_) Phi = (Phi * dense_phi_).eval();
   head_.setIdentity();
   tail_.setOnes();
+  dense_ = false;
+  dense_phi_.setIdentity();
   AugStateMatrix C, CPC;
   RtsGain(P_last_, Phi, P_prior, &C, &CPC);
   // e_last = C e-_new: Ps_last = P+_last - C P- C^T + C Ps_new C^T.
@@ -115,6 +120,20 @@ void RtsRecorder::Transition(const Eigen::Matrix<double, kGnssErr, kGnssErr>& he
   }
 }
 
+void RtsRecorder::Transition(const AugStateMatrix& Phi, double t, const AugStateMatrix& P) {
+  AugStateMatrix pending = AugStateMatrix::Zero();
+  pending.topLeftCorner<kGnssErr, kGnssErr>() = head_;
+  pending.bottomRightCorner<kAugStateDim - kGnssErr, kAugStateDim - kGnssErr>().diagonal() =
+      tail_;
+  dense_phi_ = dense_ ? (Phi * pending * dense_phi_).eval() : (Phi * pending).eval();
+  dense_ = true;
+  head_.setIdentity();
+  tail_.setOnes();
+  if (!nodes_.empty() && t - nodes_.back().t > 1.05 * max_node_interval_s_) {
+    Arrive(t, P, AugState::Zero(), P, true);
+  }
+}
+
 void RtsRecorder::Correction(double t, const AugStateMatrix& P_prior, const AugState& dx,
                              const AugStateMatrix& P_post) {
   CHECK(!nodes_.empty()) << "RtsRecorder: Start() before the first correction";
@@ -127,6 +146,8 @@ void RtsRecorder::Reset(double t, const AugStateMatrix& P) {
   CloseSegment();
   head_.setIdentity();
   tail_.setOnes();
+  dense_ = false;
+  dense_phi_.setIdentity();
   Keep(t, AugState::Zero(), P, true);
 }
 

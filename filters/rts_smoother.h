@@ -95,6 +95,8 @@ class RtsRecorder {
   void Transition(const Eigen::Matrix<double, kGnssErr, kGnssErr>& head,
                   const Eigen::Matrix<double, kAugStateDim - kGnssErr, 1>& tail, double t,
                   const AugStateMatrix& P);
+  // The same with a dense Phi (the filter's second 1GMP states).
+  void Transition(const AugStateMatrix& Phi, double t, const AugStateMatrix& P);
   void Correction(double t, const AugStateMatrix& P_prior, const AugState& dx,
                   const AugStateMatrix& P_post);
   void Reset(double t, const AugStateMatrix& P);
@@ -119,6 +121,10 @@ class RtsRecorder {
       Eigen::Matrix<double, kGnssErr, kGnssErr>::Identity();
   Eigen::Matrix<double, kAugStateDim - kGnssErr, 1> tail_ =
       Eigen::Matrix<double, kAugStateDim - kGnssErr, 1>::Ones();
+  // Since the last node, dense transitions composed here (then head_ and
+  // tail_ are folded in and stay identity).
+  bool dense_ = false;
+  AugStateMatrix dense_phi_ = AugStateMatrix::Identity();
   // The segment since the last kept node, up to the last correction:
   // e_kept = G_ e_last + g_, Ps_kept = A_ + G_ Ps_last G_^T; P+ of the last
   // correction.

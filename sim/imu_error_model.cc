@@ -243,6 +243,27 @@ ImuNoiseModel TrueNoiseModel(const ImuErrorProfile& profile) {
   return m;
 }
 
+ImuNoiseModel TrueNoiseModelTwoComponents(const ImuErrorProfile& profile) {
+  ImuNoiseModel m = TrueNoiseModel(profile);
+  for (int s = 0; s < 2; ++s) {
+    const TriadErrorParams& t = s == 0 ? profile.gyro : profile.accel;
+    for (int i = 0; i < 3; ++i) {
+      AxisNoiseModel& a = s == 0 ? m.gyro[i] : m.accel[i];
+      const double v1 = t.gm_sigma[i] * t.gm_sigma[i];
+      const double v2 = t.gm2_sigma[i] * t.gm2_sigma[i];
+      if (!(v1 > 0.0 && v2 > 0.0)) continue;  // one component: TrueNoiseModel's
+      // The larger variance is the used 1GMP, the other the second_gm.
+      const bool first = v1 >= v2;
+      a.gm_sigma = first ? t.gm_sigma[i] : t.gm2_sigma[i];
+      a.gm_beta_per_s = 1.0 / (first ? t.gm_tc_s[i] : t.gm2_tc_s[i]);
+      a.second_gm = AxisNoiseModel::SecondGaussMarkov{
+          first ? t.gm2_sigma[i] : t.gm_sigma[i], 1.0 / (first ? t.gm2_tc_s[i] : t.gm_tc_s[i])};
+      a.method = "truth_two_components";
+    }
+  }
+  return m;
+}
+
 double TurnOnBiasSigma(const ImuErrorProfile& profile, const TriadErrorParams& triad) {
   return profile.turn_on_bias_distribution == TurnOnBiasDistribution::kUniform
              ? triad.turn_on_bias_max / std::sqrt(3.0)

@@ -94,6 +94,12 @@ ImuErrorProfile ZeroImuErrorProfile();
 // The turn-on bias is not a stochastic term: it belongs to the initial
 // covariance (TurnOnBiasSigma, core/sensor_setup.h).
 ImuNoiseModel TrueNoiseModel(const ImuErrorProfile& profile);
+// The same with both coloured components as they are, for the filters'
+// second 1GMP states (filter.second_gm_states): on an axis with two, the
+// one of larger variance is the used 1GMP (sigma, beta = 1/Tc) and the
+// other its second_gm; method "truth_two_components". Axes with one
+// component are TrueNoiseModel's. (noise_model_true_2gm.yaml)
+ImuNoiseModel TrueNoiseModelTwoComponents(const ImuErrorProfile& profile);
 // 1-sigma of the turn-on bias per triad [rad/s], [m/s^2]: b_max / sqrt(3)
 // for the uniform distribution, b_max / 3 for the clipped normal one.
 double TurnOnBiasSigma(const ImuErrorProfile& profile, const TriadErrorParams& triad);

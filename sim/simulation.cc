@@ -170,6 +170,8 @@ Status WriteSimulation(const std::string& dir, const Scenario& scenario,
   BRIDGENAV_RETURN_IF_ERROR(
       io::WriteFileAtomically(p + "imu_profile.yaml", ImuErrorProfileToYaml(imu_profile)));
   BRIDGENAV_RETURN_IF_ERROR(WriteNoiseModel(TrueNoiseModel(imu_profile), p + "noise_model_true.yaml"));
+  BRIDGENAV_RETURN_IF_ERROR(WriteNoiseModel(TrueNoiseModelTwoComponents(imu_profile),
+                                            p + "noise_model_true_2gm.yaml"));
   BRIDGENAV_RETURN_IF_ERROR(
       io::WriteFileAtomically(p + "gnss_profile.yaml", GnssErrorProfileToYaml(gnss_profile)));
   BRIDGENAV_RETURN_IF_ERROR(

@@ -16,6 +16,13 @@
 // three 1GMP states stays consistent, and the filter that takes the error as
 // white with the reported std does not (its position averages the
 // correlated error away).
+//
+// Second 1GMP states (InsGnssFilterOptions::second_gm_states): with the
+// profile's second coloured component on (the micro-iBB-like gyro's 0.006
+// deg/s over 20-50 s and accelerometer's 0.5 mg over 15-45 s), the filter
+// that carries it as states (sim::TrueNoiseModelTwoComponents) stays
+// consistent; the one-1GMP filter of the moment-matched TrueNoiseModel
+// does not.
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -35,12 +42,14 @@ namespace {
 
 constexpr int kRuns = 50;
 
-sim::ImuErrorProfile MatchedProfile() {
+sim::ImuErrorProfile MatchedProfile(bool two_components = false) {
   sim::ImuErrorProfile p = sim::MicroIbbLikeProfile();
   p.quantization_mode = sim::QuantizationMode::kNone;
   p.turn_on_bias_distribution = sim::TurnOnBiasDistribution::kNormal;
-  p.gyro.gm2_sigma.setZero();
-  p.accel.gm2_sigma.setZero();
+  if (!two_components) {
+    p.gyro.gm2_sigma.setZero();
+    p.accel.gm2_sigma.setZero();
+  }
   return p;
 }
 
@@ -61,6 +70,9 @@ sim::GnssErrorProfile GmGnss() {
 }
 
 enum class GnssCase { kWhite, kGmWithStates, kGmTakenAsWhite };
+// The IMU's coloured bias: one 1GMP (the model matched), or two components
+// with the second as filter states, or two taken as the moment-matched one.
+enum class BiasCase { kOne, kTwoWithStates, kTwoMomentMatched };
 
 struct Epoch {
   double nees = 0.0;
@@ -82,8 +94,8 @@ ErrorState Sample(const ErrorStateMatrix& P, std::mt19937_64* rng) {
   return e;
 }
 
-RunStats RunOnce(int seed, bool second_order, GnssCase gnss_case) {
-  const sim::ImuErrorProfile profile = MatchedProfile();
+RunStats RunOnce(int seed, bool second_order, GnssCase gnss_case, BiasCase bias_case) {
+  const sim::ImuErrorProfile profile = MatchedProfile(bias_case != BiasCase::kOne);
   const sim::Scenario scenario = sim::FreewayV1Scenario();
   const sim::GnssErrorProfile gnss_profile =
       gnss_case == GnssCase::kWhite ? WhiteGnss() : GmGnss();
@@ -96,13 +108,15 @@ RunStats RunOnce(int seed, bool second_order, GnssCase gnss_case) {
     NavState<double> x = r.truth.Interpolate(t);
     const size_t k = std::min(c.gyro_gm.size() - 1,
                               static_cast<size_t>(std::lround((t - t0) * rate)));
-    x.bg = c.gyro_turn_on + c.gyro_gm[k];
-    x.ba = c.accel_turn_on + c.accel_gm[k];
+    x.bg = c.gyro_turn_on + c.gyro_gm[k] + c.gyro_gm2[k];
+    x.ba = c.accel_turn_on + c.accel_gm[k] + c.accel_gm2[k];
     return x;
   };
 
   InsGnssFilterOptions o;
-  o.noise = sim::TrueNoiseModel(profile);
+  o.noise = bias_case == BiasCase::kTwoWithStates ? sim::TrueNoiseModelTwoComponents(profile)
+                                                   : sim::TrueNoiseModel(profile);
+  o.second_gm_states = bias_case == BiasCase::kTwoWithStates;
   o.bias_model = BiasModel::kGaussMarkov;
   o.second_order = second_order;
   o.gating_probability = 1.0;  // no gate: every innovation counts in the NIS
@@ -129,6 +143,7 @@ RunStats RunOnce(int seed, bool second_order, GnssCase gnss_case) {
 
   VectorImuSource src(r.imu);
   InsGnssFilter f(o, x0, P0, &src);
+  EXPECT_EQ(f.has_second_gm_states(), bias_case == BiasCase::kTwoWithStates);
   RunStats out;
   size_t next = 0;
   const std::vector<GnssSample>& gnss = r.gnss.data.samples;
@@ -157,9 +172,10 @@ struct Summary {
   double frac_in_band = 0.0;  // epochs whose 50-run average NEES is in the band
 };
 
-Summary RunMonteCarlo(bool second_order, GnssCase gnss_case = GnssCase::kWhite) {
+Summary RunMonteCarlo(bool second_order, GnssCase gnss_case = GnssCase::kWhite,
+                      BiasCase bias_case = BiasCase::kOne) {
   std::vector<RunStats> runs;
-  for (int s = 1; s <= kRuns; ++s) runs.push_back(RunOnce(s, second_order, gnss_case));
+  for (int s = 1; s <= kRuns; ++s) runs.push_back(RunOnce(s, second_order, gnss_case, bias_case));
   Summary sum;
   const size_t n_ep = runs.front().epochs.size();
   const double lo = ChiSquareQuantile(kRuns * kErrorStateDim, 0.025) / kRuns;
@@ -188,9 +204,12 @@ Summary RunMonteCarlo(bool second_order, GnssCase gnss_case = GnssCase::kWhite) 
   }
   sum.anis = nis / count;
   const char* kCase[] = {"white GNSS", "GM GNSS, error states", "GM GNSS taken as white"};
-  std::printf("%s, %s, over %d runs: ANEES %.2f with GNSS, %.2f in outages (band [%.2f, %.2f] per "
+  const char* kBias[] = {"", ", two bias components as states",
+                         ", two bias components moment-matched"};
+  std::printf("%s, %s%s, over %d runs: ANEES %.2f with GNSS, %.2f in outages (band [%.2f, %.2f] per "
               "epoch), %.0f%% of epochs in the band; ANIS %.3f (dim %d)\n",
-              second_order ? "SOEKF" : "EKF", kCase[static_cast<int>(gnss_case)], kRuns, sum.anees_gnss, sum.anees_outage, lo, hi,
+              second_order ? "SOEKF" : "EKF", kCase[static_cast<int>(gnss_case)],
+              kBias[static_cast<int>(bias_case)], kRuns, sum.anees_gnss, sum.anees_outage, lo, hi,
               100.0 * sum.frac_in_band, sum.anis, runs.front().nis_dim);
   return sum;
 }
@@ -232,6 +251,24 @@ TEST(FilterConsistencyTest, CorrelatedGnssErrorTakenAsWhiteIsInconsistent) {
   const Summary s = RunMonteCarlo(false, GnssCase::kGmTakenAsWhite);
   const double hi = ChiSquareQuantile(kRuns * kErrorStateDim, 0.975) / kRuns;
   EXPECT_GT(s.anees_gnss, hi);
+}
+
+TEST(FilterConsistencyTest, SecondGmStatesConsistentWithTwoComponentBiases) {
+  ExpectConsistent(RunMonteCarlo(false, GnssCase::kWhite, BiasCase::kTwoWithStates));
+}
+
+TEST(FilterConsistencyTest, TwoComponentBiasesMomentMatchedAreInconsistent) {
+  // The same drives with one 1GMP per axis, moment-matched to the two
+  // (sigma^2 = s1^2 + s2^2, Tc by the zero-frequency PSD): that 1GMP keeps
+  // the long-term drift but takes the fast component's 20-50 s variation
+  // as nearly constant, and the ANEES leaves the band with GNSS and in the
+  // outages (measured 21.1 and 24.4 against the band's 16.6; the states
+  // above give 14.9 and 14.7).
+  const Summary s = RunMonteCarlo(false, GnssCase::kWhite, BiasCase::kTwoMomentMatched);
+  const double hi = ChiSquareQuantile(kRuns * kErrorStateDim, 0.975) / kRuns;
+  EXPECT_GT(s.anees_gnss, hi);
+  EXPECT_GT(s.anees_outage, hi);
+  EXPECT_LT(s.frac_in_band, 0.5);
 }
 
 }  // namespace
