@@ -10,7 +10,8 @@
 // 4 ekf-rw. BM_ConstrainedOneHour: the same with run's default constraints
 // (nhc,zupt,zaru with the residual mounting states; the stationary detector on
 // every sample, the NHC every 0.1 s while GNSS aids, ZUPT/ZARU at rest, as
-// this stationary hour is), 0 fs, 1 ekf-rw.
+// this stationary hour is), 0 fs, 1 ekf-rw. BM_SecondGmStatesOneHour: fs
+// with the second 1GMP of a two-component model as states.
 // Run: build/bench/filter_bench
 #include <benchmark/benchmark.h>
 
@@ -96,9 +97,10 @@ BENCHMARK(BM_EkfOneHour)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond);
 
 // RunNavigation over the hour as `run` uses it, from the reference state,
 // once per benchmark iteration; returns the last run's summary.
-NavigationSummary RunHour(benchmark::State& state, const RunConfig& c) {
+NavigationSummary RunHour(benchmark::State& state, const RunConfig& c,
+                          const ImuNoiseModel& noise = BenchNoise()) {
   const HourOfData& d = Data();
-  NavigationOptions o = NavigationOptionsFromConfig(c, BenchNoise()).value();
+  NavigationOptions o = NavigationOptionsFromConfig(c, noise).value();
   o.init.method = InitMethod::kReference;
   Trajectory reference(1);
   reference[0].state = d.x0;
@@ -141,6 +143,24 @@ void BM_ConstrainedOneHour(benchmark::State& state) {
   state.counters["zaru"] = static_cast<double>(s.constraints.zaru_updates);
 }
 BENCHMARK(BM_ConstrainedOneHour)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
+
+// fs with a two-component noise model (a second 1GMP on every axis), its
+// second components as filter states (filter.second_gm_states auto): the
+// dense covariance step over the 33 states.
+void BM_SecondGmStatesOneHour(benchmark::State& state) {
+  RunConfig c;
+  c.constraints.enabled = "none";
+  c.filter.solution = Solution::kFs;
+  c.fis.rule_file = std::string(BRIDGENAV_SOURCE_DIR) + "/data/fis/fis_soekf.fll";
+  ImuNoiseModel n = BenchNoise();
+  for (int i = 0; i < 3; ++i) {
+    n.gyro[i].second_gm = AxisNoiseModel::SecondGaussMarkov{1e-4, 1.0 / 30.0};
+    n.accel[i].second_gm = AxisNoiseModel::SecondGaussMarkov{5e-3, 1.0 / 30.0};
+  }
+  RunHour(state, c, n);
+  state.SetLabel("fs, second 1GMP states");
+}
+BENCHMARK(BM_SecondGmStatesOneHour)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace bridgenav::filters

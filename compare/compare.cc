@@ -126,12 +126,6 @@ const std::vector<SolutionSpec>& AllSolutions() {
     truth("ekf-true", "EKF(true)", Solution::kEkf);
     truth("ekf-rw-true", "EKF-RW(true)", Solution::kEkfRw);
     truth("fs-true", "FS(true)", Solution::kFs);
-    // The true model with both coloured components, the second as filter
-    // states (filter.second_gm_states).
-    v.push_back({"fs-true2", "FS(true, 2 GM)", Solution::kFs, NoiseSource::kTrueTwoComponents,
-                 IdentMethod::kMl, 0});
-    v.push_back({"ekf-true2", "EKF(true, 2 GM)", Solution::kEkf,
-                 NoiseSource::kTrueTwoComponents, IdentMethod::kMl, 0});
     // Derived rows: copies of a filter row with the land-vehicle constraints
     // ("+nhc+zupt+zaru", "+nhc+zupt+zaru+odo") and/or another backend
     // ("+smoother", "+full").
@@ -173,6 +167,12 @@ const std::vector<SolutionSpec>& AllSolutions() {
       derive(id, Backend::kRts, "");
     }
     derive("ekf-rw-true", Backend::kFullSmoother, "");
+    // The true model with both coloured components, the second as filter
+    // states (filter.second_gm_states).
+    v.push_back({"fs-true2", "FS(true, 2 GM)", Solution::kFs, NoiseSource::kTrueTwoComponents,
+                 IdentMethod::kMl, 0});
+    v.push_back({"ekf-true2", "EKF(true, 2 GM)", Solution::kEkf,
+                 NoiseSource::kTrueTwoComponents, IdentMethod::kMl, 0});
     return v;
   }();
   return kAll;

@@ -399,7 +399,13 @@ void InsGnssFilter::FlushCovariance() {
     UpdateTotalCovariance();
     if (rts_ != nullptr) rts_->Transition(Phi_full, propagator_.state().t, P_);
   } else {
-    PropagateCovarianceDiagonalTail<kAugStateDim, kHead>(PhiH, QdH, d, q, &P_);
+    // The second-1GMP rows are zero and stay so: propagate the leading
+    // states alone.
+    constexpr int kLead = kSecondGmBg;
+    SquareMatrix<kLead> P = P_.topLeftCorner<kLead, kLead>();
+    PropagateCovarianceDiagonalTail<kLead, kHead>(PhiH, QdH, d.head<kLead - kHead>(),
+                                                  q.head<kLead - kHead>(), &P);
+    P_.topLeftCorner<kLead, kLead>() = P;
     UpdateTotalCovariance();
     if (rts_ != nullptr) rts_->Transition(PhiH, d, propagator_.state().t, P_);
   }
@@ -551,7 +557,18 @@ MeasJacobianN<kAugStateDim> InsGnssFilter::AugmentJacobian(const MeasJacobian& H
 void InsGnssFilter::CorrectWith(const MeasVector& z, const MeasJacobianN<kAugStateDim>& H,
                                 const MeasMatrix& R, const MeasMatrix& S) {
   if (rts_ != nullptr && !rts_prior_saved_) rts_prior_ = P_;
-  const AugState dx = KalmanUpdate(z, H, R, S, &P_);
+  AugState dx = AugState::Zero();
+  if (second_gm_active_) {
+    dx = KalmanUpdate(z, H, R, S, &P_);
+  } else {
+    // The second-1GMP rows are zero: update the leading states alone (the
+    // same numbers, a third fewer flops at the constraints' 10 Hz).
+    constexpr int kLead = kSecondGmBg;
+    SquareMatrix<kLead> P = P_.topLeftCorner<kLead, kLead>();
+    const MeasJacobianN<kLead> Hl = H.leftCols<kLead>();
+    dx.head<kLead>() = KalmanUpdate(z, Hl, R, S, &P);
+    P_.topLeftCorner<kLead, kLead>() = P;
+  }
   UpdateTotalCovariance();
   if (rts_ != nullptr) {
     rts_->Correction(propagator_.state().t, rts_prior_, dx, P_);

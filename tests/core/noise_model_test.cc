@@ -578,5 +578,43 @@ TEST(NoiseModelUncertaintyTest, NinetyDegreeMountingCarriesItExactly) {
   EXPECT_EQ(b->gyro[j].second_gm->gm_beta_per_s, 0.05);
 }
 
+// CombineSecondGm: the moment matching of the simulator's
+// noise_model_true.yaml (variance and zero-frequency PSD 2 sigma^2 Tc kept);
+// NoiseModelInBodyAxes folds a second_gm the same way under a mounting that
+// mixes the axes (it is carried as it is under a permutation, above).
+TEST(NoiseModelUncertaintyTest, SecondGmIsFoldedByMomentMatching) {
+  AxisNoiseModel a;
+  a.white_noise_density = 5e-4;
+  a.gm_sigma = 2e-4;
+  a.gm_beta_per_s = 1.0 / 1500.0;
+  a.second_gm = AxisNoiseModel::SecondGaussMarkov{1e-4, 1.0 / 20.0};
+  const AxisNoiseModel c = CombineSecondGm(a);
+  EXPECT_FALSE(c.second_gm.has_value());
+  EXPECT_NEAR(c.gm_sigma * c.gm_sigma, 5e-8, 1e-22);
+  EXPECT_NEAR(1.0 / c.gm_beta_per_s, (4e-8 * 1500.0 + 1e-8 * 20.0) / 5e-8, 1e-9);
+  EXPECT_EQ(c.white_noise_density, a.white_noise_density);
+  a.second_gm.reset();
+  EXPECT_EQ(CombineSecondGm(a).gm_sigma, a.gm_sigma);
+
+  ImuNoiseModel m = WithUncertainty();  // second_gm on sensor gyro x
+  EXPECT_TRUE(HasSecondGm(m));
+  EXPECT_FALSE(HasSecondGm(CombineSecondGm(m)));
+  const Eigen::Matrix3d C_bs = MountingFromRpy(0.0, 0.0, DegToRad(30.0));
+  const auto b = NoiseModelInBodyAxes(m, C_bs);
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  const auto folded = NoiseModelInBodyAxes(CombineSecondGm(m), C_bs);
+  ASSERT_TRUE(folded.ok()) << folded.status().message();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_FALSE(b->gyro[i].second_gm.has_value()) << i;
+    EXPECT_NEAR(b->gyro[i].gm_sigma, folded->gyro[i].gm_sigma, 1e-18) << i;
+    EXPECT_NEAR(b->gyro[i].gm_beta_per_s, folded->gyro[i].gm_beta_per_s, 1e-15) << i;
+  }
+  // Body x and y see sensor x's second component: their variance grew.
+  const auto without = NoiseModelInBodyAxes(Anisotropic(), C_bs);
+  ASSERT_TRUE(without.ok());
+  EXPECT_GT(b->gyro[0].gm_sigma, without->gyro[0].gm_sigma);
+  EXPECT_GT(b->gyro[1].gm_sigma, without->gyro[1].gm_sigma);
+}
+
 }  // namespace
 }  // namespace bridgenav

@@ -180,6 +180,106 @@ TEST(InsGnssFilterTest, ReplaceEstimateKeepsPAndTheTurnOnConstants) {
   }
 }
 
+// Second 1GMP states (second_gm_states with a two-component model): the
+// total-bias covariance holds the turn-on P0, sigma1^2 and sigma2^2; the
+// updates move the second components; without updates their estimates
+// decay as exp(-beta2 t) and their variance returns to sigma2^2; the total
+// bias of state() is c + g1 + g2 (ReplaceEstimate reads it back). A model
+// without second_gm runs exactly as without the option.
+TEST(InsGnssFilterTest, SecondGmStatesDecayAndEnterTheTotalBias) {
+  sim::ImuErrorProfile p = sim::ZeroImuErrorProfile();
+  p.gyro.turn_on_bias_max = DegToRad(0.2);
+  p.accel.turn_on_bias_max = MilliGToMps2(20.0);
+  const sim::SimulationResult r = Simulate(p, Eigen::Vector3d::Zero());
+  const ImuNoiseModel two = sim::TrueNoiseModelTwoComponents(sim::MicroIbbLikeProfile());
+  ASSERT_TRUE(two.gyro[0].second_gm.has_value());
+  InsGnssFilterOptions o = Options(p, Eigen::Vector3d::Zero());
+  o.noise = two;
+  o.second_gm_states = true;
+  VectorImuSource src(r.imu);
+  const ErrorStateMatrix P0 = SmallP0();
+  InsGnssFilter f(o, r.truth.states.front(), P0, &src);
+  ASSERT_TRUE(f.has_second_gm_states());
+  for (int i = 0; i < 3; ++i) {
+    const double s1 = two.gyro[i].gm_sigma, s2 = two.gyro[i].second_gm->gm_sigma;
+    EXPECT_NEAR(f.covariance()(kBg + i, kBg + i), P0(kBg + i, kBg + i) + s1 * s1 + s2 * s2,
+                1e-20);
+    const double a1 = two.accel[i].gm_sigma, a2 = two.accel[i].second_gm->gm_sigma;
+    EXPECT_NEAR(f.covariance()(kBa + i, kBa + i), P0(kBa + i, kBa + i) + a1 * a1 + a2 * a2,
+                1e-14);
+  }
+  const double t0 = r.truth.states.front().t;
+  for (const GnssSample& g : r.gnss.data.samples) {
+    if (g.t <= t0) continue;
+    if (g.t > t0 + 60.0) break;
+    ASSERT_TRUE(f.PropagateTo(g.t).value());
+    f.Update(g);
+  }
+  const Eigen::Vector3d g2 = f.second_gm_gyro_bias(), a2 = f.second_gm_accel_bias();
+  // The updates moved them (a little: the turn-on P0 takes most of a
+  // constant bias; the decay ratio below is exact whatever the size).
+  ASSERT_GT(g2.cwiseAbs().minCoeff(), 1e-10);
+  ASSERT_GT(a2.cwiseAbs().minCoeff(), 1e-9);
+  const double t1 = f.state().t;
+  ASSERT_TRUE(f.PropagateTo(t1 + 30.0).value());
+  const double T = f.state().t - t1;
+  for (int i = 0; i < 3; ++i) {
+    // To the 5 ms of the sample that straddles t1 + 30 s.
+    EXPECT_NEAR(f.second_gm_gyro_bias()[i] / g2[i],
+                std::exp(-two.gyro[i].second_gm->gm_beta_per_s * T), 3e-4)
+        << i;
+    EXPECT_NEAR(f.second_gm_accel_bias()[i] / a2[i],
+                std::exp(-two.accel[i].second_gm->gm_beta_per_s * T), 3e-4)
+        << i;
+  }
+  // 30 s is 0.6-1.5 correlation times of the gyro's 20-50 s: the variance
+  // is back to within 10% of sigma2^2 (from below: the updates had shrunk it).
+  const AugStateMatrix& P = f.augmented_covariance();
+  for (int i = 0; i < 3; ++i) {
+    const double s2 = two.gyro[i].second_gm->gm_sigma;
+    EXPECT_LT(P(kSecondGmBg + i, kSecondGmBg + i), s2 * s2 * 1.0001) << i;
+    EXPECT_GT(P(kSecondGmBg + i, kSecondGmBg + i), s2 * s2 * (i == 0 ? 0.9 : 0.5)) << i;
+  }
+  // The total bias: ReplaceEstimate moves a change into the 1GMP parts and
+  // keeps c and g2.
+  NavState<double> x = f.state();
+  x.bg += Eigen::Vector3d(1e-4, -2e-4, 3e-4);
+  const Eigen::Vector3d c = f.turn_on_gyro_bias(), g2_now = f.second_gm_gyro_bias();
+  f.ReplaceEstimate(x, nullptr);
+  EXPECT_LT((f.state().bg - x.bg).norm(), 1e-18);
+  EXPECT_EQ(f.turn_on_gyro_bias(), c);
+  EXPECT_EQ(f.second_gm_gyro_bias(), g2_now);
+
+  // The option with a one-component model: bit for bit the filter without it.
+  InsGnssFilterOptions one = Options(p, Eigen::Vector3d::Zero());
+  InsGnssFilterOptions one_opt = one;
+  one_opt.second_gm_states = true;
+  const RunResult a = RunFilter(r, one, r.gnss.data.samples, 0.0);
+  const RunResult b = RunFilter(r, one_opt, r.gnss.data.samples, 0.0);
+  EXPECT_EQ(a.end.lla, b.end.lla);
+  EXPECT_EQ(a.end.bg, b.end.bg);
+  EXPECT_EQ(a.end.ba, b.end.ba);
+}
+
+// FoldSecondGm is T P T^T with T adding the second-1GMP rows to the bias rows.
+TEST(InsGnssFilterTest, FoldSecondGmIsTheCovarianceOfTheSummedParts) {
+  std::mt19937_64 rng(5);
+  bridgenav::sim::Normal n01;
+  Eigen::Matrix<double, kAugStateDim, kAugStateDim> L;
+  for (int i = 0; i < kAugStateDim; ++i) {
+    for (int j = 0; j < kAugStateDim; ++j) L(i, j) = n01(rng);
+  }
+  const AugStateMatrix P = L * L.transpose();
+  AugStateMatrix T = AugStateMatrix::Identity();
+  T.block<6, 6>(kBg, kSecondGmBg).setIdentity();
+  T.block<6, 6>(kSecondGmBg, kSecondGmBg).setZero();
+  const AugStateMatrix expected = T * P * T.transpose();
+  EXPECT_LT((FoldSecondGm(P) - expected).cwiseAbs().maxCoeff(), 1e-12);
+  // The total covariance is unchanged by the fold.
+  EXPECT_LT((TotalErrorCovariance(FoldSecondGm(P)) - TotalErrorCovariance(P)).cwiseAbs().maxCoeff(),
+            1e-12);
+}
+
 // ekf-rw: the random-walk bias PSD is the used 1GMP's 2 beta sigma^2, never
 // the noise model's informative Allan random walk (issue 7; here set 100x
 // sigma per sqrt(s), which would dominate). Without updates the bias rows

@@ -2,6 +2,8 @@
 // body frame, mapped through the mounting as the IMU data is
 // (NoiseModelInBodyAxes, core/noise_model.h; the rule itself is tested in
 // tests/core/noise_model_test.cc).
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -73,6 +75,42 @@ TEST(NavigationOptionsTest, GnssErrorStatesAreOnInAutoWithAndWithoutConstraints)
   EXPECT_FALSE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);
   c.gnss.error_states = GnssErrorStatesMode::kOn;
   EXPECT_TRUE(NavigationOptionsFromConfig(c, m)->filter.gnss_error.enabled);
+}
+
+// filter.second_gm_states: auto carries a model's second_gm as filter states
+// when the solution has 1GMP states; false, and the random-walk solution,
+// fold it into the used 1GMP (CombineSecondGm); true without a second_gm is
+// an error. The smoother always gets the folded model.
+TEST(NavigationOptionsTest, SecondGmStatesFollowTheModelAndTheSolution) {
+  ImuNoiseModel m = SensorAxesModel();
+  m.gyro[2].second_gm = AxisNoiseModel::SecondGaussMarkov{3e-5, 0.05};
+  RunConfig c = Config(0.0);
+  ASSERT_EQ(c.filter.second_gm_states, GnssErrorStatesMode::kAuto);
+  auto o = NavigationOptionsFromConfig(c, m);
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  EXPECT_TRUE(o->filter.second_gm_states);
+  ASSERT_TRUE(o->filter.noise.gyro[2].second_gm.has_value());
+  EXPECT_EQ(o->filter.noise.gyro[2].gm_sigma, m.gyro[2].gm_sigma);
+  // Off: folded, sigma^2 = s1^2 + s2^2, Tc = (s1^2 Tc1 + s2^2 Tc2) / sigma^2.
+  const double v1 = 3e-5 * 3e-5, v2 = 3e-5 * 3e-5;
+  const double beta = (v1 + v2) / (v1 / 3e-3 + v2 / 0.05);
+  for (const auto mode : {GnssErrorStatesMode::kOff, GnssErrorStatesMode::kAuto}) {
+    c.filter.second_gm_states = mode;
+    c.filter.solution = mode == GnssErrorStatesMode::kOff ? Solution::kEkf : Solution::kEkfRw;
+    o = NavigationOptionsFromConfig(c, m);
+    ASSERT_TRUE(o.ok()) << o.status().message();
+    EXPECT_FALSE(o->filter.second_gm_states);
+    EXPECT_FALSE(o->filter.noise.gyro[2].second_gm.has_value());
+    EXPECT_NEAR(o->filter.noise.gyro[2].gm_sigma, std::sqrt(v1 + v2), 1e-18);
+    EXPECT_NEAR(o->filter.noise.gyro[2].gm_beta_per_s, beta, 1e-15);
+    EXPECT_EQ(o->filter.noise.gyro[1].gm_sigma, m.gyro[1].gm_sigma);  // no second_gm
+  }
+  c.filter.second_gm_states = GnssErrorStatesMode::kOn;
+  c.filter.solution = Solution::kEkf;
+  EXPECT_TRUE(NavigationOptionsFromConfig(c, m)->filter.second_gm_states);
+  const auto no_second = NavigationOptionsFromConfig(c, SensorAxesModel());
+  ASSERT_FALSE(no_second.ok());
+  EXPECT_THAT(no_second.status().message(), ::testing::HasSubstr("filter.second_gm_states"));
 }
 
 TEST(NavigationOptionsTest, BodyModelIsKeptAndUnrecordedAxesNeedIdentityMounting) {

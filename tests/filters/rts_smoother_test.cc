@@ -314,7 +314,7 @@ TEST(RtsSmootherTest, ARestartsTheChainAndInterpolatesBetweenNodes) {
   ASSERT_TRUE(SmoothedErrorAt(whole, 0.5 * (n[1].t + n[2].t), &hint, &folded_hint, &e, &P));
   const AugState mid = 0.5 * (n[1].e + n[2].e_prior);
   EXPECT_NEAR(e(kPos), mid(kPos), 1e-12);
-  EXPECT_NEAR(e(kBg), mid(kBg) + mid(kTurnOnBg), 1e-12);
+  EXPECT_NEAR(e(kBg), mid(kBg) + mid(kTurnOnBg) + mid(kSecondGmBg), 1e-12);
   EXPECT_NEAR(P(kPos, kPos), 0.5 * (n[1].P(kPos, kPos) + n[2].P(kPos, kPos)), 1e-12);
   hint = folded_hint = 0;
   EXPECT_FALSE(SmoothedErrorAt(whole, -1.0, &hint, &folded_hint, &e, &P));
