@@ -287,6 +287,16 @@ Status Run() {
   }
   if (SolvesWindows(config.smoother.backend)) BRIDGENAV_RETURN_IF_ERROR(windows.Commit());
   std::printf("%s: %s\n", ToString(config.filter.solution), s.init.description.c_str());
+  if (options.filter.second_gm_states) {
+    int axes = 0;
+    for (int i = 0; i < 3; ++i) {
+      axes += options.filter.noise.gyro[i].second_gm.has_value() +
+              options.filter.noise.accel[i].second_gm.has_value();
+    }
+    std::printf("bias: the noise model's second 1GMP as filter states on %d of 6 axes "
+                "(filter.second_gm_states)\n",
+                axes);
+  }
   std::printf("%.1f s navigated, %lld GNSS epochs, %lld GNSS updates, %lld rejected by the "
               "gate, %lld IMU gaps bridged -> %s (%lld epochs)\n",
               s.t_end - s.t_start, static_cast<long long>(s.filter.gnss_epochs),

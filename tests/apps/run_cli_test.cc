@@ -18,6 +18,7 @@ namespace {
 
 using testing::CliResult;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RunCli;
 
 class RunCliTest : public testing::TempDirTest {
@@ -325,6 +326,37 @@ TEST_F(RunCliTest, OutageScheduleCutsTheGnssInputOnTheFly) {
   const CliResult missing = RunCli("run" + inputs + " --outages " + Path("none.yaml"));
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_THAT(missing.output, HasSubstr("field 'gnss.outages_file': cannot open"));
+}
+
+// A two-component noise model (the simulator's noise_model_true_2gm.yaml):
+// auto carries the second 1GMP as filter states and says so; false folds it
+// into the 1GMP; true with a one-component model is an error before any
+// output is written.
+TEST_F(RunCliTest, SecondGmStatesFollowTheNoiseModel) {
+  CliResult sim = RunCli("simulate --scenario freeway --seed 4 --out " + Path("fw2") +
+                         " --minloglevel=1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string inputs = " --imu " + Path("fw2/imu.csv") + " --gnss " +
+                             Path("fw2/gnss.csv") + " --init static --constraints none" +
+                             " --lever_arm_m 0,0.5,1.2 --out " + Path("nav.csv");
+  const std::string two = " --noise_model " + Path("fw2/noise_model_true_2gm.yaml");
+  const std::string one = " --noise_model " + Path("fw2/noise_model_true.yaml");
+  const CliResult on = RunCli("run --solution fs" + inputs + two);
+  ASSERT_EQ(on.exit_code, 0) << on.output;
+  EXPECT_THAT(on.output, HasSubstr("second 1GMP as filter states on 6 of 6 axes"));
+  const CliResult off = RunCli("run --solution fs" + inputs + two + " --run_config " +
+                               Write("off.yaml", "filter:\n  second_gm_states: false\n"));
+  ASSERT_EQ(off.exit_code, 0) << off.output;
+  EXPECT_THAT(off.output, Not(HasSubstr("second 1GMP")));
+  const CliResult rw = RunCli("run --solution ekf-rw" + inputs + two);
+  ASSERT_EQ(rw.exit_code, 0) << rw.output;
+  EXPECT_THAT(rw.output, Not(HasSubstr("second 1GMP")));
+  std::filesystem::remove(Path("nav.csv"));
+  const CliResult bad = RunCli("run --solution fs" + inputs + one + " --run_config " +
+                               Write("on.yaml", "filter:\n  second_gm_states: true\n"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("filter.second_gm_states: true needs a noise model"));
+  EXPECT_FALSE(std::filesystem::exists(Path("nav.csv")));
 }
 
 }  // namespace
