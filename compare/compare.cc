@@ -173,6 +173,11 @@ const std::vector<SolutionSpec>& AllSolutions() {
                  IdentMethod::kMl, 0});
     v.push_back({"ekf-true2", "EKF(true, 2 GM)", Solution::kEkf,
                  NoiseSource::kTrueTwoComponents, IdentMethod::kMl, 0});
+    // ml with the two-component fit (BIC per axis).
+    SolutionSpec ml2{"fs-ml2", "FS(ML, 2 GM)", Solution::kFs, NoiseSource::kIdentified,
+                     IdentMethod::kMl, 0};
+    ml2.two_components = true;
+    v.push_back(ml2);
     return v;
   }();
   return kAll;
@@ -542,6 +547,11 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
     } else {
       identification::PipelineOptions ident_options = options.identification;
       ident_options.threads = options.threads;
+      for (const SolutionSpec& s : solutions) {
+        if (s.two_components && s.noise == NoiseSource::kIdentified) {
+          ident_options.ml_two_components = true;
+        }
+      }
       StatusOr<identification::IdentificationResult> r =
           identification::IdentifyImu(drive.static_imu, drive.static_dt_s, ident_options);
       if (r.ok()) {
@@ -576,6 +586,7 @@ StatusOr<DriveResult> CompareOnDrive(const DriveData& drive,
     identification::NoiseModelChoice choice;
     choice.gm_method = s.method;
     choice.lod = s.lod;
+    choice.two_components = s.two_components;
     StatusOr<ImuNoiseModel> model = identification::BuildNoiseModel(*ident, choice);
     if (model.ok()) {
       result.noise_models[i] = std::move(model).value();

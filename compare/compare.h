@@ -65,6 +65,9 @@ struct SolutionSpec {
   // Land-vehicle constraints of the filter (docs/constraints.md): "none" for
   // the paper's solutions, "nhc,zupt,zaru" for the "+nhc+zupt+zaru" rows.
   std::string constraints = "none";
+  // kIdentified with ml: the two-component fit where BIC selects it
+  // (identify --ml_two_components), its second 1GMP as filter states.
+  bool two_components = false;
 };
 
 // Name of the baseline of the improvement columns (the paper's SOEKF).

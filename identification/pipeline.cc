@@ -554,7 +554,7 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
       u.gm_log_beta_sd = ml.log_beta_sd;
       u.record_correlation_times = ml.correlation_times;
       u.gm_beta_crb_rel = ml.beta_crb_rel;
-      if (ax.has_ml2 && ax.ml2.two_selected) {
+      if (choice.two_components && ax.has_ml2 && ax.ml2.two_selected) {
         // Two components: the dominant one is used, the other carried.
         const TwoGmWhiteMlResult& two = ax.ml2;
         const bool slow_dominant = two.slow.sigma2 >= two.fast.sigma2;

@@ -209,6 +209,9 @@ struct NoiseModelChoice {
   IdentMethod gm_method = IdentMethod::kMl;
   int lod = 0;  // for LOD methods
   std::string imu_name = "imu";
+  // With ml: take the two-component fit where ml_two_components ran and
+  // selected it (below); false = the one-component fit on every axis.
+  bool two_components = true;
 };
 // With ml and ml_two_components, an axis where two components were
 // selected gets the dominant one (larger variance) in used_by_filters and

@@ -62,7 +62,7 @@ TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSm
                        "FS(true)+nhc+zupt+zaru+odo+smoother", "FS(BURG-ARP6)+rts", "FS(ML)+rts",
                        "FS(true)+rts",
                        "EKF-RW(true)+rts", "EKF-RW(true)+full", "FS(true, 2 GM)",
-                       "EKF(true, 2 GM)"}));
+                       "EKF(true, 2 GM)", "FS(ML, 2 GM)"}));
   // The paper's rows are unconstrained; the constrained rows carry the set.
   for (size_t k = 0; k < 24; ++k) EXPECT_EQ(AllSolutions()[k].constraints, "none") << k;
   EXPECT_EQ(AllSolutions()[24].id, "fs-ml+nhc+zupt+zaru");
@@ -96,6 +96,9 @@ TEST(SolutionListTest, AllIsThePapersTwelveThenMlThenTheTrueNoiseBaselinesThenSm
   EXPECT_EQ(AllSolutions()[39].id, "fs-true2");
   EXPECT_EQ(AllSolutions()[39].noise, NoiseSource::kTrueTwoComponents);
   EXPECT_EQ(AllSolutions()[40].solution, Solution::kEkf);
+  EXPECT_EQ(AllSolutions()[41].id, "fs-ml2");
+  EXPECT_TRUE(AllSolutions()[41].two_components);
+  EXPECT_FALSE(AllSolutions()[12].two_components);  // fs-ml
 }
 
 TEST(SolutionListTest, ListsTakeIdsOrNamesInTableOrder) {
@@ -104,7 +107,7 @@ TEST(SolutionListTest, ListsTakeIdsOrNamesInTableOrder) {
   EXPECT_EQ(s[0].name, "SOEKF");
   EXPECT_EQ(s[1].name, "FS(BURG-ARP6)");
   EXPECT_EQ(s[2].name, "EKF-RW(true)");
-  EXPECT_EQ(Specs("all").size(), 41u);
+  EXPECT_EQ(Specs("all").size(), 42u);
   EXPECT_FALSE(NeedsIdentification(Specs("ekf-true,ekf-rw-true")));
   EXPECT_TRUE(NeedsIdentification(Specs("ekf-true,soekf")));
   EXPECT_THAT(ParseSolutionList("ekf-true,kalman").status().message(),
