@@ -2,8 +2,10 @@
 // share the state and this helper): propagation P = Phi P Phi^T + Qd and the
 // Joseph-form measurement update, both symmetrised, with fixed-size Eigen
 // and no heap allocation. Templated on the state dimension N: the filter
-// runs the 15 error states of core/nav_state.h, augmented to 21 with the
-// turn-on bias constants (filters/ins_gnss_filter.h).
+// runs the 15 error states of core/nav_state.h, augmented to 33 with the
+// turn-on bias constants, the GNSS-error, vehicle and second-1GMP states
+// (filters/ins_gnss_filter.h; the leading 27 alone when the second 1GMP
+// rows are unused).
 #ifndef BRIDGENAV_FILTERS_COVARIANCE_H_
 #define BRIDGENAV_FILTERS_COVARIANCE_H_
 

@@ -177,9 +177,10 @@ struct InsGnssFilterOptions {
   // 15-state bias rows) and g2 of second_gm's sigma and beta (rows
   // kSecondGmBg/Ba, estimated; its mean decays as exp(-beta2 t), and it
   // enters the mechanization, F and H like g1). Axes without second_gm keep
-  // zero rows. The covariance step is then dense over the 33 states (about
-  // 2x the step's cost). Off: a second_gm of the model is ignored here;
-  // NavigationOptionsFromConfig folds it into the used 1GMP first
+  // zero rows. The covariance step is then dense over the 33 states (`fs`
+  // 0.95 s per hour against 0.71 s, bench/filter_bench.cc). Off, or with a
+  // bias model other than kGaussMarkov: a second_gm of the model is ignored
+  // here; NavigationOptionsFromConfig folds it into the used 1GMP first
   // (CombineSecondGm, core/noise_model.h).
   bool second_gm_states = false;
   // SOEKF: the second-order mean and covariance terms of filters/

@@ -121,7 +121,10 @@ Problem MakeProblem(unsigned seed, int steps, bool folded = false) {
 // The closed-loop filter over the problem, recorded as InsGnssFilter does:
 // the nominal x moves by the dynamics, the error estimate dx is fed back
 // (x+ = x- - dx), z = y - H x- ~ (-H) dx. Returns the nominal after each node.
-std::vector<AugState> RunClosedLoop(const Problem& p, RtsRecorder* rec, int reset_at = -1) {
+// `dense`: 1 reports every transition as a dense Phi (the filter's second
+// 1GMP states), 2 alternates dense and head/tail ones.
+std::vector<AugState> RunClosedLoop(const Problem& p, RtsRecorder* rec, int reset_at = -1,
+                                    int dense = 0) {
   AugState x = p.m0;
   AugStateMatrix P = p.P0;
   rec->Start(0.0, P);
@@ -134,7 +137,11 @@ std::vector<AugState> RunClosedLoop(const Problem& p, RtsRecorder* rec, int rese
       PropagateCovariance<kN>(Phi, s.Qs[j], &P);
       // Earlier covariance steps half-way (no periodic node there).
       const double tj = j + 1 < s.heads.size() ? s.t - 0.5 * s.gap : s.t;
-      rec->Transition(s.heads[j], s.tails[j], tj, P);
+      if (dense == 1 || (dense == 2 && (k + j) % 2 == 0)) {
+        rec->Transition(Phi, tj, P);
+      } else {
+        rec->Transition(s.heads[j], s.tails[j], tj, P);
+      }
     }
     if (static_cast<int>(k) == reset_at) {
       rec->Reset(s.t, P);
@@ -287,6 +294,28 @@ TEST(RtsSmootherTest, InactiveStatesDropOut) {
     ASSERT_TRUE(n.e.allFinite());
     EXPECT_EQ(n.e(kUnused), 0.0);
     EXPECT_EQ(n.P(kUnused, kUnused), 0.0);
+  }
+}
+
+// Dense transitions (and dense ones mixed with head/tail ones between two
+// nodes) give the same smoothed errors and covariances as the head/tail form.
+TEST(RtsSmootherTest, DenseTransitionsEqualTheBlockForm) {
+  const Problem p = MakeProblem(4, 10, /*folded=*/true);
+  RtsRecorder block(1.0), dense(1.0), mixed(1.0);
+  RunClosedLoop(p, &block);
+  RunClosedLoop(p, &dense, -1, 1);
+  RunClosedLoop(p, &mixed, -1, 2);
+  SmoothRts(&block.nodes());
+  SmoothRts(&dense.nodes());
+  SmoothRts(&mixed.nodes());
+  ASSERT_EQ(block.nodes().size(), dense.nodes().size());
+  ASSERT_EQ(block.nodes().size(), mixed.nodes().size());
+  ASSERT_GT(block.nodes().size(), 3u);
+  for (size_t k = 0; k < block.nodes().size(); ++k) {
+    for (const RtsRecorder* r : {&dense, &mixed}) {
+      EXPECT_LT((r->nodes()[k].e - block.nodes()[k].e).norm(), 1e-10) << k;
+      EXPECT_LT((r->nodes()[k].P - block.nodes()[k].P).cwiseAbs().maxCoeff(), 1e-10) << k;
+    }
   }
 }
 
