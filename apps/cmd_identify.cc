@@ -59,7 +59,8 @@ DEFINE_bool(ml_full_rate, false,
 DEFINE_bool(ml_two_components, false,
             "With ml: also fit white + two 1GMPs per axis and choose one or two components by "
             "BIC (identification/gm2_white_ml.h); when two win, the noise model's "
-            "used_by_filters holds the dominant one and second_gm the other");
+            "used_by_filters holds the dominant one and second_gm the other, which the "
+            "filters carry as states (filter.second_gm_states)");
 
 namespace bridgenav::apps {
 namespace {
