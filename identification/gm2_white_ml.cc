@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "core/units.h"
@@ -324,6 +325,62 @@ StatusOr<TwoGmWhiteMlResult> FitTwoGaussMarkovWhiteMl(const std::vector<double>&
     r.slow = a;
     r.fast = b;
     r.sigma_v = std::sqrt(scale * std::exp(x2[3]));
+    // Observed information in log parameters (central differences).
+    using Vec5 = Eigen::Matrix<double, 5, 1>;
+    Vec5 theta;
+    theta << std::log(a.beta_per_s), std::log(b.beta_per_s), std::log(a.sigma2),
+        std::log(b.sigma2), std::log(r.sigma_v * r.sigma_v);
+    auto loglik = [&](const Vec5& t) {
+      return GmSumWhiteBlockLogLikelihood(
+          z, {{std::exp(t[2]), std::exp(t[0])}, {std::exp(t[3]), std::exp(t[1])}},
+          std::exp(t[4]), dt_s, m);
+    };
+    constexpr double h = 1e-3;
+    const double l0 = loglik(theta);
+    Eigen::Matrix<double, 5, 5> info;
+    bool finite = std::isfinite(l0);
+    for (int i = 0; i < 5 && finite; ++i) {
+      for (int j = i; j < 5 && finite; ++j) {
+        double d2 = 0.0;
+        if (i == j) {
+          Vec5 p = theta, q = theta;
+          p[i] += h;
+          q[i] -= h;
+          d2 = (loglik(p) - 2.0 * l0 + loglik(q)) / (h * h);
+        } else {
+          double f[4];
+          const int si[4] = {1, 1, -1, -1}, sj[4] = {1, -1, 1, -1};
+          for (int k = 0; k < 4; ++k) {
+            Vec5 p = theta;
+            p[i] += si[k] * h;
+            p[j] += sj[k] * h;
+            f[k] = loglik(p);
+          }
+          d2 = (f[0] - f[1] - f[2] + f[3]) / (4.0 * h * h);
+        }
+        finite = std::isfinite(d2);
+        info(i, j) = info(j, i) = -d2;
+      }
+    }
+    // A white variance driven to its lower bound (the block means barely see
+    // it) is not identified: its row of the information is ~0. It is then
+    // held at the estimate (the intervals are conditional on it), as for a
+    // parameter on the boundary.
+    const int k = info(4, 4) > 1e-9 * info.diagonal().head<4>().maxCoeff() ? 5 : 4;
+    if (finite) {
+      const Eigen::MatrixXd sub = info.topLeftCorner(k, k);
+      const Eigen::LLT<Eigen::MatrixXd> llt(sub);
+      if (llt.info() == Eigen::Success) {
+        const Eigen::MatrixXd cov = llt.solve(Eigen::MatrixXd::Identity(k, k));
+        if (cov.diagonal().allFinite() && (cov.diagonal().array() > 0.0).all()) {
+          r.has_intervals = true;
+          r.se_log_beta_slow = std::sqrt(cov(0, 0));
+          r.se_log_beta_fast = std::sqrt(cov(1, 1));
+          r.se_log_sigma_slow = 0.5 * std::sqrt(cov(2, 2));
+          r.se_log_sigma_fast = 0.5 * std::sqrt(cov(3, 3));
+        }
+      }
+    }
   } else {
     r.slow = r.one;
     r.sigma_v = std::sqrt(scale1 * std::exp(x1[1]));

@@ -69,6 +69,19 @@ struct TwoGmWhiteMlResult {
   bool two_selected = false;        // bic_two < bic_one
   int64_t block_size = 0, n_blocks = 0;
   double block_dt_s = 0.0;
+  // Standard errors of ln beta and ln sigma of each component of the
+  // two-component fit (Wald, from the observed information: the numerical
+  // Hessian of the exact block log-likelihood in (ln beta_slow, ln beta_fast,
+  // ln s_slow^2, ln s_fast^2, ln sigma_v^2) at the optimum, inverted; a
+  // white variance at its lower bound, where the block means do not see it,
+  // is held fixed). 0 when the two-component fit did not improve on one
+  // component or that Hessian is not negative definite (has_intervals
+  // false). 95% interval of beta: beta exp(+-1.96 se). Coverage measured in
+  // gm2_white_ml_stat_test.cc: the fast beta and both sigmas near nominal,
+  // the slow beta's interval too narrow where the components trade variance.
+  bool has_intervals = false;
+  double se_log_beta_slow = 0.0, se_log_beta_fast = 0.0;
+  double se_log_sigma_slow = 0.0, se_log_sigma_fast = 0.0;
 };
 
 // Fits one and two components to `y` at dt_s (demeaned first) and selects.

@@ -565,10 +565,22 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
         m.second_gm = AxisNoiseModel::SecondGaussMarkov{std::sqrt(other.sigma2),
                                                         other.beta_per_s};
         m.method = "gm2_white_ml";
+        u.source = "gm2_white_ml";
         u.gm_beta_per_s = {};
         u.gm_sigma = {};
         u.gm_log_beta_sd = 0.0;
         u.gm_beta_crb_rel = 0.0;
+        if (two.has_intervals) {
+          // The used component's Wald intervals in log (gm2_white_ml.h).
+          const double sb = slow_dominant ? two.se_log_beta_slow : two.se_log_beta_fast;
+          const double ss = slow_dominant ? two.se_log_sigma_slow : two.se_log_sigma_fast;
+          const double z = 1.959963984540054;
+          u.gm_beta_per_s = {m.gm_beta_per_s * sb, m.gm_beta_per_s * std::exp(-z * sb),
+                             m.gm_beta_per_s * std::exp(z * sb)};
+          u.gm_sigma = {m.gm_sigma * ss, m.gm_sigma * std::exp(-z * ss),
+                        m.gm_sigma * std::exp(z * ss)};
+          u.gm_log_beta_sd = sb;
+        }
         u.record_correlation_times =
             used.beta_per_s * static_cast<double>(result.n_samples) * result.dt_s;
       }
@@ -672,24 +684,35 @@ std::string TwoComponentMarkdown(const IdentificationResult& r) {
   std::ostringstream os;
   os << "### ml: one or two coloured components (BIC)\n\n"
         "Exact likelihood of block means (gm2_white_ml.h); LR = 2 (l_two - l_one); two "
-        "components when BIC_two < BIC_one. beta in 1/s, sigma in SI.\n\n"
-        "| Axis | one: beta, sigma | two: slow beta, sigma | two: fast beta, sigma | LR | "
-        "BIC_one - BIC_two | choice |\n"
-        "|---|---|---|---|---:|---:|---|\n";
+        "components when BIC_two < BIC_one. beta in 1/s, sigma in SI. 95% intervals of the "
+        "two-component betas: Wald in log from the observed information.\n\n"
+        "| Axis | one: beta, sigma | two: slow beta, sigma | two: fast beta, sigma | "
+        "slow beta [95%] | fast beta [95%] | LR | BIC_one - BIC_two | choice |\n"
+        "|---|---|---|---|---|---|---:|---:|---|\n";
   char buf[512];
   for (int a = 0; a < kNumAxes; ++a) {
     const AxisIdentification& ax = r.axes[a];
     if (!ax.has_ml2) {
-      os << "| " << kAxisLabels[a] << " | n/a | n/a | n/a | n/a | n/a | "
+      os << "| " << kAxisLabels[a] << " | n/a | n/a | n/a | n/a | n/a | n/a | n/a | "
          << (ax.ml2_error.empty() ? "n/a" : ax.ml2_error) << " |\n";
       continue;
     }
     const TwoGmWhiteMlResult& t = ax.ml2;
+    auto interval = [&t](double beta, double se) {
+      if (!t.has_intervals) return std::string("n/a");
+      char b[64];
+      const double z = 1.959963984540054;
+      std::snprintf(b, sizeof(b), "[%.3g, %.3g]", beta * std::exp(-z * se),
+                    beta * std::exp(z * se));
+      return std::string(b);
+    };
     std::snprintf(buf, sizeof(buf),
-                  "| %s | %.3g, %.3g | %.3g, %.3g | %.3g, %.3g | %.1f | %.1f | %s |\n",
+                  "| %s | %.3g, %.3g | %.3g, %.3g | %.3g, %.3g | %s | %s | %.1f | %.1f | %s |\n",
                   kAxisLabels[a], t.one.beta_per_s, std::sqrt(t.one.sigma2), t.slow.beta_per_s,
                   std::sqrt(t.slow.sigma2), t.fast.beta_per_s, std::sqrt(t.fast.sigma2),
-                  t.lr_statistic, t.bic_one - t.bic_two, t.two_selected ? "two" : "one");
+                  interval(t.slow.beta_per_s, t.se_log_beta_slow).c_str(),
+                  interval(t.fast.beta_per_s, t.se_log_beta_fast).c_str(), t.lr_statistic,
+                  t.bic_one - t.bic_two, t.two_selected ? "two" : "one");
     os << buf;
   }
   os << "\n";

@@ -215,8 +215,10 @@ struct NoiseModelChoice {
 };
 // With ml and ml_two_components, an axis where two components were
 // selected gets the dominant one (larger variance) in used_by_filters and
-// the other as second_gm; its uncertainty then has no beta/sigma entries
-// (the intervals are of the one-component fit).
+// the other as second_gm; its uncertainty then holds the used component's
+// Wald intervals of the two-component fit (source "gm2_white_ml";
+// TwoGmWhiteMlResult::se_log_*), or no beta/sigma entries when that fit has
+// none.
 // Errors: the chosen method/LOD was not run, or failed on some axis. An
 // Allan fit that succeeded without a correlated term gives that axis no
 // 1GMP (gm_sigma = gm_beta = 0).

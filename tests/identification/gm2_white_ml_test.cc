@@ -1,6 +1,7 @@
 #include "identification/gm2_white_ml.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
@@ -106,6 +107,25 @@ TEST(TwoGmWhiteMl, SelectsTwoComponentsAndRecoversTheFastOne) {
   EXPECT_GT(r->slow.beta_per_s * tc1, 0.5);
   EXPECT_LT(r->slow.beta_per_s * tc1, 2.0);
   EXPECT_NEAR(r->sigma_v / white, 1.0, 0.1);
+  // Wald intervals: above the noise-free bounds sqrt(2 / (beta T)) of 2400
+  // fast and 120 slow correlation times (0.029, 0.13), which the white
+  // noise, the 1.8 s block means (0.6 of the fast Tc) and the trade between
+  // the components widen: over 20 such records the spread of ln beta is
+  // 0.15 (fast) and 0.42 (slow) (gm2_white_ml_stat_test.cc); here within a
+  // factor 2.5 of those. The fast sigma is better determined than its beta.
+  ASSERT_TRUE(r->has_intervals);
+  EXPECT_GT(r->se_log_beta_fast, std::sqrt(2.0 / 2400.0));
+  EXPECT_GT(r->se_log_beta_slow, std::sqrt(2.0 / 120.0));
+  EXPECT_GT(r->se_log_beta_fast, 0.15 / 2.5);
+  EXPECT_LT(r->se_log_beta_fast, 0.15 * 2.5);
+  EXPECT_GT(r->se_log_beta_slow, 0.42 / 2.5);
+  EXPECT_LT(r->se_log_beta_slow, 0.42 * 2.5);
+  EXPECT_GT(r->se_log_sigma_fast, 0.0);
+  EXPECT_LT(r->se_log_sigma_fast, r->se_log_beta_fast);
+  EXPECT_GT(r->se_log_sigma_slow, 0.0);
+  std::printf("se(ln beta) slow %.3f fast %.3f, se(ln sigma) slow %.3f fast %.3f\n",
+              r->se_log_beta_slow, r->se_log_beta_fast, r->se_log_sigma_slow,
+              r->se_log_sigma_fast);
   RecordProperty("fast_beta_over_truth", std::to_string(r->fast.beta_per_s * tc2));
   RecordProperty("slow_beta_over_truth", std::to_string(r->slow.beta_per_s * tc1));
 }

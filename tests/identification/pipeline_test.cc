@@ -263,6 +263,67 @@ TEST(Pipeline, BadInputIsAnError) {
   EXPECT_EQ(*lods, (std::vector<int>{2, 6, 8}));
 }
 
+// A record with two separable coloured components on every axis (0.02 at
+// 60 s + 0.03 at 3 s, white 0.0424 per sample at 100 Hz, 2 h): BIC chooses
+// two, the model carries the dominant one with the Wald interval of the
+// two-component fit in its uncertainty section (gm2_white_ml.h), and the
+// two-component table prints the intervals.
+TEST(Pipeline, TwoComponentFitWritesItsIntervalsIntoTheModel) {
+  const double dt = 0.01;
+  std::mt19937_64 gen(23);
+  bridgenav::sim::Normal normal(0.0, 1.0);
+  const double s1 = 0.02, tc1 = 60.0, s2 = 0.03, tc2 = 3.0, white = 0.0424;
+  const double p1 = std::exp(-dt / tc1), p2 = std::exp(-dt / tc2);
+  std::array<std::vector<double>, kNumAxes> series;
+  for (std::vector<double>& y : series) {
+    double x1 = s1 * normal(gen), x2 = s2 * normal(gen);
+    y.resize(720000);
+    for (double& v : y) {
+      x1 = p1 * x1 + s1 * std::sqrt(1 - p1 * p1) * normal(gen);
+      x2 = p2 * x2 + s2 * std::sqrt(1 - p2 * p2) * normal(gen);
+      v = x1 + x2 + white * normal(gen);
+    }
+  }
+  PipelineOptions o;
+  o.methods = {IdentMethod::kMl};
+  o.ml_two_components = true;
+  auto r = IdentifyRateSeries(series, dt, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  NoiseModelChoice choice;
+  auto model = BuildNoiseModel(*r, choice);
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  int two = 0;
+  for (int a = 0; a < kNumAxes; ++a) {
+    const AxisIdentification& ax = r->axes[a];
+    ASSERT_TRUE(ax.has_ml2) << ax.ml2_error;
+    if (!ax.ml2.two_selected) continue;
+    ++two;
+    const AxisNoiseModel& m = (IsGyroAxis(a) ? model->gyro : model->accel)[SensorComponent(a)];
+    ASSERT_TRUE(m.second_gm.has_value()) << a;
+    ASSERT_TRUE(ax.ml2.has_intervals) << a;
+    // The dominant component is the fast one (0.03 > 0.02).
+    EXPECT_EQ(m.gm_beta_per_s, ax.ml2.fast.beta_per_s) << a;
+    const NoiseTermUncertainty& b = m.uncertainty->gm_beta_per_s;
+    EXPECT_NEAR(b.lo95, m.gm_beta_per_s * std::exp(-1.959963984540054 * ax.ml2.se_log_beta_fast),
+                1e-12 * m.gm_beta_per_s) << a;
+    EXPECT_NEAR(b.hi95 * b.lo95, m.gm_beta_per_s * m.gm_beta_per_s,
+                1e-9 * m.gm_beta_per_s * m.gm_beta_per_s) << a;
+    EXPECT_NEAR(*GmLogBetaStdDev(m), ax.ml2.se_log_beta_fast, 1e-12) << a;
+    EXPECT_LT(m.uncertainty->gm_sigma.lo95, m.gm_sigma);
+    EXPECT_GT(m.uncertainty->gm_sigma.hi95, m.gm_sigma);
+  }
+  EXPECT_GE(two, 5);
+  // Choice two_components = false: the one-component fit, as without ml2.
+  choice.two_components = false;
+  auto one = BuildNoiseModel(*r, choice);
+  ASSERT_TRUE(one.ok());
+  EXPECT_FALSE(one->gyro[0].second_gm.has_value());
+  EXPECT_EQ(one->gyro[0].gm_beta_per_s, r->axes[GyroAxis(0)].ml.beta_per_s);
+  const std::string table = TwoComponentMarkdown(*r);
+  EXPECT_NE(table.find("slow beta [95%]"), std::string::npos);
+  EXPECT_NE(table.find("| two |"), std::string::npos);
+}
+
 // Issue 8: the ml uncertainty table, the uncertainty section of the model
 // and (with ml_two_components) the two-component table and second_gm.
 TEST(Pipeline, MlUncertaintyAndTwoComponentsReachTableAndModel) {
@@ -284,13 +345,13 @@ TEST(Pipeline, MlUncertaintyAndTwoComponentsReachTableAndModel) {
     ASSERT_TRUE(ax.has_ml2) << ax.ml2_error;
     const AxisNoiseModel& m = (IsGyroAxis(a) ? model->gyro : model->accel)[SensorComponent(a)];
     ASSERT_TRUE(m.uncertainty.has_value()) << a;
-    EXPECT_EQ(m.uncertainty->source, "gm_white_ml");
+    EXPECT_EQ(m.uncertainty->source, ax.ml2.two_selected ? "gm2_white_ml" : "gm_white_ml");
     EXPECT_NEAR(m.uncertainty->record_correlation_times,
                 m.gm_beta_per_s * static_cast<double>(r->n_samples) * dt, 1e-9);
     if (ax.ml2.two_selected) {
       ASSERT_TRUE(m.second_gm.has_value());
       EXPECT_EQ(m.method, "gm2_white_ml");
-      EXPECT_FALSE(GmLogBetaStdDev(m).has_value());
+      EXPECT_EQ(GmLogBetaStdDev(m).has_value(), ax.ml2.has_intervals);
       continue;
     }
     // One component (the record has one): the ml estimate and its interval.
