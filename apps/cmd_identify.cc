@@ -109,11 +109,17 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
     if (m.uncertainty && m.uncertainty->gm_beta_per_s.known() &&
         m.uncertainty->gm_beta_per_s.hi95 > 1.5 * m.uncertainty->gm_beta_per_s.lo95) {
       const AxisNoiseUncertainty& u = *m.uncertainty;
+      // The bound is of the one-component fit; a two-component axis has none.
+      char crb[80] = "";
+      if (u.gm_beta_crb_rel > 0.0) {
+        std::snprintf(crb, sizeof(crb), " (Cramer-Rao bound of sd(beta)/beta %.0f %%)",
+                      100.0 * u.gm_beta_crb_rel);
+      }
       std::snprintf(buf, sizeof(buf),
                     "%s: beta %.3g 1/s, 95%% interval [%.3g, %.3g] 1/s: the %.6g s record "
-                    "holds %.3g correlation times (Cramer-Rao bound of sd(beta)/beta %.0f %%)",
+                    "holds %.3g correlation times%s",
                     label.c_str(), beta, u.gm_beta_per_s.lo95, u.gm_beta_per_s.hi95, T,
-                    u.record_correlation_times, 100.0 * u.gm_beta_crb_rel);
+                    u.record_correlation_times, crb);
       out.push_back(buf);
     }
     if (beta * result.dt_s > 1.0) {

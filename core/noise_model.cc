@@ -348,8 +348,9 @@ std::string NoiseModelToYaml(const ImuNoiseModel& model) {
   out << YAML::Comment(
       "bridgenav IMU noise model (core/noise_model.h): SI units, white noise as PSD^(1/2), "
       "1GMP sigma = steady-state std, beta = 1/Tc.\nThe filters and the smoother use only "
-      "'used_by_filters' (white noise + one 1GMP per axis). 'informative' terms (e.g. Allan\n"
-      "B, K, Q) overlap the 1GMP and are never added to it.");
+      "'used_by_filters' (white noise + one 1GMP per axis) and 'second_gm' (a second 1GMP,\n"
+      "filter states or folded in). 'informative' terms (e.g. Allan B, K, Q) overlap the 1GMP "
+      "and are\nnever added to it.");
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << kFormat;
   out << YAML::Key << "version" << YAML::Value << kVersion;
