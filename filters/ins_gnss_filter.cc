@@ -211,7 +211,9 @@ InsGnssFilter::InsGnssFilter(const InsGnssFilterOptions& options, const NavState
       interval_start_(propagator_.state()) {
   const Status valid = options.Validate();
   CHECK(valid.ok()) << valid.message();
-  if (second_gm_active_) offset_source_.EnableSecond(SecondGmBeta(options, 0), SecondGmBeta(options, 1));
+  if (second_gm_active_) {
+    offset_source_.EnableSecond(SecondGmBeta(options, 0), SecondGmBeta(options, 1));
+  }
   UpdateTotalCovariance();
   gate_[0] = 0.0;
   for (int m = 1; m <= kMaxMeasDim; ++m) {
@@ -382,7 +384,8 @@ void InsGnssFilter::FlushCovariance() {
     Eigen::Matrix<double, kErrorStateDim, 6> B = model.F.middleCols<6>(kBg);
     B.middleRows<6>(kBg).setZero();
     const double dt = interval_dt_;
-    const Eigen::Matrix<double, kErrorStateDim, 6> coupling = B * dt + model.F * B * (0.5 * dt * dt);
+    const Eigen::Matrix<double, kErrorStateDim, 6> coupling =
+        B * dt + model.F * B * (0.5 * dt * dt);
     for (int s = 0; s < 2; ++s) {
       for (int i = 0; i < 3; ++i) {
         const SecondGaussMarkovTerm* g = SecondGm(options_, s, i);

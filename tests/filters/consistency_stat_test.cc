@@ -206,8 +206,8 @@ Summary RunMonteCarlo(bool second_order, GnssCase gnss_case = GnssCase::kWhite,
   const char* kCase[] = {"white GNSS", "GM GNSS, error states", "GM GNSS taken as white"};
   const char* kBias[] = {"", ", two bias components as states",
                          ", two bias components moment-matched"};
-  std::printf("%s, %s%s, over %d runs: ANEES %.2f with GNSS, %.2f in outages (band [%.2f, %.2f] per "
-              "epoch), %.0f%% of epochs in the band; ANIS %.3f (dim %d)\n",
+  std::printf("%s, %s%s, over %d runs: ANEES %.2f with GNSS, %.2f in outages (band [%.2f, "
+              "%.2f] per epoch), %.0f%% of epochs in the band; ANIS %.3f (dim %d)\n",
               second_order ? "SOEKF" : "EKF", kCase[static_cast<int>(gnss_case)],
               kBias[static_cast<int>(bias_case)], kRuns, sum.anees_gnss, sum.anees_outage, lo, hi,
               100.0 * sum.frac_in_band, sum.anis, runs.front().nis_dim);
