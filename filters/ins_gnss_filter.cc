@@ -308,7 +308,11 @@ void InsGnssFilter::UpdateTotalCovariance() { P15_ = TotalErrorCovariance(P_); }
 
 void InsGnssFilter::SetRtsRecorder(RtsRecorder* recorder) {
   rts_ = recorder;
-  if (rts_ != nullptr) rts_->Start(propagator_.state().t, P_);
+  if (rts_ != nullptr) {
+    // Without second-1GMP states their rows stay zero: the nodes keep 27.
+    rts_->SetDimension(second_gm_active_ ? kAugStateDim : kSecondGmBg);
+    rts_->Start(propagator_.state().t, P_);
+  }
 }
 
 void InsGnssFilter::FlushCovariance() {

@@ -46,6 +46,11 @@ void RtsRecorder::BeginSegment(const AugStateMatrix& P_post) {
   P_last_ = P_post;
 }
 
+void RtsRecorder::SetDimension(int n) {
+  CHECK(n >= kGnssErr && n <= kAugStateDim) << "RtsRecorder dimension " << n;
+  dim_ = n;
+}
+
 void RtsRecorder::Start(double t, const AugStateMatrix& P) {
   nodes_.clear();
   folded_.clear();
@@ -57,19 +62,23 @@ void RtsRecorder::Start(double t, const AugStateMatrix& P) {
   BeginSegment(P);
   RtsNode& n = nodes_.emplace_back();
   n.t = t;
-  n.P = P;
+  n.P = P.topLeftCorner(dim_, dim_);
+  n.G = RtsMatrix::Zero(dim_, dim_);
+  n.A = RtsMatrix::Zero(dim_, dim_);
 }
 
 void RtsRecorder::Keep(double t, const AugState& dx, const AugStateMatrix& P_post, bool reset) {
   RtsNode& prev = nodes_.back();
   if (!reset) {
-    prev.G = G_;
+    prev.G = G_.topLeftCorner(dim_, dim_);
     prev.g = g_;
-    prev.A = A_;
+    prev.A = A_.topLeftCorner(dim_, dim_);
   }
   RtsNode& n = nodes_.emplace_back();
   n.t = t;
-  n.P = P_post;
+  n.P = P_post.topLeftCorner(dim_, dim_);
+  n.G = RtsMatrix::Zero(dim_, dim_);
+  n.A = RtsMatrix::Zero(dim_, dim_);
   n.dx = dx;
   n.reset = reset;
   BeginSegment(P_post);
@@ -80,7 +89,8 @@ void RtsRecorder::CloseSegment() {
   RtsNode& prev = nodes_.back();
   prev.G.setZero();
   prev.g = g_;
-  prev.A = A_ + G_ * P_last_ * G_.transpose();
+  const AugStateMatrix A = A_ + G_ * P_last_ * G_.transpose();
+  prev.A = A.topLeftCorner(dim_, dim_);
 }
 
 void RtsRecorder::Arrive(double t, const AugStateMatrix& P_prior, const AugState& dx,
@@ -165,7 +175,9 @@ int SmoothRts(RtsNodes* nodes) {
     if (k + 1 < v.size()) {
       const RtsNode& next = v[k + 1];
       if (next.reset) ++restarts;
-      cur.e = cur.G * next.e + cur.g;
+      const int n = static_cast<int>(cur.G.rows());
+      cur.e = cur.g;
+      cur.e.head(n) += cur.G * next.e.head(n);
       cur.P = cur.A + cur.G * next.P * cur.G.transpose();
     } else {
       cur.e = cur.g;
@@ -198,15 +210,21 @@ bool SmoothedErrorAt(const RtsRecorder& record, double t, size_t* hint, size_t* 
     if (folded[i].t <= t + 1e-9) D += folded[i].dx;
   }
   const RtsNode& a = nodes[k];
+  // The node's leading block, zero-padded to the augmented state.
+  auto padded = [](const RtsMatrix& M) {
+    AugStateMatrix full = AugStateMatrix::Zero();
+    full.topLeftCorner(M.rows(), M.cols()) = M;
+    return full;
+  };
   if (k + 1 == nodes.size() || nodes[k + 1].reset) {
     *e = TotalErrorVector(AugState(a.e - D));
-    *P = TotalErrorCovariance(a.P);
+    *P = TotalErrorCovariance(padded(a.P));
     return true;
   }
   const RtsNode& b = nodes[k + 1];
   const double w = (t - a.t) / (b.t - a.t);
   *e = TotalErrorVector(AugState((1.0 - w) * a.e + w * (b.e_prior + D_total) - D));
-  *P = TotalErrorCovariance((1.0 - w) * a.P + w * b.P);
+  *P = TotalErrorCovariance(padded(RtsMatrix((1.0 - w) * a.P + w * b.P)));
   return true;
 }
 

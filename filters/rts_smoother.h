@@ -27,7 +27,7 @@
 // corrections in between are folded into
 //   e_a = G e_b + g,   Ps_a = A + G Ps_b G^T
 // (with G_j = C_a ... C_{j-1} the product up to correction j: G = G_b,
-// g = sum G_j dx_j, A = sum G_j (P+_j - C_j P-_{j+1} C_j^T) G_j^T), so memory holds three 27 x 27 matrices per kept node (about one
+// g = sum G_j dx_j, A = sum G_j (P+_j - C_j P-_{j+1} C_j^T) G_j^T), so memory holds three 27 x 27 matrices (33 x 33 with the filter's second 1GMP states) per kept node (about one
 // a second), whatever the correction rate (10 Hz with the aided NHC). The
 // backward pass is then e_a = G e_b + g over the kept nodes. A
 // re-initialisation breaks the linear chain: the pass restarts there (the
@@ -55,16 +55,22 @@
 
 namespace bridgenav::filters {
 
+// The matrices of a node over the recorder's leading `dimension` states
+// (RtsRecorder::SetDimension: 27 when the filter's second-1GMP rows are
+// unused, whose rows of P, G and A are then zero), so that a node costs
+// three 27 x 27 matrices, not 33 x 33.
+using RtsMatrix = Eigen::MatrixXd;
+
 struct RtsNode {
   double t = 0.0;
   // After the correction; after SmoothRts the smoothed covariance.
-  AugStateMatrix P = AugStateMatrix::Zero();
+  RtsMatrix P;
   AugState dx = AugState::Zero();  // the correction fed back (0 at a periodic node)
   bool reset = false;              // the filter re-initialised here
   // To the next kept node: e = G e_next + g, Ps = A + G Ps_next G^T (G = 0
   // at the last node and before a reset).
-  AugStateMatrix G = AugStateMatrix::Zero();
-  AugStateMatrix A = AugStateMatrix::Zero();
+  RtsMatrix G;
+  RtsMatrix A;
   AugState g = AugState::Zero();
   // Filled by SmoothRts: the smoothed error after and before the correction.
   AugState e = AugState::Zero();
@@ -85,6 +91,12 @@ class RtsRecorder {
  public:
   explicit RtsRecorder(double max_node_interval_s = 1.0)
       : max_node_interval_s_(max_node_interval_s) {}
+
+  // The leading states the nodes keep (<= kAugStateDim; the rest must have
+  // zero rows and columns in every P and correction); before Start. The
+  // filter sets kSecondGmBg (27) when it has no second-1GMP states.
+  void SetDimension(int n);
+  int dimension() const { return dim_; }
 
   // The filter's initial covariance (the first node).
   void Start(double t, const AugStateMatrix& P);
@@ -117,6 +129,7 @@ class RtsRecorder {
   // correction at 0 (before a reset, at the end).
   void CloseSegment();
   double max_node_interval_s_;
+  int dim_ = kAugStateDim;
   Eigen::Matrix<double, kGnssErr, kGnssErr> head_ =
       Eigen::Matrix<double, kGnssErr, kGnssErr>::Identity();
   Eigen::Matrix<double, kAugStateDim - kGnssErr, 1> tail_ =
