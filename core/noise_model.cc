@@ -506,15 +506,11 @@ StatusOr<ImuNoiseModel> NoiseModelInBodyAxes(const ImuNoiseModel& model,
       const bool permutation = w(i, dominant) > 1.0 - 1e-12;
       double white_psd = 0.0, var = 0.0, var_tc = 0.0;
       for (int j = 0; j < 3; ++j) {
-        white_psd += w(i, j) * in[j].white_noise_density * in[j].white_noise_density;
-        const double v = in[j].gm_sigma * in[j].gm_sigma;
+        const AxisNoiseModel a = permutation ? in[j] : CombineSecondGm(in[j]);
+        white_psd += w(i, j) * a.white_noise_density * a.white_noise_density;
+        const double v = a.gm_sigma * a.gm_sigma;
         var += w(i, j) * v;
-        if (v > 0.0) var_tc += w(i, j) * v / in[j].gm_beta_per_s;
-        if (!permutation && in[j].second_gm) {
-          const double v2 = in[j].second_gm->gm_sigma * in[j].second_gm->gm_sigma;
-          var += w(i, j) * v2;
-          var_tc += w(i, j) * v2 / in[j].second_gm->gm_beta_per_s;
-        }
+        if (v > 0.0) var_tc += w(i, j) * v / a.gm_beta_per_s;
       }
       AxisNoiseModel& b = body[i];
       b = AxisNoiseModel();

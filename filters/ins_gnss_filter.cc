@@ -385,11 +385,11 @@ void InsGnssFilter::FlushCovariance() {
     Qd_full.topLeftCorner<kHead, kHead>() = QdH;
     Phi_full.bottomRightCorner<kTail, kTail>().diagonal() = d;
     Qd_full.bottomRightCorner<kTail, kTail>().diagonal() = q;
-    Eigen::Matrix<double, kErrorStateDim, 6> B = model.F.middleCols<6>(kBg);
-    B.middleRows<6>(kBg).setZero();
-    const double dt = interval_dt_;
+    // The turn-on constants' columns of PhiH (second_gm_active_ implies
+    // kGaussMarkov): the bias coupling without decay.
     const Eigen::Matrix<double, kErrorStateDim, 6> coupling =
-        B * dt + model.F * B * (0.5 * dt * dt);
+        PhiH.block<kErrorStateDim, 6>(0, kTurnOnBg);
+    const double dt = interval_dt_;
     for (int s = 0; s < 2; ++s) {
       for (int i = 0; i < 3; ++i) {
         const SecondGaussMarkovTerm* g = SecondGm(options_, s, i);
