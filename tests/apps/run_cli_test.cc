@@ -38,6 +38,15 @@ class RunCliTest : public testing::TempDirTest {
   StatusOr<RunConfig> ReadBack(const CliResult&) const {
     return ReadRunConfig(Path("printed.yaml"));
   }
+  // `simulate --scenario freeway --seed S` into Path(dir).
+  CliResult SimulateFreeway(int seed, const std::string& dir) const {
+    return RunCli("simulate --scenario freeway --seed " + std::to_string(seed) + " --out " +
+                  Path(dir) + " --minloglevel=1");
+  }
+  // " --imu D/imu.csv --gnss D/gnss.csv" of a simulated drive in Path(dir).
+  std::string DriveInputs(const std::string& dir) const {
+    return " --imu " + Path(dir + "/imu.csv") + " --gnss " + Path(dir + "/gnss.csv");
+  }
 };
 
 TEST_F(RunCliTest, PrintedConfigReadsBackAndEqualsTheConfig) {
@@ -146,11 +155,9 @@ TEST_F(RunCliTest, RunChecksInputsBeforeNavigating) {
 // The odometer input: a broken file is named with its line and field and
 // nothing is written; the odo constraint without a file is a config error.
 TEST_F(RunCliTest, OdometerInputIsCheckedBeforeNavigating) {
-  CliResult sim = RunCli("simulate --scenario freeway --seed 2 --out " + Path("fwo") +
-                         " --minloglevel=1");
+  CliResult sim = SimulateFreeway(2, "fwo");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  const std::string inputs = " --imu " + Path("fwo/imu.csv") + " --gnss " +
-                             Path("fwo/gnss.csv") + " --noise_model " +
+  const std::string inputs = DriveInputs("fwo") + " --noise_model " +
                              Path("fwo/noise_model_true.yaml") + " --init static --minloglevel=1";
   const std::string bad = Write("odo_bad.csv",
                                 "t_gps_s,speed_mps\n1206806400.1,0\n1206806400.2,fast\n");
@@ -189,11 +196,10 @@ long GateRejections(const std::string& out) { return CountBefore(out, " rejected
 // writes a trajectory at the requested rate; fs (SOEKF + FIS) with
 // --debug_out writes one row per GNSS epoch with its FIS scales.
 TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
-  CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " + Path("fw") +
-                         " --minloglevel=1");
+  CliResult sim = SimulateFreeway(1, "fw");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  const std::string inputs = " --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
-                             " --noise_model " + Path("fw/noise_model_true.yaml") +
+  const std::string inputs = DriveInputs("fw") + " --noise_model " +
+                             Path("fw/noise_model_true.yaml") +
                              " --lever_arm_m 0,0,0 --init static --minloglevel=1";
   CliResult r = RunCli("run" + inputs + " --solution ekf-rw --output_rate_hz 1 --out " +
                        Path("nav.csv"));
@@ -275,11 +281,10 @@ TEST_F(RunCliTest, RunNavigatesASimulatedDrive) {
 // still lists the drive's own five outages; the same through --run_config
 // (gnss.outages_file) and a flat --config file.
 TEST_F(RunCliTest, OutageScheduleCutsTheGnssInputOnTheFly) {
-  CliResult sim = RunCli("simulate --scenario freeway --seed 1 --out " + Path("fw") +
-                         " --minloglevel=1");
+  CliResult sim = SimulateFreeway(1, "fw");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  const std::string inputs = " --imu " + Path("fw/imu.csv") + " --gnss " + Path("fw/gnss.csv") +
-                             " --noise_model " + Path("fw/noise_model_true.yaml") +
+  const std::string inputs = DriveInputs("fw") + " --noise_model " +
+                             Path("fw/noise_model_true.yaml") +
                              " --reference " + Path("fw/reference.csv") +
                              " --solution ekf-rw --init static --output_rate_hz 10"
                              " --minloglevel=1 --out " + Path("nav.csv");
@@ -333,11 +338,9 @@ TEST_F(RunCliTest, OutageScheduleCutsTheGnssInputOnTheFly) {
 // into the 1GMP; true with a one-component model is an error before any
 // output is written.
 TEST_F(RunCliTest, SecondGmStatesFollowTheNoiseModel) {
-  CliResult sim = RunCli("simulate --scenario freeway --seed 4 --out " + Path("fw2") +
-                         " --minloglevel=1");
+  CliResult sim = SimulateFreeway(4, "fw2");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  const std::string inputs = " --imu " + Path("fw2/imu.csv") + " --gnss " +
-                             Path("fw2/gnss.csv") + " --init static --constraints none" +
+  const std::string inputs = DriveInputs("fw2") + " --init static --constraints none" +
                              " --lever_arm_m 0,0.5,1.2 --out " + Path("nav.csv");
   const std::string two = " --noise_model " + Path("fw2/noise_model_true_2gm.yaml");
   const std::string one = " --noise_model " + Path("fw2/noise_model_true.yaml");
