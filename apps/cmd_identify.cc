@@ -94,7 +94,7 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
       continue;
     }
     const double beta = m.gm_beta_per_s;
-    char buf[320];
+    char buf[512];
     if (beta * T < 10.0) {
       std::snprintf(
           buf, sizeof(buf),
@@ -115,11 +115,20 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
         std::snprintf(crb, sizeof(crb), " (Cramer-Rao bound of sd(beta)/beta %.0f %%)",
                       100.0 * u.gm_beta_crb_rel);
       }
+      // What the filters take from the 1GMP, Q = 2 beta sigma^2, is better
+      // known than beta: its 95% factor.
+      char psd[160] = "";
+      if (u.gm_log_psd_sd > 0.0) {
+        std::snprintf(psd, sizeof(psd),
+                      "; its driving PSD 2 beta sigma^2 (the filters' Q) is known to a factor "
+                      "%.2f (95%%)",
+                      std::exp(1.959963984540054 * u.gm_log_psd_sd));
+      }
       std::snprintf(buf, sizeof(buf),
                     "%s: beta %.3g 1/s, 95%% interval [%.3g, %.3g] 1/s: the %.6g s record "
-                    "holds %.3g correlation times%s",
+                    "holds %.3g correlation times%s%s",
                     label.c_str(), beta, u.gm_beta_per_s.lo95, u.gm_beta_per_s.hi95, T,
-                    u.record_correlation_times, crb);
+                    u.record_correlation_times, crb, psd);
       out.push_back(buf);
     }
     if (beta * result.dt_s > 1.0) {

@@ -103,9 +103,13 @@ std::string CheckAxis(const AxisNoiseModel& a, const SensorKeys& keys, std::stri
     const std::pair<double, const char*> scalars[] = {
         {u.gm_log_beta_sd, "gm_log_beta_sd"},
         {u.record_correlation_times, "record_correlation_times"},
-        {u.gm_beta_crb_rel, "gm_beta_crb_rel"}};
+        {u.gm_beta_crb_rel, "gm_beta_crb_rel"},
+        {u.gm_log_psd_sd, "gm_log_psd_sd"}};
     for (const auto& [v, k] : scalars) {
       if (!(v >= 0.0) || !std::isfinite(v)) return bad(sec + k, "must be finite and >= 0");
+    }
+    if (!(std::abs(u.gm_log_beta_log_sigma_corr) <= 1.0)) {
+      return bad(sec + "gm_log_beta_log_sigma_corr", "must be in [-1, 1]");
     }
   }
   if (a.second_gm) {
@@ -142,6 +146,11 @@ void EmitUncertainty(YAML::Emitter& out, const AxisNoiseUncertainty& u, const Se
   if (u.gm_beta_crb_rel > 0.0) {
     out << YAML::Key << "gm_beta_crb_rel" << YAML::Value << u.gm_beta_crb_rel;
   }
+  if (u.gm_log_psd_sd > 0.0) {
+    out << YAML::Key << "gm_log_psd_sd" << YAML::Value << u.gm_log_psd_sd;
+    out << YAML::Key << "gm_log_beta_log_sigma_corr" << YAML::Value
+        << u.gm_log_beta_log_sigma_corr;
+  }
   out << YAML::EndMap;
 }
 
@@ -166,6 +175,12 @@ Status ReadUncertainty(io::YamlMap& map, const SensorKeys& keys, AxisNoiseUncert
   BRIDGENAV_RETURN_IF_ERROR(
       map.GetOptional("record_correlation_times", &u->record_correlation_times));
   BRIDGENAV_RETURN_IF_ERROR(map.GetOptional("gm_beta_crb_rel", &u->gm_beta_crb_rel));
+  if (map.Has("gm_log_beta_log_sigma_corr") && !map.Has("gm_log_psd_sd")) {
+    return map.Error("gm_log_beta_log_sigma_corr", "given without gm_log_psd_sd");
+  }
+  BRIDGENAV_RETURN_IF_ERROR(map.GetOptional("gm_log_psd_sd", &u->gm_log_psd_sd));
+  BRIDGENAV_RETURN_IF_ERROR(
+      map.GetOptional("gm_log_beta_log_sigma_corr", &u->gm_log_beta_log_sigma_corr));
   return map.CheckNoUnknownKeys();
 }
 
@@ -312,14 +327,28 @@ const char* NoiseModelAxesName(NoiseModelAxes axes) {
   return "unrecorded";
 }
 
+// The sd of ln(value) from a term's 95% interval, else its standard error.
+std::optional<double> LogStdDev(const NoiseTermUncertainty& t, double value) {
+  if (t.known() && t.lo95 > 0.0) return (std::log(t.hi95) - std::log(t.lo95)) / (2.0 * kZ975);
+  if (t.se > 0.0) return t.se / value;
+  return std::nullopt;
+}
+
 std::optional<double> GmLogBetaStdDev(const AxisNoiseModel& axis) {
   if (!(axis.gm_beta_per_s > 0.0) || !axis.uncertainty) return std::nullopt;
   const AxisNoiseUncertainty& u = *axis.uncertainty;
   if (u.gm_log_beta_sd > 0.0) return u.gm_log_beta_sd;
-  const NoiseTermUncertainty& b = u.gm_beta_per_s;
-  if (b.known() && b.lo95 > 0.0) return (std::log(b.hi95) - std::log(b.lo95)) / (2.0 * kZ975);
-  if (b.se > 0.0) return b.se / axis.gm_beta_per_s;
-  return std::nullopt;
+  return LogStdDev(u.gm_beta_per_s, axis.gm_beta_per_s);
+}
+
+std::optional<GmLogJointWidth> GmLogJointStdDev(const AxisNoiseModel& axis) {
+  const std::optional<double> sb = GmLogBetaStdDev(axis);
+  if (!sb || !(axis.gm_sigma > 0.0) || !(axis.uncertainty->gm_log_psd_sd > 0.0)) {
+    return std::nullopt;
+  }
+  const std::optional<double> ss = LogStdDev(axis.uncertainty->gm_sigma, axis.gm_sigma);
+  if (!ss) return std::nullopt;
+  return GmLogJointWidth{*sb, *ss, axis.uncertainty->gm_log_beta_log_sigma_corr};
 }
 
 Status ValidateNoiseModel(const ImuNoiseModel& model, const std::string& context) {

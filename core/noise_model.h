@@ -120,6 +120,11 @@ struct AxisNoiseUncertainty {
   double gm_log_beta_sd = 0.0;        // sd of ln(beta); 0 = not given
   double record_correlation_times = 0.0;  // T beta; 0 = not given
   double gm_beta_crb_rel = 0.0;       // Cramer-Rao bound of sd(beta)/beta; 0 = not given
+  // The 1GMP's driving-noise PSD 2 beta sigma^2 (the filters' Q): sd of its
+  // ln (0 = not given), and the correlation of ln beta and ln sigma (in
+  // [-1, 1]; written and meaningful with gm_log_psd_sd only).
+  double gm_log_psd_sd = 0.0;
+  double gm_log_beta_log_sigma_corr = 0.0;
 };
 
 // A second, weaker 1GMP of an axis (AxisNoiseModel::second_gm). At namespace
@@ -159,6 +164,17 @@ struct AxisNoiseModel {
 // gives it, else (ln hi95 - ln lo95) / (2 * 1.959964) of the beta interval,
 // else se / beta. Empty when the axis has no 1GMP or no uncertainty.
 std::optional<double> GmLogBetaStdDev(const AxisNoiseModel& axis);
+
+// The joint width of ln(beta) and ln(sigma) that identification gave: the
+// sd of ln(sigma) from the sigma interval ((ln hi95 - ln lo95) / (2 *
+// 1.959964), else se / sigma), and the correlation of ln beta and ln sigma
+// (gm_log_beta_log_sigma_corr). Empty unless the axis has a 1GMP, a beta
+// width (GmLogBetaStdDev), a sigma width and gm_log_psd_sd > 0 (the mark
+// that the correlation was written).
+struct GmLogJointWidth {
+  double log_beta_sd = 0.0, log_sigma_sd = 0.0, corr = 0.0;
+};
+std::optional<GmLogJointWidth> GmLogJointStdDev(const AxisNoiseModel& axis);
 
 // The axes the per-axis terms refer to.
 enum class NoiseModelAxes {

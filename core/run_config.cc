@@ -252,6 +252,7 @@ void VisitSchema(Config& c, Visitor& v) {
   v("estimate_stochastic", c.smoother.estimate_stochastic);
   v("log_beta_prior_sd", c.smoother.log_beta_prior_sd);
   v("log_sigma_prior_sd", c.smoother.log_sigma_prior_sd);
+  v("joint_stochastic_prior", c.smoother.joint_stochastic_prior);
   v("ar_weight", c.smoother.ar_weight);
   v("compute_covariance", c.smoother.compute_covariance);
   v("summary_file", c.smoother.summary_file);

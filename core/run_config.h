@@ -109,6 +109,9 @@
 //     estimate_stochastic: true  refine the 1GMP beta and sigma per axis
 //     log_beta_prior_sd: 0.5   prior 1-sigma of log(beta) (> 0)
 //     log_sigma_prior_sd: 0.5  prior 1-sigma of log(sigma) (> 0)
+//     joint_stochastic_prior: true  where the noise model has identification's
+//                              joint width of ln beta and ln sigma, one
+//                              bivariate prior with its correlation
 //     ar_weight: 1             weight of the AR(1) noise-fit residuals (>= 0; 0 = off)
 //     compute_covariance: true std columns from ceres::Covariance (NaN when off)
 //     summary_file: ""         per-window summary CSV; "" = none
@@ -292,6 +295,7 @@ struct RunConfig {
     bool estimate_stochastic = true;
     double log_beta_prior_sd = 0.5;
     double log_sigma_prior_sd = 0.5;
+    bool joint_stochastic_prior = true;
     double ar_weight = 1.0;
     bool compute_covariance = true;
     std::string summary_file;

@@ -370,6 +370,7 @@ SmoothedNavigationOptions SmoothedOptionsFromConfig(const RunConfig& c,
   s.estimate_stochastic = c.smoother.estimate_stochastic;
   s.log_beta_prior_sd = c.smoother.log_beta_prior_sd;
   s.log_sigma_prior_sd = c.smoother.log_sigma_prior_sd;
+  s.joint_stochastic_prior = c.smoother.joint_stochastic_prior;
   s.ar_weight = c.smoother.ar_weight;
   s.compute_covariance = c.smoother.compute_covariance;
   return o;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include <ceres/ceres.h>
@@ -804,13 +805,23 @@ StatusOr<WindowResult> SmoothWindow(const SmootherOptions& o, const WindowInput&
       mstep.AddResidualBlock(
           new factors::GmLogDetFactor(dts, lb0 - kLogParamRange, ls0 - kLogParamRange), nullptr,
           &log_beta[a], &log_sigma[a]);
-      mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
-                                 new factors::LogParameterPrior(
-                                     lb0, GmLogBetaStdDev(m).value_or(o.log_beta_prior_sd))),
-                             nullptr, &log_beta[a]);
-      mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
-                                 new factors::LogParameterPrior(ls0, o.log_sigma_prior_sd)),
-                             nullptr, &log_sigma[a]);
+      const std::optional<GmLogJointWidth> joint =
+          o.joint_stochastic_prior ? GmLogJointStdDev(m) : std::nullopt;
+      if (joint) {
+        mstep.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<factors::LogParameterJointPrior, 2, 1, 1>(
+                new factors::LogParameterJointPrior(lb0, ls0, joint->log_beta_sd,
+                                                    joint->log_sigma_sd, joint->corr)),
+            nullptr, &log_beta[a], &log_sigma[a]);
+      } else {
+        mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
+                                   new factors::LogParameterPrior(
+                                       lb0, GmLogBetaStdDev(m).value_or(o.log_beta_prior_sd))),
+                               nullptr, &log_beta[a]);
+        mstep.AddResidualBlock(new ceres::AutoDiffCostFunction<factors::LogParameterPrior, 1, 1>(
+                                   new factors::LogParameterPrior(ls0, o.log_sigma_prior_sd)),
+                               nullptr, &log_sigma[a]);
+      }
       for (double* p : {&log_beta[a], &log_sigma[a]}) {
         const double c0 = p == &log_beta[a] ? lb0 : ls0;
         mstep.SetParameterLowerBound(p, 0, c0 - kLogParamRange);

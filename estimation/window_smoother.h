@@ -115,6 +115,11 @@ struct SmootherOptions {
   // beta that identification from a 2 h record allows, issue 8).
   double log_beta_prior_sd = 0.5;
   double log_sigma_prior_sd = 0.5;
+  // Where the noise model carries identification's joint width of ln beta
+  // and ln sigma (GmLogJointStdDev: written by `identify` for `ml`), one
+  // bivariate prior with those sds and their correlation in place of the
+  // two independent ones above (docs/smoother.md).
+  bool joint_stochastic_prior = true;
   double ar_weight = 1.0;  // weight of the AR(1) noise-fit residuals; 0 = off
   bool compute_covariance = true;
   // Non-holonomic constraint factor at every node (factors/nhc_factor.h):

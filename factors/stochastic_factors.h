@@ -14,6 +14,13 @@
 // or sigma; mean and sd of its logarithm from identification).
 // BLOCKS: x [1].
 //
+// LogParameterJointPrior: the bivariate Gaussian prior of (ln beta,
+// ln sigma) around (mean_b, mean_s) with sds s_b, s_s and correlation rho
+// (identification's joint width, GmLogJointStdDev), whitened by the
+// Cholesky factor: r0 = d_b / s_b, r1 = (d_s - rho s_s r0) / (s_s sqrt(1 -
+// rho^2)), so r0^2 + r1^2 = d' Sigma^-1 d. |rho| is capped at 0.99.
+// BLOCKS: ln beta [1], ln sigma [1].
+//
 // RandomWalkBiasFactor: r = (b_{k+1} - b_k) / sqrt(q dt) per axis, q the
 // random-walk PSD per axis (the ekf-rw bias model). BLOCKS: b_k [3], b_{k+1} [3].
 #ifndef BRIDGENAV_FACTORS_STOCHASTIC_FACTORS_H_
@@ -53,6 +60,23 @@ class LogParameterPrior {
 
  private:
   double mean_, inv_sd_;
+};
+
+class LogParameterJointPrior {
+ public:
+  LogParameterJointPrior(double mean_b, double mean_s, double sd_b, double sd_s, double rho)
+      : mean_b_(mean_b), mean_s_(mean_s), inv_sd_b_(1.0 / sd_b), sd_s_(sd_s),
+        rho_(rho > 0.99 ? 0.99 : (rho < -0.99 ? -0.99 : rho)),
+        inv_cond_(1.0 / (sd_s * std::sqrt(1.0 - rho_ * rho_))) {}
+  template <typename T>
+  bool operator()(const T* log_beta, const T* log_sigma, T* residual) const {
+    residual[0] = (log_beta[0] - T(mean_b_)) * T(inv_sd_b_);
+    residual[1] = (log_sigma[0] - T(mean_s_) - T(rho_ * sd_s_) * residual[0]) * T(inv_cond_);
+    return true;
+  }
+
+ private:
+  double mean_b_, mean_s_, inv_sd_b_, sd_s_, rho_, inv_cond_;
 };
 
 class RandomWalkBiasFactor {

@@ -674,11 +674,18 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
   }
   const Eigen::MatrixXd info = -hess.topLeftCorner(dim, dim);
   Eigen::LDLT<Eigen::MatrixXd> ldlt(info);
+  double var_log_psd = 0.0;
   if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
     const Eigen::MatrixXd cov =
         ldlt.solve(Eigen::MatrixXd::Identity(dim, dim));
     out.beta_se = out.beta_per_s * std::sqrt(std::max(cov(0, 0), 0.0));
     out.sigma_se = 0.5 * out.sigma * std::sqrt(std::max(cov(1, 1), 0.0));
+    // ln q = ln 2 + ln beta + ln sigma^2.
+    var_log_psd = std::max(cov(0, 0) + cov(1, 1) + 2.0 * cov(0, 1), 0.0);
+    if (cov(0, 0) > 0.0 && cov(1, 1) > 0.0) {
+      out.log_beta_log_sigma_corr =
+          std::clamp(cov(0, 1) / std::sqrt(cov(0, 0) * cov(1, 1)), -1.0, 1.0);
+    }
     if (with_white) {
       out.sigma_v_block_ml_se =
           0.5 * out.sigma_v_block_ml * std::sqrt(std::max(cov(2, 2), 0.0));
@@ -723,6 +730,15 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
       out.sigma_w = std::sqrt(dd.qd);
       out.pole = std::exp(-out.beta_per_s * out.block_dt_s);
     }
+  }
+
+  // The driving PSD at the final estimate (after the polish, if any) with
+  // the block likelihood's width, as for beta_se.
+  out.gm_psd = 2.0 * out.beta_per_s * out.sigma * out.sigma;
+  if (var_log_psd > 0.0) {
+    out.log_psd_sd = std::sqrt(var_log_psd);
+    out.psd_ci95.lo = out.gm_psd * std::exp(-kZ975 * out.log_psd_sd);
+    out.psd_ci95.hi = out.gm_psd * std::exp(kZ975 * out.log_psd_sd);
   }
 
   // Record length and the asymptotic Cramer-Rao bounds at the estimate.

@@ -141,6 +141,17 @@ struct GmWhiteMlResult {
   // sd of log(beta) for a log-normal prior: (ln hi - ln lo) / (2 * 1.95996)
   // of beta_ci95 (falls back to beta_se / beta without intervals).
   double log_beta_sd = 0.0;
+  // The 1GMP's driving-noise PSD q = 2 beta sigma^2 [u^2 / s] (the filters'
+  // Q) and how well the record fixed it, from the observed information
+  // above: sd of ln q = sqrt(V11 + V22 + 2 V12) in (ln beta, ln sigma^2),
+  // its 95% Wald interval in log, and the correlation of ln beta and
+  // ln sigma. The errors of beta and sigma are strongly anti-correlated
+  // (a record of 15-30 correlation times tells q far better than beta:
+  // docs/identification.md, section 9). Zero when not computed.
+  double gm_psd = 0.0;
+  double log_psd_sd = 0.0;
+  LikelihoodInterval psd_ci95;
+  double log_beta_log_sigma_corr = 0.0;
   double correlation_times = 0.0;  // beta T, T = N dt
   double beta_crb_rel = 0.0;       // asymptotic CRB of sd(beta)/beta, with white noise
   double beta_crb_rel_noise_free = 0.0;  // sqrt(2 / (beta T))

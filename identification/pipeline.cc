@@ -554,6 +554,8 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
       u.gm_log_beta_sd = ml.log_beta_sd;
       u.record_correlation_times = ml.correlation_times;
       u.gm_beta_crb_rel = ml.beta_crb_rel;
+      u.gm_log_psd_sd = ml.log_psd_sd;
+      u.gm_log_beta_log_sigma_corr = ml.log_beta_log_sigma_corr;
       if (choice.two_components && ax.has_ml2 && ax.ml2.two_selected) {
         // Two components: the dominant one is used, the other carried.
         const TwoGmWhiteMlResult& two = ax.ml2;
@@ -570,6 +572,8 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
         u.gm_sigma = {};
         u.gm_log_beta_sd = 0.0;
         u.gm_beta_crb_rel = 0.0;
+        u.gm_log_psd_sd = 0.0;
+        u.gm_log_beta_log_sigma_corr = 0.0;
         if (two.has_intervals) {
           // The used component's Wald intervals in log (gm2_white_ml.h).
           const double sb = slow_dominant ? two.se_log_beta_slow : two.se_log_beta_fast;
@@ -725,15 +729,17 @@ std::string MlUncertaintyMarkdown(const IdentificationResult& r) {
   os << "### ml: 95% intervals and record length\n\n"
         "beta and sigma: profile-likelihood intervals; white density: Wald interval in log. "
         "T/Tc = correlation times in the record; CRB = asymptotic Cramer-Rao bound of "
-        "sd(beta)/beta with the white noise (without it: sqrt(2/(beta T))). SI units.\n\n"
+        "sd(beta)/beta with the white noise (without it: sqrt(2/(beta T))); q = 2 beta sigma^2, "
+        "the 1GMP's driving PSD (the filters' Q), Wald interval in log; corr = correlation of "
+        "ln beta and ln sigma. SI units.\n\n"
         "| Axis | beta (1/s) [95%] | sigma [95%] | white density [95%] | T/Tc | "
-        "CRB sd(beta)/beta (noise-free) | sd(ln beta) |\n"
-        "|---|---|---|---|---:|---:|---:|\n";
+        "CRB sd(beta)/beta (noise-free) | sd(ln beta) | q [95%] | sd(ln q) | corr |\n"
+        "|---|---|---|---|---:|---:|---:|---|---:|---:|\n";
   char buf[512];
   for (int a = 0; a < kNumAxes; ++a) {
     const AxisIdentification& ax = r.axes[a];
     if (!ax.has_ml) {
-      os << "| " << kAxisLabels[a] << " | n/a | n/a | n/a | n/a | n/a | n/a |\n";
+      os << "| " << kAxisLabels[a] << " | n/a | n/a | n/a | n/a | n/a | n/a | n/a | n/a | n/a |\n";
       continue;
     }
     const GmWhiteMlResult& m = ax.ml;
@@ -744,11 +750,14 @@ std::string MlUncertaintyMarkdown(const IdentificationResult& r) {
       return std::string(b);
     };
     std::snprintf(buf, sizeof(buf),
-                  "| %s | %.3g %s | %.3g %s | %.3g %s | %.1f | %.0f%% (%.0f%%) | %.2f |\n",
+                  "| %s | %.3g %s | %.3g %s | %.3g %s | %.1f | %.0f%% (%.0f%%) | %.2f | %.3g %s | "
+                  "%.2f | %+.2f |\n",
                   kAxisLabels[a], m.beta_per_s, interval(m.beta_ci95).c_str(), m.sigma,
                   interval(m.sigma_ci95).c_str(), m.white_density,
                   interval(m.white_density_ci95).c_str(), m.beta_per_s * T,
-                  100.0 * m.beta_crb_rel, 100.0 * m.beta_crb_rel_noise_free, m.log_beta_sd);
+                  100.0 * m.beta_crb_rel, 100.0 * m.beta_crb_rel_noise_free, m.log_beta_sd,
+                  m.gm_psd, interval(m.psd_ci95).c_str(), m.log_psd_sd,
+                  m.log_beta_log_sigma_corr);
     os << buf;
   }
   os << "\n";

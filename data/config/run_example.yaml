@@ -90,6 +90,7 @@ smoother:
   estimate_stochastic: true  # refine the 1GMP beta and sigma per axis
   log_beta_prior_sd: 0.5  # prior 1-sigma of log(beta) (identification's uncertainty)
   log_sigma_prior_sd: 0.5 # prior 1-sigma of log(sigma)
+  joint_stochastic_prior: true  # identification's joint width of ln beta, ln sigma where the model has it
   ar_weight: 1            # weight of the AR(1) noise-fit residuals (0 = off)
   compute_covariance: true  # std columns from ceres::Covariance
   summary_file: ""        # per-window summary CSV; "" = none

@@ -469,6 +469,8 @@ ImuNoiseModel WithUncertainty() {
   u.gm_log_beta_sd = 0.4123456789012345;
   u.record_correlation_times = 24.0;
   u.gm_beta_crb_rel = 0.3333333333333333;
+  u.gm_log_psd_sd = 0.1234567890123457;
+  u.gm_log_beta_log_sigma_corr = -0.8765432109876543;
   m.gyro[0].uncertainty = u;
   AxisNoiseUncertainty beta_only;
   beta_only.source = "gm_white_ml";
@@ -499,7 +501,12 @@ TEST(NoiseModelUncertaintyTest, RoundTripIsExact) {
   EXPECT_EQ(u.gm_log_beta_sd, w.gm_log_beta_sd);
   EXPECT_EQ(u.record_correlation_times, w.record_correlation_times);
   EXPECT_EQ(u.gm_beta_crb_rel, w.gm_beta_crb_rel);
+  EXPECT_EQ(u.gm_log_psd_sd, w.gm_log_psd_sd);
+  EXPECT_EQ(u.gm_log_beta_log_sigma_corr, w.gm_log_beta_log_sigma_corr);
   ASSERT_TRUE(back->accel[1].uncertainty.has_value());
+  // Not given: neither key is written, and both read back as 0.
+  EXPECT_EQ(back->accel[1].uncertainty->gm_log_psd_sd, 0.0);
+  EXPECT_EQ(back->accel[1].uncertainty->gm_log_beta_log_sigma_corr, 0.0);
   EXPECT_FALSE(back->accel[1].uncertainty->gm_sigma.known());
   EXPECT_EQ(back->accel[1].uncertainty->gm_beta_per_s.hi95, 4e-3);
   EXPECT_FALSE(back->gyro[1].uncertainty.has_value());
@@ -511,6 +518,8 @@ TEST(NoiseModelUncertaintyTest, RoundTripIsExact) {
   EXPECT_THAT(text, HasSubstr("gm_sigma_rad_per_s_se"));
   EXPECT_THAT(text, HasSubstr("white_noise_mps2_per_sqrt_hz") );
   EXPECT_THAT(text, HasSubstr("second_gm:"));
+  EXPECT_THAT(text, HasSubstr("gm_log_psd_sd: 0.1234567890123457"));
+  EXPECT_EQ(text.find("gm_log_psd_sd"), text.rfind("gm_log_psd_sd"));  // gyro x only
 }
 
 // The smoother's prior width: the file's value first, then the interval,
@@ -546,6 +555,11 @@ TEST(NoiseModelUncertaintyTest, BadSectionsAreErrorsNamingFieldAndLine) {
       {"record_correlation_times: 24", "record_correlation_times: -24",
        "record_correlation_times", "must be finite and >= 0"},
       {"gm_beta_per_s: 0.050", "gm_beta_per_s: -0.05", "second_gm.gm_beta_per_s", "> 0"},
+      {"gm_log_beta_log_sigma_corr:", "gm_log_beta_log_sigma_corr: -1.5",
+       "gm_log_beta_log_sigma_corr", "must be in [-1, 1]"},
+      {"gm_log_psd_sd:", "gm_log_psd_sd: -0.1", "gm_log_psd_sd", "must be finite and >= 0"},
+      {"gm_log_psd_sd:", "gm_log_psd_typo: 0.1", "gm_log_beta_log_sigma_corr",
+       "given without gm_log_psd_sd"},
   };
   for (const Edit& e : edits) {
     std::string text = good;

@@ -60,7 +60,7 @@ RunConfig AllFieldsChanged() {
   c.fis = {30, "my rules.fll", 0.05, 20.0, 0.2, 5.0};
   c.init = {InitMode::kReference, 2.5, 4.5, "ref.asc"};
   c.smoother = {Backend::kFullSmoother, 12.5, 7.25, 0.2, LinearSolver::kDenseSchur, 7, 0.5, 2,
-                RobustLoss::kCauchy, 2.5, 4.5, 3, 0.375, false, 0.25, 0.75, 0.5, false,
+                RobustLoss::kCauchy, 2.5, 4.5, 3, 0.375, false, 0.25, 0.75, false, 0.5, false,
                 "windows.csv", GnssErrorStatesMode::kOn};
   c.smoother.fis_r_scales = true;
   c.smoother.fis_q_scales = true;

@@ -179,6 +179,60 @@ TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
   EXPECT_LT(ps.pos_std.head<2>().norm(), pf.pos_std.head<2>().norm());
 }
 
+// The EM step's prior on (ln beta, ln sigma): with a noise model that
+// carries identification's joint width (beta known to a factor 2.5, sigma
+// to 1.3, their logs correlated at -0.95, so that q = 2 beta sigma^2 is
+// pinned), the refined q of every axis stays closer to the model's than
+// with the two independent priors of the same widths; the window's data
+// move beta and sigma along the direction the prior leaves free.
+TEST(OutageSmootherTest, JointStochasticPriorHoldsTheDrivingPsd) {
+  auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kFs);
+  for (auto* triad : {&o.smoother.noise.gyro, &o.smoother.noise.accel}) {
+    for (AxisNoiseModel& a : *triad) {
+      AxisNoiseUncertainty u;
+      u.source = "test";
+      u.gm_beta_per_s = {0.0, a.gm_beta_per_s / 2.5, a.gm_beta_per_s * 2.5};
+      u.gm_sigma = {0.0, a.gm_sigma / 1.3, a.gm_sigma * 1.3};
+      u.gm_log_psd_sd = 0.1;
+      u.gm_log_beta_log_sigma_corr = -0.95;
+      a.uncertainty = u;
+    }
+  }
+  o.smoother.em_iterations = 3;
+  const auto run = [&](bool joint) {
+    SmoothedNavigationOptions oj = o;
+    oj.smoother.joint_stochastic_prior = joint;
+    return RunDrive(oj, r.imu, r.gnss.data.samples);
+  };
+  const DriveRun with_joint = run(true), independent = run(false);
+  ASSERT_EQ(with_joint.summary.smoothed, 1) << with_joint.windows[0].reason;
+  ASSERT_EQ(independent.summary.smoothed, 1) << independent.windows[0].reason;
+  const auto log_q_moves = [](const WindowResult& w, int a) {
+    return std::abs(std::log(w.beta_refined[a] / w.beta_identified[a]) +
+                    2.0 * std::log(w.sigma_refined[a] / w.sigma_identified[a]));
+  };
+  double joint_sum = 0.0, independent_sum = 0.0, joint_beta = 0.0, independent_beta = 0.0;
+  for (int a = 0; a < 6; ++a) {
+    const WindowResult& wj = with_joint.windows[0];
+    const WindowResult& wi = independent.windows[0];
+    std::printf("axis %d: |d ln q| joint %.4f independent %.4f; d ln beta joint %+.4f "
+                "independent %+.4f\n",
+                a, log_q_moves(wj, a), log_q_moves(wi, a),
+                std::log(wj.beta_refined[a] / wj.beta_identified[a]),
+                std::log(wi.beta_refined[a] / wi.beta_identified[a]));
+    joint_sum += log_q_moves(wj, a);
+    independent_sum += log_q_moves(wi, a);
+    joint_beta += std::abs(std::log(wj.beta_refined[a] / wj.beta_identified[a]));
+    independent_beta += std::abs(std::log(wi.beta_refined[a] / wi.beta_identified[a]));
+    // Every axis the data move: q less with the joint prior.
+    if (log_q_moves(wi, a) > 1e-3) EXPECT_LT(log_q_moves(wj, a), log_q_moves(wi, a)) << a;
+  }
+  // Measured (seed 1, freeway 0-160 s, outage 1): sum of |d ln q| 0.039
+  // against 0.065 (0.60x), sum of |d ln beta| 0.071 against 0.024 (2.9x).
+  EXPECT_LT(joint_sum, 0.8 * independent_sum);
+  EXPECT_GT(joint_beta, 1.5 * independent_beta);
+}
+
 // A stop inside an outage with the land-vehicle constraints (downtown seed
 // 1, outage 3: 120 s from 1100 s, the vehicle at rest at 1138-1193 s). The
 // window's initial values inside the gap are a free IMU propagation, metres

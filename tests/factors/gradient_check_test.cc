@@ -779,6 +779,30 @@ TEST(LogParameterPriorGradientTest, JacobianMatches) {
   ExpectJacobiansMatch(f, {nullptr}, {&x});
 }
 
+// The joint prior: Jacobians, and r' r = d' Sigma^-1 d against the 2 x 2
+// inverse written out (to rounding), at a strong negative correlation.
+TEST(LogParameterJointPriorGradientTest, JacobiansMatchAndItIsTheBivariateQuadraticForm) {
+  const double mb = std::log(1.0 / 300.0), ms = std::log(1.7e-4);
+  const double lb = mb + 0.3, ls = ms - 0.05;
+  const double sb = 0.45, ss = 0.12, rho = -0.9;
+  ceres::AutoDiffCostFunction<LogParameterJointPrior, 2, 1, 1> f(
+      new LogParameterJointPrior(mb, ms, sb, ss, rho));
+  ExpectJacobiansMatch(f, {nullptr, nullptr}, {&lb, &ls});
+  const double* p[2] = {&lb, &ls};
+  double r[2];
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  const double db = lb - mb, ds = ls - ms;
+  const double det = sb * sb * ss * ss * (1.0 - rho * rho);
+  const double q = (ss * ss * db * db - 2.0 * rho * sb * ss * db * ds + sb * sb * ds * ds) / det;
+  EXPECT_NEAR(r[0] * r[0] + r[1] * r[1], q, 1e-12 * q);
+  // Uncorrelated, it is the two independent LogParameterPriors.
+  ceres::AutoDiffCostFunction<LogParameterJointPrior, 2, 1, 1> g(
+      new LogParameterJointPrior(mb, ms, sb, ss, 0.0));
+  ASSERT_TRUE(g.Evaluate(p, r, nullptr));
+  EXPECT_NEAR(r[0], db / sb, 1e-15);
+  EXPECT_NEAR(r[1], ds / ss, 1e-15);
+}
+
 TEST(RandomWalkBiasFactorGradientTest, JacobiansMatch) {
   const double b0[3] = {1.2e-3, -4e-4, 7e-4};
   const double b1[3] = {1.3e-3, -5e-4, 6.5e-4};

@@ -15,7 +15,10 @@
 // issue-3 one (RMSE of beta and sigma), the default's 95% intervals hold the
 // truth in 90-99% of the records, the reported Cramer-Rao bound is below the
 // empirical spread, and the jackknife removes most of the median bias of
-// beta without reaching the oracle's RMSE.
+// beta without reaching the oracle's RMSE. Also: the driving PSD
+// q = 2 beta sigma^2 (RMSE, coverage of its 95% Wald interval, asserted as
+// the others) and beta alone by exact full-rate ML with the two variances
+// given, which shows where beta's spread comes from.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +30,7 @@
 #include "core/units.h"
 #include "identification/ar_models.h"
 #include "identification/gm_white_ml.h"
+#include "identification/golden_section.h"
 #include "sim/random.h"
 
 namespace bridgenav::identification {
@@ -74,6 +78,29 @@ double BetaOfPart(const std::vector<double>& y, int parts, int i) {
   return f.ok() ? f->beta_per_s : NAN;
 }
 
+// Beta alone by exact full-rate ML, with the 1GMP variance and the white
+// noise at their true values: an estimator of the recorded (noisy) series
+// that is told two of the three parameters. Grid of 17 points over
+// beta / 20 .. 20 beta in log, then golden section around the best.
+double BetaWithKnownVariances(const std::vector<double>& y, const Kind& k) {
+  const double beta = 1.0 / k.tc_s, sigma2 = k.sigma * k.sigma;
+  const double white2 = k.density * k.density / kDt;
+  auto ll = [&](double log_b) {
+    return GmWhiteFullRateLogLikelihood(y, sigma2, std::exp(log_b), white2, kDt);
+  };
+  const double lo = std::log(beta / 20.0), hi = std::log(beta * 20.0);
+  const int n = 17;
+  const double step = (hi - lo) / (n - 1);
+  int best = 0;
+  double best_ll = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    const double v = ll(lo + i * step);
+    if (v > best_ll) best_ll = v, best = i;
+  }
+  const double a = lo + std::max(0, best - 1) * step, b = lo + std::min(n - 1, best + 1) * step;
+  return std::exp(GoldenSectionMaximize(ll, a, b, 1e-4).x);
+}
+
 double Rms(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x * x;
@@ -92,8 +119,9 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
       "|---|---|---|---|---|---|\n");
   for (const Kind& k : kinds) {
     std::vector<double> path, y;
-    std::vector<double> block_b, block_s, full_b, full_s, def_b, def_s, oracle_b, oracle_s, jack_b;
-    int beta_in = 0, sigma_in = 0, white_in = 0;
+    std::vector<double> block_b, block_s, full_b, full_s, def_b, def_s, oracle_b, oracle_s, jack_b,
+        known_b, def_q;
+    int beta_in = 0, sigma_in = 0, white_in = 0, psd_in = 0;
     double crb = 0.0, crb0 = 0.0, ntc = 0.0, log_beta_sd = 0.0;
     const double beta = 1.0 / k.tc_s;
     for (int r = 0; r < runs; ++r) {
@@ -128,6 +156,11 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
         jack = std::exp(2.0 * std::log(ff->beta_per_s) - 0.5 * (std::log(b1) + std::log(b2)));
       }
       jack_b.push_back(jack / beta - 1.0);
+      known_b.push_back(BetaWithKnownVariances(y, k) / beta - 1.0);
+      // q = 2 beta sigma^2, the PSD that drives the 1GMP (the filters' Q).
+      const double q = 2.0 * beta * k.sigma * k.sigma;
+      def_q.push_back(ff->gm_psd / q - 1.0);
+      psd_in += ff->psd_ci95.lo <= q && q <= ff->psd_ci95.hi;
       beta_in += ff->beta_ci95.lo <= beta && beta <= ff->beta_ci95.hi;
       sigma_in += ff->sigma_ci95.lo <= k.sigma && k.sigma <= ff->sigma_ci95.hi;
       white_in += ff->white_density_ci95.lo <= k.density && k.density <= ff->white_density_ci95.hi;
@@ -146,12 +179,20 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
                 "%.1f%% |\n"
                 "| %s | oracle: Burg AR(1) on the noise-free path | %+.0f%% | %.0f%% | %+.1f%% | "
                 "%.1f%% |\n"
-                "| %s | split-half jackknife of the default (beta only) | %+.0f%% | %.0f%% | | |\n",
+                "| %s | split-half jackknife of the default (beta only) | %+.0f%% | %.0f%% | | |\n"
+                "| %s | beta alone, 1GMP and white variances given (exact full-rate ML) | %+.0f%% | "
+                "%.0f%% | | |\n",
                 k.name, 100 * Median(full_b), 100 * Rms(full_b), 100 * Median(full_s),
                 100 * Rms(full_s), k.name, 100 * Median(block_b), 100 * Rms(block_b),
                 100 * Median(block_s), 100 * Rms(block_s), k.name, 100 * Median(oracle_b),
                 100 * Rms(oracle_b), 100 * Median(oracle_s), 100 * Rms(oracle_s), k.name,
-                100 * Median(jack_b), 100 * Rms(jack_b));
+                100 * Median(jack_b), 100 * Rms(jack_b), k.name, 100 * Median(known_b),
+                100 * Rms(known_b));
+    std::printf("| %s | ratios to the oracle's beta RMSE: default %.2f, variances given %.2f |\n",
+                k.name, Rms(def_b) / Rms(oracle_b), Rms(known_b) / Rms(oracle_b));
+    std::printf("| %s | q = 2 beta sigma^2 (default): median %+.0f%%, RMSE %.0f%%, coverage of "
+                "its 95%% interval %d%% |\n",
+                k.name, 100 * Median(def_q), 100 * Rms(def_q), 100 * psd_in / runs);
     std::printf("| %s | coverage of the 95%% intervals: beta %d%%, sigma %d%%, white %d%% | "
                 "mean T/Tc-hat %.1f | mean CRB sd(beta)/beta %.0f%% (noise-free %.0f%%) | "
                 "mean sd(log beta) reported %.2f |\n",
@@ -165,10 +206,16 @@ TEST(GmWhiteMlMonteCarlo, FullRateIntervalsAndRecordLength) {
     EXPECT_LE(Rms(full_b), 1.02 * Rms(block_b)) << k.name;
     EXPECT_LE(Rms(full_s), 1.02 * Rms(block_s)) << k.name;
     // Coverage 90-99% (binomial sd 2.2% at 95% over 100 records).
-    for (int in : {beta_in, sigma_in, white_in}) {
+    for (int in : {beta_in, sigma_in, white_in, psd_in}) {
       EXPECT_GE(in, 90) << k.name;
       EXPECT_LE(in, 99) << k.name;
     }
+    // What the filters take from the 1GMP, q, is better known than beta
+    // (measured RMSE 31% vs 53% gyro, 7% vs 55% accel).
+    EXPECT_LT(Rms(def_q), 0.7 * Rms(def_b)) << k.name;
+    // Told the two variances, the exact likelihood pins beta (measured 28%
+    // gyro, 6% accel): beta's spread is the split of q into beta and sigma.
+    EXPECT_LT(Rms(known_b), 0.7 * Rms(def_b)) << k.name;
     // The bound is a lower bound on the spread.
     EXPECT_LT(crb, Rms(def_b)) << k.name;
     // The jackknife removes most of the median bias (measured +16% -> +3%

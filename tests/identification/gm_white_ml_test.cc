@@ -299,6 +299,37 @@ TEST(GmWhiteMl, TruthRecoveryWithinThreeTheoreticalStandardErrors) {
   }
 }
 
+// The 1GMP's driving PSD q = 2 beta sigma^2 on a record of 24 correlation
+// times (the gyro at 100 Hz): its sd in log is the observed
+// information's V11 + V22 + 2 V12, which the reported standard errors and
+// correlation reproduce; the errors of ln beta and ln sigma are negatively
+// correlated, and the truth is within 3 sd of the estimate. (That q is
+// better known than beta, and the coverage of its interval, are Monte Carlo
+// claims: GmWhiteMlMonteCarlo, docs/identification.md section 9.)
+TEST(GmWhiteMl, DrivingPsdIsBetterKnownThanBeta) {
+  const SimCase c{DegToRad(0.01), 300.0, DegToRad(0.03) / std::sqrt(0.01), 0.01, 7200.0};
+  const std::vector<double> y = Simulate(c, 20261225);
+  auto fit = FitGaussMarkovWhiteMl(y, c.dt_s);
+  ASSERT_TRUE(fit.ok()) << fit.status().message();
+  EXPECT_DOUBLE_EQ(fit->gm_psd, 2.0 * fit->beta_per_s * fit->sigma * fit->sigma);
+  const double sb = fit->beta_se / fit->beta_per_s;       // sd(ln beta)
+  const double ss2 = 2.0 * fit->sigma_se / fit->sigma;     // sd(ln sigma^2)
+  const double rho = fit->log_beta_log_sigma_corr;
+  ASSERT_GT(fit->log_psd_sd, 0.0);
+  EXPECT_NEAR(fit->log_psd_sd * fit->log_psd_sd, sb * sb + ss2 * ss2 + 2.0 * rho * sb * ss2,
+              1e-12);
+  EXPECT_LT(rho, 0.0);
+  const double z = 1.959963984540054;
+  EXPECT_NEAR(std::log(fit->psd_ci95.hi / fit->gm_psd), z * fit->log_psd_sd, 1e-12);
+  EXPECT_NEAR(std::log(fit->gm_psd / fit->psd_ci95.lo), z * fit->log_psd_sd, 1e-12);
+  const double q = 2.0 * c.sigma * c.sigma / c.tc_s;
+  EXPECT_LT(std::fabs(std::log(fit->gm_psd / q)), 3.0 * fit->log_psd_sd);
+  RecordProperty("log_psd_sd", std::to_string(fit->log_psd_sd));
+  RecordProperty("sd_log_beta_wald", std::to_string(sb));
+  RecordProperty("sd_log_beta_profile", std::to_string(fit->log_beta_sd));
+  RecordProperty("corr", std::to_string(rho));
+}
+
 // The naive AR(1) at full rate (lag-1 autocorrelation of y, the paper's
 // mapping beta = -ln(a1)/dt without denoising) is wrecked by the white
 // noise on the same record: it is off by orders of magnitude.

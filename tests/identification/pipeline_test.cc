@@ -352,6 +352,7 @@ TEST(Pipeline, MlUncertaintyAndTwoComponentsReachTableAndModel) {
       ASSERT_TRUE(m.second_gm.has_value());
       EXPECT_EQ(m.method, "gm2_white_ml");
       EXPECT_EQ(GmLogBetaStdDev(m).has_value(), ax.ml2.has_intervals);
+      EXPECT_EQ(m.uncertainty->gm_log_psd_sd, 0.0);  // of the one-component fit only
       continue;
     }
     // One component (the record has one): the ml estimate and its interval.
@@ -370,7 +371,12 @@ TEST(Pipeline, MlUncertaintyAndTwoComponentsReachTableAndModel) {
     EXPECT_GT(*sd, 0.5 * ax.ml.beta_crb_rel_noise_free);
     EXPECT_LT(*sd, 1.0);
     EXPECT_GE(ax.ml.beta_crb_rel, ax.ml.beta_crb_rel_noise_free);
+    // The driving PSD's width and the correlation, as the fit gave them.
+    EXPECT_GT(m.uncertainty->gm_log_psd_sd, 0.0);
+    EXPECT_EQ(m.uncertainty->gm_log_psd_sd, ax.ml.log_psd_sd);
+    EXPECT_EQ(m.uncertainty->gm_log_beta_log_sigma_corr, ax.ml.log_beta_log_sigma_corr);
   }
+  EXPECT_NE(table.find("| q [95%] | sd(ln q) | corr |"), std::string::npos);
   // The white + one 1GMP record: two components chosen on at most one axis.
   int two = 0;
   for (const AxisIdentification& ax : r->axes) two += ax.ml2.two_selected;
