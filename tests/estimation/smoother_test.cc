@@ -186,7 +186,9 @@ TEST(OutageSmootherTest, CutsTheOutageErrorAndLeavesTheRestToTheFilter) {
 // with the two independent priors of the same widths; the window's data
 // move beta and sigma along the direction the prior leaves free.
 TEST(OutageSmootherTest, JointStochasticPriorHoldsTheDrivingPsd) {
-  auto [r, o] = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kFs);
+  SeedOneDrive d = MakeSeedOneDrive(sim::FreewayScenario(), 160.0, Solution::kFs);
+  const sim::SimulationResult& r = d.r;
+  SmoothedNavigationOptions& o = d.o;
   for (auto* triad : {&o.smoother.noise.gyro, &o.smoother.noise.accel}) {
     for (AxisNoiseModel& a : *triad) {
       AxisNoiseUncertainty u;
