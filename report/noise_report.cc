@@ -176,17 +176,26 @@ Status MeasuredFromCsv(const CsvTable& t, int axis, MeasuredAllan* out) {
 std::vector<std::vector<std::string>> ModelTable(const ImuNoiseModel& m) {
   std::vector<std::vector<std::string>> rows = {
       {"axis", "white (ARW deg/sqrt(h), VRW m/s/sqrt(h))", "1GMP sigma (deg/h, mg)",
-       "1GMP Tc [s]", "method", "LOD", "B (informative; deg/h, mg)",
-       "K (informative; SI)", "Q (informative; SI)"}};
+       "1GMP Tc [s]", "Tc 95% [s]", "2 beta sigma^2 (the filters' Q): 95% factor", "method",
+       "LOD", "B (informative; deg/h, mg)", "K (informative; SI)", "Q (informative; SI)"}};
   for (int a = 0; a < kNumAxes; ++a) {
     const AxisNoiseModel& x = ModelAxis(m, a);
     const bool gyro = identification::IsGyroAxis(a);
     const double white = gyro ? RadPerSqrtSToDegPerSqrtHour(x.white_noise_density)
                               : MpsPerSqrtSToMpsPerSqrtHour(x.white_noise_density);
     const InformativeNoiseTerms& inf = x.informative;
+    // The identification's uncertainty (issue 8) where the model has it.
+    std::string tc95 = "-", psd95 = "-";
+    if (x.gm_beta_per_s > 0 && x.uncertainty) {
+      const NoiseTermUncertainty& b = x.uncertainty->gm_beta_per_s;
+      if (b.known() && b.lo95 > 0) tc95 = "[" + Sci(1.0 / b.hi95) + ", " + Sci(1.0 / b.lo95) + "]";
+      if (x.uncertainty->gm_log_psd_sd > 0) {
+        psd95 = "x/ " + Sci(std::exp(1.959963984540054 * x.uncertainty->gm_log_psd_sd));
+      }
+    }
     rows.push_back({identification::AxisLabel(a), Sci(white), Sci(x.gm_sigma * DisplayScale(a)),
-                    x.gm_beta_per_s > 0 ? Sci(1.0 / x.gm_beta_per_s) : "-", x.method,
-                    std::to_string(x.lod),
+                    x.gm_beta_per_s > 0 ? Sci(1.0 / x.gm_beta_per_s) : "-", tc95, psd95,
+                    x.method, std::to_string(x.lod),
                     inf.bias_instability ? Sci(*inf.bias_instability * DisplayScale(a)) : "-",
                     inf.random_walk ? Sci(*inf.random_walk) : "-",
                     inf.quantization ? Sci(*inf.quantization) : "-"});

@@ -87,6 +87,26 @@ TEST(NoiseReportTest, ModelSectionHasAnAllanAndAnAcfFigurePerAxis) {
   ExpectNoNonFiniteCoordinates(html);
 }
 
+// The model table carries identification's uncertainty where the model has
+// it: the Tc interval (from the beta interval) and the 95% factor of the
+// driving PSD 2 beta sigma^2, exp(1.96 gm_log_psd_sd); "-" elsewhere.
+TEST(NoiseReportTest, ModelTableShowsTheTcIntervalAndTheDrivingPsdFactor) {
+  ImuNoiseModel m = Model();
+  AxisNoiseUncertainty u;
+  u.source = "gm_white_ml";
+  u.gm_beta_per_s = {0.002, 0.005, 0.02};  // Tc 50..200 s around 100 s
+  u.gm_log_psd_sd = std::log(1.5) / 1.959963984540054;
+  u.gm_log_beta_log_sigma_corr = -0.9;
+  m.gyro[1].uncertainty = u;
+  HtmlDocument doc("t");
+  ASSERT_TRUE(AppendNoiseModelSections(m, "nm.yaml", nullptr, &doc).ok());
+  const std::string html = doc.Html();
+  EXPECT_THAT(html, HasSubstr("Tc 95% [s]"));
+  EXPECT_THAT(html, HasSubstr("[50, 200]"));
+  EXPECT_THAT(html, HasSubstr("x/ 1.5"));
+  EXPECT_EQ(CountOf(html, "x/ "), 1u);  // gyro y only
+}
+
 TEST(NoiseReportTest, MeasuredCurvesFromIdentifysAllanCsv) {
   testing::TempDir dir("bridgenav_noise_report");
   std::ofstream(dir.File("a.csv"))
