@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "core/units.h"
+#include "identification/numerical_hessian.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -337,30 +338,11 @@ StatusOr<TwoGmWhiteMlResult> FitTwoGaussMarkovWhiteMl(const std::vector<double>&
     };
     constexpr double h = 1e-3;
     const double l0 = loglik(theta);
-    Eigen::Matrix<double, 5, 5> info;
     bool finite = std::isfinite(l0);
-    for (int i = 0; i < 5 && finite; ++i) {
-      for (int j = i; j < 5 && finite; ++j) {
-        double d2 = 0.0;
-        if (i == j) {
-          Vec5 p = theta, q = theta;
-          p[i] += h;
-          q[i] -= h;
-          d2 = (loglik(p) - 2.0 * l0 + loglik(q)) / (h * h);
-        } else {
-          double f[4];
-          const int si[4] = {1, 1, -1, -1}, sj[4] = {1, -1, 1, -1};
-          for (int k = 0; k < 4; ++k) {
-            Vec5 p = theta;
-            p[i] += si[k] * h;
-            p[j] += sj[k] * h;
-            f[k] = loglik(p);
-          }
-          d2 = (f[0] - f[1] - f[2] + f[3]) / (4.0 * h * h);
-        }
-        finite = std::isfinite(d2);
-        info(i, j) = info(j, i) = -d2;
-      }
+    Eigen::Matrix<double, 5, 5> info = Eigen::Matrix<double, 5, 5>::Zero();
+    if (finite) {
+      info = -CentralDifferenceHessian<5>(loglik, theta, l0, h);
+      finite = info.allFinite();
     }
     // A white variance driven to its lower bound (the block means barely see
     // it) is not identified: its row of the information is ~0. It is then

@@ -8,8 +8,10 @@
 #include <Eigen/Dense>
 
 #include "core/noise_discretization.h"
+#include "core/noise_model.h"
 #include "core/units.h"
 #include "identification/golden_section.h"
+#include "identification/numerical_hessian.h"
 
 namespace bridgenav::identification {
 namespace {
@@ -246,7 +248,6 @@ std::vector<double> BlockMeans(const std::vector<double>& y, int64_t m,
 
 // 0.95 quantile of chi-square with 1 degree of freedom (1.959963984540054^2).
 constexpr double kChi2One95 = 3.841458820694124;
-constexpr double kZ975 = 1.959963984540054;
 
 // Kalman-filter innovation sums of the full-rate model at unit 1GMP
 // variance: x_k = phi x_{k-1} + w_k (Var w = 1 - phi^2), y_k = x_k + v_k
@@ -659,19 +660,7 @@ StatusOr<GmWhiteMlResult> FitGaussMarkovWhiteMl(
   auto f = [&](const Eigen::Vector3d& x) { return lik.Full(x[0], x[1], x[2]); };
   const double h = 0.02;
   const double f0 = f(x0);
-  Eigen::Matrix3d hess = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < dim; ++i) {
-    Eigen::Vector3d e = Eigen::Vector3d::Zero();
-    e[i] = h;
-    hess(i, i) = (f(x0 + e) - 2.0 * f0 + f(x0 - e)) / (h * h);
-    for (int j = i + 1; j < dim; ++j) {
-      Eigen::Vector3d e2 = Eigen::Vector3d::Zero();
-      e2[j] = h;
-      hess(i, j) = hess(j, i) = (f(x0 + e + e2) - f(x0 + e - e2) -
-                                 f(x0 - e + e2) + f(x0 - e - e2)) /
-                                (4.0 * h * h);
-    }
-  }
+  const Eigen::Matrix3d hess = CentralDifferenceHessian<3>(f, x0, f0, h, dim);
   const Eigen::MatrixXd info = -hess.topLeftCorner(dim, dim);
   Eigen::LDLT<Eigen::MatrixXd> ldlt(info);
   double var_log_psd = 0.0;
