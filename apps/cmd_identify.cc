@@ -122,7 +122,7 @@ std::vector<std::string> GmWarnings(const identification::IdentificationResult& 
         std::snprintf(psd, sizeof(psd),
                       "; its driving PSD 2 beta sigma^2 (the filters' Q) is known to a factor "
                       "%.2f (95%%)",
-                      std::exp(1.959963984540054 * u.gm_log_psd_sd));
+                      std::exp(kZ975 * u.gm_log_psd_sd));
       }
       std::snprintf(buf, sizeof(buf),
                     "%s: beta %.3g 1/s, 95%% interval [%.3g, %.3g] 1/s: the %.6g s record "

@@ -23,7 +23,6 @@ constexpr char kUsedSection[] = "used_by_filters";
 constexpr char kInformativeSection[] = "informative";
 constexpr char kUncertaintySection[] = "uncertainty";
 constexpr char kSecondGmSection[] = "second_gm";
-constexpr double kZ975 = 1.959963984540054;  // 97.5% normal quantile
 
 // Per-sensor YAML key names (SI with unit suffixes).
 struct SensorKeys {

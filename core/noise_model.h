@@ -111,6 +111,10 @@ struct NoiseTermUncertainty {
   bool known() const { return hi95 > 0.0; }
 };
 
+// The 97.5% quantile of the standard normal: the z of every 95% interval of
+// the uncertainty below (and of identification's, which fills it).
+inline constexpr double kZ975 = 1.959963984540054;
+
 // How well the identification record determined the used terms (issue 8).
 struct AxisNoiseUncertainty {
   std::string source;  // e.g. "gm_white_ml"

@@ -578,11 +578,10 @@ StatusOr<ImuNoiseModel> BuildNoiseModel(const IdentificationResult& result,
           // The used component's Wald intervals in log (gm2_white_ml.h).
           const double sb = slow_dominant ? two.se_log_beta_slow : two.se_log_beta_fast;
           const double ss = slow_dominant ? two.se_log_sigma_slow : two.se_log_sigma_fast;
-          const double z = 1.959963984540054;
-          u.gm_beta_per_s = {m.gm_beta_per_s * sb, m.gm_beta_per_s * std::exp(-z * sb),
-                             m.gm_beta_per_s * std::exp(z * sb)};
-          u.gm_sigma = {m.gm_sigma * ss, m.gm_sigma * std::exp(-z * ss),
-                        m.gm_sigma * std::exp(z * ss)};
+          u.gm_beta_per_s = {m.gm_beta_per_s * sb, m.gm_beta_per_s * std::exp(-kZ975 * sb),
+                             m.gm_beta_per_s * std::exp(kZ975 * sb)};
+          u.gm_sigma = {m.gm_sigma * ss, m.gm_sigma * std::exp(-kZ975 * ss),
+                        m.gm_sigma * std::exp(kZ975 * ss)};
           u.gm_log_beta_sd = sb;
         }
         u.record_correlation_times =
@@ -705,9 +704,8 @@ std::string TwoComponentMarkdown(const IdentificationResult& r) {
     auto interval = [&t](double beta, double se) {
       if (!t.has_intervals) return std::string("n/a");
       char b[64];
-      const double z = 1.959963984540054;
-      std::snprintf(b, sizeof(b), "[%.3g, %.3g]", beta * std::exp(-z * se),
-                    beta * std::exp(z * se));
+      std::snprintf(b, sizeof(b), "[%.3g, %.3g]", beta * std::exp(-kZ975 * se),
+                    beta * std::exp(kZ975 * se));
       return std::string(b);
     };
     std::snprintf(buf, sizeof(buf),

@@ -190,7 +190,7 @@ std::vector<std::vector<std::string>> ModelTable(const ImuNoiseModel& m) {
       const NoiseTermUncertainty& b = x.uncertainty->gm_beta_per_s;
       if (b.known() && b.lo95 > 0) tc95 = "[" + Sci(1.0 / b.hi95) + ", " + Sci(1.0 / b.lo95) + "]";
       if (x.uncertainty->gm_log_psd_sd > 0) {
-        psd95 = "x/ " + Sci(std::exp(1.959963984540054 * x.uncertainty->gm_log_psd_sd));
+        psd95 = "x/ " + Sci(std::exp(kZ975 * x.uncertainty->gm_log_psd_sd));
       }
     }
     rows.push_back({identification::AxisLabel(a), Sci(white), Sci(x.gm_sigma * DisplayScale(a)),

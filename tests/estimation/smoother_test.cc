@@ -227,7 +227,9 @@ TEST(OutageSmootherTest, JointStochasticPriorHoldsTheDrivingPsd) {
     joint_beta += std::abs(std::log(wj.beta_refined[a] / wj.beta_identified[a]));
     independent_beta += std::abs(std::log(wi.beta_refined[a] / wi.beta_identified[a]));
     // Every axis the data move: q less with the joint prior.
-    if (log_q_moves(wi, a) > 1e-3) EXPECT_LT(log_q_moves(wj, a), log_q_moves(wi, a)) << a;
+    if (log_q_moves(wi, a) > 1e-3) {
+      EXPECT_LT(log_q_moves(wj, a), log_q_moves(wi, a)) << a;
+    }
   }
   // Measured (seed 1, freeway 0-160 s, outage 1): sum of |d ln q| 0.039
   // against 0.065 (0.60x), sum of |d ln beta| 0.071 against 0.024 (2.9x).
